@@ -10,6 +10,7 @@ add_library(arapedit_ui
   silhouette.cpp
   editor_document.cpp
   camera_controller.cpp
+  energy_history.cpp
   recovery.cpp
   recent_files.cpp
   file_browser.cpp

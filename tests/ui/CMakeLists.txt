@@ -10,6 +10,8 @@ arapedit_add_test(test_ui
     test_gizmo.cpp
     test_modal_transform.cpp
     test_undo_stack.cpp
+    test_camera_controller.cpp
+    test_energy_history.cpp
   LIBS arapedit_ui
   LABELS ui)
 
