@@ -34,6 +34,7 @@ add_library(arapedit_render
   offscreen_target.cpp
   png_io.cpp
   renderer.cpp
+  scalar_range.cpp
   shader_program.cpp
   shader_sources.cpp
   vertex_normals.cpp

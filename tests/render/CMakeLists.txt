@@ -10,6 +10,7 @@ arapedit_add_test(arapedit_render_tests
     render_meaning_test.cpp
     render_scenes.cpp
     renderer_test.cpp
+    scalar_range_test.cpp
     screenshot_test.cpp
     vertex_normals_test.cpp
   LIBS arapedit_render arapedit_session arapedit_solver
@@ -26,7 +27,12 @@ if(TARGET arapedit)
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DOUTPUT=${shot}.session.png
             "-DARGS=--session|${PROJECT_SOURCE_DIR}/assets/cactus.session.json|--deformed|--show-handles|--size|320x200"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
-  set_tests_properties(arapedit_render_cli_writes_png arapedit_render_cli_session_deformed PROPERTIES LABELS render)
+  add_test(NAME arapedit_render_cli_distortion
+    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DOUTPUT=${shot}.distortion.png
+            "-DARGS=--session|${PROJECT_SOURCE_DIR}/assets/cactus.session.json|--deformed|--color|distortion|--size|320x200"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+  set_tests_properties(arapedit_render_cli_writes_png arapedit_render_cli_session_deformed
+                       arapedit_render_cli_distortion PROPERTIES LABELS render)
   # arapedit_render_cli_fails(NAME "EXPECTED MESSAGE REGEX" ARG...)
   function(arapedit_render_cli_fails name expect)
     string(REPLACE ";" "|" args "${ARGN}")  # a list cannot cross the command line
@@ -42,6 +48,10 @@ if(TARGET arapedit)
   arapedit_render_cli_fails(camera_arity "expected YAW,PITCH" ${tetra} --camera 1,2,3,4)
   arapedit_render_cli_fails(handles_need_session "need --session" ${tetra} --show-handles)
   arapedit_render_cli_fails(mesh_and_session "not both" ${tetra} --session ${tetra})
+  arapedit_render_cli_fails(bad_color "expected none, distortion or stiffness" ${tetra} --color heat)
+  arapedit_render_cli_fails(color_needs_session "--color distortion needs --session" ${tetra} --color distortion)
+  arapedit_render_cli_fails(bad_color_map "sequential" --session ${PROJECT_SOURCE_DIR}/assets/cactus.session.json
+                            --color distortion --color-map nope)
   arapedit_render_cli_fails(bad_session "cactus.off" --session ${ARAPEDIT_SHARED_MESHES}/cactus.off)
 endif()
 

@@ -1,5 +1,6 @@
 // `arapedit render (MESH | --session S.json) -o shot.png [--size 1280x800] [--camera ...]
-//                  [--wireframe] [--show-handles] [--deformed] [--flat] [--no-grid] ...`
+//                  [--wireframe] [--show-handles] [--deformed] [--flat] [--no-grid]
+//                  [--color distortion|stiffness [--color-map M] [--color-range MAX]] ...`
 // Renders headlessly through OSMesa (no display needed) with the editor's renderer and writes
 // the PNG atomically.
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "render/camera.h"
 #include "render/headless_renderer.h"
 #include "render/png_io.h"
+#include "render/scalar_range.h"
 #include "session/session.h"
 #include "solver/arap_solver.h"
 
@@ -37,6 +39,9 @@ struct RenderArguments {
   bool no_grid = false;
   bool no_gradient = false;
   int samples = 8;
+  std::string color = "none";  ///< none | distortion | stiffness
+  std::string color_map;       ///< empty: sequential for distortion, diverging for stiffness
+  double color_range = 0.0;    ///< distortion value shown as the last colour (0 = automatic)
 };
 
 void parse_size(const std::string& text, int& width, int& height) {
@@ -118,6 +123,15 @@ void run_render(const RenderArguments& args) {
     throw InvalidInputError("render: --show-handles and --deformed need --session S.json");
   if (args.fov <= 0.0 || args.fov >= 180.0) throw InvalidInputError("--fov must be within (0, 180) degrees");
   if (args.up != "y" && args.up != "z") throw InvalidInputError("--up '" + args.up + "': expected y or z");
+  if (args.color != "none" && args.color != "distortion" && args.color != "stiffness")
+    throw InvalidInputError("--color '" + args.color + "': expected none, distortion or stiffness");
+  if (args.color != "none" && args.session.empty())
+    throw InvalidInputError("render: --color " + args.color + " needs --session S.json");
+  if (!(args.color_range >= 0.0) || !std::isfinite(args.color_range))
+    throw InvalidInputError("--color-range must be a finite value >= 0 (0 = automatic)");
+  const ColorMap color_map = args.color_map.empty()
+                                 ? (args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential)
+                                 : color_map_from_string(args.color_map);
   int width = 0, height = 0;
   parse_size(args.size, width, height);
   const UpAxis up = args.up == "z" ? UpAxis::z : UpAxis::y;
@@ -163,7 +177,27 @@ void run_render(const RenderArguments& args) {
     renderer.set_handles(markers);
   }
 
+  if (args.color == "distortion") {
+    // Per-vertex local energy over the cell's rest energy, with the session's energy variant:
+    // 0 where the pose is rigid, ≈ squared relative stretch elsewhere.
+    ArapSolver solver(mesh, session->solver);
+    const Eigen::VectorXd distortion = solver.vertex_distortion(shown);
+    const double high = args.color_range > 0.0 ? args.color_range : robust_upper(distortion);
+    renderer.set_scalar_field(distortion, 0.0, high);
+    std::printf("distortion: max %.4g, mean %.4g, colour range [0, %.4g]%s\n", distortion.maxCoeff(),
+                distortion.mean(), high, args.deformed ? "" : " (rest pose: use --deformed for the solved pose)");
+  } else if (args.color == "stiffness") {
+    // Painted rigidity k (1 = unpainted) on a log scale: 0.1 → first colour, 1 → middle, 10 → last.
+    const auto& k = session->solver.vertex_stiffness;
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(mesh.num_vertices());
+    for (Eigen::Index i = 0; i < t.size() && i < static_cast<Eigen::Index>(k.size()); ++i)
+      t[i] = std::log10(k[static_cast<std::size_t>(i)]);
+    renderer.set_scalar_field(t, -1.0, 1.0);
+  }
+
   RenderStyle style;
+  style.color_map = color_map;
+  style.show_scalar_field = args.color != "none";
   style.wireframe = args.wireframe;
   style.flat_shading = args.flat;
   style.show_handles = args.show_handles;
@@ -211,6 +245,14 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--deformed", args->deformed, "Render the solved pose of the session (needs --session)");
   cmd->add_flag("--no-grid", args->no_grid, "No ground grid or contact shadow");
   cmd->add_flag("--no-gradient", args->no_gradient, "Plain white background instead of the gradient");
+  cmd->add_option("--color", args->color,
+                  "Colour the surface per vertex: none (default), distortion (local ARAP energy of the shown pose "
+                  "over the cell's rest energy, with the session's energy variant; use with --deformed) or "
+                  "stiffness (the session's painted rigidity, log scale 0.1..10); needs --session");
+  cmd->add_option("--color-map", args->color_map,
+                  "sequential, rainbow or diverging (default: sequential for distortion, diverging for stiffness)");
+  cmd->add_option("--color-range", args->color_range,
+                  "Distortion value shown as the last colour (default 0 = the 98th percentile of the mesh)");
   cmd->add_option("--samples", args->samples, "MSAA samples (default 8; clamped to what OSMesa offers; 0 = off)")
       ->check(CLI::Range(0, 64));
   cmd->callback([args] { run_render(*args); });
