@@ -11,10 +11,11 @@ add_library(arapedit_ui
   editor_document.cpp
   camera_controller.cpp
   energy_history.cpp
+  distortion_worker.cpp
   recovery.cpp
   recent_files.cpp
   file_browser.cpp
 )
 target_include_directories(arapedit_ui PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(arapedit_ui PUBLIC arapedit_geometry arapedit_session arapedit_render Eigen3::Eigen)
+target_link_libraries(arapedit_ui PUBLIC arapedit_geometry arapedit_solver arapedit_session arapedit_render Eigen3::Eigen)
 arapedit_strict_warnings(arapedit_ui)

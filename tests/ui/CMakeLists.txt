@@ -12,6 +12,7 @@ arapedit_add_test(test_ui
     test_undo_stack.cpp
     test_camera_controller.cpp
     test_energy_history.cpp
+    test_distortion_worker.cpp
   LIBS arapedit_ui
   LABELS ui)
 
