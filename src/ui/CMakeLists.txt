@@ -12,6 +12,7 @@ add_library(arapedit_ui
   camera_controller.cpp
   energy_history.cpp
   distortion_worker.cpp
+  stiffness_brush.cpp
   recovery.cpp
   recent_files.cpp
   file_browser.cpp

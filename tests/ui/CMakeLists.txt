@@ -13,6 +13,7 @@ arapedit_add_test(test_ui
     test_camera_controller.cpp
     test_energy_history.cpp
     test_distortion_worker.cpp
+    test_stiffness_brush.cpp
   LIBS arapedit_ui
   LABELS ui)
 
