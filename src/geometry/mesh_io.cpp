@@ -38,9 +38,13 @@ const std::vector<std::string>& supported_mesh_extensions() {
 }
 
 Mesh read_mesh(const std::filesystem::path& path, MeshReadReport* report) {
-  const Format format = format_of(path);
-  std::string data = mesh_io_detail::read_whole_file(path);
-  const std::string name = path.string();
+  format_of(path);  // an unknown extension is reported before the file is even opened
+  return read_mesh_from_buffer(mesh_io_detail::read_whole_file(path), path, report);
+}
+
+Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name_path, MeshReadReport* report) {
+  const Format format = format_of(name_path);
+  const std::string name = name_path.string();
   // A UTF-8 byte-order mark (Windows editors add one) would hide the first keyword.
   if (data.size() >= 3 && data.compare(0, 3, "\xEF\xBB\xBF") == 0) data.erase(0, 3);
   switch (format) {

@@ -39,6 +39,12 @@ struct MeshReadReport {
 ///        vertices or no faces, binary garbage in a text format.
 Mesh read_mesh(const std::filesystem::path& path, MeshReadReport* report = nullptr);
 
+/// Reads a mesh from bytes already in memory, with read_mesh's rules and messages: `name`
+/// picks the format by its extension and names the data in messages. Nothing is opened, so
+/// tools and fuzzers can feed arbitrary bytes. \throw InvalidInputError as read_mesh.
+Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name,
+                           MeshReadReport* report = nullptr);
+
 /// Writes a mesh atomically (temporary file in the same folder, fsync, rename).
 /// OBJ keeps UVs, normals and vertex colours when present; OFF writes COFF (0..255 integers)
 /// when vertex colours are present; PLY is binary little-endian with double coordinates.

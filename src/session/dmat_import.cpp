@@ -16,8 +16,8 @@
 namespace arapedit {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const std::string& where, const std::string& what) {
-  throw InvalidInputError(path.string() + (where.empty() ? "" : ":" + where) + ": " + what);
+[[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
+  throw InvalidInputError(path + (where.empty() ? "" : ":" + where) + ": " + what);
 }
 
 std::string short_text(double v) {
@@ -30,7 +30,7 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' |
 
 // Cursor over the file text with line tracking for messages.
 struct Cursor {
-  const std::string& text;
+  std::string_view text;
   std::size_t pos = 0;
   int line = 1;
 
@@ -46,11 +46,11 @@ struct Cursor {
   std::string token() {
     const std::size_t start = pos;
     while (pos < text.size() && !is_space(text[pos])) ++pos;
-    return text.substr(start, pos - start);
+    return std::string(text.substr(start, pos - start));
   }
 };
 
-long long header_integer(const std::filesystem::path& path, Cursor& c, const char* what) {
+long long header_integer(const std::string& path, Cursor& c, const char* what) {
   c.skip_space_in_line();
   const std::string token = c.token();
   if (token.empty()) fail(path, std::to_string(c.line), std::string("header: missing ") + what + " (expected 'cols rows')");
@@ -63,7 +63,7 @@ long long header_integer(const std::filesystem::path& path, Cursor& c, const cha
 }
 
 // Reads "cols rows" and the end of that line.
-void read_header(const std::filesystem::path& path, Cursor& c, long long& cols, long long& rows) {
+void read_header(const std::string& path, Cursor& c, long long& cols, long long& rows) {
   cols = header_integer(path, c, "column count");
   rows = header_integer(path, c, "row count");
   c.skip_space_in_line();
@@ -76,7 +76,7 @@ void read_header(const std::filesystem::path& path, Cursor& c, long long& cols, 
 }
 
 // cols × rows without overflow, refused when it cannot fit in `available` items.
-std::size_t checked_count(const std::filesystem::path& path, long long cols, long long rows, std::size_t available,
+std::size_t checked_count(const std::string& path, long long cols, long long rows, std::size_t available,
                           const char* unit) {
   const auto c = static_cast<unsigned long long>(cols), r = static_cast<unsigned long long>(rows);
   if (c != 0 && r > available / c)
@@ -92,6 +92,10 @@ DmatMatrix read_dmat_file(const std::filesystem::path& path) {
   if (!in) throw IOError(path.string() + ": cannot open dmat file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw IOError(path.string() + ": read error");
+  return parse_dmat(text, path.string());
+}
+
+DmatMatrix parse_dmat(std::string_view text, const std::string& path) {
   if (text.empty()) fail(path, "", "empty file (expected a 'cols rows' header)");
 
   Cursor c{text};
@@ -139,7 +143,11 @@ DmatMatrix read_dmat_file(const std::filesystem::path& path) {
 
 Session import_dmat_selection(const Mesh& mesh, const std::filesystem::path& mesh_path,
                               const std::filesystem::path& dmat_path, std::vector<std::string>* warnings) {
-  const DmatMatrix m = read_dmat_file(dmat_path);
+  return session_from_dmat(mesh, mesh_path, read_dmat_file(dmat_path), dmat_path.string(), warnings);
+}
+
+Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_path, const DmatMatrix& m,
+                          const std::string& dmat_path, std::vector<std::string>* warnings) {
   const long long nv = mesh.num_vertices();
   if (!((m.rows == nv && m.cols == 1) || (m.rows == 1 && m.cols == nv)))
     fail(dmat_path, "", "selection is " + std::to_string(m.cols) + " column(s) x " + std::to_string(m.rows) +
@@ -153,7 +161,7 @@ Session import_dmat_selection(const Mesh& mesh, const std::filesystem::path& mes
                               " is not an integer >= -1 (-1 = free)");
     if (id >= 0.0) groups[static_cast<long long>(id)].push_back(static_cast<int>(v));
   }
-  if (warnings && groups.empty()) warnings->push_back(dmat_path.string() + ": no vertex is selected (all ids are -1)");
+  if (warnings && groups.empty()) warnings->push_back(dmat_path + ": no vertex is selected (all ids are -1)");
 
   static const Eigen::Vector3d palette[] = {{0.20, 0.45, 0.90}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35},
                                             {0.85, 0.25, 0.30}, {0.60, 0.40, 0.85}, {0.95, 0.85, 0.20}};

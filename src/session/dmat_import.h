@@ -7,6 +7,7 @@
 // Thread-safety: reentrant; the functions share no state.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geometry/mesh.h"
@@ -25,6 +26,10 @@ struct DmatMatrix {
 ///        shorter than declared, or non-finite values.
 DmatMatrix read_dmat_file(const std::filesystem::path& path);
 
+/// read_dmat_file on bytes in memory (`source` names them in messages, like the path would).
+/// \throw InvalidInputError as read_dmat_file.
+DmatMatrix parse_dmat(std::string_view text, const std::string& source);
+
 /// A session with one movable group per distinct id ≥ 0 (ascending, named "group <id>", pivot
 /// at the group's rest centroid, starting at rest). The matrix must be #V×1 or 1×#V with
 /// integer values ≥ −1. \throw as read_dmat_file; InvalidInputError for a wrong size or a
@@ -32,5 +37,10 @@ DmatMatrix read_dmat_file(const std::filesystem::path& path);
 Session import_dmat_selection(const Mesh& mesh, const std::filesystem::path& mesh_path,
                               const std::filesystem::path& dmat_path,
                               std::vector<std::string>* warnings = nullptr);
+
+/// import_dmat_selection for a matrix already read (`source` names it in messages).
+/// \throw InvalidInputError as import_dmat_selection.
+Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_path, const DmatMatrix& matrix,
+                          const std::string& source, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace arapedit

@@ -14,8 +14,18 @@
 namespace arapedit {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, int line, const std::string& what) {
-  throw InvalidInputError(path.string() + ":" + std::to_string(line) + ": " + what);
+[[noreturn]] void fail(const std::string& path, int line, const std::string& what) {
+  throw InvalidInputError(path + ":" + std::to_string(line) + ": " + what);
+}
+
+// The whole file; text mode, as the line-by-line parse always read it.
+std::string read_text(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw IOError(path.string() + ": cannot open " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IOError(path.string() + ": read error");
+  return text.str();
 }
 
 std::string without_comment(const std::string& line) { return line.substr(0, line.find('#')); }
@@ -36,8 +46,11 @@ Eigen::Vector3d centroid(const Mesh& mesh, const std::vector<int>& vertices) {
 }  // namespace
 
 std::vector<int> read_sel_file(const std::filesystem::path& path, int num_vertices) {
-  std::ifstream in(path);
-  if (!in) throw IOError(path.string() + ": cannot open selection file");
+  return parse_sel(read_text(path, "selection file"), path.string(), num_vertices);
+}
+
+std::vector<int> parse_sel(std::string_view text, const std::string& path, int num_vertices) {
+  std::istringstream in{std::string(text)};
   std::vector<int> status;
   status.reserve(static_cast<std::size_t>(std::max(num_vertices, 0)));
   std::string line;
@@ -53,7 +66,6 @@ std::vector<int> read_sel_file(const std::filesystem::path& path, int num_vertic
       status.push_back(token[0] - '0');
     }
   }
-  if (in.bad()) throw IOError(path.string() + ": read error");
   if (static_cast<long long>(status.size()) != num_vertices)
     fail(path, line_number, "truncated: " + std::to_string(status.size()) + " statuses for a mesh of " +
                                 std::to_string(num_vertices) + " vertices (one per vertex expected)");
@@ -61,8 +73,11 @@ std::vector<int> read_sel_file(const std::filesystem::path& path, int num_vertic
 }
 
 Eigen::Matrix4d read_def_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw IOError(path.string() + ": cannot open transform file");
+  return parse_def(read_text(path, "transform file"), path.string());
+}
+
+Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {
+  std::istringstream in{std::string(text)};
   Eigen::Matrix4d m;
   int count = 0;
   std::string line;
@@ -81,7 +96,6 @@ Eigen::Matrix4d read_def_file(const std::filesystem::path& path) {
       ++count;
     }
   }
-  if (in.bad()) throw IOError(path.string() + ": read error");
   if (count != 16)
     fail(path, line_number, "truncated: " + std::to_string(count) + " numbers, expected 16 (a 4x4 matrix, row by row)");
   return m;

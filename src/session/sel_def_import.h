@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,9 +24,16 @@ namespace arapedit {
 ///        token, a status other than 0/1/2, or a count different from num_vertices.
 std::vector<int> read_sel_file(const std::filesystem::path& path, int num_vertices);
 
+/// read_sel_file on text in memory (`source` names it in messages, like the path would).
+/// \throw InvalidInputError as read_sel_file.
+std::vector<int> parse_sel(std::string_view text, const std::string& source, int num_vertices);
+
 /// Reads the 4×4 matrix (row-major in the file). \throw IOError; InvalidInputError naming file
 /// and line for non-numeric or non-finite values and for other than 16 numbers.
 Eigen::Matrix4d read_def_file(const std::filesystem::path& path);
+
+/// read_def_file on text in memory. \throw InvalidInputError as read_def_file.
+Eigen::Matrix4d parse_def(std::string_view text, const std::string& source);
 
 /// A rigid motion p' = R p + t recovered from a 4×4 matrix.
 struct RigidMotion {
