@@ -29,4 +29,6 @@ cmake --build build-tsan -j"$jobs" --target solver_tests arapedit_live_core_test
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/live/tsan.supp" \
   ctest --test-dir build-tsan --output-on-failure -j1 \
   -R "^(solver_tests|arapedit_live_core_tests|arapedit_live_tests|arapedit_live_stress_tests)$"
+echo "== Fuzzing: libFuzzer + ASan/UBSan on the file readers, 20 s per target (scripts/fuzz.sh)"
+scripts/fuzz.sh 20
 echo "== all tests passed"
