@@ -240,3 +240,32 @@ TEST_CASE("deterministic byte corruption of valid files never escapes as a crash
   MESSAGE("corruption sweep: " << rejected << " rejected, " << accepted << " still valid");
   CHECK(rejected > 0);
 }
+
+TEST_CASE("read_mesh_from_buffer (the fuzzers' entry point) agrees with read_mesh on every corpus file") {
+  const auto dir = arapedit::test::test_data("bad_input");
+  std::size_t compared = 0;
+  for (const auto& [name, want] : load_manifest()) {
+    const auto path = dir / name;
+    CAPTURE(name);
+    const Outcome from_file = read(path);
+    Outcome from_buffer;
+    try {
+      from_buffer.mesh = arapedit::read_mesh_from_buffer(slurp(path), path);
+      from_buffer.kind = "OK";
+    } catch (const arapedit::InvalidInputError& e) {
+      from_buffer.kind = "InvalidInputError";
+      from_buffer.message = e.what();
+    } catch (const std::exception& e) {
+      from_buffer.kind = "other";
+      from_buffer.message = e.what();
+    }
+    CHECK(from_buffer.kind == from_file.kind);
+    CHECK(from_buffer.message == from_file.message);
+    if (from_file.kind == "OK" && from_buffer.kind == "OK") {
+      CHECK(from_buffer.mesh.V == from_file.mesh.V);
+      CHECK(from_buffer.mesh.F == from_file.mesh.F);
+    }
+    ++compared;
+  }
+  CHECK(compared >= 40);
+}
