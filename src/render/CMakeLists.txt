@@ -8,6 +8,7 @@ set(ARAPEDIT_SHADER_FILES
   background.frag.glsl
   grid.frag.glsl
   mesh.vert.glsl
+  mesh_direct.vert.glsl
   mesh.geom.glsl
   mesh.frag.glsl
   handles.vert.glsl

@@ -13,10 +13,11 @@
 namespace arapedit {
 
 struct Renderer::Programs {
-  ShaderProgram background, surface, grid, handles;
+  ShaderProgram background, surface, surface_direct, grid, handles;
   explicit Programs(const GlFunctions& gl)
       : background(gl, "fullscreen.vert.glsl", "", "background.frag.glsl"),
         surface(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl"),
+        surface_direct(gl, "mesh_direct.vert.glsl", "", "mesh.frag.glsl"),
         grid(gl, "fullscreen.vert.glsl", "", "grid.frag.glsl"),
         handles(gl, "handles.vert.glsl", "", "handles.frag.glsl") {}
 };
@@ -228,7 +229,10 @@ void Renderer::draw_background(const RenderStyle& style) {
 void Renderer::draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width, int height,
                             const RenderStyle& style) {
   if (buffers_.num_triangles() == 0) return;
-  const auto& p = programs_->surface;
+  // The geometry stage is only needed for flat shading (face normals) and the wireframe
+  // (edge distances); skipping it otherwise roughly halves llvmpipe's surface cost.
+  const bool direct = !style.flat_shading && !style.wireframe;
+  const auto& p = direct ? programs_->surface_direct : programs_->surface;
   p.use();
   p.set("u_view", view);
   p.set("u_projection", projection);
