@@ -5,6 +5,7 @@ add_library(arapedit_editor_app STATIC
   editor_app.cpp
   editor_panels.cpp
   editor_viewport.cpp
+  editor_color_view.cpp
   scene_renderer.cpp
 )
 target_include_directories(arapedit_editor_app PUBLIC ${PROJECT_SOURCE_DIR}/src)

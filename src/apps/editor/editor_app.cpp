@@ -202,6 +202,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   saved_session_ = doc_.session;
   saved_rest_ = doc_.rest;
   positions_ = doc_.rest->V;
+  ++pose_version_;
   scene_->set_mesh(*doc_.rest);
   renderer_mesh_ = doc_.rest;
   bvh_stale_ = true;
@@ -210,7 +211,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   drag_ = Drag::none;
   gizmo_drag_.reset();
   modal_.reset();
-  energy_plot_.clear();
+  energy_history_.clear();
   posted_mesh_.reset();
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
@@ -351,6 +352,7 @@ void EditorApp::restore_recovery() {
     doc_ = std::move(doc);
     if (new_mesh) {
       positions_ = doc_.rest->V;
+      ++pose_version_;
       scene_->set_mesh(*doc_.rest);
       renderer_mesh_ = doc_.rest;
       bvh_stale_ = true;
@@ -376,6 +378,7 @@ void EditorApp::discard_recovery() {
 void EditorApp::touch() {
   ++doc_version_;
   markers_dirty_ = true;
+  stiffness_dirty_ = true;  // undo, redo and open may change the painted rigidity
 }
 
 void EditorApp::commit(const std::string& label) {
@@ -399,6 +402,7 @@ void EditorApp::jump_to_history(std::size_t index) {
   doc_ = history_->jump_to(index);
   if (doc_.rest != renderer_mesh_) {
     positions_ = doc_.rest->V;
+    ++pose_version_;
     scene_->set_mesh(*doc_.rest);
     renderer_mesh_ = doc_.rest;
     bvh_stale_ = true;
@@ -443,6 +447,7 @@ void EditorApp::show_rest_positions() {
   if (!doc_.rest) return;
   if (positions_.rows() != doc_.rest->V.rows() || positions_ != doc_.rest->V) {
     positions_ = doc_.rest->V;
+    ++pose_version_;
     scene_->update_positions(positions_);
     bvh_stale_ = true;
   }
@@ -495,22 +500,12 @@ void EditorApp::take_solver_frames() {
     return;  // a pose for an older mesh or constrained set
   }
   positions_ = frame_.positions;
+  ++pose_version_;
   scene_->update_positions(positions_);
   bvh_stale_ = true;
-  // Energy versus iteration of the current solve (frames skip iterations: interpolate).
-  if (frame_.generation != plot_generation_ || frame_.iteration < last_iteration_) {
-    energy_plot_.clear();
-    plot_generation_ = frame_.generation;
-    last_iteration_ = 0;
-  }
-  const auto value = static_cast<float>(frame_.energy);
-  if (frame_.iteration > 0 && energy_plot_.size() < 5000) {
-    const float from = energy_plot_.empty() ? value : energy_plot_.back();
-    const int gap = frame_.iteration - static_cast<int>(energy_plot_.size());
-    for (int i = 1; i <= gap; ++i) {
-      energy_plot_.push_back(from + (value - from) * static_cast<float>(i) / static_cast<float>(gap));
-    }
-  }
+  // Energy versus iteration of the current solve (frames skip iterations: EnergyHistory keeps
+  // each taken frame as a sample of its solve and interpolates between them).
+  energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
   last_iteration_ = frame_.iteration;
   last_energy_ = frame_.energy;
   frame_converged_ = frame_.converged;
@@ -529,6 +524,7 @@ void EditorApp::apply_rest_pose() {
     scene_->set_mesh(*doc_.rest);
     renderer_mesh_ = doc_.rest;
     positions_ = doc_.rest->V;
+    ++pose_version_;
     bvh_stale_ = true;
     commit("Apply as rest pose");
   } catch (const std::exception& e) {
@@ -602,6 +598,7 @@ void EditorApp::update() {
   if (markers_dirty_) refresh_markers();
 
   sync_solver();
+  update_color_view();
 
   // Autosave while there are unsaved changes (not while a recovery offer is pending: the
   // file on disk is what the user is being asked about).

@@ -31,6 +31,8 @@
 #include "render/camera.h"
 #include "session/session.h"
 #include "ui/editor_document.h"
+#include "ui/distortion_worker.h"
+#include "ui/energy_history.h"
 #include "ui/file_browser.h"
 #include "ui/gizmo.h"
 #include "ui/modal_transform.h"
@@ -38,6 +40,7 @@
 #include "ui/recovery.h"
 #include "ui/screen_view.h"
 #include "ui/silhouette.h"
+#include "ui/stiffness_brush.h"
 #include "ui/triangle_bvh.h"
 #include "ui/undo_stack.h"
 
@@ -118,6 +121,13 @@ class EditorApp {
   void apply_rest_pose();
   void show_rest_positions();
 
+  // ---- colour view: distortion (worker thread) and painted rigidity ----
+  void update_color_view();
+  void paint_dabs(const Eigen::Vector2d& to, bool first);
+  void finish_paint_stroke();
+  void reset_rigidity();
+  [[nodiscard]] bool rigidity_shown() const;
+
   // ---- viewport (editor_viewport.cpp) ----
   void handle_viewport_input();
   void handle_shortcuts();
@@ -137,12 +147,20 @@ class EditorApp {
   /// Over recent busy frames; 0 when the loop idles (waiting for input).
   [[nodiscard]] double frames_per_second() const;
 
+ public:
+  /// Where the last frame's time went (run_editor measures it around each phase), for the
+  /// debug status and the HUD: milliseconds.
+  void note_frame_phases(double update_ms, double scene_ms, double imgui_ms, double swap_ms);
+
+ private:
+
   // ---- panels (editor_panels.cpp) ----
   void draw_menu_bar();
   void draw_left_panel();
   void draw_right_panel();
   void draw_status_bar();
   void draw_groups_section();
+  void draw_rigidity_section();
   void draw_transform_section();
   void draw_solver_section();
   void draw_view_section();
@@ -187,11 +205,32 @@ class EditorApp {
   std::uint64_t generation_ = 0, accept_from_generation_ = ~0ull;
   Eigen::MatrixX3d positions_;  ///< the displayed pose, #V×3
   std::shared_ptr<const Mesh> renderer_mesh_;
-  std::vector<float> energy_plot_;
-  std::uint64_t plot_generation_ = 0;
+  ui::EnergyHistory energy_history_;
   double last_energy_ = 0.0;
   int last_iteration_ = 0;
   bool frame_converged_ = false;
+  std::uint64_t pose_version_ = 0;  ///< bumped whenever positions_ changes
+
+  // Colour view
+  enum class ColorView { none, distortion, stiffness };
+  ColorView color_view_ = ColorView::none;
+  ui::DistortionWorker distortion_;
+  std::shared_ptr<const Mesh> distortion_mesh_;
+  SolverSettings distortion_settings_;
+  std::uint64_t distortion_key_ = 0, distortion_posted_pose_ = ~0ull;
+  std::chrono::steady_clock::time_point distortion_posted_at_{};
+  double distortion_high_ = 0.0, distortion_max_ = 0.0;
+  bool distortion_valid_ = false;
+  bool scalar_uploaded_ = false;       ///< the renderer holds the field for the mode below
+  ColorView scalar_mode_ = ColorView::none;
+  std::shared_ptr<const Mesh> scalar_mesh_;
+  bool stiffness_dirty_ = true;
+
+  // Painted rigidity (the stroke works on its own copy: one re-factorization at its end)
+  ui::StiffnessBrush stiffness_brush_;
+  std::vector<double> paint_stiffness_;
+  Eigen::Vector2d last_dab_ = Eigen::Vector2d::Zero();
+  int paint_changed_ = 0;
 
   // Picking
   ui::TriangleBvh bvh_;
@@ -213,8 +252,8 @@ class EditorApp {
   bool show_left_ = true, show_right_ = true;
 
   // Interaction
-  enum class Tool { select, brush };
-  enum class Drag { none, orbit, pan, gizmo, box, brush, click };
+  enum class Tool { select, brush, paint };
+  enum class Drag { none, orbit, pan, gizmo, box, brush, paint, click };
   Tool tool_ = Tool::select;
   bool box_armed_ = false;
   Drag drag_ = Drag::none;
@@ -262,6 +301,8 @@ class EditorApp {
 
   // Timing and status
   std::array<float, 120> frame_ms_{};
+  std::array<std::array<float, 4>, 120> phase_ms_{};  ///< update, scene, imgui, swap per frame
+  std::size_t phase_index_ = 0;
   std::size_t frame_index_ = 0;
   std::chrono::steady_clock::time_point last_frame_time_{};
   std::uint64_t frames_ = 0;

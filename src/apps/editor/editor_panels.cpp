@@ -86,6 +86,8 @@ constexpr const char* kControls[][2] = {
     {"Click", "Select the vertex under the cursor (Shift add, Ctrl remove; empty space: none)"},
     {"C", "Brush tool: drag to paint (Shift add, Ctrl remove), [ ] radius"},
     {"B", "Box select: drag a rectangle (Shift add, Ctrl remove)"},
+    {"V", "Colour view: none / distortion / painted rigidity"},
+    {"P", "Paint rigidity: drag = stiffer, Shift+drag = softer, [ ] radius (Rigidity panel: falloff, strength)"},
     {"A / Alt+A / Ctrl+I", "Select all / none / invert"},
     {"Ctrl+G / Ctrl+Shift+G", "Movable / anchor group from the selection"},
     {"Drag gizmo arrow / square / centre", "Move along an axis / in a plane / in the screen plane"},
@@ -392,10 +394,41 @@ void EditorApp::draw_left_panel() {
   if (ImGui::CollapsingHeader("Handle groups", ImGuiTreeNodeFlags_DefaultOpen)) {
     draw_groups_section();
   }
+  if (ImGui::CollapsingHeader("Rigidity")) draw_rigidity_section();
   if (gizmo_group() >= 0 && ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
     draw_transform_section();
   }
   ImGui::End();
+}
+
+void EditorApp::draw_rigidity_section() {
+  bool painting = tool_ == Tool::paint;
+  if (ImGui::Checkbox("Paint rigidity (P)", &painting)) {
+    tool_ = painting ? Tool::paint : Tool::select;
+    box_armed_ = false;
+  }
+  note_widget("rigidity.paint");
+  help_marker("Per-vertex stiffness k scales each cell's energy: stiff regions bend less.\n"
+              "Drag on the mesh: stiffer (toward k = 10). Shift+drag: softer (toward k = 0.1).\n"
+              "The solver re-factorizes once when a stroke ends. Saved in the session; undoable.");
+  float radius = static_cast<float>(stiffness_brush_.radius);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Radius##paint", &radius, 3.0f, 300.0f, "%.0f px")) stiffness_brush_.radius = radius;
+  float falloff = static_cast<float>(stiffness_brush_.falloff);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Falloff", &falloff, 0.0f, 1.0f, "%.2f")) stiffness_brush_.falloff = falloff;
+  float strength = static_cast<float>(stiffness_brush_.strength);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Strength", &strength, 0.01f, 1.0f, "%.2f")) stiffness_brush_.strength = strength;
+  const auto& k = doc_.session.solver.vertex_stiffness;
+  int painted = 0;
+  for (double x : k) painted += x != 1.0 ? 1 : 0;
+  ImGui::Text("%d vertices painted", painted);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(k.empty());
+  if (ImGui::Button("Reset##rigidity")) reset_rigidity();
+  ImGui::EndDisabled();
+  ImGui::TextDisabled("blue k = 0.1  -  grey 1  -  red 10");
 }
 
 void EditorApp::draw_groups_section() {
@@ -618,10 +651,18 @@ void EditorApp::draw_solver_section() {
   help_marker("Anderson acceleration of the local/global iterations (0 = the paper's plain iterations).");
 
   const LiveStats stats = live_->stats();
-  char overlay[64];
-  std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)", last_energy_, last_iteration_);
-  ImGui::PlotLines("##energy", energy_plot_.data(), static_cast<int>(energy_plot_.size()), 0, overlay, FLT_MAX,
-                   FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 80));
+  char overlay[96];
+  const std::vector<float> curve = energy_history_.curve();
+  if (curve.empty()) {
+    std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)", last_energy_, last_iteration_);
+  } else {
+    std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)  %s%d..%d", last_energy_, last_iteration_,
+                  energy_history_.showing_previous() ? "last solve " : "",
+                  energy_history_.first_iteration(), energy_history_.last_iteration());
+  }
+  ImGui::PlotLines("##energy", curve.data(), static_cast<int>(curve.size()), 0, overlay, FLT_MAX, FLT_MAX,
+                   ImVec2(ImGui::GetContentRegionAvail().x, 80));
+  note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", stats.status.empty() ? to_string(stats.phase) : stats.status.c_str());
   ImGui::Text("%d vertices, factor %.0f ms", doc_.rest ? doc_.rest->num_vertices() : 0,
@@ -650,6 +691,16 @@ void EditorApp::draw_view_section() {
   ImGui::Checkbox("Rest ghost", &show_ghost_);
   ImGui::SameLine();
   ImGui::Checkbox("Grid", &scene_style_.ground_grid);
+  static constexpr const char* kColorViews[] = {"None", "Distortion", "Rigidity"};
+  int view = static_cast<int>(color_view_);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::Combo("Colour", &view, kColorViews, 3)) color_view_ = static_cast<ColorView>(view);
+  note_widget("view.color");
+  help_marker("Distortion: per-vertex local ARAP energy over the cell's rest energy (0 = rigid),\n"
+              "computed off the UI thread a few times a second. Rigidity: the painted stiffness.");
+  if (color_view_ == ColorView::distortion && distortion_valid_) {
+    ImGui::TextDisabled("colour 0 .. %.3g (98th pct), max %.3g", distortion_high_, distortion_max_);
+  }
   if (ImGui::Button("Front")) ui::set_standard_view(camera_, ui::StandardView::front);
   ImGui::SameLine();
   if (ImGui::Button("Right")) ui::set_standard_view(camera_, ui::StandardView::right);
@@ -850,6 +901,31 @@ void EditorApp::write_debug_status() {
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
     j["history"] = history_ ? history_->size() : 0;
+    {
+      // Frame time split (ms): mean and worst over the last 120 frames drawn.
+      std::array<double, 4> mean{};
+      double worst_total = 0.0;
+      int count = 0;
+      for (const auto& p : phase_ms_) {
+        const double total = p[0] + p[1] + p[2] + p[3];
+        if (total <= 0.0) continue;  // the idle wait is not in these phases: every frame counts
+        for (int i = 0; i < 4; ++i) mean[static_cast<std::size_t>(i)] += p[static_cast<std::size_t>(i)];
+        worst_total = std::max(worst_total, total);
+        ++count;
+      }
+      for (double& m : mean) m = count > 0 ? m / count : 0.0;
+      j["frame_ms"] = {{"update", mean[0]}, {"scene", mean[1]}, {"imgui", mean[2]}, {"swap", mean[3]},
+                       {"worst_total", worst_total}, {"frames", count}};
+    }
+    int painted = 0;
+    for (double x : doc_.session.solver.vertex_stiffness) painted += x != 1.0 ? 1 : 0;
+    j["color_view"] = color_view_ == ColorView::distortion ? "distortion"
+                      : color_view_ == ColorView::stiffness ? "stiffness"
+                                                            : "none";
+    j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::brush ? "brush" : "select";
+    j["painted_vertices"] = painted;
+    j["distortion_max"] = distortion_valid_ ? distortion_max_ : -1.0;
+    j["energy_plot_points"] = energy_history_.curve().size();
     const LiveStats stats = live_->stats();
     j["solver"] = {{"phase", to_string(stats.phase)}, {"converged", stats.converged},
                    {"iterations_per_second", stats.iterations_per_second},
@@ -901,7 +977,15 @@ void EditorApp::write_debug_status() {
                                              {"to", {line.to.x(), line.to.y()}},
                                              {"visible", line.visible}};
         }
-        j["gizmo"] = gizmo;
+        for (const auto& ring : layout->rings()) {
+          // Points on the camera-facing half, in order along the ring (where a drag can grab it).
+          nlohmann::json points = nlohmann::json::array();
+          for (std::size_t i = 0; i < ring.points.size(); ++i) {
+            if (i < ring.front.size() && ring.front[i]) points.push_back({ring.points[i].x(), ring.points[i].y()});
+          }
+          gizmo[ui::to_string(ring.part)] = {{"points", points}};
+        }
+                j["gizmo"] = gizmo;
       }
       if (gizmo_group() >= 0) {
         const auto& g = doc_.session.groups[static_cast<std::size_t>(gizmo_group())];

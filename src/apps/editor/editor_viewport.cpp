@@ -192,6 +192,8 @@ void EditorApp::handle_shortcuts() {
     }
     if (key_pressed(GLFW_KEY_B)) box_armed_ = true;
     if (key_pressed(GLFW_KEY_C)) tool_ = tool_ == Tool::brush ? Tool::select : Tool::brush;
+    if (key_pressed(GLFW_KEY_P)) tool_ = tool_ == Tool::paint ? Tool::select : Tool::paint;
+    if (key_pressed(GLFW_KEY_V)) color_view_ = static_cast<ColorView>((static_cast<int>(color_view_) + 1) % 3);
     if (key_pressed(GLFW_KEY_ESCAPE)) {
       if (box_armed_) {
         box_armed_ = false;
@@ -225,8 +227,9 @@ void EditorApp::handle_shortcuts() {
       g.visible = !g.visible;
       commit((g.visible ? "Show " : "Hide ") + g.name);
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) brush_radius_ = std::max(3.0, brush_radius_ / 1.15);
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) brush_radius_ = std::min(400.0, brush_radius_ * 1.15);
+    double& radius = tool_ == Tool::paint ? stiffness_brush_.radius : brush_radius_;
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) radius = std::max(3.0, radius / 1.15);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) radius = std::min(400.0, radius * 1.15);
   }
 }
 
@@ -284,6 +287,12 @@ void EditorApp::handle_viewport_input() {
         drag_ = Drag::gizmo;
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;
+      } else if (tool_ == Tool::paint && hover_hit_) {
+        // The stroke paints a copy; the session changes once, on release (one re-factorization).
+        paint_stiffness_ = doc_.session.solver.vertex_stiffness;
+        paint_changed_ = 0;
+        drag_ = Drag::paint;
+        paint_dabs(m, true);
       } else if (tool_ == Tool::brush && hover_hit_) {
         stroke_start_ = doc_.selection;
         brush_op_ = io.KeyCtrl ? ui::SelectionOp::remove : ui::SelectionOp::add;
@@ -294,7 +303,7 @@ void EditorApp::handle_viewport_input() {
         drag_ = Drag::click;  // a click selects; moving past the slop turns it into orbit/pan
       }
     }
-    if (drag_ != Drag::brush) return;
+    if (drag_ != Drag::brush && drag_ != Drag::paint) return;
   }
 
   // A drag continues wherever the cursor goes (also over panels) until its button is released.
@@ -331,6 +340,9 @@ void EditorApp::handle_viewport_input() {
       }
       break;
     }
+    case Drag::paint:
+      paint_dabs(m, false);
+      break;
     case Drag::box:
     case Drag::none:
       break;
@@ -374,6 +386,10 @@ void EditorApp::handle_viewport_input() {
       select_vertices(op, vertices, "Box select");
       break;
     }
+    case Drag::paint:
+      drag_ = Drag::none;  // before the commit: the colour view shows the session's field again
+      finish_paint_stroke();
+      break;
     case Drag::brush:
       if (brush_changed_ || !(doc_.selection == stroke_start_)) {
         commit("Brush select");
@@ -503,6 +519,15 @@ void EditorApp::draw_overlays() {
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_), color, 48, 1.5f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_) + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
   }
+  if (tool_ == Tool::paint && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan) {
+    // Outer circle: the radius; inner: where the falloff starts. Blue while Shift lowers.
+    const ImU32 color = io.KeyShift ? rgba(0.45f, 0.65f, 1.0f, 0.95f) : rgba(1.0f, 0.55f, 0.45f, 0.95f);
+    const auto r = static_cast<float>(stiffness_brush_.radius);
+    dl->AddCircle(iv(m), r, color, 48, 1.5f);
+    dl->AddCircle(iv(m), r + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
+    const float inner = r * static_cast<float>(1.0 - stiffness_brush_.falloff);
+    if (inner > 2.0f) dl->AddCircle(iv(m), inner, rgba(1, 1, 1, 0.45f), 40, 1.0f);
+  }
   if (drag_ == Drag::box) {
     const Eigen::Vector2d lo = press_.cwiseMin(m), hi = press_.cwiseMax(m);
     dl->AddRectFilled(iv(lo), iv(hi), rgba(0.35f, 0.6f, 1.0f, 0.12f));
@@ -553,6 +578,8 @@ void EditorApp::draw_overlays() {
     dl->AddText(ImVec2(x + 1, 31), rgba(0, 0, 0, 0.6f), text);
     dl->AddText(ImVec2(x, 30), rgba(1, 1, 1, 0.95f), text);
     std::string mode = tool_ == Tool::brush ? "Brush select (C): drag to paint, Shift add, Ctrl remove, [ ] radius"
+                       : tool_ == Tool::paint
+                           ? "Paint rigidity (P): drag = stiffer, Shift+drag = softer, [ ] radius, Esc done"
                        : box_armed_        ? "Box select: drag a rectangle (Shift add, Ctrl remove, Esc cancel)"
                                            : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
     if (modal_) mode = modal_text_;

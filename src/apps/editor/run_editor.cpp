@@ -149,9 +149,27 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
     const bool is_software = (software != nullptr && *software == '1') || std::getenv("XVFB_RUN") != nullptr;
     window_options.samples = launch.samples >= 0 ? launch.samples : (is_software ? 0 : 4);
     window_options.vsync = true;
-    GlfwContext context(window_options);
-    GLFWwindow* window = context.window();
+    auto context = std::make_unique<GlfwContext>(window_options);
+    if (launch.samples < 0 && window_options.samples > 0) {
+      // The driver is known only now: on a software rasteriser (llvmpipe, softpipe — e.g. any
+      // Xvfb display), 4x MSAA multiplies the per-pixel cost; start again without it.
+      GlFunctions probe(GlfwContext::proc_loader());
+      const auto* name = reinterpret_cast<const char*>(probe.GetString(GL_RENDERER));
+      const std::string renderer = name != nullptr ? name : "";
+      if (renderer.find("llvmpipe") != std::string::npos || renderer.find("softpipe") != std::string::npos ||
+          renderer.find("Software") != std::string::npos) {
+        context.reset();
+        window_options.samples = 0;
+        context = std::make_unique<GlfwContext>(window_options);
+      }
+    }
+    GLFWwindow* window = context->window();
     GlFunctions gl(GlfwContext::proc_loader());
+    if (const char* trace = std::getenv("ARAPEDIT_TRACE_INPUT"); trace != nullptr && *trace == '1') {
+      const auto* name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
+      std::fprintf(stderr, "arapedit: OpenGL renderer %s, %d MSAA samples requested\n", name ? name : "?",
+                   window_options.samples);
+    }
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -211,6 +229,10 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         const auto t3 = Clock::now();
         glfwSwapBuffers(window);
         const auto t4 = Clock::now();
+        {
+          auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+          app->note_frame_phases(ms(t1 - t0), ms(t2 - t1), ms(t3 - t2), ms(t4 - t3));
+        }
         if (launch.editor.trace_input) {
           auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
           std::fprintf(stderr, "arapedit: wait %.1f update %.1f scene %.1f imgui %.1f swap %.1f ms\n",

@@ -19,6 +19,8 @@ struct SceneRenderer::Impl {
     r.wireframe = s.wireframe;
     r.show_handles = s.show_handles;
     r.ground_grid = s.ground_grid;
+    r.show_scalar_field = s.show_scalar_field;
+    r.color_map = s.color_map;
     r.pixel_ratio = s.pixel_ratio;
     return r;
   }
@@ -51,6 +53,12 @@ void SceneRenderer::set_markers(const std::vector<Marker>& markers) {
   }
   impl_->renderer.set_handles(out);
 }
+
+void SceneRenderer::set_scalar_field(const Eigen::VectorXd& values, double low, double high) {
+  impl_->renderer.set_scalar_field(values, low, high);
+}
+
+void SceneRenderer::clear_scalar_field() { impl_->renderer.clear_scalar_field(); }
 
 void SceneRenderer::draw(const OrbitCamera& camera, int width, int height, const SceneStyle& style) {
   impl_->renderer.draw(camera, width, height, impl_->style_of(style));

@@ -11,6 +11,7 @@
 
 #include "geometry/mesh.h"
 #include "render/camera.h"
+#include "render/color_map.h"
 #include "render/image.h"
 
 namespace arapedit {
@@ -31,6 +32,8 @@ struct SceneStyle {
   bool wireframe = false;
   bool show_handles = true;
   bool ground_grid = true;
+  bool show_scalar_field = false;  ///< the colour view (distortion, stiffness) set below
+  ColorMap color_map = ColorMap::sequential;
   float pixel_ratio = 1.0f;
 };
 
@@ -47,6 +50,10 @@ class SceneRenderer {
   void update_positions(const Eigen::MatrixX3d& V);
   /// Replaces the markers (a vertex listed twice keeps its last kind).
   void set_markers(const std::vector<Marker>& markers);
+  /// Per-vertex values (#V) for the colour view, `low` → first colour, `high` → last.
+  /// \throw InvalidInputError for a wrong size.
+  void set_scalar_field(const Eigen::VectorXd& values, double low, double high);
+  void clear_scalar_field();
   /// Draws into the bound (window) framebuffer, viewport (0, 0, width, height).
   void draw(const OrbitCamera& camera, int width, int height, const SceneStyle& style);
   /// Clears the window when there is no mesh.

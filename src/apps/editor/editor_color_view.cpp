@@ -1,0 +1,139 @@
+// EditorApp: the colour view — the distortion map (computed on ui::DistortionWorker's thread,
+// throttled, so dragging stays fluid) and the painted-rigidity map and brush. A stroke paints
+// into its own copy of the stiffness; the session (and with it the solver's factorization)
+// changes once, when the stroke ends, as one undo step.
+#include <algorithm>
+#include <cmath>
+
+#include <imgui.h>
+
+#include "apps/editor/editor_app.h"
+#include "live/live_session.h"
+#include "render/scalar_range.h"
+
+namespace arapedit::editor {
+namespace {
+
+// The distortion worker gets at most this many requests per second: the live solver has the
+// other core, and a map a tenth of a second old is as informative while dragging.
+constexpr auto kDistortionInterval = std::chrono::milliseconds(100);
+
+bool same_cells(const SolverSettings& a, const SolverSettings& b) {
+  return a.energy == b.energy && a.weights == b.weights && a.sr_alpha == b.sr_alpha &&
+         a.ring_radius == b.ring_radius && a.vertex_ring_radius == b.vertex_ring_radius &&
+         a.material_lambda == b.material_lambda && a.vertex_stiffness == b.vertex_stiffness;
+}
+
+}  // namespace
+
+bool EditorApp::rigidity_shown() const { return color_view_ == ColorView::stiffness || tool_ == Tool::paint; }
+
+void EditorApp::update_color_view() {
+  if (!doc_.rest) return;
+  const ColorView mode = rigidity_shown() ? ColorView::stiffness : color_view_;
+  if (scalar_mesh_ != renderer_mesh_) {
+    scalar_uploaded_ = false;  // set_mesh cleared the renderer's field
+    scalar_mesh_ = renderer_mesh_;
+    stiffness_dirty_ = true;
+    distortion_valid_ = false;
+  }
+  if (mode != scalar_mode_) {
+    scalar_uploaded_ = false;
+    stiffness_dirty_ = true;
+    scalar_mode_ = mode;
+  }
+  scene_style_.show_scalar_field = mode != ColorView::none;
+  scene_style_.color_map = mode == ColorView::stiffness ? ColorMap::diverging : ColorMap::sequential;
+  try {
+    if (mode == ColorView::none) {
+      if (scalar_uploaded_) scene_->clear_scalar_field();
+      scalar_uploaded_ = false;
+      return;
+    }
+    if (mode == ColorView::stiffness) {
+      if (!stiffness_dirty_ && scalar_uploaded_) return;
+      const auto& k = drag_ == Drag::paint ? paint_stiffness_ : doc_.session.solver.vertex_stiffness;
+      scene_->set_scalar_field(ui::stiffness_display_values(k, doc_.rest->num_vertices(), stiffness_brush_), 0.0,
+                               1.0);
+      scalar_uploaded_ = true;
+      stiffness_dirty_ = false;
+      return;
+    }
+    // Distortion: post the newest pose when it changed and the worker is free, at most
+    // every kDistortionInterval; show results as they arrive.
+    while (auto error = distortion_.take_error()) report_error(*error);
+    if (distortion_mesh_ != doc_.rest || !same_cells(distortion_settings_, doc_.session.solver)) {
+      distortion_mesh_ = doc_.rest;
+      distortion_settings_ = doc_.session.solver;
+      ++distortion_key_;
+      distortion_posted_pose_ = ~0ull;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (distortion_posted_pose_ != pose_version_ && !distortion_.busy() &&
+        now - distortion_posted_at_ >= kDistortionInterval && positions_.rows() == doc_.rest->V.rows()) {
+      distortion_.post(doc_.rest, doc_.session.solver, distortion_key_, positions_, distortion_key_);
+      distortion_posted_pose_ = pose_version_;
+      distortion_posted_at_ = now;
+    }
+    ui::DistortionResult result;
+    if (distortion_.try_take(result) && result.tag == distortion_key_ &&
+        result.values.size() == doc_.rest->num_vertices()) {
+      distortion_max_ = result.values.size() > 0 ? result.values.maxCoeff() : 0.0;
+      distortion_high_ = robust_upper(result.values, 0.98, 1e-6);
+      scene_->set_scalar_field(result.values, 0.0, distortion_high_);
+      scalar_uploaded_ = true;
+      distortion_valid_ = true;
+    } else if (!scalar_uploaded_) {
+      // Until the first result, show "no distortion" rather than a stale or missing field.
+      scene_->set_scalar_field(Eigen::VectorXd::Zero(doc_.rest->num_vertices()), 0.0, 1.0);
+      scalar_uploaded_ = true;
+    }
+  } catch (const std::exception& e) {
+    report_error(std::string("Colour view: ") + e.what());
+    color_view_ = ColorView::none;
+    if (tool_ == Tool::paint) tool_ = Tool::select;
+  }
+}
+
+void EditorApp::paint_dabs(const Eigen::Vector2d& to, bool first) {
+  ensure_bvh();
+  if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
+  const ui::ScreenView view = screen_view();
+  const bool lower = ImGui::GetIO().KeyShift;
+  const auto dab = [&](const Eigen::Vector2d& at) {
+    paint_changed_ += ui::apply_stiffness_dab(paint_stiffness_, positions_, view, at, stiffness_brush_, lower,
+                                              visible_only_ ? visibility_.get() : nullptr);
+    last_dab_ = at;
+    stiffness_dirty_ = true;
+  };
+  if (first) return dab(to);
+  // Dabs a fifth of the radius apart along the mouse path: an even stroke at any mouse speed,
+  // and none while the mouse rests (no build-up in place).
+  const double spacing = std::max(1.0, 0.2 * stiffness_brush_.radius);
+  while ((to - last_dab_).norm() >= spacing) dab(last_dab_ + spacing * (to - last_dab_).normalized());
+}
+
+void EditorApp::finish_paint_stroke() {
+  if (paint_changed_ > 0) {
+    // An all-ones field is "unpainted": store it empty, as the session does.
+    doc_.session.solver.vertex_stiffness =
+        ui::stiffness_is_uniform(paint_stiffness_) ? std::vector<double>{} : paint_stiffness_;
+    commit("Paint rigidity");  // one structural change: the solver re-factors once per stroke
+  }
+  paint_stiffness_.clear();
+  stiffness_dirty_ = true;
+}
+
+void EditorApp::reset_rigidity() {
+  if (doc_.session.solver.vertex_stiffness.empty()) return;
+  doc_.session.solver.vertex_stiffness.clear();
+  stiffness_dirty_ = true;
+  commit("Reset rigidity");
+}
+
+void EditorApp::note_frame_phases(double update_ms, double scene_ms, double imgui_ms, double swap_ms) {
+  phase_ms_[phase_index_++ % phase_ms_.size()] = {static_cast<float>(update_ms), static_cast<float>(scene_ms),
+                                                  static_cast<float>(imgui_ms), static_cast<float>(swap_ms)};
+}
+
+}  // namespace arapedit::editor

@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""Screenshots and frame-rate measurements of the editor in Xvfb, driven by xdotool like
+editor_e2e.py (same Editor helper; no test-only code path in the editor).
+
+  rotate:  the cactus demo, a movable group on the right arm, rotate gizmo (E), a drag along
+           the Z ring, the cursor left on the ring (hover highlight) -> OUT/editor-rotate.png
+  paint:   the cactus posed by an X-axis drag, rigidity painted on the trunk (P), the distortion
+           view (V) -> OUT/editor-paint.png, OUT/editor-distortion.png; checks the painted count,
+           undo/redo of the stroke and a non-zero distortion.
+  fps:     MESH (e.g. the armadillo) opened, one vertex made a movable handle, its X axis dragged
+           back and forth for SECONDS; prints the editor's own frame rate and frame-time split
+           (update / scene / imgui / swap, from --debug-status) sampled during the drag.
+
+Run under xvfb-run -s "-screen 0 1600x1000x24":
+  editor_shots.py --arapedit BIN --out DIR --only rotate|paint|fps [--mesh M] [--seconds S]
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import editor_e2e as e2e  # noqa: E402
+
+WINDOW = (1280, 800)
+
+
+def window_png(ed, path):
+    """The editor's window only (not the whole root), as PNG."""
+    s = ed.status()
+    x, y = s["window"]["x"], s["window"]["y"]
+    w, h = s["window"]["width"], s["window"]["height"]
+    tmp = path + ".ppm"
+    e2e.screenshot(tmp)
+    subprocess.run(["convert", tmp, "-crop", f"{w}x{h}+{x}+{y}", "+repage", "-strip", path], check=True)
+    os.remove(tmp)
+    e2e.log(f"wrote {path}")
+
+
+def start(exe, work, name, extra=()):
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    e2e.SCREEN = WINDOW
+    ed = e2e.Editor(exe, work, os.path.join(work, "state"), name, extra)
+    ed.ready()
+    return ed
+
+
+def shot_rotate(exe, out):
+    ed = start(exe, os.path.join(out, "rotate"), "rotate")
+    try:
+        ed.park_mouse()
+        # The demo's "right arm tip" handle: clicking one of its vertices makes it the active group.
+        s0 = ed.settled()
+        ed.click(s0["probe"]["pixel"])
+        s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
+        e2e.log(f"active group {s['groups'][s['active_group']]['name']}")
+        ed.key("e")
+        s = ed.wait("the rotate gizmo", lambda s: s["gizmo"]["mode"] == "rotate" and len(s["gizmo"]["Z ring"]["points"]) > 8)
+        pts = s["gizmo"]["Z ring"]["points"]
+        a, b = pts[len(pts) // 4], pts[len(pts) // 4 + len(pts) // 6]
+        e2e.log(f"drag the Z ring from {a} to {b}")
+        ed.drag(a, b)
+        ed.settled()
+        s = ed.status()
+        pts = s["gizmo"]["Z ring"]["points"]
+        ed.move(pts[len(pts) // 2])  # hover: the ring under the cursor highlights
+        ed.frames(4)
+        time.sleep(0.3)
+        window_png(ed, os.path.join(out, "editor-rotate.png"))
+    finally:
+        ed.close()
+
+
+def shot_paint(exe, out):
+    ed = start(exe, os.path.join(out, "paint"), "paint")
+    try:
+        ed.park_mouse()
+        s0 = ed.settled()
+        ed.click(s0["probe"]["pixel"])  # a vertex of the demo's "right arm tip" handle
+        s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
+        e2e.drag_x_axis(ed, s, s["groups"][s["active_group"]]["name"], pixels=120)
+        ed.settled()
+        # Paint the trunk: a vertical stroke through the middle of the cactus on screen.
+        empty = (WINDOW[0] / 2, 120)
+        ed.click(empty)
+        ed.wait("nothing active", lambda s: s["active_group"] == -1)
+        ed.key("p")
+        ed.wait("the paint tool", lambda s: s["tool"] == "paint")
+        history = ed.status()["history"]
+        cx = WINDOW[0] / 2 - 40
+        ed.drag((cx, WINDOW[1] * 0.40), (cx, WINDOW[1] * 0.62), steps=24)
+        s = ed.wait("painted vertices", lambda s: s["painted_vertices"] > 20 and s["history"] == history + 1)
+        painted = s["painted_vertices"]
+        e2e.log(f"{painted} vertices painted; history {history} -> {s['history']}")
+        ed.settled()
+        ed.move((cx + 160, WINDOW[1] * 0.5))
+        time.sleep(0.3)
+        window_png(ed, os.path.join(out, "editor-paint.png"))
+        ed.key("ctrl+z")
+        ed.wait("the stroke undone", lambda s: s["painted_vertices"] == 0)
+        ed.key("ctrl+shift+z")
+        ed.wait("the stroke redone", lambda s: s["painted_vertices"] == painted)
+        ed.key("Escape")
+        ed.key("v")
+        s = ed.wait("the distortion view", lambda s: s["color_view"] == "distortion" and s["distortion_max"] > 0)
+        e2e.log(f"distortion max {s['distortion_max']:.4g}")
+        ed.settled()
+        ed.park_mouse()
+        time.sleep(0.5)
+        window_png(ed, os.path.join(out, "editor-distortion.png"))
+    finally:
+        ed.close()
+
+
+def measure_fps(exe, out, mesh, seconds):
+    ed = start(exe, os.path.join(out, "fps"), "fps", extra=(mesh,))
+    try:
+        s = ed.wait("the mesh and its probe", lambda s: s["vertices"] > 0 and "probe" in s, 120)
+        e2e.log(f"{s['vertices']} vertices")
+        ed.park_mouse()
+        s, name, _ = e2e.select_and_make_group(ed, use_shortcut=True)
+        ed.settled()
+        axis = s["gizmo"]["X axis"]
+        a, b = axis["from"], axis["to"]
+        length = math.hypot(b[0] - a[0], b[1] - a[1])
+        d = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
+        start_p = (a[0] + 0.6 * (b[0] - a[0]), a[1] + 0.6 * (b[1] - a[1]))
+        ed.move(start_p)
+        e2e.xdotool("mousedown", 1)
+        ed.frames(2)
+        samples = []
+        t0 = time.time()
+        i = 0
+        next_sample = t0 + 1.5  # after the first factorization
+        while time.time() - t0 < seconds:
+            # Back and forth along the axis, 2 px per step, ~60 moves a second.
+            phase = (i % 120) / 60.0
+            off = 60.0 * (phase if phase <= 1.0 else 2.0 - phase)
+            x, y = ed.at((start_p[0] + off * d[0], start_p[1] + off * d[1]))
+            e2e.xdotool("mousemove", x, y)
+            i += 1
+            time.sleep(1 / 60)
+            if time.time() >= next_sample:
+                next_sample += 1.0
+                st = ed.status()
+                if st:
+                    e2e.log(f"frame {st['frame']} fps {st['fps']:.1f} frame_ms {st['frame_ms']} "
+                            f"solver {st['solver']['phase']} {st['solver']['iterations_per_second']:.0f} it/s")
+                    samples.append({"frame": st["frame"], "t": time.time(), "fps": st["fps"], **st["frame_ms"],
+                                    "ips": st["solver"]["iterations_per_second"]})
+        e2e.xdotool("mouseup", 1)
+        ed.frames(2)
+        if not samples:
+            raise e2e.Failure("no frame-rate samples during the drag")
+        # Frames drawn per wall second over the sampled span: independent of the editor's own
+        # estimate (which leaves out intervals > 200 ms as idle waits).
+        span = samples[-1]["t"] - samples[0]["t"]
+        drawn = (samples[-1]["frame"] - samples[0]["frame"]) / span if span > 0 else 0.0
+        fps = sorted(x["fps"] for x in samples)
+        median = fps[len(fps) // 2]
+        keys = ("update", "scene", "imgui", "swap", "worst_total")
+        mean = {k: sum(x[k] for x in samples) / len(samples) for k in keys}
+        ips = sum(x["ips"] for x in samples) / len(samples)
+        result = {"mesh": mesh, "vertices": s["vertices"], "samples": len(samples), "frames_per_wall_second": drawn,
+                  "mouse_moves_per_second": i / seconds, "fps_median": median,
+                  "fps_min": fps[0], "fps_max": fps[-1], "frame_ms_mean": mean, "solver_iterations_per_second": ips}
+        print(json.dumps(result, indent=1))
+        with open(os.path.join(out, "fps.json"), "w") as f:
+            json.dump(result, f, indent=1)
+    finally:
+        ed.close()
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--arapedit", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--only", choices=["rotate", "paint", "fps"], required=True)
+    p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
+    p.add_argument("--seconds", type=float, default=8.0)
+    a = p.parse_args()
+    a.arapedit = os.path.abspath(a.arapedit)
+    os.makedirs(a.out, exist_ok=True)
+    try:
+        if a.only == "rotate":
+            shot_rotate(a.arapedit, a.out)
+        elif a.only == "paint":
+            shot_paint(a.arapedit, a.out)
+        else:
+            measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds)
+    except e2e.Failure as e:
+        print(f"FAILED: {e}")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
