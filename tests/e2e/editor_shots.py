@@ -183,8 +183,11 @@ def main():
     p.add_argument("--only", choices=["rotate", "paint", "fps"], required=True)
     p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
     p.add_argument("--seconds", type=float, default=8.0)
+    p.add_argument("--window", default="1280x800", help="editor window size WxH (fps: pixel cost)")
     a = p.parse_args()
     a.arapedit = os.path.abspath(a.arapedit)
+    global WINDOW
+    WINDOW = tuple(int(v) for v in a.window.split("x"))
     os.makedirs(a.out, exist_ok=True)
     try:
         if a.only == "rotate":
