@@ -92,6 +92,34 @@ void Renderer::update_positions(const Eigen::MatrixX3d& V) {
   upload_positions(V);
 }
 
+void Renderer::update_packed(std::span<const float> positions, std::span<const float> normals) {
+  const auto n = static_cast<std::size_t>(buffers_.num_vertices()) * 3;
+  if (positions.size() != n || normals.size() != n)
+    throw InvalidInputError("Renderer::update_packed: " + std::to_string(positions.size()) + " position and " +
+                            std::to_string(normals.size()) + " normal floats for a mesh of " +
+                            std::to_string(buffers_.num_vertices()) + " vertices (expected 3 per vertex)");
+  const auto start = Clock::now();
+  BoundingBox box;
+  if (n > 0) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
+    bool finite = true;
+    for (std::size_t i = 0; i < n; i += 3) {
+      const Eigen::Vector3f p(positions[i], positions[i + 1], positions[i + 2]);
+      finite = finite && p.allFinite();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    if (!finite) throw InvalidInputError("Renderer::update_packed: a vertex position is not finite");
+    box.min = lo.cast<double>();
+    box.max = hi.cast<double>();
+  }
+  bounds_ = box;
+  last_normals_seconds_ = seconds_since(start);
+  const auto upload_start = Clock::now();
+  buffers_.upload_positions_and_normals(positions, normals);
+  last_upload_seconds_ = seconds_since(upload_start);
+}
+
 void Renderer::upload_positions(const Eigen::MatrixX3d& V) {
   const auto start = Clock::now();
   pack_positions(V, positions_);

@@ -53,6 +53,10 @@ class Renderer {
   void set_mesh(const Mesh& mesh) { set_mesh(mesh.V, mesh.F); }
   /// New positions for the same vertices (the interactive path).
   void update_positions(const Eigen::MatrixX3d& V);
+  /// The same, from positions already packed as floats (x0 y0 z0 x1 …, 3·#V) and their unit
+  /// vertex normals (3·#V), e.g. a live solver frame's: no conversion, no normal computation on
+  /// the calling thread. \throw InvalidInputError for wrong sizes or non-finite positions.
+  void update_packed(std::span<const float> positions, std::span<const float> normals);
 
   /// Replaces the handle markers (vertex indices in range; a vertex listed twice keeps its
   /// last role). Uploads only the range of vertices touched.

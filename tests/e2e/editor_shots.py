@@ -163,7 +163,7 @@ def measure_fps(exe, out, mesh, seconds):
         drawn = (samples[-1]["frame"] - samples[0]["frame"]) / span if span > 0 else 0.0
         fps = sorted(x["fps"] for x in samples)
         median = fps[len(fps) // 2]
-        keys = ("update", "scene", "imgui", "swap", "worst_total")
+        keys = ("update", "scene", "imgui", "swap", "worst_total", "status_write")
         mean = {k: sum(x[k] for x in samples) / len(samples) for k in keys}
         ips = sum(x["ips"] for x in samples) / len(samples)
         result = {"mesh": mesh, "vertices": s["vertices"], "samples": len(samples), "frames_per_wall_second": drawn,

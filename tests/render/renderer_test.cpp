@@ -7,6 +7,7 @@
 #include "geometry/errors.h"
 #include "geometry/procedural_shapes.h"
 #include "render/headless_renderer.h"
+#include "render/vertex_normals.h"
 #include "render_scenes.h"
 #include "test_support.h"
 
@@ -101,4 +102,30 @@ TEST_CASE("an empty mesh draws just the background") {
   headless.renderer().set_mesh(Eigen::MatrixX3d(0, 3), Eigen::MatrixX3i(0, 3));
   const Image image = headless.render(OrbitCamera{}, 8, 8, test::plain_style());
   for (std::size_t i = 0; i < image.rgba.size(); ++i) CHECK(image.rgba[i] == 255);
+}
+
+TEST_CASE("update_packed (a live frame's floats and normals) draws the same image as update_positions") {
+  HeadlessRenderer headless(0);
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
+  Eigen::MatrixX3d V = cactus.V;
+  V.col(0).array() += 0.3 * V.col(1).array();  // a shear: the normals change
+  r.update_positions(V);
+  const Image expected = headless.render(camera, 48, 48, RenderStyle{});
+
+  std::vector<float> positions(static_cast<std::size_t>(3 * V.rows())), normals(positions.size());
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    for (int k = 0; k < 3; ++k) positions[static_cast<std::size_t>(3 * i + k)] = static_cast<float>(V(i, k));
+  compute_vertex_normals(std::span<const float>(positions), cactus.F, normals);
+  r.update_positions(cactus.V);  // something else first, so the packed upload must change it back
+  r.update_packed(positions, normals);
+  const Image packed = headless.render(camera, 48, 48, RenderStyle{});
+  CHECK(packed.rgba == expected.rgba);
+  CHECK(r.bounds().max.x() == doctest::Approx(V.col(0).maxCoeff()).epsilon(1e-5));
+
+  CHECK_THROWS_AS(r.update_packed(std::span<const float>(positions).first(3), normals), InvalidInputError);
+  positions[4] = NAN;
+  CHECK_THROWS_WITH_AS(r.update_packed(positions, normals), doctest::Contains("not finite"), InvalidInputError);
 }

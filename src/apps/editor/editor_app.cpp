@@ -501,7 +501,12 @@ void EditorApp::take_solver_frames() {
   }
   positions_ = frame_.positions;
   ++pose_version_;
-  scene_->update_positions(positions_);
+  const auto floats = static_cast<std::size_t>(3 * positions_.rows());
+  if (frame_.vertices.size() == floats && frame_.normals.size() == floats) {
+    scene_->update_packed(frame_.vertices, frame_.normals);  // the worker packed both already
+  } else {
+    scene_->update_positions(positions_);
+  }
   bvh_stale_ = true;
   // Energy versus iteration of the current solve (frames skip iterations: EnergyHistory keeps
   // each taken frame as a sample of its solve and interpolates between them).

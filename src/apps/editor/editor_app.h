@@ -309,6 +309,7 @@ class EditorApp {
   std::map<std::string, std::array<float, 4>> widgets_;
   std::string open_modal_;  ///< name of the modal shown this frame (debug status)
   std::chrono::steady_clock::time_point last_status_write_{};
+  double status_write_ms_ = 0.0;  ///< the last debug-status write (its probe scans the mesh)
   std::uint64_t saves_ = 0;
 };
 

@@ -915,7 +915,8 @@ void EditorApp::write_debug_status() {
       }
       for (double& m : mean) m = count > 0 ? m / count : 0.0;
       j["frame_ms"] = {{"update", mean[0]}, {"scene", mean[1]}, {"imgui", mean[2]}, {"swap", mean[3]},
-                       {"worst_total", worst_total}, {"frames", count}};
+                       {"worst_total", worst_total}, {"frames", count},
+                       {"status_write", status_write_ms_}};
     }
     int painted = 0;
     for (double x : doc_.session.solver.vertex_stiffness) painted += x != 1.0 ? 1 : 0;
@@ -999,6 +1000,7 @@ void EditorApp::write_debug_status() {
       }
     }
     write_file_atomically(*options_.debug_status, j.dump(1));
+    status_write_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - now).count();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "arapedit: debug status: %s\n", e.what());
   }

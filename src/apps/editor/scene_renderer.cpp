@@ -36,6 +36,10 @@ void SceneRenderer::set_mesh(const Mesh& mesh) {
 
 void SceneRenderer::update_positions(const Eigen::MatrixX3d& V) { impl_->renderer.update_positions(V); }
 
+void SceneRenderer::update_packed(const std::vector<float>& positions, const std::vector<float>& normals) {
+  impl_->renderer.update_packed(positions, normals);
+}
+
 void SceneRenderer::set_markers(const std::vector<Marker>& markers) {
   auto& out = impl_->markers;
   out.clear();

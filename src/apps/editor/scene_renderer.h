@@ -48,6 +48,9 @@ class SceneRenderer {
   void set_mesh(const Mesh& mesh);
   /// #V×3 positions of the mesh last set. \throw InvalidInputError for a wrong size.
   void update_positions(const Eigen::MatrixX3d& V);
+  /// Packed float positions and unit normals, 3·#V each (a live frame's): nothing recomputed.
+  /// \throw InvalidInputError for wrong sizes or non-finite positions.
+  void update_packed(const std::vector<float>& positions, const std::vector<float>& normals);
   /// Replaces the markers (a vertex listed twice keeps its last kind).
   void set_markers(const std::vector<Marker>& markers);
   /// Per-vertex values (#V) for the colour view, `low` → first colour, `high` → last.
