@@ -13,6 +13,9 @@ option(ARAPEDIT_BUILD_GUI "Build the interactive editor (GLFW + Dear ImGui)" ON)
 option(ARAPEDIT_BUILD_TESTS "Build the doctest suite" ON)
 option(ARAPEDIT_BUILD_BENCH "Build the benchmark and the CGAL peer" ON)
 option(ARAPEDIT_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+# The solver's inner loops (3-column triangular solves, 3×3 fits) are written for the vector
+# units; the project is built where it runs, so the default targets this machine's CPU.
+option(ARAPEDIT_NATIVE_ARCH "Compile for the building machine's CPU (-march=native)" ON)
 set(ARAPEDIT_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
 # Developer convenience: layers (src/ and tests/ folder names) to leave out of this build tree.
 set(ARAPEDIT_SKIP_LAYERS "" CACHE STRING "Semicolon list of layers to skip, e.g. 'live;ui'")
@@ -20,6 +23,13 @@ set(ARAPEDIT_SKIP_LAYERS "" CACHE STRING "Semicolon list of layers to skip, e.g.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(ArapeditWarnings)
 include(ArapeditSanitizers)
+
+if(ARAPEDIT_NATIVE_ARCH)
+  # Every target alike: Eigen's alignment assumptions must agree across translation units.
+  # AVX-512 stays off: GCC 12 reports false maybe-uninitialized errors inside its AVX-512
+  # intrinsics as Eigen uses them, and our 4-lane rows fit AVX2 exactly.
+  add_compile_options(-march=native -mno-avx512f)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,5 +1,9 @@
 #include "solver/sparse_cholesky.h"
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
@@ -8,10 +12,105 @@
 namespace arapedit {
 namespace {
 
-// Exposes CHOLMOD's factor for its size figures (Eigen keeps it protected).
+// Exposes CHOLMOD's factor for its size figures and our own solve (Eigen keeps it protected).
 class CholmodLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
  public:
   [[nodiscard]] const cholmod_factor* factor() const { return m_cholmodFactor; }
+};
+
+
+// One row of the three right-hand sides, padded to four lanes so each factor entry costs one
+// broadcast multiply-add on a whole row (GCC/Clang vector extension: AVX when enabled, two
+// SSE2 halves otherwise).
+typedef double Row4 __attribute__((vector_size(32)));
+
+// The supernodal factor's arrays (CHOLMOD's layout, int indices), read by our 3-column
+// triangular solves. CHOLMOD's own solve makes BLAS calls per supernode on column-major
+// copies; for three right-hand sides, whose supernodes here are mostly 9-16 columns by ~24
+// rows, these loops over padded rows do the same arithmetic in a fraction of the instructions.
+struct SupernodalFactor {
+  int n = 0, num_supernodes = 0, max_rows = 0;
+  const int* perm = nullptr;    // L Lᵀ = A(perm, perm)
+  const int* super = nullptr;   // first column of each supernode (num_supernodes + 1)
+  const int* pi = nullptr;      // offsets into row_index
+  const int* px = nullptr;      // offsets into values
+  const int* row_index = nullptr;
+  const double* values = nullptr;  // each supernode's rows × columns block, column-major
+
+  static bool from(const cholmod_factor* L, SupernodalFactor& out) {
+    if (!L || !L->is_super || !L->is_ll || L->itype != CHOLMOD_INT || L->xtype != CHOLMOD_REAL ||
+        L->dtype != CHOLMOD_DOUBLE)
+      return false;
+    out.n = static_cast<int>(L->n);
+    out.num_supernodes = static_cast<int>(L->nsuper);
+    out.perm = static_cast<const int*>(L->Perm);
+    out.super = static_cast<const int*>(L->super);
+    out.pi = static_cast<const int*>(L->pi);
+    out.px = static_cast<const int*>(L->px);
+    out.row_index = static_cast<const int*>(L->s);
+    out.values = static_cast<const double*>(L->x);
+    out.max_rows = 0;
+    for (int s = 0; s < out.num_supernodes; ++s) out.max_rows = std::max(out.max_rows, out.pi[s + 1] - out.pi[s]);
+    return true;
+  }
+
+  // Solves L y = w in place (w: the permuted right-hand side, one Row4 per row); tmp holds
+  // max_rows rows.
+  void forward(Row4* w, Row4* tmp) const {
+    for (int s = 0; s < num_supernodes; ++s) {
+      const int k1 = super[s], cols = super[s + 1] - k1;
+      const int rows = pi[s + 1] - pi[s];
+      const int* ri = row_index + pi[s];
+      const double* Ls = values + px[s];
+      Row4* y = w + k1;
+      // Diagonal block: dense forward substitution on consecutive rows.
+      for (int j = 0; j < cols; ++j) {
+        const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+        const Row4 yj = y[j] / col[j];
+        y[j] = yj;
+        for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
+      }
+      // Below the block: tmp = L_below · y_block, then subtract at the scattered rows.
+      const int below = rows - cols;
+      if (below == 0) continue;
+      for (int i = 0; i < below; ++i) tmp[i] = Row4{};
+      for (int j = 0; j < cols; ++j) {
+        const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+        const Row4 yj = y[j];
+        for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
+      }
+      for (int i = 0; i < below; ++i) w[ri[cols + i]] -= tmp[i];
+    }
+  }
+
+  // Solves Lᵀ x = w in place.
+  void backward(Row4* w, Row4* tmp) const {
+    for (int s = num_supernodes - 1; s >= 0; --s) {
+      const int k1 = super[s], cols = super[s + 1] - k1;
+      const int rows = pi[s + 1] - pi[s];
+      const int* ri = row_index + pi[s];
+      const double* Ls = values + px[s];
+      Row4* x = w + k1;
+      const int below = rows - cols;
+      // x_block −= L_belowᵀ · x_below (gathered once).
+      if (below > 0) {
+        for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
+        for (int j = 0; j < cols; ++j) {
+          const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+          Row4 acc{};
+          for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
+          x[j] -= acc;
+        }
+      }
+      // Diagonal block: dense backward substitution with its transpose.
+      for (int j = cols - 1; j >= 0; --j) {
+        const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+        Row4 acc = x[j];
+        for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
+        x[j] = acc / col[j];
+      }
+    }
+  }
 };
 
 }  // namespace
@@ -19,6 +118,9 @@ class CholmodLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double
 struct SparseCholesky::Impl {
   std::unique_ptr<CholmodLLT> cholmod;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt;
+  SupernodalFactor supernodal;
+  bool own_solve = false;
+  std::vector<Row4> work, tmp;  // solve scratch, sized once per factorization
   std::string method = "none";
   long long nonzeros = 0;
   long long bytes = 0;
@@ -30,24 +132,36 @@ SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
-  impl_->cholmod.reset();
-  impl_->ldlt.reset();
-  impl_->method = "none";
+  Impl& s = *impl_;
+  s.cholmod.reset();
+  s.ldlt.reset();
+  s.own_solve = false;
+  s.method = "none";
   if (A.rows() == 0) {
-    impl_->method = "empty system";
-    impl_->nonzeros = impl_->bytes = 0;
+    s.method = "empty system";
+    s.nonzeros = s.bytes = 0;
     return;
   }
   auto llt = std::make_unique<CholmodLLT>();
+  // AMD alone: mesh Laplacians never reach the fill at which CHOLMOD's default would also try
+  // METIS, so asking for one method only skips nothing but the check.
+  llt->cholmod().nmethods = 1;
+  llt->cholmod().method[0].ordering = CHOLMOD_AMD;
+  llt->cholmod().postorder = 1;
   llt->compute(A);
   if (llt->info() == Eigen::Success) {
     const cholmod_factor* L = llt->factor();
-    impl_->nonzeros = static_cast<long long>(llt->cholmod().lnz);
+    s.nonzeros = static_cast<long long>(llt->cholmod().lnz);
     // Supernodal storage: dense blocks of doubles plus one row index per block row.
-    impl_->bytes = L && L->is_super ? static_cast<long long>(L->xsize) * 8 + static_cast<long long>(L->ssize) * 4
-                                    : impl_->nonzeros * 12;
-    impl_->method = "CHOLMOD supernodal LLT";
-    impl_->cholmod = std::move(llt);
+    s.bytes = L && L->is_super ? static_cast<long long>(L->xsize) * 8 + static_cast<long long>(L->ssize) * 4
+                               : s.nonzeros * 12;
+    s.own_solve = SupernodalFactor::from(L, s.supernodal);
+    if (s.own_solve) {
+      s.work.assign(static_cast<std::size_t>(s.supernodal.n), Row4{});
+      s.tmp.assign(static_cast<std::size_t>(s.supernodal.max_rows), Row4{});
+    }
+    s.method = "CHOLMOD supernodal LLT";
+    s.cholmod = std::move(llt);
     return;
   }
   auto ldlt = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
@@ -58,18 +172,28 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   const Eigen::VectorXd d = ldlt->vectorD();
   if (!d.allFinite() || (d.array().abs() < 1e-300).any())
     throw SolverError("factorization failed: zero or non-finite pivot in LDLT");
-  impl_->nonzeros = ldlt->matrixL().nestedExpression().nonZeros() + A.rows();
-  impl_->bytes = impl_->nonzeros * 12;
-  impl_->method = "Eigen SimplicialLDLT (matrix not positive definite)";
-  impl_->ldlt = std::move(ldlt);
+  s.nonzeros = ldlt->matrixL().nestedExpression().nonZeros() + A.rows();
+  s.bytes = s.nonzeros * 12;
+  s.method = "Eigen SimplicialLDLT (matrix not positive definite)";
+  s.ldlt = std::move(ldlt);
 }
 
 void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
+  Impl& s = *impl_;
   if (B.rows() == 0) return;
-  if (impl_->cholmod) {
-    B = impl_->cholmod->solve(B);
-  } else if (impl_->ldlt) {
-    B = impl_->ldlt->solve(B);
+  if (s.own_solve) {
+    const SupernodalFactor& f = s.supernodal;
+    if (B.rows() != f.n) throw SolverError("solve: right-hand side has the wrong number of rows");
+    Row4* w = s.work.data();
+    for (int k = 0; k < f.n; ++k) w[k] = Row4{B(f.perm[k], 0), B(f.perm[k], 1), B(f.perm[k], 2), 0.0};
+    f.forward(w, s.tmp.data());
+    f.backward(w, s.tmp.data());
+    for (int k = 0; k < f.n; ++k)
+      for (int c = 0; c < 3; ++c) B(f.perm[k], c) = w[k][c];
+  } else if (s.cholmod) {
+    B = s.cholmod->solve(B);
+  } else if (s.ldlt) {
+    B = s.ldlt->solve(B);
   } else {
     throw SolverError("solve called before a successful factorization");
   }

@@ -1,0 +1,89 @@
+// The reduced system's factorization and our 3-column supernodal solve: the solution must
+// satisfy A X = B to round-off on systems whose factor has wide supernodes (a 3D box
+// Laplacian), narrow ones (a thin grid) and on the indefinite fallback path.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include <Eigen/SparseCholesky>
+
+#include "geometry/errors.h"
+#include "solver/cotan_weights.h"
+#include "solver/sparse_cholesky.h"
+#include "test_support.h"
+
+namespace {
+
+// Uniform-weight graph Laplacian of the mesh edges plus `shift` on the diagonal (SPD for shift > 0).
+Eigen::SparseMatrix<double> shifted_laplacian(const arapedit::Mesh& m, double shift) {
+  const auto w = arapedit::cotan_edge_weights(m.V, m.F, arapedit::WeightPolicy::clamped);
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t e = 0; e < w.w.size(); ++e) {
+    t.emplace_back(w.i[e], w.i[e], 1.0);
+    t.emplace_back(w.j[e], w.j[e], 1.0);
+    t.emplace_back(w.i[e], w.j[e], -1.0);
+    t.emplace_back(w.j[e], w.i[e], -1.0);
+  }
+  for (int v = 0; v < m.num_vertices(); ++v) t.emplace_back(v, v, shift);
+  Eigen::SparseMatrix<double> A(m.num_vertices(), m.num_vertices());
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+double relative_residual(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& B) {
+  return (A * X - B).norm() / B.norm();
+}
+
+Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixX3d B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) B(i, c) = u(rng);
+  return B;
+}
+
+}  // namespace
+
+TEST_CASE("supernodal solve: A X = B to round-off on wide and narrow supernodes") {
+  for (const auto& [name, mesh] : {std::pair{"box 12x12x12", arapedit::test::make_box(12, 12, 12, 1, 1, 1)},
+                                   std::pair{"grid 200x3", arapedit::test::make_grid(200, 3)}}) {
+    CAPTURE(name);
+    const auto A = shifted_laplacian(mesh, 1e-3);
+    arapedit::SparseCholesky chol;
+    chol.factorize(A);
+    CHECK(chol.method() == "CHOLMOD supernodal LLT");
+    CHECK(chol.factor_nonzeros() >= A.rows());
+    const Eigen::MatrixX3d B = random_rhs(A.rows(), 7);
+    Eigen::MatrixX3d X = B;
+    chol.solve_in_place(X);
+    CHECK(relative_residual(A, X, B) < 1e-10);
+    // Same answer as an independent factorization, column by column.
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    const Eigen::MatrixX3d reference = ldlt.solve(B);
+    CHECK((X - reference).norm() <= 1e-8 * reference.norm());
+    // The solve reuses its scratch: a second right-hand side must not see the first one.
+    const Eigen::MatrixX3d B2 = random_rhs(A.rows(), 8);
+    Eigen::MatrixX3d X2 = B2;
+    chol.solve_in_place(X2);
+    CHECK(relative_residual(A, X2, B2) < 1e-10);
+  }
+}
+
+TEST_CASE("indefinite systems fall back to LDLT; wrong right-hand sides are rejected") {
+  const auto grid = arapedit::test::make_grid(10, 10);
+  Eigen::SparseMatrix<double> A = shifted_laplacian(grid, 1e-3);
+  A.coeffRef(0, 0) = -5.0;  // one negative pivot: LLᵀ fails, LDLᵀ does not
+  arapedit::SparseCholesky chol;
+  chol.factorize(A);
+  CHECK(chol.method().find("LDLT") != std::string::npos);
+  const Eigen::MatrixX3d B = random_rhs(A.rows(), 9);
+  Eigen::MatrixX3d X = B;
+  chol.solve_in_place(X);
+  CHECK(relative_residual(A, X, B) < 1e-10);
+
+  arapedit::SparseCholesky spd;
+  spd.factorize(shifted_laplacian(grid, 1e-3));
+  Eigen::MatrixX3d wrong = Eigen::MatrixX3d::Zero(A.rows() + 1, 3);
+  CHECK_THROWS_AS(spd.solve_in_place(wrong), arapedit::SolverError);
+}
