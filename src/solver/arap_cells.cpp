@@ -1,26 +1,30 @@
 #include "solver/arap_cells.h"
 
+#include <algorithm>
+
 namespace arapedit {
 
-ArapCells make_cells(const Eigen::MatrixX3d& rest, int num_cells,
-                     const std::vector<std::vector<std::pair<std::pair<int, int>, double>>>& cell_edges) {
+ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
   ArapCells cells;
+  const int num_cells = static_cast<int>(lists.cell_begin.size()) - 1;
   cells.num_vertices = static_cast<int>(rest.rows());
   cells.cell_begin.assign(static_cast<std::size_t>(num_cells) + 1, 0);
   cells.rest_energy.assign(static_cast<std::size_t>(num_cells), 0.0);
+  cells.edges.reserve(lists.a.size());
   std::vector<int> rhs_count(static_cast<std::size_t>(cells.num_vertices) + 1, 0);
   for (int c = 0; c < num_cells; ++c) {
-    for (const auto& [ab, w] : cell_edges[static_cast<std::size_t>(c)]) {
+    for (int k = lists.cell_begin[static_cast<std::size_t>(c)]; k < lists.cell_begin[static_cast<std::size_t>(c) + 1]; ++k) {
+      const double w = lists.w[static_cast<std::size_t>(k)];
       if (w == 0.0) continue;
       CellEdge e;
-      e.a = ab.first;
-      e.b = ab.second;
+      e.a = lists.a[static_cast<std::size_t>(k)];
+      e.b = lists.b[static_cast<std::size_t>(k)];
       e.w = w;
       double rest_sq = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        const double d = rest(e.a, k) - rest(e.b, k);
-        e.we[k] = w * d;
-        rest_sq += d * d;
+      for (int d = 0; d < 3; ++d) {
+        const double diff = rest(e.a, d) - rest(e.b, d);
+        e.we[d] = w * diff;
+        rest_sq += diff * diff;
       }
       cells.rest_energy[static_cast<std::size_t>(c)] += w * rest_sq;
       cells.edges.push_back(e);
@@ -29,57 +33,86 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, int num_cells,
     }
     cells.cell_begin[static_cast<std::size_t>(c) + 1] = static_cast<int>(cells.edges.size());
   }
-  // Counting sort of the incidences by vertex: b_a += R_c w e, b_b −= R_c w e.
+  // Incidences grouped by vertex (counting sort): b_a += R_c w e, b_b −= R_c w e. A vertex
+  // gathers R_c once per distinct cell, so same-cell incidences are merged on the way (for the
+  // spokes energy this halves the RHS work: b_i = R_i Σ_j w e_ij + Σ_j R_j w e_ij). Cells are
+  // visited in order, so a vertex's incidences of one cell arrive together: comparing with the
+  // vertex's last incidence is enough to merge them.
   for (std::size_t v = 1; v < rhs_count.size(); ++v) rhs_count[v] += rhs_count[v - 1];
-  cells.rhs_begin = rhs_count;
-  cells.rhs.resize(cells.edges.size() * 2);
+  std::vector<RhsIncidence> grouped(cells.edges.size() * 2);
   std::vector<int> cursor(rhs_count.begin(), rhs_count.end() - 1);
+  auto add = [&](int v, int c, const double* we, double sign) {
+    const int begin = rhs_count[static_cast<std::size_t>(v)];
+    int& end = cursor[static_cast<std::size_t>(v)];
+    if (end > begin && grouped[static_cast<std::size_t>(end) - 1].cell == c) {
+      for (int d = 0; d < 3; ++d) grouped[static_cast<std::size_t>(end) - 1].v[d] += sign * we[d];
+      return;
+    }
+    RhsIncidence& inc = grouped[static_cast<std::size_t>(end++)];
+    inc.cell = c;
+    for (int d = 0; d < 3; ++d) inc.v[d] = sign * we[d];
+  };
   for (int c = 0; c < num_cells; ++c)
     for (int k = cells.cell_begin[static_cast<std::size_t>(c)]; k < cells.cell_begin[static_cast<std::size_t>(c) + 1]; ++k) {
       const CellEdge& e = cells.edges[static_cast<std::size_t>(k)];
-      RhsIncidence& pa = cells.rhs[static_cast<std::size_t>(cursor[static_cast<std::size_t>(e.a)]++)];
-      RhsIncidence& pb = cells.rhs[static_cast<std::size_t>(cursor[static_cast<std::size_t>(e.b)]++)];
-      pa.cell = pb.cell = c;
-      for (int d = 0; d < 3; ++d) {
-        pa.v[d] = e.we[d];
-        pb.v[d] = -e.we[d];
-      }
+      add(e.a, c, e.we, 1.0);
+      add(e.b, c, e.we, -1.0);
     }
-  // A vertex gathers R_c once per distinct cell: merge its same-cell incidences (for the
-  // spokes energy this halves the RHS work: b_i = R_i Σ_j w e_ij + Σ_j R_j w e_ij).
-  std::vector<RhsIncidence> merged;
-  merged.reserve(cells.rhs.size());
-  std::vector<int> merged_begin(cells.rhs_begin.size(), 0);
+  cells.rhs_begin.assign(rhs_count.size(), 0);
+  cells.rhs.reserve(grouped.size());
   for (int v = 0; v < cells.num_vertices; ++v) {
-    for (int k = cells.rhs_begin[static_cast<std::size_t>(v)]; k < cells.rhs_begin[static_cast<std::size_t>(v) + 1]; ++k) {
-      const RhsIncidence& inc = cells.rhs[static_cast<std::size_t>(k)];
-      bool found = false;
-      for (std::size_t m = static_cast<std::size_t>(merged_begin[static_cast<std::size_t>(v)]); m < merged.size(); ++m)
-        if (merged[m].cell == inc.cell) {
-          for (int d = 0; d < 3; ++d) merged[m].v[d] += inc.v[d];
-          found = true;
-          break;
-        }
-      if (!found) merged.push_back(inc);
-    }
-    merged_begin[static_cast<std::size_t>(v) + 1] = static_cast<int>(merged.size());
+    cells.rhs.insert(cells.rhs.end(), grouped.begin() + rhs_count[static_cast<std::size_t>(v)],
+                     grouped.begin() + cursor[static_cast<std::size_t>(v)]);
+    cells.rhs_begin[static_cast<std::size_t>(v) + 1] = static_cast<int>(cells.rhs.size());
   }
-  cells.rhs = std::move(merged);
-  cells.rhs_begin = std::move(merged_begin);
   return cells;
 }
 
+ArapCells make_cells(const Eigen::MatrixX3d& rest, int num_cells,
+                     const std::vector<std::vector<std::pair<std::pair<int, int>, double>>>& cell_edges) {
+  CellEdgeLists lists;
+  for (int c = 0; c < num_cells; ++c) {
+    for (const auto& [ab, w] : cell_edges[static_cast<std::size_t>(c)]) lists.add(ab.first, ab.second, w);
+    lists.end_cell();
+  }
+  return make_cells(rest, lists);
+}
+
 Eigen::SparseMatrix<double> ArapCells::system_matrix() const {
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(edges.size() * 4);
+  // Assembled straight into compressed columns: count, place, then merge each column's
+  // duplicates and sort its rows (a one-ring's worth each), without a global triplet sort.
+  const auto n = static_cast<std::size_t>(num_vertices);
+  std::vector<int> begin(n + 1, 0);
   for (const CellEdge& e : edges) {
-    triplets.emplace_back(e.a, e.a, e.w);
-    triplets.emplace_back(e.b, e.b, e.w);
-    triplets.emplace_back(e.a, e.b, -e.w);
-    triplets.emplace_back(e.b, e.a, -e.w);
+    begin[static_cast<std::size_t>(e.a) + 1] += 2;
+    begin[static_cast<std::size_t>(e.b) + 1] += 2;
+  }
+  for (std::size_t v = 0; v < n; ++v) begin[v + 1] += begin[v];
+  std::vector<std::pair<int, double>> entries(static_cast<std::size_t>(begin[n]));
+  std::vector<int> cursor(begin.begin(), begin.end() - 1);
+  auto put = [&](int col, int row, double value) {
+    entries[static_cast<std::size_t>(cursor[static_cast<std::size_t>(col)]++)] = {row, value};
+  };
+  for (const CellEdge& e : edges) {
+    put(e.a, e.a, e.w);
+    put(e.a, e.b, -e.w);
+    put(e.b, e.b, e.w);
+    put(e.b, e.a, -e.w);
   }
   Eigen::SparseMatrix<double> L(num_vertices, num_vertices);
-  L.setFromTriplets(triplets.begin(), triplets.end());
+  L.reserve(static_cast<Eigen::Index>(entries.size()));
+  for (std::size_t col = 0; col < n; ++col) {
+    const auto first = entries.begin() + begin[col], last = entries.begin() + begin[col + 1];
+    std::sort(first, last, [](const auto& x, const auto& y) { return x.first < y.first; });
+    L.startVec(static_cast<Eigen::Index>(col));
+    for (auto it = first; it != last;) {
+      const int row = it->first;
+      double value = 0.0;
+      for (; it != last && it->first == row; ++it) value += it->second;
+      L.insertBack(row, static_cast<Eigen::Index>(col)) = value;
+    }
+  }
+  L.finalize();
   return L;
 }
 

@@ -36,8 +36,24 @@ struct ArapCells {
   [[nodiscard]] Eigen::SparseMatrix<double> system_matrix() const;
 };
 
-/// Builds the cell structure from per-cell edge lists given as (cell, a, b, w) in cell order.
-/// Zero-weight edges are dropped.
+/// Per-cell weighted edges in flat (CSR) form: cell c owns entries [cell_begin[c], cell_begin[c+1]).
+struct CellEdgeLists {
+  std::vector<int> cell_begin{0};
+  std::vector<int> a, b;
+  std::vector<double> w;
+  void add(int from, int to, double weight) {
+    a.push_back(from);
+    b.push_back(to);
+    w.push_back(weight);
+  }
+  void end_cell() { cell_begin.push_back(static_cast<int>(a.size())); }
+};
+
+/// Builds the cell structure (edges, rest energies, merged right-hand-side incidences) in time
+/// linear in the number of edges. Zero-weight edges are dropped.
+ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists);
+
+/// The same from per-cell edge lists ((a, b), w), one list per cell in cell order.
 ArapCells make_cells(const Eigen::MatrixX3d& rest, int num_cells,
                      const std::vector<std::vector<std::pair<std::pair<int, int>, double>>>& cell_edges);
 

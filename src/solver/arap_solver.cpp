@@ -89,7 +89,8 @@ struct ArapSolver::Impl {
 
   ParallelFor pool;
   std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
-  std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of the rotation fit
+  std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
+  std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
 
   // Variants whose local step is not "fit each cell's rotation to X alone" (null otherwise).
   std::optional<SrArapLocalStep> sr_arap;
@@ -123,27 +124,34 @@ struct ArapSolver::Impl {
                                                    : MaterialLocalStep::Start::fresh);
     const int num_cells = cells.num_cells();
     R.resize(static_cast<std::size_t>(num_cells));
-    basis.resize(static_cast<std::size_t>(num_cells), Eigen::Matrix3d::Identity());
+    // The solver's own iterations warm-start each cell's fit from its last rotation (Newton on
+    // SO(3), one or two steps); energy queries fit from scratch and leave that state alone.
+    std::vector<Eigen::Quaterniond>* warm = start == Start::relax ? nullptr : &orientations;
+    if (warm && (start == Start::fresh || warm->size() != static_cast<std::size_t>(num_cells)))
+      warm->assign(static_cast<std::size_t>(num_cells), Eigen::Quaterniond::Identity());
     std::vector<double> partial(static_cast<std::size_t>(pool.threads()), 0.0);
     pool.run(static_cast<std::size_t>(num_cells), [&](std::size_t begin, std::size_t end, int chunk) {
       double sum = 0.0;
       const double* x = X.data();
       for (std::size_t c = begin; c < end; ++c) {
-        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        // S = Σ w e e'ᵀ in nine scalars: kept in registers across the cell's edges.
+        double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
         double deformed_sq = 0.0;
-        for (int k = cells.cell_begin[c]; k < cells.cell_begin[c + 1]; ++k) {
-          const CellEdge& e = cells.edges[static_cast<std::size_t>(k)];
+        const CellEdge* edge = cells.edges.data();
+        for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
+          const CellEdge& e = edge[k];
           const double* pa = x + 3 * static_cast<std::ptrdiff_t>(e.a);
           const double* pb = x + 3 * static_cast<std::ptrdiff_t>(e.b);
           const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
+          const double w0 = e.we[0], w1 = e.we[1], w2 = e.we[2];
           deformed_sq += e.w * (d0 * d0 + d1 * d1 + d2 * d2);
-          for (int r = 0; r < 3; ++r) {
-            S(r, 0) += e.we[r] * d0;
-            S(r, 1) += e.we[r] * d1;
-            S(r, 2) += e.we[r] * d2;
-          }
+          s00 += w0 * d0, s01 += w0 * d1, s02 += w0 * d2;
+          s10 += w1 * d0, s11 += w1 * d1, s12 += w1 * d2;
+          s20 += w2 * d0, s21 += w2 * d1, s22 += w2 * d2;
         }
-        const Eigen::Matrix3d Rc = fit_rotation(S, basis[c]);
+        Eigen::Matrix3d S;
+        S << s00, s01, s02, s10, s11, s12, s20, s21, s22;
+        const Eigen::Matrix3d Rc = warm ? fit_rotation_from(S, (*warm)[c]) : fit_rotation(S);
         R[c] = Rc;
         const double e_c = std::max(0.0, deformed_sq + cells.rest_energy[c] - 2.0 * (Rc.cwiseProduct(S.transpose())).sum());
         if (per_cell) (*per_cell)[c] = e_c;
@@ -282,21 +290,28 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
 
   auto start = Clock::now();
   const int n_free = static_cast<int>(s.vertex_of_free.size());
-  std::vector<Eigen::Triplet<double>> ff, fc;
-  for (int col = 0; col < n; ++col)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(s.L, col); it; ++it) {
-      const int row_free = s.free_of_vertex[static_cast<std::size_t>(it.row())];
-      if (row_free < 0) continue;
-      const int col_free = s.free_of_vertex[static_cast<std::size_t>(col)];
-      if (col_free >= 0)
-        ff.emplace_back(row_free, col_free, it.value());
-      else
-        fc.emplace_back(row_free, col, it.value());
-    }
+  // Split L's free rows into free and fixed columns. L is symmetric with sorted columns and the
+  // free renumbering is monotone, so both parts come out sorted in one pass (no triplet sort):
+  // column v of L restricted to free rows is column free(v) of L_ff, and restricted to fixed
+  // rows it is row free(v) of L_free_fixed.
   Eigen::SparseMatrix<double> L_ff(n_free, n_free);
-  L_ff.setFromTriplets(ff.begin(), ff.end());
+  L_ff.reserve(s.L.nonZeros());
   s.L_free_fixed.resize(n_free, n);
-  s.L_free_fixed.setFromTriplets(fc.begin(), fc.end());
+  s.L_free_fixed.reserve(s.L.nonZeros() / 4 + 1);
+  for (int r = 0; r < n_free; ++r) {
+    const int v = s.vertex_of_free[static_cast<std::size_t>(r)];
+    L_ff.startVec(r);
+    s.L_free_fixed.startVec(r);
+    for (Eigen::SparseMatrix<double>::InnerIterator it(s.L, v); it; ++it) {
+      const int row_free = s.free_of_vertex[static_cast<std::size_t>(it.row())];
+      if (row_free >= 0)
+        L_ff.insertBack(row_free, r) = it.value();
+      else
+        s.L_free_fixed.insertBack(r, static_cast<int>(it.row())) = it.value();
+    }
+  }
+  L_ff.finalize();
+  s.L_free_fixed.finalize();
   s.report.matrix_seconds += seconds_since(start);
 
   start = Clock::now();

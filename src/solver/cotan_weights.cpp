@@ -56,33 +56,48 @@ TriangleCotangents triangle_cotangents(const Eigen::MatrixX3d& V, const Eigen::M
 EdgeWeights cotan_edge_weights(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                WeightPolicy policy) {
   const TriangleCotangents tc = triangle_cotangents(V, F);
+  // Half-edge weights bucketed by their smaller vertex (a counting sort), then each bucket —
+  // a vertex's few larger neighbours — sorted by the other end and summed per edge.
   struct HalfWeight {
-    int i, j;
+    int j;
     double w;
   };
-  std::vector<HalfWeight> half;
-  half.reserve(static_cast<std::size_t>(F.rows()) * 3);
+  const auto n = static_cast<std::size_t>(V.rows());
+  std::vector<int> begin(n + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(f, (c + 1) % 3), b = F(f, (c + 2) % 3);
+      if (a != b) ++begin[static_cast<std::size_t>(std::min(a, b)) + 1];
+    }
+  for (std::size_t v = 0; v < n; ++v) begin[v + 1] += begin[v];
+  std::vector<HalfWeight> half(static_cast<std::size_t>(begin[n]));
+  std::vector<int> cursor(begin.begin(), begin.end() - 1);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
       const int a = F(f, (c + 1) % 3), b = F(f, (c + 2) % 3);
       if (a == b) continue;
-      half.push_back({std::min(a, b), std::max(a, b), 0.5 * tc.cot(f, c)});
+      half[static_cast<std::size_t>(cursor[static_cast<std::size_t>(std::min(a, b))]++)] = {std::max(a, b), 0.5 * tc.cot(f, c)};
     }
-  std::sort(half.begin(), half.end(),
-            [](const HalfWeight& x, const HalfWeight& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   EdgeWeights out;
   out.degenerate_triangles = tc.degenerate_triangles;
-  for (std::size_t k = 0; k < half.size();) {
-    const int i = half[k].i, j = half[k].j;
-    double w = 0.0;
-    for (; k < half.size() && half[k].i == i && half[k].j == j; ++k) w += half[k].w;
-    if (policy == WeightPolicy::clamped && w < 0.0) {
-      w = 0.0;
-      ++out.clamped;
+  out.i.reserve(half.size() / 2 + 1);
+  out.j.reserve(half.size() / 2 + 1);
+  out.w.reserve(half.size() / 2 + 1);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto first = half.begin() + begin[v], last = half.begin() + begin[v + 1];
+    std::sort(first, last, [](const HalfWeight& x, const HalfWeight& y) { return x.j < y.j; });
+    for (auto it = first; it != last;) {
+      const int j = it->j;
+      double w = 0.0;
+      for (; it != last && it->j == j; ++it) w += it->w;
+      if (policy == WeightPolicy::clamped && w < 0.0) {
+        w = 0.0;
+        ++out.clamped;
+      }
+      out.i.push_back(static_cast<int>(v));
+      out.j.push_back(j);
+      out.w.push_back(w);
     }
-    out.i.push_back(i);
-    out.j.push_back(j);
-    out.w.push_back(w);
   }
   return out;
 }

@@ -108,6 +108,52 @@ Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& covariance, Eigen::Matrix3d&
   return v1 * u1.transpose() + v2 * u2.transpose() + v3 * u3.transpose();
 }
 
+Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quaterniond& orientation) {
+  const double scale = covariance.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return Eigen::Matrix3d::Identity();
+  // Maximise f(R) = tr(R S) = tr(Rᵀ A). With R → R exp([θ]×) and B = Rᵀ A:
+  // f ≈ f(R) + gᵀθ − ½ θᵀ M θ, g = vee(B − Bᵀ), M = tr(B) I − sym(B); Newton: θ = M⁻¹ g.
+  const Eigen::Matrix3d A = covariance.transpose() / scale;
+  constexpr int kMaxSteps = 6;
+  constexpr double kConverged = 1e-14;  // |θ|² of the last step: the next would be ~|θ|⁴
+  Eigen::Quaterniond q = orientation;
+  Eigen::Matrix3d R = q.toRotationMatrix();
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const Eigen::Matrix3d B = R.transpose() * A;
+    const double g0 = B(2, 1) - B(1, 2), g1 = B(0, 2) - B(2, 0), g2 = B(1, 0) - B(0, 1);
+    const double t = B.trace();
+    const double m00 = t - B(0, 0), m11 = t - B(1, 1), m22 = t - B(2, 2);
+    const double m01 = -0.5 * (B(0, 1) + B(1, 0)), m02 = -0.5 * (B(0, 2) + B(2, 0)), m12 = -0.5 * (B(1, 2) + B(2, 1));
+    // Cholesky of M; a pivot that is not clearly positive means no maximum within reach
+    // (a rank-1 cell, or a start near a saddle): leave it to the robust fit.
+    const double floor = 1e-9 * (std::abs(m00) + std::abs(m11) + std::abs(m22));
+    const double l00 = m00;
+    if (!(l00 > floor)) break;
+    const double l10 = m01 / l00, l20 = m02 / l00;
+    const double l11 = m11 - l10 * m01;
+    if (!(l11 > floor)) break;
+    const double l21 = (m12 - l10 * m02) / l11;
+    const double l22 = m22 - l20 * m02 - l21 * (m12 - l10 * m02);
+    if (!(l22 > floor)) break;
+    // M = L D Lᵀ (unit lower L, D = diag(l00, l11, l22)): solve for θ.
+    const double y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
+    const double th2 = y2 / l22;
+    const double th1 = y1 / l11 - l21 * th2;
+    const double th0 = y0 / l00 - l10 * th1 - l20 * th2;
+    // Apply exp([θ]×) to second order through the unit quaternion (1, θ/2)/‖·‖: a rotation exactly.
+    q = (q * Eigen::Quaterniond(1.0, 0.5 * th0, 0.5 * th1, 0.5 * th2)).normalized();
+    R = q.toRotationMatrix();
+    if (th0 * th0 + th1 * th1 + th2 * th2 < kConverged) {
+      orientation = q;
+      return R;
+    }
+  }
+  Eigen::Matrix3d basis = Eigen::Matrix3d::Identity();
+  R = fit_rotation(covariance, basis);
+  orientation = Eigen::Quaterniond(R);
+  return R;
+}
+
 Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S) {
   Eigen::Matrix3d basis = Eigen::Matrix3d::Identity();
   return fit_rotation(S, basis);

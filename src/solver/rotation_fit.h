@@ -4,6 +4,7 @@
 // the SVD S = UΣVᵀ. The det fix keeps R a rotation when the best orthogonal fit is a reflection.
 // Thread-safety: pure functions, reentrant.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace arapedit {
 
@@ -19,5 +20,13 @@ Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S);
 /// this cell (identity at first) and is updated. Between ARAP iterations a cell's covariance
 /// changes little, so one Jacobi sweep usually suffices instead of four or five.
 Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S, Eigen::Matrix3d& basis);
+
+/// The solver's inner-loop fit: Newton's method on SO(3) from the cell's previous rotation
+/// `orientation` (updated in place). Between ARAP iterations that rotation is already close,
+/// so one or two steps — each a 3×3 symmetric solve, no square roots but one normalisation —
+/// reach the optimum to ~1e-14 rad. When the start is outside Newton's reach (the model is not
+/// concave there, or it has not converged in a few steps) it falls back to fit_rotation, so the
+/// result is the same optimum either way.
+Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& S, Eigen::Quaterniond& orientation);
 
 }  // namespace arapedit

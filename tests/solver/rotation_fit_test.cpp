@@ -74,3 +74,63 @@ TEST_CASE("fast and SVD fits agree on random, rank-deficient and tiny covariance
   CHECK(worst < 1e-12);
   CHECK(fit_rotation(Eigen::Matrix3d::Zero()).isIdentity());
 }
+
+TEST_CASE("the warm-started Newton fit reaches the SVD optimum from near and far starts") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  double worst = 0.0;
+  int checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Eigen::Matrix3d S;
+    for (int i = 0; i < 9; ++i) S(i / 3, i % 3) = g(rng);
+    if (trial % 5 == 1) {  // planar one-ring: rank 2
+      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      S = S * (Eigen::Matrix3d::Identity() - n * n.transpose());
+    }
+    if (trial % 5 == 2) S *= 1e-150;
+    if (trial % 5 == 3) S = S.col(0) * S.row(1);  // rank 1: a single edge
+    const Eigen::Matrix3d best = fit_rotation_svd(S);
+    // Start near the optimum (as between ARAP iterations), at a random rotation, or anywhere.
+    Eigen::Quaterniond start;
+    const int kind = trial % 3;
+    if (kind == 0) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      start = Eigen::Quaterniond(best) * Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * g(rng), axis));
+    } else if (kind == 1) {
+      start = Eigen::Quaterniond(random_rotation(rng));
+    } else {
+      start = Eigen::Quaterniond(best) * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+    }
+    Eigen::Quaterniond orientation = start;
+    const Eigen::Matrix3d R = fit_rotation_from(S, orientation);
+    REQUIRE(is_rotation(R));
+    CHECK((orientation.toRotationMatrix() - R).norm() < 1e-12);  // the state matches the result
+    const double a = (R * S).trace(), b = (best * S).trace();
+    worst = std::max(worst, (b - a) / std::max(1e-300, S.norm()));
+    ++checked;
+  }
+  CHECK(checked == 20000);
+  CHECK(worst < 1e-12);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  CHECK(fit_rotation_from(Eigen::Matrix3d::Zero(), q).isIdentity());
+}
+
+TEST_CASE("warm-started Newton: one step suffices along a slowly changing sequence") {
+  // The use it is built for: each covariance a small change of the last, started from the
+  // previous answer. The result tracks the SVD fit at every step.
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3d S;
+  for (int i = 0; i < 9; ++i) S(i / 3, i % 3) = g(rng);
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  double worst = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    Eigen::Matrix3d dS;
+    for (int i = 0; i < 9; ++i) dS(i / 3, i % 3) = 0.01 * g(rng);
+    S += dS;
+    const Eigen::Matrix3d R = fit_rotation_from(S, orientation);
+    REQUIRE(is_rotation(R));
+    worst = std::max(worst, ((fit_rotation_svd(S) - R) * S).trace() / S.norm());
+  }
+  CHECK(std::abs(worst) < 1e-12);
+}

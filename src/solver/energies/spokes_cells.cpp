@@ -1,21 +1,26 @@
 #include "solver/energies/spokes_cells.h"
 
-#include <algorithm>
+#include "solver/energies/vertex_adjacency.h"
 
 namespace arapedit {
 
 ArapCells build_spokes_cells(const Mesh& mesh, const EdgeWeights& weights, const std::vector<double>& stiffness) {
   const int n = mesh.num_vertices();
-  std::vector<std::vector<std::pair<std::pair<int, int>, double>>> cell_edges(static_cast<std::size_t>(n));
-  auto k = [&](int v) { return stiffness.empty() ? 1.0 : stiffness[static_cast<std::size_t>(v)]; };
-  for (std::size_t e = 0; e < weights.w.size(); ++e) {
-    const int i = weights.i[e], j = weights.j[e];
-    cell_edges[static_cast<std::size_t>(i)].push_back({{i, j}, weights.w[e] * k(i)});
-    cell_edges[static_cast<std::size_t>(j)].push_back({{j, i}, weights.w[e] * k(j)});
+  // Cell i = the spokes (i, j) of its one-ring, in increasing j (the adjacency comes sorted).
+  const VertexAdjacency adjacency = vertex_adjacency(n, weights);
+  CellEdgeLists lists;
+  lists.cell_begin.reserve(static_cast<std::size_t>(n) + 1);
+  lists.a.reserve(adjacency.neighbor.size());
+  lists.b.reserve(adjacency.neighbor.size());
+  lists.w.reserve(adjacency.neighbor.size());
+  for (int i = 0; i < n; ++i) {
+    const double k = stiffness.empty() ? 1.0 : stiffness[static_cast<std::size_t>(i)];
+    for (int s = adjacency.begin[static_cast<std::size_t>(i)]; s < adjacency.begin[static_cast<std::size_t>(i) + 1]; ++s)
+      lists.add(i, adjacency.neighbor[static_cast<std::size_t>(s)],
+                weights.w[static_cast<std::size_t>(adjacency.edge[static_cast<std::size_t>(s)])] * k);
+    lists.end_cell();
   }
-  for (auto& list : cell_edges)
-    std::sort(list.begin(), list.end(), [](const auto& x, const auto& y) { return x.first.second < y.first.second; });
-  return make_cells(mesh.V, n, cell_edges);
+  return make_cells(mesh.V, lists);
 }
 
 }  // namespace arapedit
