@@ -22,3 +22,12 @@ add_executable(arapedit_make_demo_meshes tools/make_demo_meshes.cpp)
 target_include_directories(arapedit_make_demo_meshes PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_make_demo_meshes PRIVATE arapedit_geometry)
 arapedit_strict_warnings(arapedit_make_demo_meshes)
+
+# Big-input test case (issue 9): a shared mesh subdivided to >= 2M vertices plus the benchmark
+# scenario's constraints, written to a scratch folder for `arapedit deform`.
+if(TARGET arapedit_session)
+  add_executable(arapedit_make_big_mesh tools/make_big_mesh.cpp)
+  target_include_directories(arapedit_make_big_mesh PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(arapedit_make_big_mesh PRIVATE arapedit_geometry arapedit_solver arapedit_session)
+  arapedit_strict_warnings(arapedit_make_big_mesh)
+endif()

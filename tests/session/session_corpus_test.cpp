@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "session/dmat_import.h"
+#include "session/sel_def_import.h"
 #include "session/session.h"
+#include "session_test_helpers.h"
 #include "test_support.h"
 
 using namespace arapedit;
@@ -127,4 +130,73 @@ TEST_CASE("session corpus: corrupting any byte of the valid file gives a clean e
   CHECK(other == 0);  // nothing but InvalidInputError escapes
   CHECK(refused > loaded);
   MESSAGE(refused << " corruptions refused, " << loaded << " still valid sessions");
+}
+
+namespace {
+
+// The outcome of a parse as text: the value, or the error's message (the kind first).
+template <class Parse>
+std::string outcome(Parse&& parse) {
+  try {
+    return "ok " + parse();
+  } catch (const InvalidInputError& e) {
+    return std::string("InvalidInputError ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("other ") + e.what();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("importers: parse_sel / parse_def / parse_dmat (the fuzzers' entry points) agree with the file readers") {
+  const auto dir = test::scratch_dir("importer_buffers");
+  const std::vector<std::string> sels = {"0\n1\n2\n2\n", "0 1 # c\n2\r\n2", "0 1 2", "0 1 2 2 1", "0 3 2 2", ""};
+  const std::vector<std::string> defs = {"1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0",
+                                         "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 7", "1 0 nan 0\n", "# only\n"};
+  const std::vector<std::string> dmats = {"1 4\n-1\n0\n1\n1\n", "4 1\n0 0 1 1\n", "1 4\n0 1\n", "2 x\n",
+                                          std::string("0 0\n1 1\n\0\0\0\0\0\0\xf0\x3f", 16), "1 1\ninf\n"};
+  int n = 0, errors = 0;
+  for (const std::string& text : sels) {
+    const auto path = dir / ("case" + std::to_string(n++) + ".sel");
+    test::write_bytes(path, text);
+    const auto join = [](const std::vector<int>& v) {
+      std::string out;
+      for (int x : v) out += std::to_string(x);
+      return out;
+    };
+    const std::string from_file = outcome([&] { return join(read_sel_file(path, 4)); });
+    CAPTURE(from_file);
+    CHECK(outcome([&] { return join(parse_sel(text, path.string(), 4)); }) == from_file);
+    errors += from_file.rfind("InvalidInputError", 0) == 0;
+  }
+  for (const std::string& text : defs) {
+    const auto path = dir / ("case" + std::to_string(n++) + ".def");
+    test::write_bytes(path, text);
+    const auto show = [](const Eigen::Matrix4d& m) {
+      std::ostringstream out;
+      out << m;
+      return out.str();
+    };
+    const std::string from_file = outcome([&] { return show(read_def_file(path)); });
+    CAPTURE(from_file);
+    CHECK(outcome([&] { return show(parse_def(text, path.string())); }) == from_file);
+    errors += from_file.rfind("InvalidInputError", 0) == 0;
+  }
+  for (const std::string& text : dmats) {
+    const auto path = dir / ("case" + std::to_string(n++) + ".dmat");
+    test::write_bytes(path, text);
+    const auto show = [](const DmatMatrix& m) {
+      std::string out = std::to_string(m.rows) + "x" + std::to_string(m.cols);
+      for (double v : m.values) {
+        out += ' ';  // not `" " + to_string(v)`: GCC 12 warns falsely (-Wrestrict) on that form
+        out += std::to_string(v);
+      }
+      return out;
+    };
+    const std::string from_file = outcome([&] { return show(read_dmat_file(path)); });
+    CAPTURE(from_file);
+    CHECK(outcome([&] { return show(parse_dmat(text, path.string())); }) == from_file);
+    errors += from_file.rfind("InvalidInputError", 0) == 0;
+  }
+  CHECK(errors == 11);  // the lists above hold 2 valid .sel, 1 valid .def and 3 valid .dmat
 }
