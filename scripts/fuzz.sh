@@ -21,7 +21,9 @@ echo "== fuzz: build ($build)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS=-O1 -DARAPEDIT_BUILD_FUZZERS=ON -DARAPEDIT_SANITIZE=address,undefined \
   -DARAPEDIT_BUILD_GUI=OFF -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target $targets
+# One goal when all are wanted, so make can build the six harnesses in parallel.
+if [ -z "${FUZZ_TARGETS:-}" ]; then goals=arapedit_fuzzers; else goals="$targets"; fi
+cmake --build "$build" -j"$(nproc)" --target $goals
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/arapedit-fuzz.XXXXXX")"
 
