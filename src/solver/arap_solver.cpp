@@ -21,6 +21,7 @@
 #include "solver/energies/vertex_adjacency.h"
 #include "solver/parallel_for.h"
 #include "solver/rotation_fit.h"
+#include "solver/simd_row.h"
 #include "solver/sparse_cholesky.h"
 
 namespace arapedit {
@@ -91,6 +92,7 @@ struct ArapSolver::Impl {
   std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
   std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
   std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
+  std::vector<Row4> padded_positions;            // local-step scratch (see local_step)
 
   // Variants whose local step is not "fit each cell's rotation to X alone" (null otherwise).
   std::optional<SrArapLocalStep> sr_arap;
@@ -129,33 +131,54 @@ struct ArapSolver::Impl {
     std::vector<Eigen::Quaterniond>* warm = start == Start::relax ? nullptr : &orientations;
     if (warm && (start == Start::fresh || warm->size() != static_cast<std::size_t>(num_cells)))
       warm->assign(static_cast<std::size_t>(num_cells), Eigen::Quaterniond::Identity());
+    // Positions padded to four lanes: an edge's difference and its three covariance rows are
+    // then one vector operation each.
+    std::vector<Row4> relax_positions;
+    std::vector<Row4>& P = warm ? padded_positions : relax_positions;
+    P.resize(static_cast<std::size_t>(X.rows()));
+    for (Eigen::Index v = 0; v < X.rows(); ++v) P[static_cast<std::size_t>(v)] = Row4{X(v, 0), X(v, 1), X(v, 2), 0.0};
     std::vector<double> partial(static_cast<std::size_t>(pool.threads()), 0.0);
     pool.run(static_cast<std::size_t>(num_cells), [&](std::size_t begin, std::size_t end, int chunk) {
       double sum = 0.0;
-      const double* x = X.data();
-      for (std::size_t c = begin; c < end; ++c) {
-        // S = Σ w e e'ᵀ in nine scalars: kept in registers across the cell's edges.
-        double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
-        double deformed_sq = 0.0;
-        const CellEdge* edge = cells.edges.data();
-        for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
-          const CellEdge& e = edge[k];
-          const double* pa = x + 3 * static_cast<std::ptrdiff_t>(e.a);
-          const double* pb = x + 3 * static_cast<std::ptrdiff_t>(e.b);
-          const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
-          const double w0 = e.we[0], w1 = e.we[1], w2 = e.we[2];
-          deformed_sq += e.w * (d0 * d0 + d1 * d1 + d2 * d2);
-          s00 += w0 * d0, s01 += w0 * d1, s02 += w0 * d2;
-          s10 += w1 * d0, s11 += w1 * d1, s12 += w1 * d2;
-          s20 += w2 * d0, s21 += w2 * d1, s22 += w2 * d2;
+      const Row4* p = P.data();
+      const CellEdge* edge = cells.edges.data();
+      // Cells go four at a time: their covariances first, then the four fits side by side.
+      constexpr std::size_t kGroup = 4;
+      Eigen::Matrix3d S[kGroup], Rg[kGroup];
+      double deformed_sq[kGroup];
+      for (std::size_t first = begin; first < end; first += kGroup) {
+        const std::size_t count = std::min(kGroup, end - first);
+        for (std::size_t g = 0; g < count; ++g) {
+          const std::size_t c = first + g;
+          // S = Σ w e e'ᵀ: row r accumulates (w e)_r · e'; q accumulates w e'∘e'.
+          Row4 s0{}, s1{}, s2{}, q{};
+          for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
+            const CellEdge& e = edge[k];
+            const Row4 d = p[e.a] - p[e.b];
+            s0 += e.we[0] * d;
+            s1 += e.we[1] * d;
+            s2 += e.we[2] * d;
+            q += e.w * (d * d);
+          }
+          S[g] << s0[0], s0[1], s0[2], s1[0], s1[1], s1[2], s2[0], s2[1], s2[2];
+          deformed_sq[g] = lane_sum3(q);
         }
-        Eigen::Matrix3d S;
-        S << s00, s01, s02, s10, s11, s12, s20, s21, s22;
-        const Eigen::Matrix3d Rc = warm ? fit_rotation_from(S, (*warm)[c]) : fit_rotation(S);
-        R[c] = Rc;
-        const double e_c = std::max(0.0, deformed_sq + cells.rest_energy[c] - 2.0 * (Rc.cwiseProduct(S.transpose())).sum());
-        if (per_cell) (*per_cell)[c] = e_c;
-        sum += e_c;
+        if (warm && count == kGroup) {
+          Eigen::Quaterniond* orientation[kGroup] = {&(*warm)[first], &(*warm)[first + 1], &(*warm)[first + 2],
+                                                     &(*warm)[first + 3]};
+          fit_rotations_from_x4(S, orientation, Rg);
+        } else {
+          for (std::size_t g = 0; g < count; ++g)
+            Rg[g] = warm ? fit_rotation_from(S[g], (*warm)[first + g]) : fit_rotation(S[g]);
+        }
+        for (std::size_t g = 0; g < count; ++g) {
+          const std::size_t c = first + g;
+          R[c] = Rg[g];
+          const double e_c =
+              std::max(0.0, deformed_sq[g] + cells.rest_energy[c] - 2.0 * (Rg[g].cwiseProduct(S[g].transpose())).sum());
+          if (per_cell) (*per_cell)[c] = e_c;
+          sum += e_c;
+        }
       }
       partial[static_cast<std::size_t>(chunk)] += sum;
     });

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "solver/simd_row.h"
+
 namespace arapedit {
 
 Eigen::Matrix3d fit_rotation_svd(const Eigen::Matrix3d& S) {
@@ -109,13 +111,18 @@ Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& covariance, Eigen::Matrix3d&
 }
 
 Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quaterniond& orientation) {
+  // Maximise f(R) = tr(R S) = tr(Rᵀ A), A = Sᵀ. With R → R exp([θ]×) and B = Rᵀ A:
+  // f ≈ f(R) + gᵀθ − ½ θᵀ M θ, g = vee(B − Bᵀ), M = tr(B) I − sym(B); Newton: θ = M⁻¹ g.
+  // Newton's step is invariant to scaling S, so S is rescaled only where M's products could
+  // underflow or overflow.
   const double scale = covariance.cwiseAbs().maxCoeff();
   if (!(scale > 0.0) || !std::isfinite(scale)) return Eigen::Matrix3d::Identity();
-  // Maximise f(R) = tr(R S) = tr(Rᵀ A). With R → R exp([θ]×) and B = Rᵀ A:
-  // f ≈ f(R) + gᵀθ − ½ θᵀ M θ, g = vee(B − Bᵀ), M = tr(B) I − sym(B); Newton: θ = M⁻¹ g.
-  const Eigen::Matrix3d A = covariance.transpose() / scale;
+  const Eigen::Matrix3d A = scale > 1e-100 && scale < 1e100 ? Eigen::Matrix3d(covariance.transpose())
+                                                            : Eigen::Matrix3d(covariance.transpose() / scale);
   constexpr int kMaxSteps = 6;
-  constexpr double kConverged = 1e-14;  // |θ|² of the last step: the next would be ~|θ|⁴
+  // Newton converges quadratically: after a step of |θ| < 1e-5 rad the rotation is within
+  // ~1e-10 rad of the optimum, and the energy (second order in that error) within ~1e-20.
+  constexpr double kConverged = 1e-10;  // on |θ|²
   Eigen::Quaterniond q = orientation;
   Eigen::Matrix3d R = q.toRotationMatrix();
   for (int step = 0; step < kMaxSteps; ++step) {
@@ -124,22 +131,24 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quat
     const double t = B.trace();
     const double m00 = t - B(0, 0), m11 = t - B(1, 1), m22 = t - B(2, 2);
     const double m01 = -0.5 * (B(0, 1) + B(1, 0)), m02 = -0.5 * (B(0, 2) + B(2, 0)), m12 = -0.5 * (B(1, 2) + B(2, 1));
-    // Cholesky of M; a pivot that is not clearly positive means no maximum within reach
-    // (a rank-1 cell, or a start near a saddle): leave it to the robust fit.
+    // M = L D Lᵀ (unit lower L). A pivot that is not clearly positive means no maximum within
+    // reach (a rank-1 cell, or a start near a saddle): leave it to the robust fit.
     const double floor = 1e-9 * (std::abs(m00) + std::abs(m11) + std::abs(m22));
-    const double l00 = m00;
-    if (!(l00 > floor)) break;
-    const double l10 = m01 / l00, l20 = m02 / l00;
-    const double l11 = m11 - l10 * m01;
-    if (!(l11 > floor)) break;
-    const double l21 = (m12 - l10 * m02) / l11;
-    const double l22 = m22 - l20 * m02 - l21 * (m12 - l10 * m02);
-    if (!(l22 > floor)) break;
-    // M = L D Lᵀ (unit lower L, D = diag(l00, l11, l22)): solve for θ.
+    const double d0 = m00;
+    if (!(d0 > floor)) break;
+    const double inv0 = 1.0 / d0;
+    const double l10 = m01 * inv0, l20 = m02 * inv0;
+    const double d1 = m11 - l10 * m01;
+    if (!(d1 > floor)) break;
+    const double inv1 = 1.0 / d1;
+    const double m12_reduced = m12 - l10 * m02;
+    const double l21 = m12_reduced * inv1;
+    const double d2 = m22 - l20 * m02 - l21 * m12_reduced;
+    if (!(d2 > floor)) break;
     const double y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
-    const double th2 = y2 / l22;
-    const double th1 = y1 / l11 - l21 * th2;
-    const double th0 = y0 / l00 - l10 * th1 - l20 * th2;
+    const double th2 = y2 / d2;
+    const double th1 = y1 * inv1 - l21 * th2;
+    const double th0 = y0 * inv0 - l10 * th1 - l20 * th2;
     // Apply exp([θ]×) to second order through the unit quaternion (1, θ/2)/‖·‖: a rotation exactly.
     q = (q * Eigen::Quaterniond(1.0, 0.5 * th0, 0.5 * th1, 0.5 * th2)).normalized();
     R = q.toRotationMatrix();
@@ -152,6 +161,95 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quat
   R = fit_rotation(covariance, basis);
   orientation = Eigen::Quaterniond(R);
   return R;
+}
+
+void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
+  // Lanes = cells. Only covariances in the range where no rescaling is needed go through the
+  // vector path (all of them in practice); any other group is done lane by lane.
+  for (int l = 0; l < 4; ++l) {
+    const double scale = S[l].cwiseAbs().maxCoeff();
+    if (!(scale > 1e-100 && scale < 1e100)) {
+      for (int k = 0; k < 4; ++k) R[k] = fit_rotation_from(S[k], *orientation[k]);
+      return;
+    }
+  }
+  Row4 a[3][3];  // A = Sᵀ per lane
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] = Row4{S[0](j, i), S[1](j, i), S[2](j, i), S[3](j, i)};
+  Row4 qw, qx, qy, qz;
+  for (int l = 0; l < 4; ++l) {
+    qw[l] = orientation[l]->w(), qx[l] = orientation[l]->x(), qy[l] = orientation[l]->y(), qz[l] = orientation[l]->z();
+  }
+  constexpr int kMaxSteps = 6;
+  constexpr double kConverged = 1e-10;  // as fit_rotation_from
+  Row4 r[3][3];
+  auto rotation_of_q = [&] {
+    const Row4 xx = qx * qx, yy = qy * qy, zz = qz * qz, xy = qx * qy, xz = qx * qz, yz = qy * qz;
+    const Row4 wx = qw * qx, wy = qw * qy, wz = qw * qz;
+    r[0][0] = 1.0 - 2.0 * (yy + zz), r[0][1] = 2.0 * (xy - wz), r[0][2] = 2.0 * (xz + wy);
+    r[1][0] = 2.0 * (xy + wz), r[1][1] = 1.0 - 2.0 * (xx + zz), r[1][2] = 2.0 * (yz - wx);
+    r[2][0] = 2.0 * (xz - wy), r[2][1] = 2.0 * (yz + wx), r[2][2] = 1.0 - 2.0 * (xx + yy);
+  };
+  rotation_of_q();
+  Row4 usable = Row4{} + 1.0;  // 1 while every pivot so far was positive, else 0
+  Row4 last_step{};
+  for (int step = 0; step < kMaxSteps; ++step) {
+    Row4 b[3][3];  // B = Rᵀ A
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) b[i][j] = r[0][i] * a[0][j] + r[1][i] * a[1][j] + r[2][i] * a[2][j];
+    const Row4 g0 = b[2][1] - b[1][2], g1 = b[0][2] - b[2][0], g2 = b[1][0] - b[0][1];
+    const Row4 t = b[0][0] + b[1][1] + b[2][2];
+    const Row4 m00 = t - b[0][0], m11 = t - b[1][1], m22 = t - b[2][2];
+    const Row4 m01 = -0.5 * (b[0][1] + b[1][0]), m02 = -0.5 * (b[0][2] + b[2][0]), m12 = -0.5 * (b[1][2] + b[2][1]);
+    Row4 floor;
+    for (int l = 0; l < 4; ++l) floor[l] = 1e-9 * (std::abs(m00[l]) + std::abs(m11[l]) + std::abs(m22[l]));
+    // LDLᵀ of M per lane; a lane whose pivot is not clearly positive is marked unusable and
+    // its (meaningless) step replaced by zero so the other lanes go on undisturbed.
+    const Row4 d0 = m00;
+    const Row4 ok0 = d0 > floor ? Row4{} + 1.0 : Row4{};  // vector compare → 0/−1 masks as integers
+    const Row4 inv0 = 1.0 / (d0 > floor ? d0 : Row4{} + 1.0);
+    const Row4 l10 = m01 * inv0, l20 = m02 * inv0;
+    const Row4 d1 = m11 - l10 * m01;
+    const Row4 inv1 = 1.0 / (d1 > floor ? d1 : Row4{} + 1.0);
+    const Row4 m12_reduced = m12 - l10 * m02;
+    const Row4 l21 = m12_reduced * inv1;
+    const Row4 d2 = m22 - l20 * m02 - l21 * m12_reduced;
+    const Row4 inv2 = 1.0 / (d2 > floor ? d2 : Row4{} + 1.0);
+    Row4 ok;
+    for (int l = 0; l < 4; ++l) ok[l] = (ok0[l] != 0.0 && d1[l] > floor[l] && d2[l] > floor[l]) ? 1.0 : 0.0;
+    usable *= ok;
+    const Row4 y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
+    const Row4 th2 = y2 * inv2 * usable;
+    const Row4 th1 = (y1 * inv1 - l21 * th2) * usable;
+    const Row4 th0 = (y0 * inv0 - l10 * th1 - l20 * th2) * usable;
+    // q ← normalise(q ⊗ (1, θ/2))
+    const Row4 hx = 0.5 * th0, hy = 0.5 * th1, hz = 0.5 * th2;
+    const Row4 nw = qw - qx * hx - qy * hy - qz * hz;
+    const Row4 nx = qx + qw * hx + qy * hz - qz * hy;
+    const Row4 ny = qy + qw * hy + qz * hx - qx * hz;
+    const Row4 nz = qz + qw * hz + qx * hy - qy * hx;
+    Row4 norm2 = nw * nw + nx * nx + ny * ny + nz * nz;
+    Row4 inv_norm;
+    for (int l = 0; l < 4; ++l) inv_norm[l] = 1.0 / std::sqrt(norm2[l]);
+    qw = nw * inv_norm, qx = nx * inv_norm, qy = ny * inv_norm, qz = nz * inv_norm;
+    rotation_of_q();
+    last_step = th0 * th0 + th1 * th1 + th2 * th2;
+    bool all_settled = true;
+    for (int l = 0; l < 4; ++l) all_settled = all_settled && (usable[l] == 0.0 || last_step[l] < kConverged);
+    if (all_settled) break;
+  }
+  for (int l = 0; l < 4; ++l) {
+    if (usable[l] != 0.0 && last_step[l] < kConverged) {
+      *orientation[l] = Eigen::Quaterniond(qw[l], qx[l], qy[l], qz[l]);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R[l](i, j) = r[i][j][l];
+    } else {
+      // Newton could not settle this lane from its start: the robust fit (as fit_rotation_from).
+      Eigen::Matrix3d basis = Eigen::Matrix3d::Identity();
+      R[l] = fit_rotation(S[l], basis);
+      *orientation[l] = Eigen::Quaterniond(R[l]);
+    }
+  }
 }
 
 Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S) {

@@ -29,4 +29,9 @@ Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S, Eigen::Matrix3d& basis);
 /// result is the same optimum either way.
 Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& S, Eigen::Quaterniond& orientation);
 
+/// Four cells' fit_rotation_from at once, one per SIMD lane: the Newton steps of the four run
+/// side by side without branches, so their divisions and square roots overlap instead of
+/// queueing. Lanes that Newton cannot settle take the scalar path. Same results as four calls.
+void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R);
+
 }  // namespace arapedit

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "geometry/errors.h"
+#include "solver/simd_row.h"
 
 namespace arapedit {
 namespace {
@@ -19,10 +20,7 @@ class CholmodLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double
 };
 
 
-// One row of the three right-hand sides, padded to four lanes so each factor entry costs one
-// broadcast multiply-add on a whole row (GCC/Clang vector extension: AVX when enabled, two
-// SSE2 halves otherwise).
-typedef double Row4 __attribute__((vector_size(32)));
+// Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h).
 
 // The supernodal factor's arrays (CHOLMOD's layout, int indices), read by our 3-column
 // triangular solves. CHOLMOD's own solve makes BLAS calls per supernode on column-major

@@ -134,3 +134,39 @@ TEST_CASE("warm-started Newton: one step suffices along a slowly changing sequen
   }
   CHECK(std::abs(worst) < 1e-12);
 }
+
+TEST_CASE("four fits side by side equal the SVD optimum, whatever mix of lanes") {
+  // Groups mix near starts, random and half-turn starts, rank-1 and tiny covariances, so the
+  // vector path, its per-lane fallback and the whole-group fallback are all exercised.
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g;
+  double worst = 0.0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    Eigen::Matrix3d S[4], R[4];
+    Eigen::Quaterniond q[4];
+    Eigen::Quaterniond* orientation[4] = {&q[0], &q[1], &q[2], &q[3]};
+    for (int l = 0; l < 4; ++l) {
+      for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
+      const int kind = (trial + 3 * l) % 7;
+      if (kind == 1) S[l] = S[l].col(0) * S[l].row(1);  // rank 1
+      if (kind == 2 && trial % 11 == 0) S[l] *= 1e-150;  // forces the whole group scalar
+      const Eigen::Matrix3d best = fit_rotation_svd(S[l]);
+      if (kind == 3) {
+        q[l] = Eigen::Quaterniond(random_rotation(rng));
+      } else if (kind == 4) {
+        q[l] = Eigen::Quaterniond(best) * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()));
+      } else {
+        const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+        q[l] = Eigen::Quaterniond(best) * Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * g(rng), axis));
+      }
+    }
+    fit_rotations_from_x4(S, orientation, R);
+    for (int l = 0; l < 4; ++l) {
+      REQUIRE(is_rotation(R[l]));
+      CHECK((q[l].toRotationMatrix() - R[l]).norm() < 1e-12);
+      const double deficit = ((fit_rotation_svd(S[l]) - R[l]) * S[l]).trace() / S[l].norm();
+      worst = std::max(worst, deficit);
+    }
+  }
+  CHECK(worst < 1e-12);
+}

@@ -11,11 +11,46 @@
 
 #ifdef ARAPEDIT_HAS_BENCH
 #include "bench/bench_runner.h"
+#include "live/live_benchmark.h"
 #endif
 
 namespace arapedit::cli {
 
 #ifdef ARAPEDIT_HAS_BENCH
+
+namespace {
+
+// `arapedit bench live`: the recorded drag through a LiveSession (src/live/live_benchmark.h).
+CLI::App* add_bench_live_command(CLI::App& bench) {
+  auto* cmd = bench.add_subcommand(
+      "live",
+      "Replay a recorded drag (target updates at 60 Hz along an arc) through the live solve session on "
+      "the armadillo and its subdivisions: update-to-frame latency p50/p95, iterations/s during the "
+      "drag, time to settle after it, idle CPU, stop() mid-factorization");
+  auto options = std::make_shared<LiveBenchmarkOptions>();
+  auto meshes = std::make_shared<std::filesystem::path>(bench::default_meshes_dir());
+  cmd->add_option("--mesh", options->mesh, "mesh to drag (default: armadillo.obj in --meshes)");
+  cmd->add_option("--meshes", *meshes, "folder with armadillo.obj (default: " + meshes->string() + ")");
+  cmd->add_option("--levels", options->subdivision_levels,
+                  "also drag the mesh subdivided 1..N times (default 1: the ≈173k-vertex armadillo)")
+      ->check(CLI::Range(0, 3));
+  cmd->add_option("--updates", options->updates, "target updates in the drag (default 300)")->check(CLI::PositiveNumber);
+  cmd->add_option("--rate", options->rate_hz, "update rate in Hz (default 60)")->check(CLI::PositiveNumber);
+  cmd->add_option("--iterations", options->max_iterations, "iteration cap per solve (default 1000)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance", options->relative_tolerance, "relative energy change to stop at (default 1e-4)");
+  cmd->add_option("--anderson", options->anderson_history, "Anderson history (default 0)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", options->settings.threads, "solver threads (default 2)")->check(CLI::PositiveNumber);
+  cmd->add_flag("!--no-stop", options->measure_stop, "skip the stop-mid-factorization measurement");
+  cmd->callback([options, meshes] {
+    if (options->mesh.empty()) options->mesh = *meshes / "armadillo.obj";
+    const int code = run_live_benchmark(*options);
+    if (code != 0) throw SolverError("bench live: the benchmark failed (see above)");
+  });
+  return cmd;
+}
+
+}  // namespace
 
 void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -53,7 +88,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--smoke", options->smoke,
                 "CI mode: the generated bar, 10 iterations, small bandwidth arrays (seconds)");
   cmd->add_option("--json", options->json_path, "also write every figure as JSON");
-  cmd->callback([options, scenario, energy, no_peer, iterations] {
+  auto* live = add_bench_live_command(*cmd);
+  cmd->callback([options, scenario, energy, no_peer, iterations, live] {
+    if (live->parsed()) return;  // `arapedit bench live` ran in its own callback
     if (*scenario == "all") {
       options->scenarios = {"armadillo", "armadillo4", "armadillo16"};
     } else {
