@@ -1,6 +1,7 @@
 # The single `arapedit` executable: headless subcommands, and the editor when built with the GUI.
 add_executable(arapedit
   main.cpp
+  huge_pages.cpp
   cli/deform_command.cpp
   cli/render_command.cpp
   cli/session_command.cpp

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/cli/commands.h"
+#include "apps/huge_pages.h"
 #ifdef ARAPEDIT_HAS_EDITOR
 #include "apps/editor/run_editor.h"
 #endif
@@ -39,6 +40,7 @@ int run_cli(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  arapedit::reexec_with_huge_pages(argv);
   try {
     if (argc >= 2 && (is_subcommand(argv[1]) || std::string(argv[1]) == "--help" ||
                       std::string(argv[1]) == "-h")) {
