@@ -28,6 +28,9 @@ struct LiveFrame {
   std::uint64_t sequence = 0;      ///< 1, 2, 3… per published frame of the session
   int iteration = 0;               ///< iteration of the current solve (0 = not iterated yet)
   double energy = 0.0;             ///< ARAP energy of `positions`
+  /// Energy after each iteration 1..iteration of the current solve (index k = iteration k+1),
+  /// so a plot is complete even though a renderer takes only some of the frames.
+  std::vector<double> energy_history;
   bool converged = false;          ///< the solve for `generation` has finished
   std::chrono::steady_clock::time_point published_at{};
 };

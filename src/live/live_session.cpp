@@ -72,6 +72,7 @@ struct LiveSession::Worker {
   LiveClock::time_point last_publish{};
   bool publish_next = false;  // publish the next iterate whatever the interval
   bool dirty = false;         // an iterate newer than the last published frame exists
+  std::vector<double> solve_energies;  // energy after each iteration of the current solve
   int last_iteration = 0;
   double last_energy = 0.0;
 
@@ -198,6 +199,7 @@ struct LiveSession::Worker {
     f.sequence = ++frame_sequence;
     f.iteration = iteration;
     f.energy = energy;
+    f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
     f.converged = converged;
     const auto now = LiveClock::now();
     f.published_at = now;
@@ -220,6 +222,8 @@ struct LiveSession::Worker {
     if (s.options_.iteration_hook_for_testing) s.options_.iteration_hook_for_testing(report.iteration);
     last_iteration = report.iteration;
     last_energy = report.energy;
+    if (report.iteration == 1) solve_energies.clear();
+    solve_energies.push_back(report.energy);
     dirty = true;
     // Checked here, after the iteration, not through SolveOptions::cancel (which the solver
     // checks before each iteration): every solve then completes at least one iteration, so

@@ -24,6 +24,10 @@ void EnergyHistory::add(std::uint64_t generation, int iteration, double energy) 
   current_.push_back({iteration, energy});
 }
 
+int EnergyHistory::recorded_through(std::uint64_t generation) const {
+  return has_current_ && generation == generation_ && !current_.empty() ? current_.back().iteration : 0;
+}
+
 void EnergyHistory::clear() {
   has_current_ = false;
   current_.clear();

@@ -29,6 +29,9 @@ class EnergyHistory {
 
   /// Records one taken frame.
   void add(std::uint64_t generation, int iteration, double energy);
+  /// Last iteration recorded for the solve of `generation` (0 when that is not the current solve):
+  /// where a caller feeding a solve's full energy list continues from.
+  [[nodiscard]] int recorded_through(std::uint64_t generation) const;
   /// Forgets everything (a new document).
   void clear();
 

@@ -53,6 +53,13 @@ TEST_CASE("live session: the converged pose equals the synchronous solve (1e-9 r
     CHECK(s.factorizations == 1);
     CHECK(s.num_vertices == bar.mesh->num_vertices());
     CHECK(s.energy == doctest::Approx(frame.energy));
+    // The frame carries the whole solve's energy curve: one value per iteration, ending at
+    // the frame's energy, never increasing.
+    REQUIRE(frame.iteration > 0);
+    REQUIRE(frame.energy_history.size() == static_cast<std::size_t>(frame.iteration));
+    CHECK(frame.energy_history.back() == frame.energy);
+    for (std::size_t k = 1; k < frame.energy_history.size(); ++k)
+      CHECK(frame.energy_history[k] <= frame.energy_history[k - 1]);
   }
 
   SUBCASE("targets posted after the structure settled at rest") {

@@ -508,8 +508,11 @@ void EditorApp::take_solver_frames() {
     scene_->update_positions(positions_);
   }
   bvh_stale_ = true;
-  // Energy versus iteration of the current solve (frames skip iterations: EnergyHistory keeps
-  // each taken frame as a sample of its solve and interpolates between them).
+  // Energy versus iteration of the current solve: the frame carries every iteration's energy,
+  // so the iterations between the frames the UI took are filled in too.
+  const int known = std::min(static_cast<int>(frame_.energy_history.size()), frame_.iteration);
+  for (int k = energy_history_.recorded_through(frame_.generation); k < known; ++k)
+    energy_history_.add(frame_.generation, k + 1, frame_.energy_history[static_cast<std::size_t>(k)]);
   energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
   last_iteration_ = frame_.iteration;
   last_energy_ = frame_.energy;
