@@ -17,7 +17,8 @@ void AndersonAccelerator::reset() {
 }
 
 bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& next) {
-  const Eigen::VectorXd f = g - x;
+  f_ = g - x;  // same size every step: reuses the storage
+  const Eigen::VectorXd& f = f_;
   if (has_previous_) {
     newest_ = (newest_ + 1) % history_;
     dF_.col(newest_) = f - previous_f_;

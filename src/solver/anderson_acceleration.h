@@ -26,6 +26,7 @@ class AndersonAccelerator {
   int newest_ = -1;   // ring-buffer column of the newest difference
   bool has_previous_ = false;
   Eigen::VectorXd previous_f_, previous_g_;
+  Eigen::VectorXd f_;  // residual g − x, kept to avoid a 3·#free allocation per step
   Eigen::MatrixXd dF_, dG_;  // size × history
   Eigen::MatrixXd gram_;     // dFᵀ dF, kept up to date one column at a time
 };
