@@ -9,3 +9,11 @@ if(TARGET arapedit_bench)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   set_tests_properties(peer_bench_smoke PROPERTIES LABELS peer TIMEOUT 180)
 endif()
+
+# `arapedit bench live` as the CLI runs it: a short drag on the project's own bar.
+if(TARGET arapedit_bench AND TARGET arapedit_live)
+  add_test(NAME bench_live_smoke
+    COMMAND arapedit bench live --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj --levels 0 --updates 20 --no-stop)
+  set_tests_properties(bench_live_smoke PROPERTIES LABELS peer TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "latency p50 / p95.*converged after the drag.*CPU when idle")
+endif()
