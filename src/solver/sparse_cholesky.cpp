@@ -111,6 +111,22 @@ struct SupernodalFactor {
   }
 };
 
+// ThreadSanitizer cannot see CHOLMOD (not instrumented) write the factor, so each of our reads
+// of it is checked against whichever thread last used that memory — reported as a race, and so
+// slowly that the suite stalls. The triangular solve runs on one thread; the TSan build uses
+// CHOLMOD's own solve instead.
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kOwnSolve = false;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kOwnSolve = false;
+#else
+constexpr bool kOwnSolve = true;
+#endif
+#else
+constexpr bool kOwnSolve = true;
+#endif
+
 }  // namespace
 
 struct SparseCholesky::Impl {
@@ -153,7 +169,7 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
     // Supernodal storage: dense blocks of doubles plus one row index per block row.
     s.bytes = L && L->is_super ? static_cast<long long>(L->xsize) * 8 + static_cast<long long>(L->ssize) * 4
                                : s.nonzeros * 12;
-    s.own_solve = SupernodalFactor::from(L, s.supernodal);
+    s.own_solve = kOwnSolve && SupernodalFactor::from(L, s.supernodal);
     if (s.own_solve) {
       s.work.assign(static_cast<std::size_t>(s.supernodal.n), Row4{});
       s.tmp.assign(static_cast<std::size_t>(s.supernodal.max_rows), Row4{});
