@@ -136,6 +136,7 @@ struct SparseCholesky::Impl {
   bool own_solve = false;
   std::vector<Row4> work, tmp;  // solve scratch, sized once per factorization
   std::string method = "none";
+  Eigen::Index size = 0;  // rows of the factored matrix
   long long nonzeros = 0;
   long long bytes = 0;
 };
@@ -151,6 +152,7 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   s.ldlt.reset();
   s.own_solve = false;
   s.method = "none";
+  s.size = A.rows();
   if (A.rows() == 0) {
     s.method = "empty system";
     s.nonzeros = s.bytes = 0;
@@ -195,9 +197,11 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
 void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
   Impl& s = *impl_;
   if (B.rows() == 0) return;
+  if (B.rows() != s.size)
+    throw SolverError("solve: right-hand side has " + std::to_string(B.rows()) + " rows, the system " +
+                      std::to_string(s.size));
   if (s.own_solve) {
     const SupernodalFactor& f = s.supernodal;
-    if (B.rows() != f.n) throw SolverError("solve: right-hand side has the wrong number of rows");
     Row4* w = s.work.data();
     for (int k = 0; k < f.n; ++k) w[k] = Row4{B(f.perm[k], 0), B(f.perm[k], 1), B(f.perm[k], 2), 0.0};
     f.forward(w, s.tmp.data());
