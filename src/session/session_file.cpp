@@ -419,7 +419,10 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   o += "  \"groups\": [";
   for (std::size_t gi = 0; gi < session.groups.size(); ++gi) {
     const HandleGroup& g = session.groups[gi];
-    const Eigen::Quaterniond q = g.rotation.normalized();
+    // Written as held when it is unit to 1e-9, as the reader keeps it: renormalising an
+    // already-unit quaternion moves its last bits, and save -> load -> save must be identical.
+    const double norm = g.rotation.norm();
+    const Eigen::Quaterniond q = std::abs(norm - 1.0) <= 1e-9 ? g.rotation : g.rotation.normalized();
     o += gi == 0 ? "\n" : ",\n";
     o += "    {\n";
     o += "      \"name\": " + quoted(g.name) + ",\n";

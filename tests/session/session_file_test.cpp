@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -241,4 +243,18 @@ TEST_CASE("session: load refuses a missing session file and a missing mesh") {
   std::filesystem::remove(f.mesh_path);
   CHECK_THROWS_WITH_AS(load_session(f.dir / "s.json"),
                        doctest::Contains(("mesh.path: mesh file '" + f.mesh_path.string() + "' does not exist").c_str()), IOError);
+}
+
+TEST_CASE("save -> load -> save is byte-identical for a quaternion a few ulps off unit length") {
+  // Found by fuzz_session_reader: the writer renormalised an already-unit quaternion on every
+  // save, so its last bits drifted and the second save differed from the first.
+  const std::filesystem::path dir = "/nonexistent/arapedit-regression";
+  std::ifstream in(test_data("regressions/session_quaternion_near_unit.json"), std::ios::binary);
+  REQUIRE(in);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> warnings;
+  const Session loaded = parse_session(text, "session_quaternion_near_unit.json", dir, &warnings);
+  const std::string first = session_to_json(loaded, dir);
+  const std::string second = session_to_json(parse_session(first, "first save", dir), dir);
+  CHECK(first == second);
 }
