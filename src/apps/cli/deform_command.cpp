@@ -1,5 +1,7 @@
 // `arapedit deform MESH --constraints FILE -o OUT [--iterations N] [--tolerance T]`
 // `arapedit deform --session S.json -o OUT`
+// (plus energy options; `--ring-radius-auto FRACTION` estimates a per-vertex r-ring radius)
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -10,6 +12,7 @@
 #include "session/constraints_file.h"
 #include "session/session.h"
 #include "solver/arap_solver.h"
+#include "solver/energies/ring_radius_estimate.h"
 
 namespace arapedit::cli {
 namespace {
@@ -27,11 +30,14 @@ struct DeformArguments {
   int threads = 2;
   double sr_alpha = 0.02;
   int ring_radius = 2;
+  double ring_radius_auto = 0.0;  ///< > 0: estimate r per vertex for this fraction of the diagonal
+  int ring_radius_max = 8;
   double lambda = 10.0;
   bool quiet = false;
   // Which options the user gave explicitly: they override a session's settings.
   bool given_iterations = false, given_tolerance = false, given_energy = false, given_weights = false,
-       given_anderson = false, given_sr_alpha = false, given_ring_radius = false, given_lambda = false;
+       given_anderson = false, given_sr_alpha = false, given_ring_radius = false, given_lambda = false,
+       given_ring_radius_auto = false;
 };
 
 void print_precompute(const PrecomputeReport& r) {
@@ -72,6 +78,20 @@ void run_deform(const DeformArguments& args) {
     options.relative_tolerance = args.tolerance;
   }
   if (args.given_energy || args.session.empty()) settings.energy = energy_variant_from_string(args.energy);
+  if (args.given_ring_radius_auto) {
+    // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
+    if (!args.given_energy) settings.energy = EnergyVariant::r_ring;
+    if (settings.energy != EnergyVariant::r_ring)
+      throw InvalidInputError("deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
+    const RingRadiusEstimate e = estimate_ring_radius(mesh, args.ring_radius_auto, args.ring_radius_max);
+    settings.vertex_ring_radius = e.radius;
+    long long sum = 0;
+    for (int r : e.radius) sum += r;
+    std::printf("ring radius estimate: target %.6g (%.4g of the diagonal), r %d..%d, mean %.2f\n", e.target_length,
+                args.ring_radius_auto, *std::min_element(e.radius.begin(), e.radius.end()),
+                *std::max_element(e.radius.begin(), e.radius.end()),
+                static_cast<double>(sum) / static_cast<double>(e.radius.size()));
+  }
   if (args.given_weights || args.session.empty()) settings.weights = weight_policy_from_string(args.weights);
   if (args.given_iterations) options.max_iterations = args.iterations;
   if (args.given_tolerance) options.relative_tolerance = args.tolerance;
@@ -123,6 +143,11 @@ void add_deform_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--ring-radius", args->ring_radius, "r-ring cell radius r >= 1 (default 2; 1 = spokes)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
+                  "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the bounding-box "
+                  "diagonal (selects --energy r-ring)");
+  cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
+      ->check(CLI::Range(1, kMaxEstimatedRingRadius));
   cmd->add_option("--lambda", args->lambda, "Material penalty lambda > 0, relative to each cell's rest energy (default 10)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", args->threads, "Solver threads")->check(CLI::PositiveNumber);
@@ -136,6 +161,7 @@ void add_deform_command(CLI::App& app) {
     args->given_sr_alpha = cmd->count("--sr-alpha") > 0;
     args->given_ring_radius = cmd->count("--ring-radius") > 0;
     args->given_lambda = cmd->count("--lambda") > 0;
+    args->given_ring_radius_auto = cmd->count("--ring-radius-auto") > 0;
     run_deform(*args);
   });
 }
