@@ -1,0 +1,68 @@
+#include <doctest/doctest.h>
+
+#include "geometry/mesh_topology.h"
+#include "geometry/procedural_shapes.h"
+
+using arapedit::is_closed_oriented;
+using arapedit::is_closed_outward;
+
+namespace {
+
+Eigen::MatrixX3i without_row(const Eigen::MatrixX3i& F, Eigen::Index row) {
+  Eigen::MatrixX3i out(F.rows() - 1, 3);
+  out << F.topRows(row), F.bottomRows(F.rows() - row - 1);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("is_closed_oriented: closed generated meshes are, open or broken ones are not") {
+  const auto bar = arapedit::make_bar({});
+  const auto cactus = arapedit::make_cactus(1);
+  CHECK(is_closed_oriented(bar.F));
+  CHECK(is_closed_oriented(cactus.F));
+  CHECK_FALSE(is_closed_oriented(arapedit::make_plane_grid(5, 4, 1.0, 1.0).F));  // boundary
+  CHECK_FALSE(is_closed_oriented(Eigen::MatrixX3i(0, 3)));
+
+  SUBCASE("a removed face leaves a hole") { CHECK_FALSE(is_closed_oriented(without_row(bar.F, 17))); }
+  SUBCASE("a flipped face breaks the orientation") {
+    Eigen::MatrixX3i F = bar.F;
+    std::swap(F(5, 0), F(5, 1));
+    CHECK_FALSE(is_closed_oriented(F));
+  }
+  SUBCASE("a degenerate face (repeated index)") {
+    Eigen::MatrixX3i F = bar.F;
+    F(3, 2) = F(3, 0);
+    CHECK_FALSE(is_closed_oriented(F));
+  }
+  SUBCASE("a non-manifold edge: a duplicate face") {
+    Eigen::MatrixX3i F(bar.F.rows() + 1, 3);
+    F << bar.F, bar.F.row(0);
+    CHECK_FALSE(is_closed_oriented(F));
+  }
+  SUBCASE("two closed components are still closed") {
+    Eigen::MatrixX3i F(2 * bar.F.rows(), 3);
+    F << bar.F, (bar.F.array() + static_cast<int>(bar.V.rows())).matrix();
+    CHECK(is_closed_oriented(F));
+  }
+}
+
+TEST_CASE("is_closed_outward: orientation per component") {
+  const auto bar = arapedit::make_bar({});
+  CHECK(is_closed_outward(bar.V, bar.F));
+  Eigen::MatrixX3i inward = bar.F;
+  inward.col(0).swap(inward.col(1));  // every face flipped: still closed and oriented, but inward
+  CHECK(is_closed_oriented(inward));
+  CHECK_FALSE(is_closed_outward(bar.V, inward));
+
+  // Two components far apart, one inward: refused even though the total volume is positive.
+  Eigen::MatrixX3d V(2 * bar.V.rows(), 3);
+  V << bar.V, (bar.V * 0.5).rowwise() + Eigen::RowVector3d(1000.0, 0.0, 0.0);
+  const int n = static_cast<int>(bar.V.rows());
+  Eigen::MatrixX3i F(2 * bar.F.rows(), 3);
+  F << bar.F, (inward.array() + n).matrix();
+  CHECK_FALSE(is_closed_outward(V, F));
+  F << bar.F, (bar.F.array() + n).matrix();
+  CHECK(is_closed_outward(V, F));
+  CHECK_FALSE(is_closed_outward(arapedit::make_plane_grid(4, 4, 1.0, 1.0).V, arapedit::make_plane_grid(4, 4, 1.0, 1.0).F));
+}
