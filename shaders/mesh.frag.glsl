@@ -3,12 +3,16 @@
 // a warm key light from the upper left, a cool fill from the right, a rim light from behind,
 // and a sky/ground hemisphere ambient. Back faces get their own colour so open meshes read
 // clearly. Lighting is computed in linear space and written as sRGB.
+// With DIRECT defined (mesh.vert.glsl straight in, no geometry stage) there is no face normal
+// and no wireframe: smooth shading only, with fewer varyings and no branches on them.
 in FragmentData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
+#ifndef DIRECT
   noperspective vec3 edge_distance;
   flat vec3 face_normal;
+#endif
 } f_in;
 
 uniform int u_flat_shading;
@@ -36,9 +40,14 @@ vec3 colormap(float t) {
 float wrap_diffuse(vec3 n, vec3 l, float w) { return max((dot(n, l) + w) / (1.0 + w), 0.0); }
 
 void main() {
+  vec3 v = normalize(-f_in.view_position);
+#ifdef DIRECT
+  // A vertex without a normal (no incident area) faces the viewer.
+  vec3 n = dot(f_in.view_normal, f_in.view_normal) > 1e-12 ? normalize(f_in.view_normal) : v;
+#else
   vec3 n = f_in.face_normal;
   if (u_flat_shading == 0 && dot(f_in.view_normal, f_in.view_normal) > 1e-12) n = normalize(f_in.view_normal);
-  vec3 v = normalize(-f_in.view_position);
+#endif
   bool front = gl_FrontFacing;
   if (!front) n = -n;
   // Interpolated normals can point away near silhouettes; bend them back towards the viewer.
@@ -71,10 +80,12 @@ void main() {
   color *= mix(0.35, 1.0, smoothstep(0.0, 0.4, nv));
 
   vec3 srgb = to_srgb(color);
+#ifndef DIRECT
   if (u_wireframe != 0) {
     float d = min(f_in.edge_distance.x, min(f_in.edge_distance.y, f_in.edge_distance.z));
     float line = 1.0 - smoothstep(0.5 * u_wire_width - 0.5, 0.5 * u_wire_width + 0.5, d);
     srgb = mix(srgb, u_wire_color.rgb, line * u_wire_color.a);
   }
+#endif
   frag_color = vec4(srgb, 1.0);
 }

@@ -1,4 +1,10 @@
 #version 330 core
+// The surface's vertex stage. Two programs share it:
+//  - with the geometry stage (mesh.geom.glsl), which adds face normals and edge distances for
+//    flat shading and the wireframe;
+//  - with DIRECT defined, straight into mesh.frag.glsl for smooth shading without wireframe
+//    (the common case): a software rasteriser (llvmpipe) runs geometry shaders slowly, and
+//    every varying it does not need costs interpolation per pixel.
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_scalar;
@@ -6,7 +12,11 @@ layout(location = 2) in float a_scalar;
 uniform mat4 u_view;
 uniform mat4 u_projection;
 
+#ifdef DIRECT
+out FragmentData {
+#else
 out VertexData {
+#endif
   vec3 view_position;
   vec3 view_normal;
   float scalar;

@@ -8,7 +8,6 @@ set(ARAPEDIT_SHADER_FILES
   background.frag.glsl
   grid.frag.glsl
   mesh.vert.glsl
-  mesh_direct.vert.glsl
   mesh.geom.glsl
   mesh.frag.glsl
   handles.vert.glsl
@@ -27,6 +26,7 @@ endforeach()
 configure_file(embedded_shaders.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp @ONLY)
 
 add_library(arapedit_render
+  backdrop_cache.cpp
   camera.cpp
   color_map.cpp
   gl_error.cpp

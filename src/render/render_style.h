@@ -50,6 +50,14 @@ struct RenderStyle {
   Rgb grid_color = {0.28f, 0.30f, 0.34f};
 
   float pixel_ratio = 1.0f;  ///< HiDPI scale for line widths and disc radii
+
+  /// Cull back faces when the mesh is closed and outward-oriented (none is visible from
+  /// outside; from inside the mesh, or through a pose's self-intersection, it then shows no
+  /// brick-red interior). Off: every back face is drawn.
+  bool cull_hidden_back_faces = true;
+  /// Keep the background and grid in a cache and blit them while they do not change
+  /// (single-sampled targets only; the image is the same either way).
+  bool cache_backdrop = true;
 };
 
 }  // namespace arapedit

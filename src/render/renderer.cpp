@@ -7,6 +7,7 @@
 #include <string>
 
 #include "geometry/errors.h"
+#include "geometry/mesh_topology.h"
 #include "render/gl_error.h"
 #include "render/vertex_normals.h"
 
@@ -17,7 +18,7 @@ struct Renderer::Programs {
   explicit Programs(const GlFunctions& gl)
       : background(gl, "fullscreen.vert.glsl", "", "background.frag.glsl"),
         surface(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl"),
-        surface_direct(gl, "mesh_direct.vert.glsl", "", "mesh.frag.glsl"),
+        surface_direct(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT"}),
         grid(gl, "fullscreen.vert.glsl", "", "grid.frag.glsl"),
         handles(gl, "handles.vert.glsl", "", "handles.frag.glsl") {}
 };
@@ -56,7 +57,8 @@ void plane_axes(UpAxis up, Eigen::Vector3d& u, Eigen::Vector3d& v) {
 
 }  // namespace
 
-Renderer::Renderer(const GlFunctions& gl) : gl_(gl), programs_(std::make_unique<Programs>(gl)), buffers_(gl) {
+Renderer::Renderer(const GlFunctions& gl)
+    : gl_(gl), programs_(std::make_unique<Programs>(gl)), buffers_(gl), backdrop_(gl) {
   gl_.GenVertexArrays(1, &empty_vao_);
   ARAPEDIT_GL_CHECK_ALWAYS(gl_, "Renderer: creating the empty vertex array");
 }
@@ -81,6 +83,7 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   scalars_.clear();
   has_scalars_ = false;
   rest_bounds_ = bounding_box(V);
+  closed_outward_ = is_closed_outward(V, F);
   upload_positions(V);
 }
 
@@ -214,23 +217,49 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   const Eigen::Matrix4f view_f = view.cast<float>();
   const Eigen::Matrix4f projection_f = projection.cast<float>();
 
+  GLint target = 0, samples = 0;
+  gl_.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  gl_.GetIntegerv(GL_SAMPLES, &samples);
+  const BackdropKey key = backdrop_key(camera, projection * view, width, height, style);
+
   gl_.Viewport(0, 0, width, height);
   gl_.DepthMask(GL_TRUE);
-  gl_.ClearColor(style.background_bottom[0], style.background_bottom[1], style.background_bottom[2], 1.0f);
+  gl_.ClearColor(key.bottom[0], key.bottom[1], key.bottom[2], 1.0f);
   gl_.ClearDepth(1.0);
-  gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl_.Disable(GL_CULL_FACE);  // back faces are shaded, not culled: open meshes stay readable
+  gl_.Disable(GL_CULL_FACE);
   gl_.Disable(GL_BLEND);
   gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  if (style.background_gradient) draw_background(style);
+  // The backdrop goes first and writes no depth: the opaque surface then covers it, exactly
+  // as if it were drawn over a cached copy.
+  if ((key.gradient || key.grid) && samples == 0 && style.cache_backdrop) {
+    if (!backdrop_.holds(key)) {
+      backdrop_.begin_redraw(key);
+      try {
+        gl_.Clear(GL_COLOR_BUFFER_BIT);
+        draw_backdrop(key);
+      } catch (...) {
+        backdrop_.invalidate();
+        gl_.BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
+        throw;
+      }
+    }
+    backdrop_.copy_into(static_cast<GLuint>(target));
+    gl_.Viewport(0, 0, width, height);
+    gl_.Clear(GL_DEPTH_BUFFER_BIT);
+  } else {
+    gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_backdrop(key);
+  }
 
   gl_.Enable(GL_DEPTH_TEST);
   gl_.DepthFunc(GL_LESS);
+  // Back faces are shaded (brick red), not culled, so open meshes stay readable; a closed,
+  // outward-oriented mesh shows none from outside, and skipping them nearly halves llvmpipe's
+  // surface cost.
+  const bool cull = style.cull_hidden_back_faces && closed_outward_;
+  if (cull) gl_.Enable(GL_CULL_FACE);
   draw_surface(view_f, projection_f, width, height, style);
-  // Seen from below, a floor would only veil the mesh: show it from above only.
-  const double ground = rest_bounds_.min.dot(camera.world_up());
-  if (style.ground_grid && buffers_.num_vertices() > 0 && camera.eye().dot(camera.world_up()) > ground)
-    draw_grid(camera, projection * view, style);
+  if (cull) gl_.Disable(GL_CULL_FACE);
   if (style.show_handles && !handles_.empty()) draw_handles(camera, view_f, projection_f, height, style);
 
   gl_.DepthMask(GL_TRUE);
@@ -241,13 +270,69 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   ARAPEDIT_GL_CHECK(gl_, "Renderer::draw");
 }
 
-void Renderer::draw_background(const RenderStyle& style) {
+BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection, int width,
+                                   int height, const RenderStyle& style) const {
+  BackdropKey key;
+  key.width = width;
+  key.height = height;
+  key.gradient = style.background_gradient;
+  key.top = style.background_top;
+  key.bottom = style.background_bottom;
+  // Seen from below, a floor would only veil the mesh: show it from above only.
+  const Eigen::Vector3d up = camera.world_up();
+  const double ground = rest_bounds_.min.dot(up);
+  key.grid = style.ground_grid && buffers_.num_vertices() > 0 && camera.eye().dot(up) > ground;
+  if (!key.grid) return key;
+
+  auto to3 = [](const Eigen::Vector3d& v) { return Float3{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())}; };
+  auto to16 = [](const Eigen::Matrix4d& m) {
+    std::array<float, 16> a{};
+    for (int i = 0; i < 16; ++i) a[static_cast<std::size_t>(i)] = static_cast<float>(m(i % 4, i / 4));
+    return a;
+  };
+  Eigen::Vector3d axis_u, axis_v;
+  plane_axes(camera.up_axis, axis_u, axis_v);
+  const Eigen::Vector3d rest_extent = rest_bounds_.max - rest_bounds_.min;
+  const double diagonal = std::max(rest_bounds_.diagonal(), 1e-9);
+  // Slightly below the lowest rest vertex so a flat bottom does not z-fight with the grid.
+  const double height_on_up = ground - 1e-3 * diagonal;
+  const double footprint = std::max({std::abs(rest_extent.dot(axis_u)), std::abs(rest_extent.dot(axis_v)), 1e-3 * diagonal});
+  auto on_plane = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p - (p.dot(up) - height_on_up) * up; };
+  // The soft contact shadow follows the posed mesh in steps of 0.2% of the diagonal: invisible
+  // in a blur this wide, and a drag then redraws the backdrop only when the bounds really move.
+  const double step = 2e-3 * diagonal;
+  auto snap = [step](double x) { return std::round(x / step) * step; };
+  const Eigen::Vector3d extent = bounds_.max - bounds_.min;
+
+  GridUniforms& g = key.grid_uniforms;
+  g.view_projection = to16(view_projection);
+  g.inverse_view_projection = to16(view_projection.inverse());
+  g.up = to3(up);
+  g.axis_u = to3(axis_u);
+  g.axis_v = to3(axis_v);
+  g.height = static_cast<float>(height_on_up);
+  g.spacing = static_cast<float>(std::pow(10.0, std::round(std::log10(footprint / 10.0))));
+  g.center = to3(on_plane(rest_bounds_.center()));
+  g.fade_radius = static_cast<float>(1.6 * diagonal);
+  g.shadow_center = to3(on_plane(bounds_.center().unaryExpr(snap)));
+  g.shadow_radii = {static_cast<float>(snap(0.6 * std::abs(extent.dot(axis_u)) + 0.05 * diagonal)),
+                    static_cast<float>(snap(0.6 * std::abs(extent.dot(axis_v)) + 0.05 * diagonal))};
+  g.line_color = style.grid_color;
+  return key;
+}
+
+void Renderer::draw_backdrop(const BackdropKey& key) {
+  if (key.gradient) draw_background(key);
+  if (key.grid) draw_grid(key.grid_uniforms);
+}
+
+void Renderer::draw_background(const BackdropKey& key) {
   gl_.Disable(GL_DEPTH_TEST);
   gl_.DepthMask(GL_FALSE);
   const auto& p = programs_->background;
   p.use();
-  p.set("u_top", vec3(style.background_top));
-  p.set("u_bottom", vec3(style.background_bottom));
+  p.set("u_top", vec3(key.top));
+  p.set("u_bottom", vec3(key.bottom));
   gl_.BindVertexArray(empty_vao_);
   gl_.DrawArrays(GL_TRIANGLES, 0, 3);
   gl_.DepthMask(GL_TRUE);
@@ -283,37 +368,25 @@ void Renderer::draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& 
   ARAPEDIT_GL_CHECK(gl_, "Renderer: surface");
 }
 
-void Renderer::draw_grid(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection,
-                         const RenderStyle& style) {
-  const Eigen::Vector3d up = camera.world_up();
-  Eigen::Vector3d axis_u, axis_v;
-  plane_axes(camera.up_axis, axis_u, axis_v);
-  const Eigen::Vector3d rest_extent = rest_bounds_.max - rest_bounds_.min;
-  const double diagonal = std::max(rest_bounds_.diagonal(), 1e-9);
-  // Slightly below the lowest rest vertex so a flat bottom does not z-fight with the grid.
-  const double height = rest_bounds_.min.dot(up) - 1e-3 * diagonal;
-  const double footprint = std::max({std::abs(rest_extent.dot(axis_u)), std::abs(rest_extent.dot(axis_v)), 1e-3 * diagonal});
-  const double spacing = std::pow(10.0, std::round(std::log10(footprint / 10.0)));
-  auto on_plane = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p - (p.dot(up) - height) * up; };
-  const Eigen::Vector3d extent = bounds_.max - bounds_.min;
-
+void Renderer::draw_grid(const GridUniforms& g) {
   const auto& p = programs_->grid;
   p.use();
-  p.set("u_inverse_view_projection", Eigen::Matrix4f(view_projection.inverse().cast<float>()));
-  p.set("u_view_projection", Eigen::Matrix4f(view_projection.cast<float>()));
-  p.set("u_up", Eigen::Vector3f(up.cast<float>()));
-  p.set("u_axis_u", Eigen::Vector3f(axis_u.cast<float>()));
-  p.set("u_axis_v", Eigen::Vector3f(axis_v.cast<float>()));
-  p.set("u_height", static_cast<float>(height));
-  p.set("u_spacing", static_cast<float>(spacing));
-  p.set("u_center", Eigen::Vector3f(on_plane(rest_bounds_.center()).cast<float>()));
-  p.set("u_fade_radius", static_cast<float>(1.6 * diagonal));
-  p.set("u_shadow_center", Eigen::Vector3f(on_plane(bounds_.center()).cast<float>()));
-  p.set("u_shadow_radii", Eigen::Vector2f(static_cast<float>(0.6 * std::abs(extent.dot(axis_u)) + 0.05 * diagonal),
-                                          static_cast<float>(0.6 * std::abs(extent.dot(axis_v)) + 0.05 * diagonal)));
-  p.set("u_line_color", vec3(style.grid_color));
+  gl_.UniformMatrix4fv(p.location("u_inverse_view_projection"), 1, GL_FALSE, g.inverse_view_projection.data());
+  gl_.UniformMatrix4fv(p.location("u_view_projection"), 1, GL_FALSE, g.view_projection.data());
+  p.set("u_up", vec3(g.up));
+  p.set("u_axis_u", vec3(g.axis_u));
+  p.set("u_axis_v", vec3(g.axis_v));
+  p.set("u_height", g.height);
+  p.set("u_spacing", g.spacing);
+  p.set("u_center", vec3(g.center));
+  p.set("u_fade_radius", g.fade_radius);
+  p.set("u_shadow_center", vec3(g.shadow_center));
+  p.set("u_shadow_radii", Eigen::Vector2f(g.shadow_radii[0], g.shadow_radii[1]));
+  p.set("u_line_color", vec3(g.line_color));
+  // Translucent and depth-less: nothing is drawn yet when it runs, and the surface covers it.
+  gl_.Disable(GL_DEPTH_TEST);
   gl_.Enable(GL_BLEND);
-  gl_.DepthMask(GL_FALSE);  // translucent: tested against the mesh, never hides it
+  gl_.DepthMask(GL_FALSE);
   gl_.BindVertexArray(empty_vao_);
   gl_.DrawArrays(GL_TRIANGLES, 0, 3);
   gl_.DepthMask(GL_TRUE);

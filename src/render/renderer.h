@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "geometry/mesh.h"
+#include "render/backdrop_cache.h"
 #include "render/camera.h"
 #include "render/gl_functions.h"
 #include "render/mesh_buffers.h"
@@ -81,6 +82,10 @@ class Renderer {
   [[nodiscard]] const MeshBuffers::Stats& buffer_stats() const { return buffers_.stats(); }
   /// How many times the shader programs were built (1 + reloads): data updates never rebuild.
   [[nodiscard]] int shader_builds() const { return shader_builds_; }
+  /// Whether the current mesh is closed and outward-oriented (back faces culled, see
+  /// RenderStyle::cull_hidden_back_faces), and how often the backdrop cache was redrawn.
+  [[nodiscard]] bool culls_back_faces() const { return closed_outward_; }
+  [[nodiscard]] int backdrop_redraws() const { return backdrop_.redraws(); }
   /// Wall-clock seconds of the last update_positions: normals+packing, and the GL upload calls.
   [[nodiscard]] double last_normals_seconds() const { return last_normals_seconds_; }
   [[nodiscard]] double last_upload_seconds() const { return last_upload_seconds_; }
@@ -88,10 +93,13 @@ class Renderer {
  private:
   struct Programs;
   void upload_positions(const Eigen::MatrixX3d& V);
-  void draw_background(const RenderStyle& style);
+  BackdropKey backdrop_key(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection, int width, int height,
+                           const RenderStyle& style) const;
+  void draw_backdrop(const BackdropKey& key);
+  void draw_background(const BackdropKey& key);
   void draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width, int height,
                     const RenderStyle& style);
-  void draw_grid(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection, const RenderStyle& style);
+  void draw_grid(const GridUniforms& grid);
   void draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,
                     int height, const RenderStyle& style);
   void apply_handle_style(const HandleStyle& style);
@@ -99,6 +107,8 @@ class Renderer {
   const GlFunctions& gl_;
   std::unique_ptr<Programs> programs_;
   MeshBuffers buffers_;
+  BackdropCache backdrop_;
+  bool closed_outward_ = false;  // set_mesh: back faces can only be seen from inside
   GLuint empty_vao_ = 0;  // core profile needs a bound VAO even for buffer-less draws
 
   Eigen::MatrixX3i faces_;

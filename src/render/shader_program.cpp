@@ -1,5 +1,6 @@
 #include "render/shader_program.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "render/gl_error.h"
@@ -26,17 +27,18 @@ std::string info_log(const GlFunctions& gl, GLuint object, bool is_program) {
 }  // namespace
 
 ShaderProgram::ShaderProgram(const GlFunctions& gl, const std::string& vertex, const std::string& geometry,
-                             const std::string& fragment)
+                             const std::string& fragment, const std::vector<std::string>& defines)
     : gl_(gl) {
   label_ = vertex + (geometry.empty() ? "" : " + " + geometry) + " + " + fragment;
+  for (const std::string& d : defines) label_ += " [" + d + "]";
   std::vector<GLuint> shaders;
   auto release = [&] {
     for (GLuint s : shaders) gl_.DeleteShader(s);
   };
   try {
-    shaders.push_back(compile(GL_VERTEX_SHADER, vertex));
-    if (!geometry.empty()) shaders.push_back(compile(GL_GEOMETRY_SHADER, geometry));
-    shaders.push_back(compile(GL_FRAGMENT_SHADER, fragment));
+    shaders.push_back(compile(GL_VERTEX_SHADER, vertex, defines));
+    if (!geometry.empty()) shaders.push_back(compile(GL_GEOMETRY_SHADER, geometry, defines));
+    shaders.push_back(compile(GL_FRAGMENT_SHADER, fragment, defines));
   } catch (...) {
     release();
     throw;
@@ -58,8 +60,20 @@ ShaderProgram::ShaderProgram(const GlFunctions& gl, const std::string& vertex, c
 
 ShaderProgram::~ShaderProgram() { gl_.DeleteProgram(program_); }
 
-GLuint ShaderProgram::compile(GLenum stage, const std::string& file) const {
-  const std::string source = shader_source(file);
+GLuint ShaderProgram::compile(GLenum stage, const std::string& file, const std::vector<std::string>& defines) const {
+  std::string source = shader_source(file);
+  if (!defines.empty()) {
+    // After the #version line, which GLSL requires to come first.
+    const std::size_t version = source.find("#version");
+    const std::size_t line_end = version == std::string::npos ? std::string::npos : source.find('\n', version);
+    if (line_end == std::string::npos) throw GLError("shaders/" + file + ": no #version line to put defines after");
+    std::string lines;
+    for (const std::string& d : defines) lines += "#define " + d + "\n";
+    // Keep the driver's error line numbers those of the file.
+    const auto next_line = std::count(source.begin(), source.begin() + static_cast<std::ptrdiff_t>(line_end), '\n') + 2;
+    lines += "#line " + std::to_string(next_line) + "\n";
+    source.insert(line_end + 1, lines);
+  }
   const GLuint shader = gl_.CreateShader(stage);
   const char* text = source.c_str();
   const auto length = static_cast<GLint>(source.size());

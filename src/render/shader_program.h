@@ -6,6 +6,7 @@
 // Thread-safety: GL thread only.
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -16,8 +17,10 @@ namespace arapedit {
 class ShaderProgram {
  public:
   /// Builds from shader file names (resolved through shader_source); `geometry` may be empty.
+  /// Each of `defines` (e.g. "DIRECT") becomes a `#define` line after every stage's #version
+  /// line, so one file serves several specialised programs instead of near-copies.
   ShaderProgram(const GlFunctions& gl, const std::string& vertex, const std::string& geometry,
-                const std::string& fragment);
+                const std::string& fragment, const std::vector<std::string>& defines = {});
   ~ShaderProgram();
   ShaderProgram(const ShaderProgram&) = delete;
   ShaderProgram& operator=(const ShaderProgram&) = delete;
@@ -37,7 +40,7 @@ class ShaderProgram {
   void set(const char* name, const Eigen::Matrix4f& value) const;
 
  private:
-  GLuint compile(GLenum stage, const std::string& file) const;
+  GLuint compile(GLenum stage, const std::string& file, const std::vector<std::string>& defines) const;
 
   const GlFunctions& gl_;
   GLuint program_ = 0;

@@ -129,3 +129,73 @@ TEST_CASE("update_packed (a live frame's floats and normals) draws the same imag
   positions[4] = NAN;
   CHECK_THROWS_WITH_AS(r.update_packed(positions, normals), doctest::Contains("not finite"), InvalidInputError);
 }
+
+TEST_CASE("the backdrop cache: the same image as drawing it, redrawn only when an input changes") {
+  HeadlessRenderer headless(0);  // single-sampled: the cached path
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.5);
+  camera.pitch_degrees = 25.0;  // from above: the grid and its shadow show
+  RenderStyle cached, direct;
+  direct.cache_backdrop = false;
+
+  const Image uncached = headless.render(camera, 96, 64, direct);
+  CHECK(r.backdrop_redraws() == 0);
+  const Image first = headless.render(camera, 96, 64, cached);
+  CHECK(r.backdrop_redraws() == 1);
+  CHECK(first.rgba == uncached.rgba);
+  for (int frame = 0; frame < 3; ++frame) (void)headless.render(camera, 96, 64, cached);
+  CHECK(r.backdrop_redraws() == 1);  // nothing changed: blitted, not redrawn
+
+  // A pose that moves the bounds by a fraction of the shadow's snapping step keeps the cache;
+  // a real move redraws it, and the image still matches the uncached one.
+  Eigen::MatrixX3d V = cactus.V;
+  V.col(0).array() += 1e-5 * r.rest_bounds().diagonal();
+  r.update_positions(V);
+  (void)headless.render(camera, 96, 64, cached);
+  CHECK(r.backdrop_redraws() == 1);
+  V.col(0).array() += 0.1 * r.rest_bounds().diagonal();
+  r.update_positions(V);
+  const Image moved = headless.render(camera, 96, 64, cached);
+  CHECK(r.backdrop_redraws() == 2);
+  CHECK(moved.rgba == headless.render(camera, 96, 64, direct).rgba);
+
+  camera.orbit(10.0, 0.0);
+  (void)headless.render(camera, 96, 64, cached);
+  CHECK(r.backdrop_redraws() == 3);
+  (void)headless.render(camera, 80, 64, cached);  // a new size
+  CHECK(r.backdrop_redraws() == 4);
+  RenderStyle no_grid = cached;
+  no_grid.ground_grid = false;
+  (void)headless.render(camera, 80, 64, no_grid);
+  CHECK(r.backdrop_redraws() == 5);
+
+  // Multisampled targets cannot take a blit: drawn directly, the cache is not touched.
+  HeadlessRenderer msaa(4);
+  msaa.renderer().set_mesh(cactus);
+  (void)msaa.render(camera, 96, 64, cached);
+  CHECK((msaa.samples() == 0 || msaa.renderer().backdrop_redraws() == 0));
+}
+
+TEST_CASE("back faces are culled only on closed, outward meshes, without changing what is seen") {
+  HeadlessRenderer headless(0);
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  CHECK(r.culls_back_faces());
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.5);
+  RenderStyle culled, all_faces;
+  all_faces.cull_hidden_back_faces = false;
+  const Image a = headless.render(camera, 96, 64, culled);
+  const Image b = headless.render(camera, 96, 64, all_faces);
+  CHECK(a.rgba == b.rgba);
+
+  // Turned inside out, the same closed mesh must not be culled (its outside is back faces).
+  Mesh inside_out = cactus;
+  inside_out.F.col(0).swap(inside_out.F.col(1));
+  r.set_mesh(inside_out);
+  CHECK_FALSE(r.culls_back_faces());
+  r.set_mesh(make_plane_grid(6, 6, 1.0, 1.0));
+  CHECK_FALSE(r.culls_back_faces());
+}
