@@ -6,6 +6,7 @@
 add_library(arapedit_live_core
   live_frame.cpp
   live_mailbox.cpp
+  thread_priority.cpp
 )
 target_include_directories(arapedit_live_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_live_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -1,14 +1,18 @@
 #include "live/background_factorizer.h"
 
+#include "live/thread_priority.h"
+
 #include <exception>
 #include <utility>
 
 namespace arapedit {
 
 BackgroundFactorizer::BackgroundFactorizer(std::function<void()> on_result,
-                                           std::function<void(std::uint64_t)> before_job_for_testing)
+                                           std::function<void(std::uint64_t)> before_job_for_testing,
+                                           int thread_nice)
     : on_result_(std::move(on_result)),
       before_job_(std::move(before_job_for_testing)),
+      thread_nice_(thread_nice),
       thread_([this](std::stop_token stop) { run(std::move(stop)); }) {}
 
 BackgroundFactorizer::~BackgroundFactorizer() {
@@ -42,6 +46,7 @@ bool BackgroundFactorizer::busy() const {
 }
 
 void BackgroundFactorizer::run(std::stop_token stop) {
+  lower_this_thread_priority(thread_nice_);
   for (;;) {
     Job job;
     {

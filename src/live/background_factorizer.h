@@ -45,8 +45,10 @@ class BackgroundFactorizer {
 
   /// `on_result` is called on the helper thread after a result is ready for take_result().
   /// `before_job_for_testing` (optional) runs on the helper before each job; it may block.
+  /// `thread_nice` lowers the helper's priority (and the solver pools it creates inherit it).
   explicit BackgroundFactorizer(std::function<void()> on_result,
-                                std::function<void(std::uint64_t id)> before_job_for_testing = {});
+                                std::function<void(std::uint64_t id)> before_job_for_testing = {},
+                                int thread_nice = 0);
   ~BackgroundFactorizer();  ///< request_stop() and join (waits for a running factorization)
   BackgroundFactorizer(const BackgroundFactorizer&) = delete;
   BackgroundFactorizer& operator=(const BackgroundFactorizer&) = delete;
@@ -71,6 +73,7 @@ class BackgroundFactorizer {
   bool running_ = false;
   std::function<void()> on_result_;
   std::function<void(std::uint64_t)> before_job_;
+  int thread_nice_ = 0;
   std::jthread thread_;  // last member: started after, and joined before, the state above
 };
 

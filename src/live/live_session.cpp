@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "live/thread_priority.h"
 
 namespace arapedit {
 
@@ -306,7 +307,7 @@ struct LiveSession::Worker {
 
 LiveSession::LiveSession(LiveSessionOptions options)
     : options_(std::move(options)),
-      factorizer_([this] { mailbox_.wake(); }, options_.factorization_hook_for_testing) {
+      factorizer_([this] { mailbox_.wake(); }, options_.factorization_hook_for_testing, options_.solver_thread_nice) {
   stats_.status = "no mesh";
   worker_ = std::jthread([this] { run(); });
 }
@@ -409,6 +410,7 @@ void LiveSession::report_error(const std::string& message) {
 }
 
 void LiveSession::run() {
+  lower_this_thread_priority(options_.solver_thread_nice);
   // Nothing may escape this function: an exception leaving a thread terminates the process.
   try {
     Worker w(*this);

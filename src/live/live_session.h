@@ -85,6 +85,9 @@ struct LiveSessionOptions {
   /// thousands of iterations per second, from spending their time converting frames.
   std::chrono::microseconds publish_interval{4000};
   bool compute_normals = true;  ///< fill LiveFrame::normals on the worker
+  /// Nice increment for the worker, the factorizer and the solver's pool threads (see
+  /// thread_priority.h). The editor lowers them so its frames never wait for an iteration.
+  int solver_thread_nice = 0;
   /// Test hook: runs on the worker after every iteration (may throw or block).
   std::function<void(int iteration)> iteration_hook_for_testing;
   /// Test hook: runs on the factorizer's helper thread before each precompute (may throw or

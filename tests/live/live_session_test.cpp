@@ -4,6 +4,7 @@
 // only bounded generously for hang detection.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <latch>
@@ -14,6 +15,7 @@
 
 #include "geometry/errors.h"
 #include "live/live_session.h"
+#include "live/thread_priority.h"
 #include "live_test_support.h"
 
 using namespace arapedit;
@@ -452,4 +454,21 @@ TEST_CASE("live session: at rest the worker sleeps (no iterations, no frames)") 
   CHECK(b.iterations_per_second == 0.0);
   CHECK(b.phase == LivePhase::converged);
   CHECK(b.status.find("converged") != std::string::npos);
+}
+
+TEST_CASE("live session: solver_thread_nice lowers the worker's and the factorizer's priority only") {
+  const BarCase bar = make_bar_case(12, 2, 4.0);
+  const int ui_nice = this_thread_nice();
+  std::atomic<int> worker_nice{-100}, factorizer_nice{-100};
+  LiveSessionOptions options;
+  options.solver_thread_nice = 5;
+  options.iteration_hook_for_testing = [&](int) { worker_nice = this_thread_nice(); };
+  options.factorization_hook_for_testing = [&](std::uint64_t) { factorizer_nice = this_thread_nice(); };
+  LiveSession session(options);
+  session.post_structure(bar_structure(bar, bar_targets(bar, 30.0, 1.0)));
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  CHECK_FALSE(session.take_error());
+  CHECK(this_thread_nice() == ui_nice);  // the caller (the UI thread) keeps its priority
+  CHECK(worker_nice == std::min(ui_nice + 5, 19));
+  CHECK(factorizer_nice == std::min(ui_nice + 5, 19));
 }
