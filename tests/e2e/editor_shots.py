@@ -7,12 +7,17 @@ editor_e2e.py (same Editor helper; no test-only code path in the editor).
   paint:   the cactus posed by an X-axis drag, rigidity painted on the trunk (P), the distortion
            view (V) -> OUT/editor-paint.png, OUT/editor-distortion.png; checks the painted count,
            undo/redo of the stroke and a non-zero distortion.
+  ring:    the cactus posed by an X-axis drag, the r-ring radius painted on the trunk (N) with the
+           brush value 4 over the default r = 2 -> OUT/editor-ring.png; checks the painted count,
+           the switch to the r-ring energy, undo/redo of the stroke, a Shift stroke lowering r to
+           1, the panel's "Estimate r" (and its undo), and vertex_ring_radius in the autosaved
+           session.
   fps:     MESH (e.g. the armadillo) opened, one vertex made a movable handle, its X axis dragged
            back and forth for SECONDS; prints the editor's own frame rate and frame-time split
            (update / scene / imgui / swap, from --debug-status) sampled during the drag.
 
 Run under xvfb-run -s "-screen 0 1600x1000x24":
-  editor_shots.py --arapedit BIN --out DIR --only rotate|paint|fps [--mesh M] [--seconds S]
+  editor_shots.py --arapedit BIN --out DIR --only rotate|paint|ring|fps [--mesh M] [--seconds S]
 """
 import argparse
 import json
@@ -117,6 +122,89 @@ def shot_paint(exe, out):
         ed.close()
 
 
+def shot_ring(exe, out):
+    ed = start(exe, os.path.join(out, "ring"), "ring")
+    try:
+        ed.park_mouse()
+        s0 = ed.settled()
+        ed.click(s0["probe"]["pixel"])  # a vertex of the demo's "right arm tip" handle
+        s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
+        e2e.drag_x_axis(ed, s, s["groups"][s["active_group"]]["name"], pixels=120)
+        ed.settled()
+        ed.click((WINDOW[0] / 2, 120))
+        ed.wait("nothing active", lambda s: s["active_group"] == -1)
+        ed.key("n")
+        s = ed.wait("the ring tool and its colour view",
+                    lambda s: s["tool"] == "ring" and s["shown_field"] == "ring_radius")
+        rr = s["ring_radius"]
+        if rr["painted"] != 0 or rr["stored"] != 0 or s["energy"] == "r-ring":
+            raise e2e.Failure(f"the demo should start unpainted with another energy: {rr}, {s['energy']}")
+        energy_before = s["energy"]
+        default_r, value = rr["default"], rr["brush_value"]
+        history = s["history"]
+        # Paint the trunk: the same vertical stroke as the rigidity shot.
+        cx = WINDOW[0] / 2 - 40
+        ed.drag((cx, WINDOW[1] * 0.40), (cx, WINDOW[1] * 0.62), steps=24)
+        s = ed.wait("painted r", lambda s: s["ring_radius"]["painted"] > 20 and s["history"] == history + 1)
+        rr = s["ring_radius"]
+        painted = rr["painted"]
+        e2e.log(f"{painted} vertices painted, r {rr['min']}..{rr['max']} (default {default_r}, brush {value}); "
+                f"energy {energy_before} -> {s['energy']}; history {history} -> {s['history']}")
+        if rr["max"] != value or rr["min"] != default_r or rr["stored"] != s["vertices"]:
+            raise e2e.Failure(f"the stroke should paint r up to the brush value {value}: {rr}")
+        if s["energy"] != "r-ring":
+            raise e2e.Failure(f"painting r should select the r-ring energy, got {s['energy']}")
+        s = ed.settled()
+        ed.move((cx + 160, WINDOW[1] * 0.5))  # the brush circle and its "r 4" label beside the trunk
+        time.sleep(0.3)
+        window_png(ed, os.path.join(out, "editor-ring.png"))
+
+        ed.key("ctrl+z")
+        s = ed.wait("the stroke undone", lambda s: s["ring_radius"]["stored"] == 0 and s["energy"] == energy_before)
+        ed.key("ctrl+shift+z")
+        s = ed.wait("the stroke redone", lambda s: s["ring_radius"]["painted"] == painted and s["energy"] == "r-ring")
+        e2e.log(f"undo/redo: painted {painted} -> 0 -> {s['ring_radius']['painted']}")
+
+        # Shift lowers toward 1: a horizontal stroke across the trunk.
+        history = s["history"]
+        e2e.xdotool("keydown", "shift")
+        try:
+            ed.drag((cx - 60, WINDOW[1] * 0.5), (cx + 60, WINDOW[1] * 0.5), steps=24)
+        finally:
+            e2e.xdotool("keyup", "shift")
+        s = ed.wait("r lowered to 1", lambda s: s["ring_radius"]["min"] == 1 and s["history"] == history + 1)
+        e2e.log(f"Shift stroke: r {s['ring_radius']['min']}..{s['ring_radius']['max']}, "
+                f"{s['ring_radius']['painted']} vertices differ from {default_r}")
+        lowered = s["ring_radius"]
+
+        # The panel's estimate: every vertex sized from the mesh, one undo step.
+        history = s["history"]
+        ed.click_widget("ring.estimate")
+        s = ed.wait("the estimate", lambda s: s["history"] == history + 1)
+        est = s["ring_radius"]
+        e2e.log(f"Estimate r: r {est['min']}..{est['max']}, {est['painted']} vertices differ from {default_r}")
+        if not (1 <= est["min"] <= est["max"] <= est["brush_max"]) or est == lowered:
+            raise e2e.Failure(f"the estimate should change r within [1, max]: {est}")
+        ed.key("ctrl+z")
+        s = ed.wait("the estimate undone", lambda s: s["ring_radius"] == lowered)
+
+        # The session carries the painted r: the autosaved recovery file has it.
+        autosaves = s["autosaves"]
+        s = ed.wait("an autosave", lambda s: s["autosaves"] > autosaves, 30.0)
+        with open(s["recovery_file"]) as f:
+            solver = json.load(f)["solver"]
+        r = solver.get("vertex_ring_radius", [])
+        if solver.get("energy") != "r-ring" or len(r) != s["vertices"] or min(r) != 1 or \
+                sum(1 for x in r if x != solver["ring_radius"]) != lowered["painted"]:
+            raise e2e.Failure(f"autosaved solver settings do not hold the painted r: energy {solver.get('energy')}, "
+                              f"{len(r)} values")
+        e2e.log(f"autosaved session: energy r-ring, {len(r)} vertex_ring_radius values, r {min(r)}..{max(r)}")
+        ed.key("Escape")
+        ed.wait("the select tool", lambda s: s["tool"] == "select")
+    finally:
+        ed.close()
+
+
 def measure_fps(exe, out, mesh, seconds):
     ed = start(exe, os.path.join(out, "fps"), "fps", extra=(mesh,))
     try:
@@ -180,7 +268,7 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--arapedit", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--only", choices=["rotate", "paint", "fps"], required=True)
+    p.add_argument("--only", choices=["rotate", "paint", "ring", "fps"], required=True)
     p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
     p.add_argument("--seconds", type=float, default=8.0)
     p.add_argument("--window", default="1280x800", help="editor window size WxH (fps: pixel cost)")
@@ -194,6 +282,8 @@ def main():
             shot_rotate(a.arapedit, a.out)
         elif a.only == "paint":
             shot_paint(a.arapedit, a.out)
+        elif a.only == "ring":
+            shot_ring(a.arapedit, a.out)
         else:
             measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds)
     except e2e.Failure as e:

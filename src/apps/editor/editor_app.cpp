@@ -63,6 +63,15 @@ bool same_groups(const std::vector<HandleGroup>& a, const std::vector<HandleGrou
   return true;
 }
 
+// The solver threads yield to the UI and to the renderer (llvmpipe rasterises on the CPU):
+// at nice +5 they still get about a quarter of a contended core and every idle cycle.
+LiveSessionOptions live_session_options() {
+  LiveSessionOptions options;
+  options.solver_thread_nice = 5;
+  if (const char* nice = std::getenv("ARAPEDIT_SOLVER_NICE")) options.solver_thread_nice = std::atoi(nice);
+  return options;
+}
+
 }  // namespace
 
 bool EditorApp::modified() const {
@@ -74,7 +83,7 @@ bool EditorApp::modified() const {
 EditorApp::EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions options)
     : window_(window), gl_(gl), options_(std::move(options)) {
   scene_ = std::make_unique<SceneRenderer>(gl_);
-  live_ = std::make_unique<LiveSession>();
+  live_ = std::make_unique<LiveSession>(live_session_options());
   recent_.load(state_dir() / "recent.txt");
   last_frame_time_ = std::chrono::steady_clock::now();
   open_startup();

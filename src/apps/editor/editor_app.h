@@ -121,12 +121,18 @@ class EditorApp {
   void apply_rest_pose();
   void show_rest_positions();
 
-  // ---- colour view: distortion (worker thread) and painted rigidity ----
+  // ---- colour view: distortion (worker thread), painted rigidity and r-ring radius ----
   void update_color_view();
+  void start_paint_stroke(const Eigen::Vector2d& at);
   void paint_dabs(const Eigen::Vector2d& to, bool first);
   void finish_paint_stroke();
   void reset_rigidity();
+  void reset_ring_radius();
+  void estimate_ring_radius();
   [[nodiscard]] bool rigidity_shown() const;
+  [[nodiscard]] bool ring_radius_shown() const;
+  [[nodiscard]] bool painting_tool() const { return tool_ == Tool::paint || tool_ == Tool::ring; }
+  [[nodiscard]] ui::BrushFootprint& paint_footprint();
 
   // ---- viewport (editor_viewport.cpp) ----
   void handle_viewport_input();
@@ -161,6 +167,7 @@ class EditorApp {
   void draw_status_bar();
   void draw_groups_section();
   void draw_rigidity_section();
+  void draw_ring_radius_section();
   void draw_transform_section();
   void draw_solver_section();
   void draw_view_section();
@@ -212,7 +219,8 @@ class EditorApp {
   std::uint64_t pose_version_ = 0;  ///< bumped whenever positions_ changes
 
   // Colour view
-  enum class ColorView { none, distortion, stiffness };
+  enum class ColorView { none, distortion, stiffness, ring_radius };
+  static constexpr int kColorViews = 4;
   ColorView color_view_ = ColorView::none;
   ui::DistortionWorker distortion_;
   std::shared_ptr<const Mesh> distortion_mesh_;
@@ -224,11 +232,16 @@ class EditorApp {
   bool scalar_uploaded_ = false;       ///< the renderer holds the field for the mode below
   ColorView scalar_mode_ = ColorView::none;
   std::shared_ptr<const Mesh> scalar_mesh_;
-  bool stiffness_dirty_ = true;
+  bool stiffness_dirty_ = true;  ///< the painted field (rigidity or r) needs a re-upload
 
-  // Painted rigidity (the stroke works on its own copy: one re-factorization at its end)
+  // Painted rigidity and r-ring radius (a stroke works on its own copy: one re-factorization
+  // at its end)
   ui::StiffnessBrush stiffness_brush_;
   std::vector<double> paint_stiffness_;
+  ui::RingRadiusBrush ring_brush_;
+  std::vector<double> paint_ring_;   ///< the r stroke's real-valued working copy
+  bool stroke_paints_ring_ = false;  ///< the kind of the stroke in progress
+  float ring_estimate_fraction_ = 0.05f;  ///< "Estimate r": target = this × bounding-box diagonal
   Eigen::Vector2d last_dab_ = Eigen::Vector2d::Zero();
   int paint_changed_ = 0;
 
@@ -252,7 +265,7 @@ class EditorApp {
   bool show_left_ = true, show_right_ = true;
 
   // Interaction
-  enum class Tool { select, brush, paint };
+  enum class Tool { select, brush, paint, ring };
   enum class Drag { none, orbit, pan, gizmo, box, brush, paint, click };
   Tool tool_ = Tool::select;
   bool box_armed_ = false;

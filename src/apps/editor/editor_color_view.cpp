@@ -1,15 +1,17 @@
 // EditorApp: the colour view — the distortion map (computed on ui::DistortionWorker's thread,
-// throttled, so dragging stays fluid) and the painted-rigidity map and brush. A stroke paints
-// into its own copy of the stiffness; the session (and with it the solver's factorization)
-// changes once, when the stroke ends, as one undo step.
+// throttled, so dragging stays fluid), the painted-rigidity and r-ring-radius maps and their
+// brush. A stroke paints into its own copy of the field; the session (and with it the solver's
+// factorization) changes once, when the stroke ends, as one undo step.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <imgui.h>
 
 #include "apps/editor/editor_app.h"
 #include "live/live_session.h"
 #include "render/scalar_range.h"
+#include "solver/energies/ring_radius_estimate.h"
 
 namespace arapedit::editor {
 namespace {
@@ -28,9 +30,19 @@ bool same_cells(const SolverSettings& a, const SolverSettings& b) {
 
 bool EditorApp::rigidity_shown() const { return color_view_ == ColorView::stiffness || tool_ == Tool::paint; }
 
+bool EditorApp::ring_radius_shown() const {
+  return tool_ == Tool::ring || (color_view_ == ColorView::ring_radius && tool_ != Tool::paint);
+}
+
+ui::BrushFootprint& EditorApp::paint_footprint() {
+  return tool_ == Tool::ring ? static_cast<ui::BrushFootprint&>(ring_brush_) : stiffness_brush_;
+}
+
 void EditorApp::update_color_view() {
   if (!doc_.rest) return;
-  const ColorView mode = rigidity_shown() ? ColorView::stiffness : color_view_;
+  const ColorView mode = rigidity_shown()      ? ColorView::stiffness
+                         : ring_radius_shown() ? ColorView::ring_radius
+                                               : color_view_;
   if (scalar_mesh_ != renderer_mesh_) {
     scalar_uploaded_ = false;  // set_mesh cleared the renderer's field
     scalar_mesh_ = renderer_mesh_;
@@ -55,6 +67,21 @@ void EditorApp::update_color_view() {
       const auto& k = drag_ == Drag::paint ? paint_stiffness_ : doc_.session.solver.vertex_stiffness;
       scene_->set_scalar_field(ui::stiffness_display_values(k, doc_.rest->num_vertices(), stiffness_brush_), 0.0,
                                1.0);
+      scalar_uploaded_ = true;
+      stiffness_dirty_ = false;
+      return;
+    }
+    if (mode == ColorView::ring_radius) {
+      if (!stiffness_dirty_ && scalar_uploaded_) return;
+      // r from 1 to the brush's maximum (or the largest r present) on the sequential map.
+      const SolverSettings& s = doc_.session.solver;
+      const int n = doc_.rest->num_vertices();
+      const Eigen::VectorXd r =
+          drag_ == Drag::paint && stroke_paints_ring_
+              ? ui::ring_radius_display_values(ui::ring_radius_from_working(paint_ring_, -1), s.ring_radius, n)
+              : ui::ring_radius_display_values(s.vertex_ring_radius, s.ring_radius, n);
+      const double top = std::max<double>(ring_brush_.max_radius, r.size() > 0 ? r.maxCoeff() : 1.0);
+      scene_->set_scalar_field(r, 1.0, std::max(top, 2.0));
       scalar_uploaded_ = true;
       stiffness_dirty_ = false;
       return;
@@ -91,7 +118,26 @@ void EditorApp::update_color_view() {
   } catch (const std::exception& e) {
     report_error(std::string("Colour view: ") + e.what());
     color_view_ = ColorView::none;
-    if (tool_ == Tool::paint) tool_ = Tool::select;
+    if (painting_tool()) tool_ = Tool::select;
+  }
+}
+
+void EditorApp::start_paint_stroke(const Eigen::Vector2d& at) {
+  // The stroke paints a copy; the session changes once, on release (one re-factorization).
+  stroke_paints_ring_ = tool_ == Tool::ring;
+  paint_changed_ = 0;
+  try {
+    if (stroke_paints_ring_) {
+      const SolverSettings& s = doc_.session.solver;
+      paint_ring_ = ui::ring_radius_working(s.vertex_ring_radius, s.ring_radius, doc_.rest->num_vertices());
+    } else {
+      paint_stiffness_ = doc_.session.solver.vertex_stiffness;
+    }
+    drag_ = Drag::paint;
+    paint_dabs(at, true);
+  } catch (const std::exception& e) {
+    drag_ = Drag::none;
+    report_error(std::string("Paint: ") + e.what());
   }
 }
 
@@ -100,20 +146,37 @@ void EditorApp::paint_dabs(const Eigen::Vector2d& to, bool first) {
   if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
   const ui::ScreenView view = screen_view();
   const bool lower = ImGui::GetIO().KeyShift;
+  const ui::VertexVisibility* visibility = visible_only_ ? visibility_.get() : nullptr;
   const auto dab = [&](const Eigen::Vector2d& at) {
-    paint_changed_ += ui::apply_stiffness_dab(paint_stiffness_, positions_, view, at, stiffness_brush_, lower,
-                                              visible_only_ ? visibility_.get() : nullptr);
+    paint_changed_ += stroke_paints_ring_
+                          ? ui::apply_ring_radius_dab(paint_ring_, positions_, view, at, ring_brush_, lower, visibility)
+                          : ui::apply_stiffness_dab(paint_stiffness_, positions_, view, at, stiffness_brush_, lower,
+                                                    visibility);
     last_dab_ = at;
     stiffness_dirty_ = true;
   };
   if (first) return dab(to);
   // Dabs a fifth of the radius apart along the mouse path: an even stroke at any mouse speed,
   // and none while the mouse rests (no build-up in place).
-  const double spacing = std::max(1.0, 0.2 * stiffness_brush_.radius);
+  const double radius = stroke_paints_ring_ ? ring_brush_.radius : stiffness_brush_.radius;
+  const double spacing = std::max(1.0, 0.2 * radius);
   while ((to - last_dab_).norm() >= spacing) dab(last_dab_ + spacing * (to - last_dab_).normalized());
 }
 
 void EditorApp::finish_paint_stroke() {
+  if (stroke_paints_ring_) {
+    if (paint_changed_ > 0) {
+      SolverSettings& s = doc_.session.solver;
+      s.vertex_ring_radius = ui::ring_radius_from_working(paint_ring_, s.ring_radius);
+      // r only acts in the r-ring energy: painting it selects that energy in the same step.
+      const bool switched = s.energy != EnergyVariant::r_ring;
+      s.energy = EnergyVariant::r_ring;
+      commit(switched ? "Paint ring radius (energy r-ring)" : "Paint ring radius");
+    }
+    paint_ring_.clear();
+    stiffness_dirty_ = true;
+    return;
+  }
   if (paint_changed_ > 0) {
     // An all-ones field is "unpainted": store it empty, as the session does.
     doc_.session.solver.vertex_stiffness =
@@ -129,6 +192,38 @@ void EditorApp::reset_rigidity() {
   doc_.session.solver.vertex_stiffness.clear();
   stiffness_dirty_ = true;
   commit("Reset rigidity");
+}
+
+void EditorApp::reset_ring_radius() {
+  if (doc_.session.solver.vertex_ring_radius.empty()) return;
+  doc_.session.solver.vertex_ring_radius.clear();
+  stiffness_dirty_ = true;
+  commit("Reset ring radius");
+}
+
+void EditorApp::estimate_ring_radius() {
+  if (!doc_.rest) return;
+  try {
+    const RingRadiusEstimate e =
+        arapedit::estimate_ring_radius(*doc_.rest, ring_estimate_fraction_, ring_brush_.max_radius);
+    SolverSettings& s = doc_.session.solver;
+    std::vector<int> r = e.radius;
+    if (ui::ring_radius_painted_count(r, s.ring_radius) == 0) r.clear();  // all at the default: unpainted
+    if (r == s.vertex_ring_radius && s.energy == EnergyVariant::r_ring) return;
+    s.vertex_ring_radius = std::move(r);
+    s.energy = EnergyVariant::r_ring;
+    stiffness_dirty_ = true;
+    commit("Estimate ring radius");
+    char text[160];
+    std::snprintf(text, sizeof text, "Estimated r for a %.3g target (%.1f%% of the diagonal), r %d..%d",
+                  e.target_length, 100.0 * ring_estimate_fraction_,
+                  *std::min_element(e.radius.begin(), e.radius.end()),
+                  *std::max_element(e.radius.begin(), e.radius.end()));
+    notice_ = text;
+    notice_time_ = std::chrono::steady_clock::now();
+  } catch (const std::exception& e) {
+    report_error(std::string("Estimate r: ") + e.what());
+  }
 }
 
 void EditorApp::note_frame_phases(double update_ms, double scene_ms, double imgui_ms, double swap_ms) {

@@ -86,8 +86,10 @@ constexpr const char* kControls[][2] = {
     {"Click", "Select the vertex under the cursor (Shift add, Ctrl remove; empty space: none)"},
     {"C", "Brush tool: drag to paint (Shift add, Ctrl remove), [ ] radius"},
     {"B", "Box select: drag a rectangle (Shift add, Ctrl remove)"},
-    {"V", "Colour view: none / distortion / painted rigidity"},
+    {"V", "Colour view: none / distortion / painted rigidity / ring radius"},
     {"P", "Paint rigidity: drag = stiffer, Shift+drag = softer, [ ] radius (Rigidity panel: falloff, strength)"},
+    {"N", "Paint r-ring radius: drag = raise r toward the brush value, Shift+drag = toward 1, [ ] radius "
+          "(Ring radius panel: value, falloff, strength, Estimate r)"},
     {"A / Alt+A / Ctrl+I", "Select all / none / invert"},
     {"Ctrl+G / Ctrl+Shift+G", "Movable / anchor group from the selection"},
     {"Drag gizmo arrow / square / centre", "Move along an axis / in a plane / in the screen plane"},
@@ -395,6 +397,10 @@ void EditorApp::draw_left_panel() {
     draw_groups_section();
   }
   if (ImGui::CollapsingHeader("Rigidity")) draw_rigidity_section();
+  if (ImGui::CollapsingHeader("Ring radius (r-ring)", tool_ == Tool::ring ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+    draw_ring_radius_section();
+  }
+  note_widget("ring.header");
   if (gizmo_group() >= 0 && ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
     draw_transform_section();
   }
@@ -429,6 +435,80 @@ void EditorApp::draw_rigidity_section() {
   if (ImGui::Button("Reset##rigidity")) reset_rigidity();
   ImGui::EndDisabled();
   ImGui::TextDisabled("blue k = 0.1  -  grey 1  -  red 10");
+}
+
+void EditorApp::draw_ring_radius_section() {
+  SolverSettings& s = doc_.session.solver;
+  bool painting = tool_ == Tool::ring;
+  if (ImGui::Checkbox("Paint ring radius (N)", &painting)) {
+    tool_ = painting ? Tool::ring : Tool::select;
+    box_armed_ = false;
+  }
+  note_widget("ring.paint");
+  help_marker("r-ring energy (Chen et al. 2017): vertex i's rotation is fitted to its r-ring, so a larger r\n"
+              "is stiffer. Drag on the mesh: raise r toward the brush value. Shift+drag: lower toward 1.\n"
+              "The solver re-factorizes once when a stroke ends. Saved in the session; undoable.");
+  if (s.energy != EnergyVariant::r_ring) {
+    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1.0f), "r acts only with the r-ring energy (now %s);",
+                       to_string(s.energy).c_str());
+    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1.0f), "a stroke or Estimate r switches to it.");
+    if (ImGui::Button("Use the r-ring energy")) {
+      s.energy = EnergyVariant::r_ring;
+      commit("Energy r-ring");
+    }
+    note_widget("ring.use_energy");
+  }
+  int value = ring_brush_.value;
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderInt("Value r", &value, 1, ring_brush_.max_radius)) ring_brush_.value = value;
+  note_widget("ring.value");
+  int top = ring_brush_.max_radius;
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderInt("Max r", &top, 2, 16)) {
+    ring_brush_.max_radius = top;
+    ring_brush_.value = std::min(ring_brush_.value, top);
+    stiffness_dirty_ = true;  // the colour scale's top
+  }
+  help_marker("Top of the brush value, of the colour scale and of Estimate r. r-ring cells grow with r²:\n"
+              "large r on a dense mesh makes the factorization and every iteration slower.");
+  float radius = static_cast<float>(ring_brush_.radius);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Radius##ring", &radius, 3.0f, 300.0f, "%.0f px")) ring_brush_.radius = radius;
+  float falloff = static_cast<float>(ring_brush_.falloff);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Falloff##ring", &falloff, 0.0f, 1.0f, "%.2f")) ring_brush_.falloff = falloff;
+  float strength = static_cast<float>(ring_brush_.strength);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat("Strength##ring", &strength, 0.01f, 1.0f, "%.2f")) ring_brush_.strength = strength;
+  const int painted = ui::ring_radius_painted_count(s.vertex_ring_radius, s.ring_radius);
+  int lo = s.ring_radius, hi = s.ring_radius;
+  if (!s.vertex_ring_radius.empty()) {
+    lo = *std::min_element(s.vertex_ring_radius.begin(), s.vertex_ring_radius.end());
+    hi = *std::max_element(s.vertex_ring_radius.begin(), s.vertex_ring_radius.end());
+  }
+  ImGui::Text("%d vertices with r != %d; r %d..%d", painted, s.ring_radius, lo, hi);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(s.vertex_ring_radius.empty());
+  if (ImGui::Button("Reset##ring")) reset_ring_radius();
+  ImGui::EndDisabled();
+  note_widget("ring.reset");
+  int base = s.ring_radius;
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderInt("Default r", &base, 1, ring_brush_.max_radius) && base != s.ring_radius) {
+    s.ring_radius = base;
+    touch();
+  }
+  if (ImGui::IsItemDeactivatedAfterEdit()) commit("Default ring radius " + std::to_string(s.ring_radius));
+  help_marker("The r of vertices without a painted value (session solver.ring_radius).");
+  if (ImGui::Button("Estimate r")) estimate_ring_radius();
+  note_widget("ring.estimate");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  ImGui::SliderFloat("of diagonal", &ring_estimate_fraction_, 0.005f, 0.25f, "%.3f", ImGuiSliderFlags_Logarithmic);
+  help_marker("Sets every vertex's r so its r-ring reaches this fraction of the bounding-box diagonal\n"
+              "(ring by ring, with the local mean edge length), clamped to [1, Max r]: the same\n"
+              "rigidity scale at any mesh resolution. One undo step.");
+  ImGui::TextDisabled("colour: r = 1 (violet) .. %d (yellow)", ring_brush_.max_radius);
 }
 
 void EditorApp::draw_groups_section() {
@@ -691,13 +771,14 @@ void EditorApp::draw_view_section() {
   ImGui::Checkbox("Rest ghost", &show_ghost_);
   ImGui::SameLine();
   ImGui::Checkbox("Grid", &scene_style_.ground_grid);
-  static constexpr const char* kColorViews[] = {"None", "Distortion", "Rigidity"};
+  static constexpr const char* kColorViewNames[kColorViews] = {"None", "Distortion", "Rigidity", "Ring radius"};
   int view = static_cast<int>(color_view_);
   ImGui::SetNextItemWidth(150);
-  if (ImGui::Combo("Colour", &view, kColorViews, 3)) color_view_ = static_cast<ColorView>(view);
+  if (ImGui::Combo("Colour", &view, kColorViewNames, kColorViews)) color_view_ = static_cast<ColorView>(view);
   note_widget("view.color");
   help_marker("Distortion: per-vertex local ARAP energy over the cell's rest energy (0 = rigid),\n"
-              "computed off the UI thread a few times a second. Rigidity: the painted stiffness.");
+              "computed off the UI thread a few times a second. Rigidity: the painted stiffness.\n"
+              "Ring radius: the r-ring energy's per-vertex r.");
   if (color_view_ == ColorView::distortion && distortion_valid_) {
     ImGui::TextDisabled("colour 0 .. %.3g (98th pct), max %.3g", distortion_high_, distortion_max_);
   }
@@ -920,11 +1001,28 @@ void EditorApp::write_debug_status() {
     }
     int painted = 0;
     for (double x : doc_.session.solver.vertex_stiffness) painted += x != 1.0 ? 1 : 0;
-    j["color_view"] = color_view_ == ColorView::distortion ? "distortion"
+    j["color_view"] = color_view_ == ColorView::distortion  ? "distortion"
                       : color_view_ == ColorView::stiffness ? "stiffness"
-                                                            : "none";
-    j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::brush ? "brush" : "select";
+                      : color_view_ == ColorView::ring_radius ? "ring_radius"
+                                                              : "none";
+    j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::ring ? "ring" : tool_ == Tool::brush ? "brush" : "select";
     j["painted_vertices"] = painted;
+    {
+      const SolverSettings& s = doc_.session.solver;
+      const auto& r = s.vertex_ring_radius;
+      j["energy"] = to_string(s.energy);
+      j["ring_radius"] = {{"default", s.ring_radius},
+                          {"painted", ui::ring_radius_painted_count(r, s.ring_radius)},
+                          {"stored", r.size()},
+                          {"min", r.empty() ? s.ring_radius : *std::min_element(r.begin(), r.end())},
+                          {"max", r.empty() ? s.ring_radius : *std::max_element(r.begin(), r.end())},
+                          {"brush_value", ring_brush_.value},
+                          {"brush_max", ring_brush_.max_radius}};
+      j["shown_field"] = scalar_mode_ == ColorView::ring_radius ? "ring_radius"
+                         : scalar_mode_ == ColorView::stiffness ? "stiffness"
+                         : scalar_mode_ == ColorView::distortion ? "distortion"
+                                                                 : "none";
+    }
     j["distortion_max"] = distortion_valid_ ? distortion_max_ : -1.0;
     j["energy_plot_points"] = energy_history_.curve().size();
     const LiveStats stats = live_->stats();

@@ -193,7 +193,8 @@ void EditorApp::handle_shortcuts() {
     if (key_pressed(GLFW_KEY_B)) box_armed_ = true;
     if (key_pressed(GLFW_KEY_C)) tool_ = tool_ == Tool::brush ? Tool::select : Tool::brush;
     if (key_pressed(GLFW_KEY_P)) tool_ = tool_ == Tool::paint ? Tool::select : Tool::paint;
-    if (key_pressed(GLFW_KEY_V)) color_view_ = static_cast<ColorView>((static_cast<int>(color_view_) + 1) % 3);
+    if (key_pressed(GLFW_KEY_N)) tool_ = tool_ == Tool::ring ? Tool::select : Tool::ring;
+    if (key_pressed(GLFW_KEY_V)) color_view_ = static_cast<ColorView>((static_cast<int>(color_view_) + 1) % kColorViews);
     if (key_pressed(GLFW_KEY_ESCAPE)) {
       if (box_armed_) {
         box_armed_ = false;
@@ -227,7 +228,7 @@ void EditorApp::handle_shortcuts() {
       g.visible = !g.visible;
       commit((g.visible ? "Show " : "Hide ") + g.name);
     }
-    double& radius = tool_ == Tool::paint ? stiffness_brush_.radius : brush_radius_;
+    double& radius = painting_tool() ? paint_footprint().radius : brush_radius_;
     if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) radius = std::max(3.0, radius / 1.15);
     if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) radius = std::min(400.0, radius * 1.15);
   }
@@ -287,12 +288,8 @@ void EditorApp::handle_viewport_input() {
         drag_ = Drag::gizmo;
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;
-      } else if (tool_ == Tool::paint && hover_hit_) {
-        // The stroke paints a copy; the session changes once, on release (one re-factorization).
-        paint_stiffness_ = doc_.session.solver.vertex_stiffness;
-        paint_changed_ = 0;
-        drag_ = Drag::paint;
-        paint_dabs(m, true);
+      } else if (painting_tool() && hover_hit_) {
+        start_paint_stroke(m);  // rigidity (P) or r (N): the session changes once, on release
       } else if (tool_ == Tool::brush && hover_hit_) {
         stroke_start_ = doc_.selection;
         brush_op_ = io.KeyCtrl ? ui::SelectionOp::remove : ui::SelectionOp::add;
@@ -519,13 +516,20 @@ void EditorApp::draw_overlays() {
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_), color, 48, 1.5f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_) + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
   }
-  if (tool_ == Tool::paint && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan) {
+  if (painting_tool() && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan) {
     // Outer circle: the radius; inner: where the falloff starts. Blue while Shift lowers.
     const ImU32 color = io.KeyShift ? rgba(0.45f, 0.65f, 1.0f, 0.95f) : rgba(1.0f, 0.55f, 0.45f, 0.95f);
-    const auto r = static_cast<float>(stiffness_brush_.radius);
+    const ui::BrushFootprint& brush = paint_footprint();
+    const auto r = static_cast<float>(brush.radius);
     dl->AddCircle(iv(m), r, color, 48, 1.5f);
     dl->AddCircle(iv(m), r + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
-    const float inner = r * static_cast<float>(1.0 - stiffness_brush_.falloff);
+    if (tool_ == Tool::ring) {
+      // The r a plain stroke paints toward (1 with Shift), beside the cursor.
+      char label[16];
+      std::snprintf(label, sizeof label, "r %d", io.KeyShift ? 1 : ring_brush_.value);
+      dl->AddText(ImVec2(static_cast<float>(m.x()) + r + 6.0f, static_cast<float>(m.y()) - 8.0f), color, label);
+    }
+    const float inner = r * static_cast<float>(1.0 - brush.falloff);
     if (inner > 2.0f) dl->AddCircle(iv(m), inner, rgba(1, 1, 1, 0.45f), 40, 1.0f);
   }
   if (drag_ == Drag::box) {
@@ -577,9 +581,14 @@ void EditorApp::draw_overlays() {
     const float x = show_left_ ? 318.0f : 12.0f;
     dl->AddText(ImVec2(x + 1, 31), rgba(0, 0, 0, 0.6f), text);
     dl->AddText(ImVec2(x, 30), rgba(1, 1, 1, 0.95f), text);
+    char ring_mode[128];
+    std::snprintf(ring_mode, sizeof ring_mode,
+                  "Ring radius (N): drag raises r to %d, Shift+drag lowers to 1, [ ] radius, Esc done",
+                  ring_brush_.value);
     std::string mode = tool_ == Tool::brush ? "Brush select (C): drag to paint, Shift add, Ctrl remove, [ ] radius"
                        : tool_ == Tool::paint
                            ? "Paint rigidity (P): drag = stiffer, Shift+drag = softer, [ ] radius, Esc done"
+                       : tool_ == Tool::ring ? ring_mode
                        : box_armed_        ? "Box select: drag a rectangle (Shift add, Ctrl remove, Esc cancel)"
                                            : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
     if (modal_) mode = modal_text_;
