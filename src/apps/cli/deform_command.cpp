@@ -2,6 +2,7 @@
 // `arapedit deform --session S.json -o OUT`
 // (plus energy options; `--ring-radius-auto FRACTION` estimates a per-vertex r-ring radius)
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -83,14 +84,17 @@ void run_deform(const DeformArguments& args) {
     if (!args.given_energy) settings.energy = EnergyVariant::r_ring;
     if (settings.energy != EnergyVariant::r_ring)
       throw InvalidInputError("deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
+    const auto t0 = std::chrono::steady_clock::now();
     const RingRadiusEstimate e = estimate_ring_radius(mesh, args.ring_radius_auto, args.ring_radius_max);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     settings.vertex_ring_radius = e.radius;
     long long sum = 0;
     for (int r : e.radius) sum += r;
-    std::printf("ring radius estimate: target %.6g (%.4g of the diagonal), r %d..%d, mean %.2f\n", e.target_length,
+    std::printf("ring radius estimate: target %.6g (%.4g of the diagonal), r %d..%d, mean %.2f (%.3f s)\n",
+                e.target_length,
                 args.ring_radius_auto, *std::min_element(e.radius.begin(), e.radius.end()),
                 *std::max_element(e.radius.begin(), e.radius.end()),
-                static_cast<double>(sum) / static_cast<double>(e.radius.size()));
+                static_cast<double>(sum) / static_cast<double>(e.radius.size()), seconds);
   }
   if (args.given_weights || args.session.empty()) settings.weights = weight_policy_from_string(args.weights);
   if (args.given_iterations) options.max_iterations = args.iterations;
