@@ -16,7 +16,11 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 echo "== ASan+UBSan build and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=address,undefined \
   -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_GUI=OFF
-cmake --build build-asan -j"$jobs"
+# Only what the selected tests run (the CLI for the session import tests): the render tests,
+# the stress test and the asset tools would add minutes of sanitized compiling for nothing.
+cmake --build build-asan -j"$jobs" --target geometry_mesh_io_test geometry_bad_input_test \
+  geometry_procedural_shapes_test solver_tests solver_energies_tests session_tests session_alloc_test \
+  arapedit_live_core_tests arapedit_live_tests arapedit
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "geometry|solver|session|live" -LE "stress|peer"
