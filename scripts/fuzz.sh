@@ -8,7 +8,9 @@
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]
 # Environment: FUZZ_BUILD_DIR (default build-fuzz), FUZZ_JOBS (fuzzers run at once, default
-# nproc), FUZZ_TARGETS (space-separated subset, default all), FUZZ_KEEP=1 keeps the temp folder.
+# nproc), FUZZ_TARGETS (space-separated subset, default all), FUZZ_KEEP=1 keeps the temp folder,
+# FUZZ_TIMEOUT (seconds per input before libFuzzer calls it a hang, default 10: raise it for
+# a niced run on a busy machine, where a starved process otherwise trips it spuriously).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -64,7 +66,8 @@ max_len_of() {
   esac
 }
 
-# -timeout: any single input over 10 s is a hang (the readers are linear; inputs are <= 8 KiB).
+# -timeout: any single input over 10 s is a hang (the readers are linear; inputs are <= 8 KiB;
+# each spurious timeout seen on a starved niced run re-ran in under 0.5 s).
 # -malloc_limit_mb: one allocation of 256 MiB from <= 8 KiB of input is a reader trusting a
 # declared count. -rss_limit_mb bounds the whole process.
 run_one() {
@@ -73,7 +76,7 @@ run_one() {
   # shellcheck disable=SC2046
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
     "$build/tests/fuzz/$t" "$work/corpus/$t" "$work/seeds/$t" $(dict_of "$t") \
-    -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -timeout=10 -rss_limit_mb=2048 \
+    -max_total_time="$seconds" -max_len="$(max_len_of "$t")" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
     -malloc_limit_mb=256 -print_final_stats=1 -artifact_prefix="$work/artifacts/$t/" \
     >"$work/$t.log" 2>&1
 }
