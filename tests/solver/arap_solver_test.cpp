@@ -7,49 +7,12 @@
 #include "geometry/mesh_io.h"
 #include "solver/arap_solver.h"
 #include "solver/benchmark_scenario.h"
+#include "solver_test_helpers.h"
 #include "test_support.h"
 
 using namespace arapedit;
+using namespace arapedit::test;
 
-namespace {
-
-// Moves the given vertices by one rigid motion of the whole mesh.
-Constraints rigid_constraints(const Mesh& mesh, const std::vector<int>& indices, const Eigen::Matrix3d& R,
-                              const Eigen::Vector3d& t) {
-  Constraints c;
-  c.indices = indices;
-  c.targets.resize(static_cast<Eigen::Index>(indices.size()), 3);
-  for (std::size_t k = 0; k < indices.size(); ++k)
-    c.targets.row(static_cast<Eigen::Index>(k)) = (R * mesh.V.row(indices[k]).transpose() + t).transpose();
-  return c;
-}
-
-Constraints bend_bar(const Mesh& bar) {
-  // Left end fixed, right end lifted and rotated 60° about z.
-  std::vector<int> left, right;
-  for (int v = 0; v < bar.num_vertices(); ++v) {
-    if (bar.V(v, 0) < 1e-9) left.push_back(v);
-    if (bar.V(v, 0) > 10.0 - 1e-9) right.push_back(v);
-  }
-  Constraints c = rigid_constraints(bar, left, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 3.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Constraints r = rigid_constraints(bar, right, R, Eigen::Vector3d(-3.0, 3.0, 0.0));
-  c.indices.insert(c.indices.end(), r.indices.begin(), r.indices.end());
-  Eigen::MatrixX3d targets(c.targets.rows() + r.targets.rows(), 3);
-  targets << c.targets, r.targets;
-  c.targets = targets;
-  return c;
-}
-
-void check_monotone(const SolveResult& result) {
-  double previous = result.initial_energy;
-  for (const IterationReport& it : result.history) {
-    CHECK(it.energy <= previous * (1.0 + 1e-12) + 1e-300);
-    previous = it.energy;
-  }
-}
-
-}  // namespace
 
 TEST_CASE("a rigid motion of the constraints moves the whole mesh rigidly with zero energy") {
   const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});

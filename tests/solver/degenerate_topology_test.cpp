@@ -13,6 +13,7 @@
 #include "geometry/mesh_topology.h"
 #include "geometry/procedural_shapes.h"
 #include "solver/arap_solver.h"
+#include "solver_test_helpers.h"
 
 using namespace arapedit;
 
@@ -126,12 +127,10 @@ Constraints ends(const Mesh& mesh, double low, double high, double lift) {
 }
 
 void check_every_energy(const Mesh& mesh, const Constraints& c, const std::string& what) {
-  for (const EnergyVariant energy : {EnergyVariant::spokes, EnergyVariant::spokes_rims, EnergyVariant::sr_arap,
-                                     EnergyVariant::r_ring, EnergyVariant::material}) {
+  for (const EnergyVariant energy : test::all_variants()) {
     CAPTURE(what);
     CAPTURE(to_string(energy));
-    SolverSettings settings;
-    settings.energy = energy;
+    const SolverSettings settings = test::settings_for(energy);
     SolveOptions options;
     options.max_iterations = 60;
     PrecomputeReport report;
@@ -141,12 +140,8 @@ void check_every_energy(const Mesh& mesh, const Constraints& c, const std::strin
     CHECK((result.status == SolveStatus::converged || result.status == SolveStatus::iteration_cap));
     for (std::size_t k = 0; k < c.indices.size(); ++k)
       CHECK(result.positions.row(c.indices[k]) == c.targets.row(static_cast<Eigen::Index>(k)));
-    double previous = result.initial_energy;
-    for (const IterationReport& it : result.history) {
-      CHECK(std::isfinite(it.energy));
-      CHECK(it.energy <= previous * (1.0 + 1e-9) + 1e-300);
-      previous = it.energy;
-    }
+    CHECK(std::isfinite(result.energy));
+    test::check_monotone(result, 1e-9);
     CHECK(result.energy < result.initial_energy);  // the pose did relax
   }
 }
@@ -197,12 +192,9 @@ TEST_CASE("a triangle soup: every triangle its own component") {
       c.indices.push_back(soup.F(f, k));
       c.targets.row(2 * f + k) = soup.V.row(soup.F(f, k)) + Eigen::RowVector3d(0.0, 0.0, 0.5);
     }
-  for (const EnergyVariant energy : {EnergyVariant::spokes, EnergyVariant::spokes_rims, EnergyVariant::sr_arap,
-                                     EnergyVariant::r_ring, EnergyVariant::material}) {
+  for (const EnergyVariant energy : test::all_variants()) {
     CAPTURE(to_string(energy));
-    SolverSettings settings;
-    settings.energy = energy;
-    const SolveResult result = deform(soup, c, settings);
+    const SolveResult result = deform(soup, c, test::settings_for(energy));
     REQUIRE(result.positions.allFinite());
     // Each triangle moves rigidly (its free corner may turn about the constrained edge: every
     // such pose has zero energy), so the free corner keeps its distances to the other two.

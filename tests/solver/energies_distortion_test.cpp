@@ -3,7 +3,7 @@
 // where the pose hurts.
 #include <doctest/doctest.h>
 
-#include "energies_test_helpers.h"
+#include "solver_test_helpers.h"
 #include "geometry/errors.h"
 #include "test_support.h"
 

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "energies_test_helpers.h"
+#include "solver_test_helpers.h"
 #include "geometry/errors.h"
 #include "solver/benchmark_scenario.h"
 #include "solver/energies/material_local_step.h"

@@ -3,7 +3,7 @@
 // larger r spreads the bar's bend (lower peak curvature): a stiffer material.
 #include <doctest/doctest.h>
 
-#include "energies_test_helpers.h"
+#include "solver_test_helpers.h"
 #include "geometry/errors.h"
 #include "solver/benchmark_scenario.h"
 #include "solver/cotan_weights.h"

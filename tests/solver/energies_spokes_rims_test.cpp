@@ -3,7 +3,7 @@
 // value under a uniform scaling is the closed form 6 (s−1)² · area.
 #include <doctest/doctest.h>
 
-#include "energies_test_helpers.h"
+#include "solver_test_helpers.h"
 #include "geometry/errors.h"
 #include "solver/benchmark_scenario.h"
 #include "solver/cotan_weights.h"

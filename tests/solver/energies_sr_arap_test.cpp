@@ -3,7 +3,7 @@
 // point handle the smoothed rotations bend the surface less sharply than plain ARAP.
 #include <doctest/doctest.h>
 
-#include "energies_test_helpers.h"
+#include "solver_test_helpers.h"
 #include "geometry/errors.h"
 #include "solver/benchmark_scenario.h"
 #include "solver/cotan_weights.h"

@@ -1,5 +1,6 @@
 #pragma once
-// Scenes and measurements shared by the energy-variant tests (energies_*_test.cpp).
+// Scenes and measurements shared by the solver tests (arap_solver_test, the energy variants,
+// the degenerate inputs).
 #include <doctest/doctest.h>
 
 #include <algorithm>
