@@ -17,6 +17,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "live/live_session.h"
+#include "solver/energies/ring_radius_estimate.h"
 #include "ui/camera_controller.h"
 
 namespace arapedit::editor {
@@ -400,7 +401,6 @@ void EditorApp::draw_left_panel() {
   if (ImGui::CollapsingHeader("Ring radius (r-ring)", tool_ == Tool::ring ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
     draw_ring_radius_section();
   }
-  note_widget("ring.header");
   if (gizmo_group() >= 0 && ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
     draw_transform_section();
   }
@@ -449,9 +449,10 @@ void EditorApp::draw_ring_radius_section() {
               "is stiffer. Drag on the mesh: raise r toward the brush value. Shift+drag: lower toward 1.\n"
               "The solver re-factorizes once when a stroke ends. Saved in the session; undoable.");
   if (s.energy != EnergyVariant::r_ring) {
-    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1.0f), "r acts only with the r-ring energy (now %s);",
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.35f, 1.0f));
+    ImGui::TextWrapped("r acts only in the r-ring energy (now %s): a stroke or Estimate r switches to it.",
                        to_string(s.energy).c_str());
-    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1.0f), "a stroke or Estimate r switches to it.");
+    ImGui::PopStyleColor();
     if (ImGui::Button("Use the r-ring energy")) {
       s.energy = EnergyVariant::r_ring;
       commit("Energy r-ring");
@@ -492,13 +493,17 @@ void EditorApp::draw_ring_radius_section() {
   if (ImGui::Button("Reset##ring")) reset_ring_radius();
   ImGui::EndDisabled();
   note_widget("ring.reset");
+  // Steps, not a slider: every change of r is a new factorization, so none while dragging.
   int base = s.ring_radius;
   ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderInt("Default r", &base, 1, ring_brush_.max_radius) && base != s.ring_radius) {
-    s.ring_radius = base;
-    touch();
+  if (ImGui::InputInt("Default r", &base, 1, 1, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    base = std::clamp(base, 1, kMaxEstimatedRingRadius);
+    if (base != s.ring_radius) {
+      s.ring_radius = base;
+      commit("Default ring radius " + std::to_string(base));
+    }
   }
-  if (ImGui::IsItemDeactivatedAfterEdit()) commit("Default ring radius " + std::to_string(s.ring_radius));
+  note_widget("ring.default");
   help_marker("The r of vertices without a painted value (session solver.ring_radius).");
   if (ImGui::Button("Estimate r")) estimate_ring_radius();
   note_widget("ring.estimate");
