@@ -1,5 +1,6 @@
 // The r-ring radius estimate: one r on a uniform bar, twice the r on its subdivision, a larger
-// r where a mesh is finer, the clamp to [1, max_radius], and argument checks naming the argument.
+// r where a mesh is finer, the clamp to [1, max_radius], argument checks naming the argument,
+// and what it is for: the bar and its subdivision bend alike with estimated r (not with one r).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -10,9 +11,11 @@
 
 #include "geometry/errors.h"
 #include "geometry/procedural_shapes.h"
+#include "solver/arap_solver.h"
 #include "solver/cotan_weights.h"
 #include "solver/energies/r_ring_cells.h"
 #include "solver/energies/ring_radius_estimate.h"
+#include "solver_test_helpers.h"
 
 using namespace arapedit;
 
@@ -35,6 +38,27 @@ double mean_r_where(const Mesh& m, const std::vector<int>& r, double lo, double 
     }
   REQUIRE(count > 0);
   return sum / count;
+}
+
+/// Peak centreline curvature of the bent bar (bend_bar) under the r-ring energy.
+double bent_bar_peak_curvature(const Mesh& bar, int ring_radius, const std::vector<int>& vertex_r) {
+  SolverSettings s;
+  s.energy = EnergyVariant::r_ring;
+  s.ring_radius = ring_radius;
+  s.vertex_ring_radius = vertex_r;
+  SolveOptions options;
+  options.max_iterations = 3000;
+  options.relative_tolerance = 1e-9;
+  options.anderson_history = 5;
+  ArapSolver solver(bar, s);
+  const Constraints c = test::bend_bar(bar);
+  solver.set_constrained_vertices(c.indices);
+  const SolveResult result = solver.solve(c.targets, nullptr, options);
+  REQUIRE(result.status == SolveStatus::converged);
+  const auto line = test::bar_centerline(bar, result.positions);
+  double peak = 0.0;
+  for (std::size_t k = 1; k + 1 < line.size(); ++k) peak = std::max(peak, test::centerline_curvature(line, k));
+  return peak;
 }
 
 std::string message_of(const Mesh& m, double fraction, int max_radius) {
@@ -119,4 +143,21 @@ TEST_CASE("bad arguments throw InvalidInputError naming the argument") {
   Mesh point = bar;
   point.V.setZero();
   CHECK(message_of(point, 0.1, 8).find("zero-size") != std::string::npos);
+}
+
+TEST_CASE("with estimated r the bar and its subdivision bend alike; with one r the finer bar is softer") {
+  const Mesh bar = make_bar({});
+  const Mesh fine = subdivide_midpoint(bar);
+  const double fraction = 2.0 * kBarEdge / kBarDiagonal;  // r = 2 on the bar, 4 on its subdivision
+  const std::vector<int> fine_r = estimate_ring_radius(fine, fraction, 16).radius;
+  REQUIRE(distinct(fine_r) == std::set<int>{4});
+  const double coarse = bent_bar_peak_curvature(bar, 2, {});
+  const double fine_same_r = bent_bar_peak_curvature(fine, 2, {});
+  const double fine_estimated = bent_bar_peak_curvature(fine, 2, fine_r);
+  MESSAGE("peak centreline curvature: bar r = 2 " << coarse << "; subdivided bar r = 2 " << fine_same_r
+          << ", estimated r = 4 " << fine_estimated);
+  // Measured 0.598 / 1.204 / 0.578: one r doubles the peak on the finer mesh (its cells are
+  // half the size), the estimate keeps it within a few percent.
+  CHECK(fine_same_r > 1.5 * coarse);
+  CHECK(fine_estimated == doctest::Approx(coarse).epsilon(0.1));
 }
