@@ -6,6 +6,8 @@ add_library(arapedit_editor_app STATIC
   editor_panels.cpp
   editor_viewport.cpp
   editor_color_view.cpp
+  editor_loading.cpp
+  background_open.cpp
   scene_renderer.cpp
 )
 target_include_directories(arapedit_editor_app PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -27,8 +27,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool is_session_path(const std::filesystem::path& p) { return lower(p.extension().string()) == ".json"; }
-
 /// "arm.session.json" → "arm"; "pose.json" → "pose".
 std::string session_stem(const std::filesystem::path& p) {
   std::string name = p.filename().string();
@@ -110,39 +108,18 @@ void EditorApp::report_error(const std::string& message) {
 
 void EditorApp::open_startup() {
   if (options_.file) {
+    startup_open_ = true;  // if it fails, poll_open opens the demo
     open_now(*options_.file);
-    if (doc_.rest) return;
+    return;
   }
   open_demo();
 }
 
 void EditorApp::open_demo() {
-  try {
-    const std::filesystem::path asset = options_.assets_dir / "cactus.session.json";
-    ui::EditorDocument doc;
-    std::optional<SessionCamera> camera;
-    std::error_code ec;
-    if (!options_.assets_dir.empty() && std::filesystem::exists(asset, ec)) {
-      LoadedSession loaded = open_session_with_mesh(asset);
-      auto mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
-      doc = ui::make_document(mesh, loaded.session.mesh_path);
-      doc.session = loaded.session;
-      camera = loaded.session.camera;
-    } else {
-      auto mesh = std::make_shared<const Mesh>(make_cactus(1));
-      doc = ui::make_document(mesh, "cactus.mesh.obj");
-    }
-    // The demo is a template: saving asks for a new place and writes the mesh next to it.
-    document_path_.reset();
-    mesh_on_disk_.reset();
-    mesh_file_.clear();
-    is_demo_ = true;
-    install_document(std::move(doc), "Open demo cactus");
-    if (camera) ui::apply_session_camera(*camera, camera_);
-    after_open(std::nullopt);
-  } catch (const std::exception& e) {
-    report_error(std::string("Could not create the demo cactus: ") + e.what());
-  }
+  OpenRequest request;
+  request.demo = true;
+  if (!options_.assets_dir.empty()) request.path = options_.assets_dir / "cactus.session.json";
+  start_open(std::move(request));
 }
 
 void EditorApp::open_path(const std::filesystem::path& path) {
@@ -155,50 +132,116 @@ void EditorApp::open_path(const std::filesystem::path& path) {
 }
 
 void EditorApp::open_now(const std::filesystem::path& path) {
-  try {
-    ui::EditorDocument doc;
-    std::optional<SessionCamera> camera;
-    std::vector<std::string> warnings;
-    std::shared_ptr<const Mesh> mesh;
-    std::filesystem::path mesh_file;
-    std::optional<std::filesystem::path> session_file;
-    if (is_session_path(path)) {
-      LoadedSession loaded = open_session_with_mesh(path);
-      warnings = loaded.warnings;
-      mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
-      doc = ui::make_document(mesh, loaded.session.mesh_path);
-      doc.session = loaded.session;
-      camera = loaded.session.camera;
-      mesh_file = loaded.session.mesh_path;
-      session_file = std::filesystem::absolute(path);
-    } else {
-      MeshReadReport report;
-      Mesh m = read_mesh(path, &report);
-      warnings = report.warnings;
-      for (int i = 0; i < options_.subdivide; ++i) m = subdivide_midpoint(m);
-      mesh = std::make_shared<const Mesh>(std::move(m));
-      doc = ui::make_document(mesh, std::filesystem::absolute(path));
-      mesh_file = std::filesystem::absolute(path);
-    }
-    if (modified() && autosaver_) autosaver_->clear(change_count_);
-    document_path_ = session_file;
-    mesh_on_disk_ = options_.subdivide > 0 && !session_file ? nullptr : mesh;
-    mesh_file_ = mesh_on_disk_ ? mesh_file : std::filesystem::path();
-    is_demo_ = false;
-    load_warnings_ = warnings;
-    install_document(std::move(doc), "Open " + path.filename().string());
-    if (camera) ui::apply_session_camera(*camera, camera_);
-    recent_.add(path);
-    try {
-      recent_.save(state_dir() / "recent.txt");
-    } catch (const std::exception&) {
-      // The recent list is a convenience; a read-only state folder must not block opening.
-    }
-    after_open(session_file ? session_file : std::optional<std::filesystem::path>(mesh_file));
-    browser_.navigate(std::filesystem::absolute(path).parent_path());
-  } catch (const std::exception& e) {
-    report_error("Could not open " + path.string() + ":\n" + e.what());
+  OpenRequest request;
+  request.path = path;
+  request.subdivide = options_.subdivide;
+  start_open(std::move(request));
+}
+
+void EditorApp::start_open(OpenRequest request) {
+  // A newer open supersedes a running one (e.g. a file dropped while another loads).
+  if (opener_.busy()) startup_open_ = false;
+  pending_install_.reset();
+  open_started_ = std::chrono::steady_clock::now();
+  opener_.start(std::move(request));
+}
+
+void EditorApp::cancel_open() {
+  opener_.cancel();
+  pending_install_.reset();
+  if (!doc_.rest) {
+    startup_open_ = false;
+    open_demo();  // nothing to go back to: the editor's empty state is the demo
   }
+}
+
+void EditorApp::poll_open() {
+  if (pending_install_) {
+    // The last frame showed "uploading": the GL work happens in this one.
+    OpenOutcome outcome = std::move(*pending_install_);
+    pending_install_.reset();
+    finish_open(std::move(outcome));
+    return;
+  }
+  std::optional<OpenOutcome> outcome = opener_.take();
+  if (!outcome) return;
+  if (!outcome->error.empty()) {
+    if (outcome->request.demo) {
+      report_error("Could not create the demo cactus: " + outcome->error);
+    } else {
+      report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error);
+    }
+    if (startup_open_ && !doc_.rest && !outcome->request.demo) open_demo();
+    startup_open_ = false;
+    return;
+  }
+  pending_install_ = std::move(outcome);
+}
+
+void EditorApp::finish_open(OpenOutcome outcome) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  startup_open_ = false;
+  OpenedFile& file = *outcome.file;
+  const OpenRequest& request = outcome.request;
+  OpenRecord record;
+  record.name = request.demo ? std::string("cactus demo") : request.path.filename().string();
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(request.path, ec);
+  record.bytes = ec ? 0 : bytes;
+  record.vertices = file.doc.rest->num_vertices();
+  record.timings = file.timings;
+  record.read_total = outcome.seconds;
+  try {
+    if (request.demo) {
+      // The demo is a template: saving asks for a new place and writes the mesh next to it.
+      document_path_.reset();
+      mesh_on_disk_.reset();
+      mesh_file_.clear();
+      is_demo_ = true;
+      load_warnings_.clear();
+    } else {
+      if (modified() && autosaver_) autosaver_->clear(change_count_);
+      document_path_ = file.session_file;
+      mesh_on_disk_ = request.subdivide > 0 && !file.session_file ? nullptr : file.doc.rest;
+      mesh_file_ = mesh_on_disk_ ? file.mesh_file : std::filesystem::path();
+      is_demo_ = false;
+      load_warnings_ = file.warnings;
+    }
+    install_document(std::move(file.doc),
+                     request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
+    record.upload = install_upload_seconds_;
+    // The picking structure was built on the loader's thread over the rest positions shown now.
+    bvh_ = std::move(file.bvh);
+    bvh_mesh_ = doc_.rest;
+    bvh_stale_ = false;
+    visibility_.reset();
+    ++bvh_version_;
+    if (file.camera) ui::apply_session_camera(*file.camera, camera_);
+    if (!request.demo) {
+      recent_.add(request.path);
+      try {
+        recent_.save(state_dir() / "recent.txt");
+      } catch (const std::exception&) {
+        // The recent list is a convenience; a read-only state folder must not block opening.
+      }
+      after_open(file.session_file ? file.session_file : std::optional<std::filesystem::path>(file.mesh_file));
+      browser_.navigate(std::filesystem::absolute(request.path).parent_path());
+    } else {
+      after_open(std::nullopt);
+    }
+  } catch (const std::exception& e) {
+    report_error((request.demo ? std::string("Could not create the demo cactus: ")
+                               : "Could not open " + request.path.string() + ":\n") +
+                 e.what());
+  }
+  record.install = std::chrono::duration<double>(Clock::now() - start).count();
+  record.waiting_first_frame = scene_->has_mesh();
+  last_open_ = record;
+  std::fprintf(stderr, "arapedit: opened %s: %d vertices, read %.2f s (parse %.2f, subdivide %.2f, fingerprint %.2f, "
+               "picking %.2f), install %.2f s (upload %.2f)\n",
+               record.name.c_str(), record.vertices, record.read_total, record.timings.read, record.timings.subdivide,
+               record.timings.fingerprint, record.timings.picking, record.install, record.upload);
 }
 
 void EditorApp::install_document(ui::EditorDocument doc, const std::string& label) {
@@ -212,7 +255,9 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   saved_rest_ = doc_.rest;
   positions_ = doc_.rest->V;
   ++pose_version_;
+  const auto upload_start = std::chrono::steady_clock::now();
   scene_->set_mesh(*doc_.rest);
+  install_upload_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - upload_start).count();
   renderer_mesh_ = doc_.rest;
   bvh_stale_ = true;
   visibility_.reset();
@@ -270,6 +315,7 @@ void EditorApp::save(bool save_as) {
 }
 
 void EditorApp::save_to(const std::filesystem::path& path_in) {
+  if (!doc_.rest) return;  // nothing opened yet (the first file is still loading)
   try {
     const std::filesystem::path path = std::filesystem::absolute(path_in);
     Session session = doc_.session;
@@ -319,6 +365,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
 }
 
 void EditorApp::export_mesh(const std::filesystem::path& path) {
+  if (!doc_.rest) return;
   try {
     Mesh out = *doc_.rest;
     out.V = positions_;
@@ -569,7 +616,7 @@ bool EditorApp::animating() const {
   const auto stats = live_->stats();
   const bool solving = stats.phase == LivePhase::solving || stats.phase == LivePhase::factorizing;
   return solving || drag_ != Drag::none || modal_.has_value() || screenshot_request_.has_value() ||
-         synced_version_ != doc_version_;
+         synced_version_ != doc_version_ || pending_install_.has_value();
 }
 
 void EditorApp::request_quit() {
@@ -600,18 +647,26 @@ void EditorApp::update() {
   window_h_ = std::max(window_h_, 1);
   scene_style_.pixel_ratio = static_cast<float>(framebuffer_w_) / static_cast<float>(window_w_);
 
+  poll_open();
   take_solver_frames();
 
   draw_menu_bar();
   if (show_left_) draw_left_panel();
   if (show_right_) draw_right_panel();
   draw_status_bar();
-  draw_file_dialog();
-  draw_modals();
-
-  handle_shortcuts();
-  handle_viewport_input();
+  if (loading()) {
+    // The document behind the modal is about to be replaced: no edits, no dialogs meanwhile
+    // (Esc cancels the open; closing the window still works).
+    draw_loading_modal();
+    if (ImGui::IsKeyPressed(GLFW_KEY_Q, false) && ImGui::GetIO().KeyCtrl) request_quit();
+  } else {
+    draw_file_dialog();
+    draw_modals();
+    handle_shortcuts();
+    handle_viewport_input();
+  }
   draw_overlays();
+  draw_factorizing_strip();
   if (markers_dirty_) refresh_markers();
 
   sync_solver();

@@ -10,7 +10,8 @@
 //             autosave, write the debug status.
 //   render()  draw the scene with the shared renderer (ImGui is drawn on top by the caller).
 // Errors from file IO, the session layer or the solver never escape: they become an ImGui
-// modal with the message.
+// modal with the message. Files are read on a BackgroundOpen thread: the window keeps drawing
+// an "Opening NAME…" modal (Esc cancels) and the result is installed on the UI thread.
 // Thread-safety: UI thread only.
 #include <array>
 #include <chrono>
@@ -24,7 +25,9 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
+#include "apps/editor/background_open.h"
 #include "apps/editor/scene_renderer.h"
 #include "geometry/mesh.h"
 #include "live/live_frame.h"
@@ -82,6 +85,8 @@ class EditorApp {
   /// True while something changes without input (solver running, autosave pending, modal
   /// transform): the loop then polls instead of waiting for events.
   [[nodiscard]] bool animating() const;
+  /// A file is being read (or its result waits for the GPU upload of the next frame).
+  [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs
   /// from the file's. Selection and camera changes are undoable but not "unsaved work".
   [[nodiscard]] bool modified() const;
@@ -90,8 +95,12 @@ class EditorApp {
   // ---- documents (editor_app.cpp) ----
   void open_startup();
   void open_path(const std::filesystem::path& path);  // asks about unsaved changes first
-  void open_now(const std::filesystem::path& path);
+  void open_now(const std::filesystem::path& path);  // starts the background read
   void open_demo();
+  void start_open(OpenRequest request);
+  void poll_open();  // each frame: takes a finished read, installs it one frame later
+  void finish_open(OpenOutcome outcome);
+  void cancel_open();
   void install_document(ui::EditorDocument doc, const std::string& label);
   void after_open(const std::optional<std::filesystem::path>& recovery_reference);
   void save(bool save_as);
@@ -160,6 +169,11 @@ class EditorApp {
 
  private:
 
+  // ---- opening progress (editor_loading.cpp) ----
+  void draw_loading_modal();
+  void draw_factorizing_strip();
+  void add_open_status(nlohmann::json& j) const;
+
   // ---- panels (editor_panels.cpp) ----
   void draw_menu_bar();
   void draw_left_panel();
@@ -201,6 +215,26 @@ class EditorApp {
   std::optional<ui::Autosaver> autosaver_;
   std::optional<ui::RecoveryCandidate> recovery_offer_;
   std::vector<std::string> load_warnings_;
+
+  // Opening (background read, then install on the UI thread)
+  BackgroundOpen opener_;
+  std::optional<OpenOutcome> pending_install_;  ///< read; installed next frame (after "uploading")
+  bool startup_open_ = false;  ///< the command line's file: the demo opens if it fails
+  struct OpenRecord {           ///< the last open, for the debug status and the README numbers
+    std::string name;
+    std::uintmax_t bytes = 0;
+    int vertices = 0;
+    OpenTimings timings;
+    double read_total = 0.0;   ///< start → result handed to the UI thread
+    double install = 0.0;      ///< UI thread: document, history, GPU upload, camera
+    double upload = 0.0;       ///< of which SceneRenderer::set_mesh
+    double first_frame = 0.0;  ///< start → the first frame showing the mesh swapped
+    double first_frame_scene_ms = 0.0;  ///< that frame's scene draw
+    bool waiting_first_frame = false;
+  };
+  OpenRecord last_open_;
+  double install_upload_seconds_ = 0.0;  ///< the last install_document's set_mesh
+  std::chrono::steady_clock::time_point open_started_{};
 
   // Solver
   std::unique_ptr<LiveSession> live_;

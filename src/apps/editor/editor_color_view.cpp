@@ -229,6 +229,12 @@ void EditorApp::estimate_ring_radius() {
 void EditorApp::note_frame_phases(double update_ms, double scene_ms, double imgui_ms, double swap_ms) {
   phase_ms_[phase_index_++ % phase_ms_.size()] = {static_cast<float>(update_ms), static_cast<float>(scene_ms),
                                                   static_cast<float>(imgui_ms), static_cast<float>(swap_ms)};
+  if (last_open_.waiting_first_frame) {
+    // The frame that installed an opened file has just been swapped: the user sees the mesh.
+    last_open_.waiting_first_frame = false;
+    last_open_.first_frame = std::chrono::duration<double>(std::chrono::steady_clock::now() - open_started_).count();
+    last_open_.first_frame_scene_ms = scene_ms;
+  }
 }
 
 }  // namespace arapedit::editor

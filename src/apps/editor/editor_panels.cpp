@@ -987,6 +987,7 @@ void EditorApp::write_debug_status() {
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
     j["history"] = history_ ? history_->size() : 0;
+    add_open_status(j);
     {
       // Frame time split (ms): mean and worst over the last 120 frames drawn.
       std::array<double, 4> mean{};
@@ -1060,7 +1061,9 @@ void EditorApp::write_debug_status() {
         }
         candidates.emplace_back(-positions_(v, 0), v);
       }
-      std::sort(candidates.begin(), candidates.end());
+      // Only the first 2,000 are ever tried: a partial sort, not O(V log V) on a 2.7M-vertex mesh.
+      const auto tried = std::min<std::size_t>(candidates.size(), 2000);
+      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(tried), candidates.end());
       int best = -1;
       for (std::size_t i = 0; i < candidates.size() && i < 2000 && best < 0; ++i) {
         const int v = candidates[i].second;

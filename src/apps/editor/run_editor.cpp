@@ -204,7 +204,9 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         // Poll while anything moves; otherwise sleep until input (0% CPU at rest), waking a
         // few times a second for the autosave timer and the status line.
         if (quiet_frames > 4 && !app->animating()) {
-          glfwWaitEventsTimeout(0.25);
+          // While a file loads, ~10 frames a second keep its elapsed time and bar moving and
+          // leave the reader (and llvmpipe) the CPU a free-running loop would take.
+          glfwWaitEventsTimeout(app->loading() ? 0.1 : 0.25);
         } else {
           glfwPollEvents();
         }
@@ -249,6 +251,9 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         if (spent < min_frame) std::this_thread::sleep_for(min_frame - spent);
       }
       glfwSetWindowUserPointer(window, nullptr);
+      // Quitting while a file loads: the reader cannot be interrupted mid-file and the app's
+      // destructor waits for it, so the window goes first and the wait is not a frozen window.
+      glfwHideWindow(window);
     }  // the app (and its GL objects) goes before the ImGui backends and the context
 
     ImGui_ImplOpenGL3_Shutdown();
