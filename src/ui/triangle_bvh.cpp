@@ -85,11 +85,18 @@ void TriangleBvh::build() {
   const int nf = static_cast<int>(F_.rows());
   order_.resize(static_cast<std::size_t>(nf));
   if (nf == 0) return;
-  std::vector<Eigen::Vector3d> centroid(static_cast<std::size_t>(nf));
+  // Each triangle's centroid travels with its index, so the median splits below move
+  // contiguous 16-byte items instead of chasing order_ → centroid for every comparison (on
+  // 5.5M triangles that indirection made the build 9 s long).
+  struct Item {
+    float c[3];
+    std::int32_t face;
+  };
+  std::vector<Item> items(static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
-    order_[static_cast<std::size_t>(f)] = f;
-    centroid[static_cast<std::size_t>(f)] =
-        (V_.row(F_(f, 0)) + V_.row(F_(f, 1)) + V_.row(F_(f, 2))).transpose() / 3.0;
+    const Eigen::Vector3d c = (V_.row(F_(f, 0)) + V_.row(F_(f, 1)) + V_.row(F_(f, 2))).transpose() / 3.0;
+    items[static_cast<std::size_t>(f)] = Item{{static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                               static_cast<float>(c.z())}, f};
   }
   nodes_.reserve(static_cast<std::size_t>(2 * (nf / kLeafSize + 1)));
   nodes_.push_back(Node{{}, {}, 0, nf});
@@ -102,20 +109,20 @@ void TriangleBvh::build() {
     const int first = nodes_[static_cast<std::size_t>(index)].first;
     const int count = nodes_[static_cast<std::size_t>(index)].count;
     if (count <= kLeafSize) continue;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
-    for (int k = first; k < first + count; ++k) {
-      const Eigen::Vector3d& c = centroid[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])];
-      lo = lo.cwiseMin(c);
-      hi = hi.cwiseMax(c);
+    const auto begin = items.begin() + first, end = begin + count;
+    float lo[3] = {begin->c[0], begin->c[1], begin->c[2]}, hi[3] = {lo[0], lo[1], lo[2]};
+    for (auto it = begin; it != end; ++it) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], it->c[a]);
+        hi[a] = std::max(hi[a], it->c[a]);
+      }
     }
     int axis = 0;
-    (hi - lo).maxCoeff(&axis);
+    for (int a = 1; a < 3; ++a) {
+      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    }
     const int half = count / 2;
-    auto begin = order_.begin() + first;
-    std::nth_element(begin, begin + half, begin + count, [&](std::int32_t x, std::int32_t y) {
-      return centroid[static_cast<std::size_t>(x)][axis] < centroid[static_cast<std::size_t>(y)][axis];
-    });
+    std::nth_element(begin, begin + half, end, [axis](const Item& x, const Item& y) { return x.c[axis] < y.c[axis]; });
     const auto left = static_cast<std::int32_t>(nodes_.size());
     nodes_.push_back(Node{{}, {}, first, half});
     nodes_.push_back(Node{{}, {}, first + half, count - half});
@@ -124,6 +131,7 @@ void TriangleBvh::build() {
     work.push_back(left);
     work.push_back(left + 1);
   }
+  for (int k = 0; k < nf; ++k) order_[static_cast<std::size_t>(k)] = items[static_cast<std::size_t>(k)].face;
   refit(V_);
 }
 

@@ -16,8 +16,17 @@ editor_e2e.py (same Editor helper; no test-only code path in the editor).
            back and forth for SECONDS; prints the editor's own frame rate and frame-time split
            (update / scene / imgui / swap, from --debug-status) sampled during the drag.
 
+  big:     a big MESH (e.g. /tmp/big/arma64.obj from arapedit_make_big_mesh, 2.7M vertices) opened
+           in the background twice. (1) Ctrl+O over the cactus demo: the "Opening NAME (MB)…"
+           modal and its phase in --debug-status, a screenshot of it -> OUT/editor-loading.png,
+           Esc cancels (the cactus stays, the UI answers at once), Ctrl+Q quits while the reader
+           still runs (the window goes at once). (2) MESH on the command line: phases sampled
+           while it loads, time to first frame, a click + Ctrl+G handle, the factorization
+           (waited for), a short X-axis drag, frame times, peak RSS (VmHWM) -> OUT/big.json.
+           Minutes, not for CI.
+
 Run under xvfb-run -s "-screen 0 1600x1000x24":
-  editor_shots.py --arapedit BIN --out DIR --only rotate|paint|ring|fps [--mesh M] [--seconds S]
+  editor_shots.py --arapedit BIN --out DIR --only rotate|paint|ring|fps|big [--mesh M] [--seconds S]
 """
 import argparse
 import json
@@ -264,11 +273,220 @@ def measure_fps(exe, out, mesh, seconds):
         ed.close()
 
 
+def proc_memory(pid):
+    """VmRSS and VmHWM (peak RSS) of a process, in MiB."""
+    out = {}
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key in ("VmRSS", "VmHWM"):
+                    out[key] = int(value.split()[0]) / 1024.0
+    except OSError:
+        pass
+    return out
+
+
+def frame_time_samples(ed, seconds, label):
+    """The editor's own frame-time split, sampled once a second for `seconds`."""
+    samples = []
+    end = time.time() + seconds
+    while time.time() < end:
+        time.sleep(1.0)
+        st = ed.status()
+        if st:
+            samples.append({"frame": st["frame"], "t": time.time(), **st["frame_ms"],
+                            "phase": st["solver"]["phase"]})
+    if len(samples) < 2:
+        return {}
+    span = samples[-1]["t"] - samples[0]["t"]
+    keys = ("update", "scene", "imgui", "swap", "worst_total", "status_write")
+    result = {"frames_per_wall_second": (samples[-1]["frame"] - samples[0]["frame"]) / span if span > 0 else 0.0,
+              **{k: samples[-1][k] for k in keys}}
+    e2e.log(f"{label}: {result}")
+    return result
+
+
+def wait_loaded(ed, started, timeout, on_sample=None):
+    """Samples the open progress until the opened mesh's first frame; returns the samples."""
+    samples = []
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if ed.proc.poll() is not None:
+            raise e2e.Failure(f"the editor exited (code {ed.proc.returncode}) while loading")
+        st = ed.status()
+        if st and "open" in st:
+            o = st["open"]
+            mem = proc_memory(ed.proc.pid)
+            sample = {"t": round(time.time() - started, 2), "frame": st["frame"], "modal": st["modal"],
+                      "phase": o.get("phase", "-") if o["busy"] else "done", "rss_mib": round(mem.get("VmRSS", 0))}
+            if not samples or (sample["phase"], sample["modal"]) != (samples[-1]["phase"], samples[-1]["modal"]) or \
+                    sample["t"] - samples[-1]["t"] >= 5:
+                e2e.log(f"loading: {sample}")
+            samples.append(sample)
+            if on_sample:
+                on_sample(st, sample)
+            if not o["busy"] and o["last"]["first_frame"] > 0 and st["vertices"] == o["last"]["vertices"] and \
+                    o["last"]["name"] != "cactus demo":
+                return st, samples
+        time.sleep(0.25)
+    raise e2e.Failure(f"the mesh did not load within {timeout} s; last status {json.dumps(ed.status())[:2000]}")
+
+
+def big_ctrl_o(exe, out, mesh):
+    """Ctrl+O over the demo: the modal, its screenshot, Esc, then Ctrl+Q while the reader runs."""
+    result = {}
+    ed = start(exe, os.path.join(out, "big-open"), "big-open")
+    try:
+        demo_vertices = ed.status()["vertices"]
+        ed.park_mouse()
+        ed.key("ctrl+o")
+        ed.wait("the open dialog", lambda s: s["dialog"] == 1 and s["modal"].startswith("Open "))
+        e2e.xdotool("type", "--delay", "20", mesh)
+        ed.frames(2)
+        t0 = time.time()
+        ed.key("Return")
+        s = ed.wait("the opening modal", lambda s: s["modal"] == "opening" and s["open"]["busy"], 20)
+        e2e.log(f"modal 'opening' {time.time() - t0:.2f} s after Enter: phase {s['open']['phase']}")
+        if s["vertices"] != demo_vertices:
+            raise e2e.Failure("the demo should stay open behind the modal")
+        # Let the elapsed time and the bar move, then show it.
+        ed.wait("a few seconds of reading", lambda s: s["open"]["busy"] and s["open"]["elapsed"] > 2.5, 30)
+        frames_before = ed.status()["frame"]
+        time.sleep(1.0)
+        s = ed.status()
+        result["frames_per_second_while_reading"] = s["frame"] - frames_before
+        window_png(ed, os.path.join(out, "editor-loading.png"))
+        s = ed.status()
+        result["status_while_reading"] = s["open"]
+        if not s["open"]["busy"] or s["modal"] != "opening":
+            raise e2e.Failure(f"expected the opening modal still up: {s['open']}")
+        t1 = time.time()
+        ed.key("Escape")
+        s = ed.wait("the open cancelled", lambda s: not s["open"]["busy"] and s["modal"] == "", 10)
+        result["cancel_seconds"] = round(time.time() - t1, 2)
+        if s["vertices"] != demo_vertices:
+            raise e2e.Failure(f"after Esc the demo ({demo_vertices} vertices) should be shown, got {s['vertices']}")
+        e2e.log(f"Esc: cancelled in {result['cancel_seconds']} s, the demo still shown")
+        # Open again and quit while it reads: the window must go at once.
+        ed.key("ctrl+o")
+        ed.wait("the open dialog", lambda s: s["dialog"] == 1 and s["modal"].startswith("Open "))
+        ed.key("ctrl+a")  # the field still holds the last path: type over it
+        e2e.xdotool("type", "--delay", "20", mesh)
+        ed.frames(2)
+        ed.key("Return")
+        ed.wait("the opening modal again", lambda s: s["modal"] == "opening", 20)
+        time.sleep(1.0)
+        t2 = time.time()
+        # Not ed.key(): it waits for frames, and the point is that none come after the quit.
+        e2e.xdotool("keydown", "ctrl+q")
+        time.sleep(0.5)
+        e2e.xdotool("keyup", "ctrl+q")
+        gone = None
+        while time.time() - t2 < 120:
+            r = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "^arapedit$"], capture_output=True)
+            if gone is None and r.returncode != 0:
+                gone = time.time() - t2
+            if ed.proc.poll() is not None:
+                break
+            time.sleep(0.1)
+        result["quit_window_gone_seconds"] = round(gone, 2) if gone is not None else None
+        result["quit_process_exit_seconds"] = round(time.time() - t2, 2)
+        result["quit_exit_code"] = ed.proc.returncode
+        e2e.log(f"Ctrl+Q while reading: window gone after {result['quit_window_gone_seconds']} s, "
+                f"process exited after {result['quit_process_exit_seconds']} s (code {ed.proc.returncode})")
+        if ed.proc.returncode != 0:
+            raise e2e.Failure(f"the editor exited with {ed.proc.returncode}")
+    finally:
+        ed.close()
+    return result
+
+
+def big_command_line(exe, out, mesh):
+    """The mesh as the command-line argument: phases, first frame, a handle, factorization, a drag."""
+    result = {"mesh": mesh, "bytes": os.path.getsize(mesh)}
+    work = os.path.join(out, "big")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    e2e.SCREEN = WINDOW
+    started = time.time()
+    ed = e2e.Editor(exe, work, os.path.join(work, "state"), "big", (mesh,))
+    try:
+        s, samples = wait_loaded(ed, started, 600)
+        o = s["open"]["last"]
+        result["vertices"] = s["vertices"]
+        result["phases_seconds"] = {k: round(o[k], 2) for k in
+                                    ("read", "subdivide", "fingerprint", "read_total", "install", "upload",
+                                     "first_frame")}
+        result["first_frame_scene_ms"] = round(o["first_frame_scene_ms"])
+        result["first_frame_wall_seconds"] = round(time.time() - started, 1)
+        result["modal_frames_while_loading"] = sum(1 for x in samples if x["modal"] == "opening")
+        result["loading_samples"] = samples[::max(1, len(samples) // 40)]
+        result["rss_after_load_mib"] = proc_memory(ed.proc.pid)
+        e2e.log(f"loaded: {result['phases_seconds']}; memory {result['rss_after_load_mib']}")
+        ed.focus(s)
+        ed.park_mouse()
+        result["frame_ms_loaded_idle"] = frame_time_samples(ed, 6, "idle after load")
+        s = ed.wait("the picking structure and the probe",
+                    lambda s: not s["open"]["picking_busy"] and s["open"]["last"]["picking_ready"] > 0 and "probe" in s, 120)
+        result["picking_seconds"] = round(s["open"]["last"]["picking"], 2)
+        result["picking_ready_seconds"] = round(s["open"]["last"]["picking_ready"], 2)
+        e2e.log(f"picking ready {result['picking_ready_seconds']} s after the start (build {result['picking_seconds']} s)")
+        probe = s["probe"]["pixel"]
+        e2e.log(f"click vertex {s['probe']['vertex']} at {probe}")
+        t0 = time.time()
+        ed.click(probe)
+        ed.wait("one selected vertex", lambda s: s["selected"] == 1, 60)
+        ed.key("ctrl+g")
+        s = ed.wait("the new movable group and its gizmo",
+                    lambda s: len(s["groups"]) == 1 and "gizmo" in s, 60)
+        result["click_to_group_seconds"] = round(time.time() - t0, 1)
+        name = s["groups"][0]["name"]
+        t1 = time.time()
+        shot = False
+        fact = None
+        while time.time() - t1 < 900:
+            st = ed.status()
+            if st:
+                phase = st["solver"]["phase"]
+                if phase == "factorizing" and not shot and time.time() - t1 > 3:
+                    window_png(ed, os.path.join(work, "factorizing.png"))
+                    shot = True
+                if phase in ("solving", "converged", "capped") and fact is None:
+                    fact = time.time() - t1
+                    e2e.log(f"factorized after {fact:.1f} s (phase {phase})")
+                    break
+            time.sleep(0.5)
+        if fact is None:
+            raise e2e.Failure("the factorization did not finish within 900 s")
+        result["factorization_wall_seconds"] = round(fact, 1)
+        result["rss_after_factorization_mib"] = proc_memory(ed.proc.pid)
+        s = ed.status()
+        e2e.drag_x_axis(ed, s, name, pixels=40)
+        result["frame_ms_after_drag"] = frame_time_samples(ed, 15, "after the drag (solving)")
+        s = ed.status()
+        result["solver_after_drag"] = s["solver"]
+        result["memory_end_mib"] = proc_memory(ed.proc.pid)
+        e2e.log(f"memory {result['memory_end_mib']}")
+    finally:
+        ed.close()
+    return result
+
+
+def shot_big(exe, out, mesh):
+    if not os.path.exists(mesh):
+        raise e2e.Failure(f"{mesh} does not exist (make it with arapedit_make_big_mesh)")
+    result = {"ctrl_o": big_ctrl_o(exe, out, mesh), "command_line": big_command_line(exe, out, mesh)}
+    print(json.dumps(result, indent=1))
+    with open(os.path.join(out, "big.json"), "w") as f:
+        json.dump(result, f, indent=1)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--arapedit", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--only", choices=["rotate", "paint", "ring", "fps"], required=True)
+    p.add_argument("--only", choices=["rotate", "paint", "ring", "fps", "big"], required=True)
     p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
     p.add_argument("--seconds", type=float, default=8.0)
     p.add_argument("--window", default="1280x800", help="editor window size WxH (fps: pixel cost)")
@@ -284,6 +502,8 @@ def main():
             shot_paint(a.arapedit, a.out)
         elif a.only == "ring":
             shot_ring(a.arapedit, a.out)
+        elif a.only == "big":
+            shot_big(a.arapedit, a.out, os.path.abspath(a.mesh))
         else:
             measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds)
     except e2e.Failure as e:

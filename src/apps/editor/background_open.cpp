@@ -48,7 +48,6 @@ const char* phase_name(OpenPhase phase) {
     case OpenPhase::reading: return "reading";
     case OpenPhase::subdividing: return "subdividing";
     case OpenPhase::fingerprinting: return "fingerprinting";
-    case OpenPhase::picking: return "picking";
     case OpenPhase::finished: return "finished";
   }
   return "?";
@@ -96,13 +95,6 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     out.doc = ui::make_document(mesh, out.mesh_file);
     out.timings.fingerprint = seconds_since(start);
   }
-  if (callbacks.should_stop()) return std::nullopt;
-  // The editor would build this on its first hover, on the UI thread: 5.5M triangles take
-  // seconds, so it is built here, over the positions the editor shows first (the rest pose).
-  callbacks.on_phase(OpenPhase::picking, 0, 0, mesh->num_vertices());
-  start = Clock::now();
-  out.bvh = ui::TriangleBvh(mesh->V, mesh->F);
-  out.timings.picking = seconds_since(start);
   if (callbacks.should_stop()) return std::nullopt;
   callbacks.on_phase(OpenPhase::finished, 0, 0, mesh->num_vertices());
   return out;

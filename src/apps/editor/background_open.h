@@ -1,10 +1,10 @@
 #pragma once
 // BackgroundOpen: opens a mesh or session file on its own thread, so the editor keeps drawing
 // (and answers Esc and the close button) while a 261 MB, 2.7M-vertex file loads. The job does
-// everything that needs no GL context: read_mesh / open_session_with_mesh, --subdivide, the
-// document (its fingerprint hashes the mesh) and the picking BVH over the rest positions. The
-// UI thread polls progress() each frame and take()s the result to install it (GL uploads stay
-// on the UI thread).
+// everything that needs no GL context: read_mesh / open_session_with_mesh, --subdivide and the
+// document (its fingerprint hashes the mesh). The UI thread polls progress() each frame and
+// take()s the result to install it (GL uploads stay on the UI thread; the picking BVH is built
+// by BackgroundBvh meanwhile).
 //
 // One job runs at a time: start() supersedes a running job and cancel() drops it; the readers
 // cannot be interrupted mid-file, so a dropped job finishes its current phase on its thread,
@@ -24,7 +24,6 @@
 
 #include "session/session.h"
 #include "ui/editor_document.h"
-#include "ui/triangle_bvh.h"
 
 namespace arapedit::editor {
 
@@ -43,7 +42,7 @@ struct OpenRequest {
 
 /// Where a job is. Phases run in this order; some are skipped (subdividing without
 /// --subdivide).
-enum class OpenPhase { reading, subdividing, fingerprinting, picking, finished };
+enum class OpenPhase { reading, subdividing, fingerprinting, finished };
 [[nodiscard]] const char* phase_name(OpenPhase phase);
 
 /// Wall-clock seconds of each phase of a finished job.
@@ -51,7 +50,6 @@ struct OpenTimings {
   double read = 0.0;         ///< read_mesh / open_session_with_mesh (parse + fingerprint check)
   double subdivide = 0.0;    ///< all --subdivide steps
   double fingerprint = 0.0;  ///< the document for the mesh (fingerprint hash)
-  double picking = 0.0;      ///< TriangleBvh over the rest positions
 };
 
 /// A file read and prepared for the editor: everything open_now needs, no GL work done yet.
@@ -61,7 +59,6 @@ struct OpenedFile {
   std::vector<std::string> warnings;    ///< of the session and the mesh reader
   std::filesystem::path mesh_file;      ///< absolute path of the mesh on disk (empty for a demo)
   std::optional<std::filesystem::path> session_file;  ///< absolute, when a session was opened
-  ui::TriangleBvh bvh;                  ///< picking structure over doc.rest (rest positions)
   OpenTimings timings;
 };
 

@@ -208,15 +208,11 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       is_demo_ = false;
       load_warnings_ = file.warnings;
     }
+    // The picking BVH is built beside the upload and the first frame, not before them.
+    bvh_builder_.start(file.doc.rest);
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
     record.upload = install_upload_seconds_;
-    // The picking structure was built on the loader's thread over the rest positions shown now.
-    bvh_ = std::move(file.bvh);
-    bvh_mesh_ = doc_.rest;
-    bvh_stale_ = false;
-    visibility_.reset();
-    ++bvh_version_;
     if (file.camera) ui::apply_session_camera(*file.camera, camera_);
     if (!request.demo) {
       recent_.add(request.path);
@@ -238,10 +234,10 @@ void EditorApp::finish_open(OpenOutcome outcome) {
   record.install = std::chrono::duration<double>(Clock::now() - start).count();
   record.waiting_first_frame = scene_->has_mesh();
   last_open_ = record;
-  std::fprintf(stderr, "arapedit: opened %s: %d vertices, read %.2f s (parse %.2f, subdivide %.2f, fingerprint %.2f, "
-               "picking %.2f), install %.2f s (upload %.2f)\n",
+  std::fprintf(stderr, "arapedit: opened %s: %d vertices, read %.2f s (parse %.2f, subdivide %.2f, fingerprint %.2f), "
+               "install %.2f s (upload %.2f)\n",
                record.name.c_str(), record.vertices, record.read_total, record.timings.read, record.timings.subdivide,
-               record.timings.fingerprint, record.timings.picking, record.install, record.upload);
+               record.timings.fingerprint, record.install, record.upload);
 }
 
 void EditorApp::install_document(ui::EditorDocument doc, const std::string& label) {
@@ -648,6 +644,7 @@ void EditorApp::update() {
   scene_style_.pixel_ratio = static_cast<float>(framebuffer_w_) / static_cast<float>(window_w_);
 
   poll_open();
+  take_bvh();
   take_solver_frames();
 
   draw_menu_bar();

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
+#include "apps/editor/background_bvh.h"
 #include "apps/editor/background_open.h"
 #include "apps/editor/scene_renderer.h"
 #include "geometry/mesh.h"
@@ -154,7 +155,9 @@ class EditorApp {
   void draw_ghost_outline();
   void frame_view(bool selection_only);
   void refresh_markers();
-  void ensure_bvh();
+  void ensure_bvh();  // big meshes: starts a background build, picking finds nothing until then
+  void take_bvh();    // each frame: installs a finished background build
+  bool picking_pending();  // the BVH is still being built (says so in the status bar)
   [[nodiscard]] ui::ScreenView screen_view() const;
   [[nodiscard]] std::optional<ui::GizmoLayout> gizmo_layout() const;
   [[nodiscard]] int gizmo_group() const;  // active movable visible group, or −1
@@ -230,6 +233,8 @@ class EditorApp {
     double upload = 0.0;       ///< of which SceneRenderer::set_mesh
     double first_frame = 0.0;  ///< start → the first frame showing the mesh swapped
     double first_frame_scene_ms = 0.0;  ///< that frame's scene draw
+    double picking = 0.0;      ///< the BVH build (background, beside the upload)
+    double picking_ready = 0.0;  ///< start → the BVH installed (clicks pick)
     bool waiting_first_frame = false;
   };
   OpenRecord last_open_;
@@ -280,6 +285,7 @@ class EditorApp {
   int paint_changed_ = 0;
 
   // Picking
+  BackgroundBvh bvh_builder_;
   ui::TriangleBvh bvh_;
   std::shared_ptr<const Mesh> bvh_mesh_;
   bool bvh_stale_ = true;
@@ -357,6 +363,9 @@ class EditorApp {
   std::string open_modal_;  ///< name of the modal shown this frame (debug status)
   std::chrono::steady_clock::time_point last_status_write_{};
   double status_write_ms_ = 0.0;  ///< the last debug-status write (its probe scans the mesh)
+  std::array<double, 13> probe_key_{};  ///< pose and BVH versions, camera, window of the cached probe
+  std::shared_ptr<const Mesh> probe_mesh_;
+  int probe_vertex_ = -1;
   std::uint64_t saves_ = 0;
 };
 

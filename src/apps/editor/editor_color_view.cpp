@@ -143,6 +143,7 @@ void EditorApp::start_paint_stroke(const Eigen::Vector2d& at) {
 
 void EditorApp::paint_dabs(const Eigen::Vector2d& to, bool first) {
   ensure_bvh();
+  if (picking_pending()) return;
   if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
   const ui::ScreenView view = screen_view();
   const bool lower = ImGui::GetIO().KeyShift;

@@ -33,7 +33,7 @@ std::string with_commas(long long n) {
 
 std::string megabytes(std::uintmax_t bytes) {
   char text[32];
-  const double mb = static_cast<double>(bytes) / (1024.0 * 1024.0);
+  const double mb = static_cast<double>(bytes) / 1e6;  // decimal, as file managers show it
   std::snprintf(text, sizeof text, mb >= 10.0 ? "%.0f MB" : "%.1f MB", mb);
   return text;
 }
@@ -76,7 +76,7 @@ void EditorApp::draw_loading_modal() {
   // Phases in the order they run; the UI thread's upload is the last.
   std::string phase;
   int step = 1;
-  const int steps = request.subdivide > 0 ? 5 : 4;
+  const int steps = request.subdivide > 0 ? 4 : 3;
   if (pending_install_) {
     const int v = pending_install_->file ? pending_install_->file->doc.rest->num_vertices() : 0;
     phase = "uploading " + with_commas(v) + " vertices to the GPU";
@@ -93,12 +93,8 @@ void EditorApp::draw_loading_modal() {
         step = 2;
         break;
       case OpenPhase::fingerprinting:
-        phase = "fingerprinting " + with_commas(progress.vertices) + " vertices";
-        step = steps - 2;
-        break;
-      case OpenPhase::picking:
       case OpenPhase::finished:
-        phase = "building the picking structure for " + with_commas(progress.vertices) + " vertices";
+        phase = "fingerprinting " + with_commas(progress.vertices) + " vertices";
         step = steps - 1;
         break;
     }
@@ -132,14 +128,24 @@ void EditorApp::draw_loading_modal() {
 }
 
 void EditorApp::draw_factorizing_strip() {
-  // The live session factorizes on its own thread (tens of seconds at 2.7M vertices); the view
-  // still answers, but without a sign of progress a first drag seems to do nothing.
+  // The live session factorizes on its own thread (a minute or two at 2.7M vertices), and the
+  // picking BVH is built on another; the view still answers, but without a sign of progress a
+  // first click or drag seems to do nothing.
   if (!doc_.rest || loading()) return;
   const LiveStats stats = live_->stats();
-  if (stats.phase != LivePhase::factorizing) return;
-  char text[160];
-  std::snprintf(text, sizeof text, "Factorizing %s vertices…  %.1f s  (the pose follows when it is done)",
-                with_commas(doc_.rest->num_vertices()).c_str(), stats.factorizing_for_seconds);
+  char text[200];
+  double seconds = 0.0;
+  if (stats.phase == LivePhase::factorizing) {
+    seconds = stats.factorizing_for_seconds;
+    std::snprintf(text, sizeof text, "Factorizing %s vertices…  %.1f s  (the pose follows when it is done)",
+                  with_commas(doc_.rest->num_vertices()).c_str(), seconds);
+  } else if (bvh_builder_.building(doc_.rest)) {
+    seconds = bvh_builder_.elapsed_seconds();
+    std::snprintf(text, sizeof text, "Building the picking structure for %s triangles…  %.1f s  (then clicks select)",
+                  with_commas(doc_.rest->num_faces()).c_str(), seconds);
+  } else {
+    return;
+  }
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   const ImVec2 size = ImGui::CalcTextSize(text);
   const float x = 0.5f * (static_cast<float>(window_w_) - size.x), y = 72.0f;
@@ -147,7 +153,7 @@ void EditorApp::draw_factorizing_strip() {
                     5.0f);
   dl->AddText(ImVec2(x, y), ImGui::GetColorU32(ImVec4(1.0f, 0.86f, 0.45f, 1.0f)), text);
   const float block = size.x * 0.2f;
-  const double phase = std::fmod(stats.factorizing_for_seconds / 1.6, 2.0);
+  const double phase = std::fmod(seconds / 1.6, 2.0);
   const float t = static_cast<float>(phase <= 1.0 ? phase : 2.0 - phase);
   const float bx = x + t * (size.x - block), by = y + size.y + 5;
   dl->AddRectFilled(ImVec2(x, by), ImVec2(x + size.x, by + 4), ImGui::GetColorU32(ImGuiCol_FrameBg), 2.0f);
@@ -158,6 +164,7 @@ void EditorApp::add_open_status(nlohmann::json& j) const {
   nlohmann::json open;
   const OpenProgress progress = opener_.progress();
   open["busy"] = loading();
+  open["picking_busy"] = doc_.rest != nullptr && bvh_builder_.building(doc_.rest);
   if (loading()) {
     const OpenRequest& request = pending_install_ ? pending_install_->request : progress.request;
     open["path"] = request.path.string();
@@ -173,7 +180,8 @@ void EditorApp::add_open_status(nlohmann::json& j) const {
                   {"read", r.timings.read},
                   {"subdivide", r.timings.subdivide},
                   {"fingerprint", r.timings.fingerprint},
-                  {"picking", r.timings.picking},
+                  {"picking", r.picking},
+                  {"picking_ready", r.picking_ready},
                   {"read_total", r.read_total},
                   {"install", r.install},
                   {"upload", r.upload},

@@ -1050,30 +1050,43 @@ void EditorApp::write_debug_status() {
       // A probe for tests: the visible vertex farthest along +x (the end of the cactus's
       // right arm in the default view), where a click lands on the surface.
       const ui::ScreenView view = screen_view();
-      ensure_bvh();
-      // Candidates sorted by x, tested with a ray cast until one is the picked vertex.
-      std::vector<std::pair<double, int>> candidates;
-      for (int v = 0; v < positions_.rows(); ++v) {
-        const auto p = view.project(positions_.row(v).transpose());
-        if (!p.in_front || p.pixel.x() < kLeftWidth + 10 || p.pixel.x() > window_w_ - kRightWidth - 10 ||
-            p.pixel.y() < 40 || p.pixel.y() > window_h_ - 40) {
-          continue;
+      // It depends only on the pose, the view and the window: recomputed when one changes (it
+      // projects every vertex, 0.1 s a write on 2.7M vertices, and may refit the BVH).
+      const std::array<double, 13> key = {static_cast<double>(pose_version_), static_cast<double>(bvh_version_),
+                                          camera_.target.x(), camera_.target.y(),
+                                          camera_.target.z(), camera_.distance, camera_.yaw_degrees,
+                                          camera_.pitch_degrees, camera_.fov_y_degrees, camera_.scene_radius,
+                                          static_cast<double>(window_w_), static_cast<double>(window_h_),
+                                          visible_only_ ? 1.0 : 0.0};
+      if (key != probe_key_ || probe_mesh_ != doc_.rest) {
+        probe_key_ = key;
+        probe_mesh_ = doc_.rest;
+        ensure_bvh();
+        // Candidates sorted by x, tested with a ray cast until one is the picked vertex.
+        std::vector<std::pair<double, int>> candidates;
+        for (int v = 0; v < positions_.rows(); ++v) {
+          const auto p = view.project(positions_.row(v).transpose());
+          if (!p.in_front || p.pixel.x() < kLeftWidth + 10 || p.pixel.x() > window_w_ - kRightWidth - 10 ||
+              p.pixel.y() < 40 || p.pixel.y() > window_h_ - 40) {
+            continue;
+          }
+          candidates.emplace_back(-positions_(v, 0), v);
         }
-        candidates.emplace_back(-positions_(v, 0), v);
+        // Only the first 2,000 are ever tried: a partial sort, not O(V log V) on a 2.7M-vertex mesh.
+        const auto tried = std::min<std::size_t>(candidates.size(), 2000);
+        std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(tried), candidates.end());
+        int best = -1;
+        for (std::size_t i = 0; i < candidates.size() && i < 2000 && best < 0; ++i) {
+          const int v = candidates[i].second;
+          const auto p = view.project(positions_.row(v).transpose());
+          const auto pick = ui::pick_surface(bvh_, view.ray_through_pixel(p.pixel), ui::FaceFilter::front_facing);
+          if (pick && pick->vertex == v) best = v;
+        }
+        probe_vertex_ = best;
       }
-      // Only the first 2,000 are ever tried: a partial sort, not O(V log V) on a 2.7M-vertex mesh.
-      const auto tried = std::min<std::size_t>(candidates.size(), 2000);
-      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(tried), candidates.end());
-      int best = -1;
-      for (std::size_t i = 0; i < candidates.size() && i < 2000 && best < 0; ++i) {
-        const int v = candidates[i].second;
-        const auto p = view.project(positions_.row(v).transpose());
-        const auto pick = ui::pick_surface(bvh_, view.ray_through_pixel(p.pixel), ui::FaceFilter::front_facing);
-        if (pick && pick->vertex == v) best = v;
-      }
-      if (best >= 0) {
-        const auto p = view.project(positions_.row(best).transpose());
-        j["probe"] = {{"vertex", best}, {"pixel", {p.pixel.x(), p.pixel.y()}}};
+      if (probe_vertex_ >= 0 && probe_vertex_ < positions_.rows()) {
+        const auto p = view.project(positions_.row(probe_vertex_).transpose());
+        j["probe"] = {{"vertex", probe_vertex_}, {"pixel", {p.pixel.x(), p.pixel.y()}}};
       }
       if (const auto layout = gizmo_layout()) {
         nlohmann::json gizmo;

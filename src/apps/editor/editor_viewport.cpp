@@ -67,10 +67,49 @@ std::optional<ui::GizmoLayout> EditorApp::gizmo_layout() const {
   }
 }
 
+// Above this many triangles the BVH is built off the UI thread (about a second per million).
+constexpr int kBackgroundBvhFaces = 400000;
+
+void EditorApp::take_bvh() {
+  std::optional<BuiltBvh> built = bvh_builder_.take();
+  if (!built) return;
+  if (built->mesh != doc_.rest) return;  // the document moved on (undo, another file)
+  if (!built->error.empty()) {
+    report_error("Picking is unavailable: " + built->error);
+    return;
+  }
+  bvh_ = std::move(built->bvh);
+  bvh_mesh_ = doc_.rest;
+  // Built over the rest positions: a pose shown meanwhile is a refit away.
+  bvh_stale_ = positions_.rows() != doc_.rest->V.rows() || positions_ != doc_.rest->V;
+  visibility_.reset();
+  ++bvh_version_;
+  if (last_open_.picking_ready == 0.0 && last_open_.vertices == doc_.rest->num_vertices()) {
+    last_open_.picking = built->seconds;
+    last_open_.picking_ready = std::chrono::duration<double>(std::chrono::steady_clock::now() - open_started_).count();
+  }
+}
+
+bool EditorApp::picking_pending() {
+  if (!doc_.rest || !bvh_builder_.building(doc_.rest)) return false;
+  notice_ = "The picking structure is still being built: selection waits for it";
+  notice_time_ = std::chrono::steady_clock::now();
+  return true;
+}
+
 void EditorApp::ensure_bvh() {
   if (!doc_.rest) return;
+  if (bvh_builder_.building(doc_.rest)) return;  // not yet: picks find nothing meanwhile
   if (bvh_mesh_ != doc_.rest || bvh_.num_faces() != doc_.rest->num_faces() ||
       bvh_.positions().rows() != positions_.rows()) {
+    if (doc_.rest->num_faces() >= kBackgroundBvhFaces) {
+      bvh_builder_.start(doc_.rest);
+      bvh_ = ui::TriangleBvh();
+      bvh_mesh_.reset();
+      visibility_.reset();
+      ++bvh_version_;
+      return;
+    }
     bvh_ = ui::TriangleBvh(positions_, doc_.rest->F);
     bvh_mesh_ = doc_.rest;
     bvh_stale_ = false;
@@ -326,6 +365,7 @@ void EditorApp::handle_viewport_input() {
     }
     case Drag::brush: {
       ensure_bvh();
+      if (picking_pending()) break;
       if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
       const auto vertices = ui::vertices_in_circle(positions_, screen_view(), m, brush_radius_,
                                                    visible_only_ ? visibility_.get() : nullptr);
@@ -373,6 +413,8 @@ void EditorApp::handle_viewport_input() {
     }
     case Drag::box: {
       ensure_bvh();
+      box_armed_ = false;
+      if (picking_pending()) break;
       if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
       const auto vertices = ui::vertices_in_box(positions_, screen_view(), press_, m,
                                                 visible_only_ ? visibility_.get() : nullptr);

@@ -79,6 +79,11 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
   return {};
 }
 
+// Latin-1 (ImGui's default) plus the punctuation, arrows and maths signs the UI's text uses
+// ("factorizing 2,767,426 vertices…", "→", "≈"): without them ImGui draws '?'. Static
+// storage: ImGui reads the ranges when it builds the font atlas, after AddFont returns.
+constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x2000, 0x206F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+
 void drop_callback(GLFWwindow* window, int count, const char** paths) {
   auto* app = static_cast<EditorApp*>(glfwGetWindowUserPointer(window));
   if (app == nullptr) return;
@@ -182,7 +187,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
     const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
     if (std::FILE* f = std::fopen(font, "rb")) {
       std::fclose(f);
-      io.Fonts->AddFontFromFileTTF(font, 15.0f * scale);
+      io.Fonts->AddFontFromFileTTF(font, 15.0f * scale, nullptr, kGlyphRanges);
     }
     if (const char* trace = std::getenv("ARAPEDIT_TRACE_INPUT"); trace != nullptr && *trace == '1') {
       glfwSetKeyCallback(window, trace_key);  // before the backend, which chains to it
