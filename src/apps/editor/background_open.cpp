@@ -63,6 +63,23 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     mesh = std::make_shared<const Mesh>(make_cactus(1));
     out.timings.read = seconds_since(start);
     out.doc = ui::make_document(mesh, "cactus.mesh.obj");
+  } else if (request.recovery) {
+    // The recovery session usually belongs to the open mesh: reuse it rather than re-read it.
+    std::vector<std::string> warnings;
+    Session session = load_session(request.path, &warnings);
+    if (request.reuse_mesh && session.fingerprint == request.reuse_fingerprint) {
+      mesh = request.reuse_mesh;
+    } else {
+      LoadedSession loaded = open_session_with_mesh(request.path);
+      mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
+      session = std::move(loaded.session);
+      warnings = std::move(loaded.warnings);
+    }
+    out.timings.read = seconds_since(start);
+    out.warnings = std::move(warnings);
+    out.mesh_file = session.mesh_path;
+    out.camera = session.camera;
+    out.doc = session_document(mesh, session);
   } else if (request.demo || is_session_path(request.path)) {
     LoadedSession loaded = open_session_with_mesh(request.path);
     out.timings.read = seconds_since(start);

@@ -35,6 +35,11 @@ struct OpenRequest {
   std::filesystem::path path;
   int subdivide = 0;
   bool demo = false;
+  /// A recovery session (restoring autosaved work): when its fingerprint is `reuse_fingerprint`,
+  /// `reuse_mesh` (the open document's rest mesh) is used and no mesh is read.
+  bool recovery = false;
+  std::shared_ptr<const Mesh> reuse_mesh;
+  MeshFingerprint reuse_fingerprint;
 };
 
 /// True for the paths opened as sessions (".json", any case).

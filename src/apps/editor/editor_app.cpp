@@ -141,6 +141,7 @@ void EditorApp::open_now(const std::filesystem::path& path) {
 void EditorApp::start_open(OpenRequest request) {
   // A newer open supersedes a running one (e.g. a file dropped while another loads).
   if (opener_.busy()) startup_open_ = false;
+  if (!request.recovery) restoring_.reset();
   pending_install_.reset();
   open_started_ = std::chrono::steady_clock::now();
   opener_.start(std::move(request));
@@ -149,6 +150,7 @@ void EditorApp::start_open(OpenRequest request) {
 void EditorApp::cancel_open() {
   opener_.cancel();
   pending_install_.reset();
+  restoring_.reset();  // the recovery file stays: the next start offers it again
   if (!doc_.rest) {
     startup_open_ = false;
     open_demo();  // nothing to go back to: the editor's empty state is the demo
@@ -166,7 +168,10 @@ void EditorApp::poll_open() {
   std::optional<OpenOutcome> outcome = opener_.take();
   if (!outcome) return;
   if (!outcome->error.empty()) {
-    if (outcome->request.demo) {
+    if (outcome->request.recovery) {
+      report_error("Could not restore the recovery file " + outcome->request.path.string() + ":\n" + outcome->error);
+      restoring_.reset();
+    } else if (outcome->request.demo) {
       report_error("Could not create the demo cactus: " + outcome->error);
     } else {
       report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error);
@@ -184,6 +189,15 @@ void EditorApp::finish_open(OpenOutcome outcome) {
   startup_open_ = false;
   OpenedFile& file = *outcome.file;
   const OpenRequest& request = outcome.request;
+  if (request.recovery) {
+    if (!restoring_) return;  // superseded by another open meanwhile
+    try {
+      finish_restore(file);
+    } catch (const std::exception& e) {
+      report_error("Could not restore the recovery file " + request.path.string() + ":\n" + e.what());
+    }
+    return;
+  }
   OpenRecord record;
   record.name = request.demo ? std::string("cactus demo") : request.path.filename().string();
   std::error_code ec;
@@ -383,39 +397,40 @@ void EditorApp::take_screenshot(const std::filesystem::path& path) { screenshot_
 
 void EditorApp::restore_recovery() {
   if (!recovery_offer_) return;
-  const ui::RecoveryCandidate candidate = *recovery_offer_;
+  restoring_ = *recovery_offer_;
   recovery_offer_.reset();
-  try {
-    LoadedSession loaded = open_session_with_mesh(candidate.files.session);
-    std::error_code ec;
-    const bool mesh_is_copy = std::filesystem::equivalent(loaded.session.mesh_path, candidate.files.mesh, ec);
-    std::shared_ptr<const Mesh> mesh;
-    if (doc_.rest && fingerprint_of(*doc_.rest) == loaded.session.fingerprint) {
-      mesh = doc_.rest;  // the same rest mesh: keep the object so saves need not rewrite it
-    } else {
-      mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
-    }
-    ui::EditorDocument doc = ui::make_document(mesh, loaded.session.mesh_path);
-    doc.session = loaded.session;
-    // The recovery copy of an in-memory mesh is temporary: keep the document's own mesh path
-    // (a save writes the mesh beside the session when it is not on disk).
-    if (mesh_is_copy) doc.session.mesh_path = doc_.session.mesh_path;
-    const bool new_mesh = mesh != doc_.rest;
-    doc_ = std::move(doc);
-    if (new_mesh) {
-      positions_ = doc_.rest->V;
-      ++pose_version_;
-      scene_->set_mesh(*doc_.rest);
-      renderer_mesh_ = doc_.rest;
-      bvh_stale_ = true;
-    }
-    if (loaded.session.camera) ui::apply_session_camera(*loaded.session.camera, camera_);
-    commit("Restore recovered work");
-    notice_ = "Restored unsaved work from " + candidate.modified_at;
-    notice_time_ = std::chrono::steady_clock::now();
-  } catch (const std::exception& e) {
-    report_error("Could not restore the recovery file " + candidate.files.session.string() + ":\n" + e.what());
+  // Read on the loader's thread too: a recovery session of a big mesh names a 261 MB file
+  // (reused without reading when it is the open document's mesh).
+  OpenRequest request;
+  request.path = restoring_->files.session;
+  request.recovery = true;
+  request.reuse_mesh = doc_.rest;
+  request.reuse_fingerprint = doc_.session.fingerprint;
+  start_open(std::move(request));
+}
+
+void EditorApp::finish_restore(OpenedFile& file) {
+  const ui::RecoveryCandidate candidate = *restoring_;
+  restoring_.reset();
+  std::error_code ec;
+  const bool mesh_is_copy = std::filesystem::equivalent(file.doc.session.mesh_path, candidate.files.mesh, ec);
+  ui::EditorDocument doc = std::move(file.doc);
+  // The recovery copy of an in-memory mesh is temporary: keep the document's own mesh path
+  // (a save writes the mesh beside the session when it is not on disk).
+  if (mesh_is_copy) doc.session.mesh_path = doc_.session.mesh_path;
+  const bool new_mesh = doc.rest != doc_.rest;
+  doc_ = std::move(doc);
+  if (new_mesh) {
+    positions_ = doc_.rest->V;
+    ++pose_version_;
+    scene_->set_mesh(*doc_.rest);
+    renderer_mesh_ = doc_.rest;
+    bvh_stale_ = true;
   }
+  if (file.camera) ui::apply_session_camera(*file.camera, camera_);
+  commit("Restore recovered work");
+  notice_ = "Restored unsaved work from " + candidate.modified_at;
+  notice_time_ = std::chrono::steady_clock::now();
 }
 
 void EditorApp::discard_recovery() {

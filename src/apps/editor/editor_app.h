@@ -108,7 +108,8 @@ class EditorApp {
   void save_to(const std::filesystem::path& path);
   void export_mesh(const std::filesystem::path& path);
   void take_screenshot(const std::filesystem::path& path);
-  void restore_recovery();
+  void restore_recovery();  // reads the recovery session in the background
+  void finish_restore(OpenedFile& file);
   void discard_recovery();
   [[nodiscard]] std::string document_title() const;
   [[nodiscard]] std::string recovery_key() const;
@@ -223,6 +224,7 @@ class EditorApp {
   BackgroundOpen opener_;
   std::optional<OpenOutcome> pending_install_;  ///< read; installed next frame (after "uploading")
   bool startup_open_ = false;  ///< the command line's file: the demo opens if it fails
+  std::optional<ui::RecoveryCandidate> restoring_;  ///< the recovery being read
   struct OpenRecord {           ///< the last open, for the debug status and the README numbers
     std::string name;
     std::uintmax_t bytes = 0;

@@ -59,7 +59,9 @@ void EditorApp::draw_loading_modal() {
   const OpenProgress progress = opener_.progress();
   const OpenRequest& request = pending_install_ ? pending_install_->request : progress.request;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - open_started_).count();
-  const std::string name = request.demo ? std::string("the cactus demo") : request.path.filename().string();
+  const std::string name = request.demo       ? std::string("the cactus demo")
+                           : request.recovery ? "the recovered work (" + request.path.filename().string() + ")"
+                                              : request.path.filename().string();
   std::uintmax_t bytes = progress.file_bytes;
   if (pending_install_) {
     std::error_code ec;
