@@ -86,8 +86,8 @@ void TriangleBvh::build() {
   order_.resize(static_cast<std::size_t>(nf));
   if (nf == 0) return;
   // Each triangle's centroid travels with its index, so the median splits below move
-  // contiguous 16-byte items instead of chasing order_ → centroid for every comparison (on
-  // 5.5M triangles that indirection made the build 9 s long).
+  // contiguous 16-byte items instead of chasing order_ → centroid for every comparison (5.5M
+  // triangles: 4.7 → 3.8 s).
   struct Item {
     float c[3];
     std::int32_t face;
