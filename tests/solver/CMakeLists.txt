@@ -25,3 +25,22 @@ if(TARGET arapedit_peer_cgal)
     LIBS arapedit_solver arapedit_session arapedit_peer_cgal
     LABELS solver peer)
 endif()
+
+# `arapedit deform --ring-radius-auto`: the estimate selects the r-ring energy and reports its
+# range; with another energy it is refused.
+if(TARGET arapedit)
+  set(solver_cli_out ${CMAKE_CURRENT_BINARY_DIR}/output/solver_cli)
+  file(MAKE_DIRECTORY ${solver_cli_out})
+  add_test(NAME solver_cli_ring_radius_auto
+    COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj
+            --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt --ring-radius-auto 0.05
+            --iterations 20 -o ${solver_cli_out}/bar.ring_auto.obj)
+  set_tests_properties(solver_cli_ring_radius_auto PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "ring radius estimate: target [0-9.e+-]+ \\(0\\.05 of the diagonal\\), r [0-9]+\\.\\.[0-9]+")
+  add_test(NAME solver_cli_ring_radius_auto_needs_r_ring
+    COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj
+            --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt --ring-radius-auto 0.05
+            --energy spokes -o ${solver_cli_out}/never.obj)
+  set_tests_properties(solver_cli_ring_radius_auto_needs_r_ring PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "needs --energy r-ring")
+endif()
