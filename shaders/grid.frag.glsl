@@ -1,9 +1,8 @@
 #version 330 core
 // An infinite ground grid on the plane dot(up, x) = u_height, ray-cast per pixel, fading with
-// distance and at grazing angles, plus a soft contact shadow under the mesh.
+// distance and at grazing angles. (The contact shadow is its own pass: shadow.*.glsl.)
 in vec2 v_ndc;
 uniform mat4 u_inverse_view_projection;
-uniform mat4 u_view_projection;
 uniform vec3 u_up;
 uniform vec3 u_axis_u;         // two unit axes spanning the plane
 uniform vec3 u_axis_v;
@@ -11,8 +10,6 @@ uniform float u_height;
 uniform float u_spacing;       // minor line spacing (world units); major lines every 10
 uniform vec3 u_center;         // fade centre, on the plane
 uniform float u_fade_radius;
-uniform vec3 u_shadow_center;  // on the plane
-uniform vec2 u_shadow_radii;   // along u_axis_u, u_axis_v
 uniform vec3 u_line_color;     // sRGB
 out vec4 frag_color;
 
@@ -40,14 +37,7 @@ void main() {
   float grazing = smoothstep(0.02, 0.25, abs(denom) / length(dir));
   float lines = max(minor * 0.18, major * 0.5) * fade * grazing;
 
-  vec3 offset = hit - u_shadow_center;
-  vec2 q = vec2(dot(offset, u_axis_u), dot(offset, u_axis_v)) / max(u_shadow_radii, vec2(1e-9));
-  float shadow = 0.45 * exp(-2.0 * dot(q, q));
-
-  float alpha = clamp(lines * 0.55 + shadow, 0.0, 1.0);
+  float alpha = clamp(lines * 0.55, 0.0, 1.0);
   if (alpha <= 0.002) discard;
-  vec3 color = mix(u_line_color, vec3(0.0), shadow / max(alpha, 1e-6));
-  frag_color = vec4(color, alpha);
-  vec4 clip = u_view_projection * vec4(hit, 1.0);
-  gl_FragDepth = clamp(0.5 * (clip.z / clip.w) + 0.5, 0.0, 1.0);
+  frag_color = vec4(u_line_color, alpha);
 }

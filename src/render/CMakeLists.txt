@@ -6,7 +6,10 @@
 set(ARAPEDIT_SHADER_FILES
   fullscreen.vert.glsl
   background.frag.glsl
+  backdrop_copy.frag.glsl
   grid.frag.glsl
+  shadow.vert.glsl
+  shadow.frag.glsl
   mesh.vert.glsl
   mesh.geom.glsl
   mesh.frag.glsl

@@ -1,10 +1,10 @@
 #pragma once
-// BackdropCache: the frame's backdrop (background gradient + ground grid and contact shadow)
-// kept in a colour renderbuffer and copied into the frame with one blit while nothing it
-// depends on changed. During a drag only the mesh moves, and on a software rasteriser two
-// full-screen shader passes cost about as much as the mesh itself; a same-size blit is a copy.
-// Used for single-sampled targets only (GL cannot blit into a multisampled one); the owner
-// keys it with every value the backdrop's passes read.
+// BackdropCache: the frame's backdrop (background gradient + ground grid)
+// kept in a colour texture, which the renderer copies into the frame with a one-texel-per-
+// pixel draw while nothing the backdrop depends on changed. During a drag only the mesh
+// moves, and on a software rasteriser the two full-screen shader passes cost about as much as
+// the mesh itself. Used for single-sampled targets only (a per-pixel copy cannot fill the
+// samples of a multisampled one); the owner keys it with every value the backdrop's passes read.
 // \throw GLError when the framebuffer cannot be created.
 // Thread-safety: GL thread only; `gl` must outlive it.
 #include <array>
@@ -16,17 +16,24 @@ namespace arapedit {
 
 using Float3 = std::array<float, 3>;
 
-/// The ground grid's uniforms (see shaders/grid.frag.glsl).
+/// The ground grid's uniforms (see shaders/grid.frag.glsl): camera and rest pose only, so a
+/// drag never changes them.
 struct GridUniforms {
-  std::array<float, 16> view_projection{}, inverse_view_projection{};  // column-major
+  std::array<float, 16> inverse_view_projection{};  // column-major
   Float3 up{}, axis_u{}, axis_v{};
   float height = 0.0f, spacing = 1.0f;
   Float3 center{};
   float fade_radius = 1.0f;
-  Float3 shadow_center{};
-  std::array<float, 2> shadow_radii{};
   Float3 line_color{};
   bool operator==(const GridUniforms&) const = default;
+};
+
+/// The contact shadow's uniforms (shaders/shadow.*.glsl): it follows the posed mesh, so it is
+/// drawn every frame over the cached backdrop instead of being part of it.
+struct ShadowUniforms {
+  std::array<float, 16> view_projection{};  // column-major
+  Float3 center{}, axis_u{}, axis_v{};
+  std::array<float, 2> radii{};
 };
 
 /// Every input of the backdrop passes; equal keys draw identical backdrops.
@@ -52,8 +59,8 @@ class BackdropCache {
   /// the stored key becomes `key` (so a failed draw must call invalidate()).
   void begin_redraw(const BackdropKey& key);
   void invalidate() { key_.reset(); }
-  /// Copies the stored backdrop into framebuffer `target` (same size) and binds `target`.
-  void copy_into(GLuint target) const;
+  /// The colour texture holding the backdrop (0 before the first redraw).
+  [[nodiscard]] GLuint texture() const { return color_; }
   /// How many times the backdrop was redrawn (for tests: a static camera redraws once).
   [[nodiscard]] int redraws() const { return redraws_; }
 

@@ -90,7 +90,14 @@ using GlProcLoader = GlProc (*)(const char* name);
   X(void, DeleteRenderbuffers, (GLsizei n, const GLuint *renderbuffers)) \
   X(void, BindRenderbuffer, (GLenum target, GLuint renderbuffer)) \
   X(void, RenderbufferStorage, (GLenum target, GLenum internalformat, GLsizei width, GLsizei height)) \
-  X(void, RenderbufferStorageMultisample, (GLenum target, GLsizei samples, GLenum internalformat, GLsizei width, GLsizei height))
+  X(void, RenderbufferStorageMultisample, (GLenum target, GLsizei samples, GLenum internalformat, GLsizei width, GLsizei height)) \
+  X(void, GenTextures, (GLsizei n, GLuint *textures)) \
+  X(void, DeleteTextures, (GLsizei n, const GLuint *textures)) \
+  X(void, BindTexture, (GLenum target, GLuint texture)) \
+  X(void, ActiveTexture, (GLenum texture)) \
+  X(void, TexImage2D, (GLenum target, GLint level, GLint internalformat, GLsizei width, GLsizei height, GLint border, GLenum format, GLenum type, const void *pixels)) \
+  X(void, TexParameteri, (GLenum target, GLenum pname, GLint param)) \
+  X(void, FramebufferTexture2D, (GLenum target, GLenum attachment, GLenum textarget, GLuint texture, GLint level))
 
 class GlFunctions {
  public:

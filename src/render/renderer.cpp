@@ -14,12 +14,14 @@
 namespace arapedit {
 
 struct Renderer::Programs {
-  ShaderProgram background, surface, surface_direct, grid, handles;
+  ShaderProgram background, backdrop_copy, surface, surface_direct, grid, shadow, handles;
   explicit Programs(const GlFunctions& gl)
       : background(gl, "fullscreen.vert.glsl", "", "background.frag.glsl"),
+        backdrop_copy(gl, "fullscreen.vert.glsl", "", "backdrop_copy.frag.glsl"),
         surface(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl"),
         surface_direct(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT"}),
         grid(gl, "fullscreen.vert.glsl", "", "grid.frag.glsl"),
+        shadow(gl, "shadow.vert.glsl", "", "shadow.frag.glsl"),
         handles(gl, "handles.vert.glsl", "", "handles.frag.glsl") {}
 };
 
@@ -220,7 +222,8 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   GLint target = 0, samples = 0;
   gl_.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
   gl_.GetIntegerv(GL_SAMPLES, &samples);
-  const BackdropKey key = backdrop_key(camera, projection * view, width, height, style);
+  ShadowUniforms shadow;
+  const BackdropKey key = backdrop_key(camera, projection * view, width, height, style, &shadow);
 
   gl_.Viewport(0, 0, width, height);
   gl_.DepthMask(GL_TRUE);
@@ -242,14 +245,18 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
         gl_.BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
         throw;
       }
+      // Only after a redraw: re-binding a window's framebuffer makes Mesa re-validate the
+      // drawable, a round trip to the X server that took ~12 ms a frame under Xvfb.
+      gl_.BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
+      gl_.Viewport(0, 0, width, height);
     }
-    backdrop_.copy_into(static_cast<GLuint>(target));
-    gl_.Viewport(0, 0, width, height);
     gl_.Clear(GL_DEPTH_BUFFER_BIT);
+    draw_cached_backdrop();
   } else {
     gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw_backdrop(key);
   }
+  if (key.grid) draw_shadow(shadow);  // with the grid: under the mesh, seen from above
 
   gl_.Enable(GL_DEPTH_TEST);
   gl_.DepthFunc(GL_LESS);
@@ -271,7 +278,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
 }
 
 BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection, int width,
-                                   int height, const RenderStyle& style) const {
+                                   int height, const RenderStyle& style, ShadowUniforms* shadow) const {
   BackdropKey key;
   key.width = width;
   key.height = height;
@@ -298,14 +305,17 @@ BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matri
   const double height_on_up = ground - 1e-3 * diagonal;
   const double footprint = std::max({std::abs(rest_extent.dot(axis_u)), std::abs(rest_extent.dot(axis_v)), 1e-3 * diagonal});
   auto on_plane = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p - (p.dot(up) - height_on_up) * up; };
-  // The soft contact shadow follows the posed mesh in steps of 0.2% of the diagonal: invisible
-  // in a blur this wide, and a drag then redraws the backdrop only when the bounds really move.
-  const double step = 2e-3 * diagonal;
-  auto snap = [step](double x) { return std::round(x / step) * step; };
   const Eigen::Vector3d extent = bounds_.max - bounds_.min;
+  if (shadow) {
+    shadow->view_projection = to16(view_projection);
+    shadow->center = to3(on_plane(bounds_.center()));
+    shadow->axis_u = to3(axis_u);
+    shadow->axis_v = to3(axis_v);
+    shadow->radii = {static_cast<float>(0.6 * std::abs(extent.dot(axis_u)) + 0.05 * diagonal),
+                     static_cast<float>(0.6 * std::abs(extent.dot(axis_v)) + 0.05 * diagonal)};
+  }
 
   GridUniforms& g = key.grid_uniforms;
-  g.view_projection = to16(view_projection);
   g.inverse_view_projection = to16(view_projection.inverse());
   g.up = to3(up);
   g.axis_u = to3(axis_u);
@@ -314,11 +324,23 @@ BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matri
   g.spacing = static_cast<float>(std::pow(10.0, std::round(std::log10(footprint / 10.0))));
   g.center = to3(on_plane(rest_bounds_.center()));
   g.fade_radius = static_cast<float>(1.6 * diagonal);
-  g.shadow_center = to3(on_plane(bounds_.center().unaryExpr(snap)));
-  g.shadow_radii = {static_cast<float>(snap(0.6 * std::abs(extent.dot(axis_u)) + 0.05 * diagonal)),
-                    static_cast<float>(snap(0.6 * std::abs(extent.dot(axis_v)) + 0.05 * diagonal))};
   g.line_color = style.grid_color;
   return key;
+}
+
+void Renderer::draw_cached_backdrop() {
+  gl_.Disable(GL_DEPTH_TEST);
+  gl_.DepthMask(GL_FALSE);
+  const auto& p = programs_->backdrop_copy;
+  p.use();
+  p.set("u_backdrop", 0);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  gl_.BindTexture(GL_TEXTURE_2D, backdrop_.texture());
+  gl_.BindVertexArray(empty_vao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl_.BindTexture(GL_TEXTURE_2D, 0);
+  gl_.DepthMask(GL_TRUE);
+  ARAPEDIT_GL_CHECK(gl_, "Renderer: cached backdrop");
 }
 
 void Renderer::draw_backdrop(const BackdropKey& key) {
@@ -372,7 +394,6 @@ void Renderer::draw_grid(const GridUniforms& g) {
   const auto& p = programs_->grid;
   p.use();
   gl_.UniformMatrix4fv(p.location("u_inverse_view_projection"), 1, GL_FALSE, g.inverse_view_projection.data());
-  gl_.UniformMatrix4fv(p.location("u_view_projection"), 1, GL_FALSE, g.view_projection.data());
   p.set("u_up", vec3(g.up));
   p.set("u_axis_u", vec3(g.axis_u));
   p.set("u_axis_v", vec3(g.axis_v));
@@ -380,8 +401,6 @@ void Renderer::draw_grid(const GridUniforms& g) {
   p.set("u_spacing", g.spacing);
   p.set("u_center", vec3(g.center));
   p.set("u_fade_radius", g.fade_radius);
-  p.set("u_shadow_center", vec3(g.shadow_center));
-  p.set("u_shadow_radii", Eigen::Vector2f(g.shadow_radii[0], g.shadow_radii[1]));
   p.set("u_line_color", vec3(g.line_color));
   // Translucent and depth-less: nothing is drawn yet when it runs, and the surface covers it.
   gl_.Disable(GL_DEPTH_TEST);
@@ -392,6 +411,24 @@ void Renderer::draw_grid(const GridUniforms& g) {
   gl_.DepthMask(GL_TRUE);
   gl_.Disable(GL_BLEND);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: ground grid");
+}
+
+void Renderer::draw_shadow(const ShadowUniforms& u) {
+  const auto& p = programs_->shadow;
+  p.use();
+  gl_.UniformMatrix4fv(p.location("u_view_projection"), 1, GL_FALSE, u.view_projection.data());
+  p.set("u_shadow_center", vec3(u.center));
+  p.set("u_axis_u", vec3(u.axis_u));
+  p.set("u_axis_v", vec3(u.axis_v));
+  p.set("u_shadow_radii", Eigen::Vector2f(u.radii[0], u.radii[1]));
+  gl_.Disable(GL_DEPTH_TEST);
+  gl_.Enable(GL_BLEND);
+  gl_.DepthMask(GL_FALSE);
+  gl_.BindVertexArray(empty_vao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, 6);
+  gl_.DepthMask(GL_TRUE);
+  gl_.Disable(GL_BLEND);
+  ARAPEDIT_GL_CHECK(gl_, "Renderer: contact shadow");
 }
 
 void Renderer::draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,

@@ -94,12 +94,14 @@ class Renderer {
   struct Programs;
   void upload_positions(const Eigen::MatrixX3d& V);
   BackdropKey backdrop_key(const OrbitCamera& camera, const Eigen::Matrix4d& view_projection, int width, int height,
-                           const RenderStyle& style) const;
+                           const RenderStyle& style, ShadowUniforms* shadow) const;
   void draw_backdrop(const BackdropKey& key);
+  void draw_cached_backdrop();
   void draw_background(const BackdropKey& key);
   void draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width, int height,
                     const RenderStyle& style);
   void draw_grid(const GridUniforms& grid);
+  void draw_shadow(const ShadowUniforms& shadow);
   void draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,
                     int height, const RenderStyle& style);
   void apply_handle_style(const HandleStyle& style);

@@ -148,28 +148,25 @@ TEST_CASE("the backdrop cache: the same image as drawing it, redrawn only when a
   for (int frame = 0; frame < 3; ++frame) (void)headless.render(camera, 96, 64, cached);
   CHECK(r.backdrop_redraws() == 1);  // nothing changed: blitted, not redrawn
 
-  // A pose that moves the bounds by a fraction of the shadow's snapping step keeps the cache;
-  // a real move redraws it, and the image still matches the uncached one.
+  // A new pose never redraws it (the contact shadow, which follows the pose, is drawn over it
+  // every frame), and the image still matches the uncached one.
   Eigen::MatrixX3d V = cactus.V;
-  V.col(0).array() += 1e-5 * r.rest_bounds().diagonal();
-  r.update_positions(V);
-  (void)headless.render(camera, 96, 64, cached);
-  CHECK(r.backdrop_redraws() == 1);
   V.col(0).array() += 0.1 * r.rest_bounds().diagonal();
   r.update_positions(V);
   const Image moved = headless.render(camera, 96, 64, cached);
-  CHECK(r.backdrop_redraws() == 2);
+  CHECK(r.backdrop_redraws() == 1);
   CHECK(moved.rgba == headless.render(camera, 96, 64, direct).rgba);
+  CHECK(moved.rgba != first.rgba);
 
   camera.orbit(10.0, 0.0);
   (void)headless.render(camera, 96, 64, cached);
-  CHECK(r.backdrop_redraws() == 3);
+  CHECK(r.backdrop_redraws() == 2);
   (void)headless.render(camera, 80, 64, cached);  // a new size
-  CHECK(r.backdrop_redraws() == 4);
+  CHECK(r.backdrop_redraws() == 3);
   RenderStyle no_grid = cached;
   no_grid.ground_grid = false;
   (void)headless.render(camera, 80, 64, no_grid);
-  CHECK(r.backdrop_redraws() == 5);
+  CHECK(r.backdrop_redraws() == 4);
 
   // Multisampled targets cannot take a blit: drawn directly, the cache is not touched.
   HeadlessRenderer msaa(4);
