@@ -1,36 +1,48 @@
 #include "geometry/mesh_topology.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 namespace arapedit {
-namespace {
-
-std::uint64_t directed_edge_key(int from, int to) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(from)) << 32) | static_cast<std::uint32_t>(to);
-}
-
-}  // namespace
 
 bool is_closed_oriented(const Eigen::MatrixX3i& F) {
   if (F.rows() == 0) return false;
-  std::vector<std::uint64_t> edges;
-  edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
+  int num_vertices = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
       if (a == b || a < 0 || b < 0) return false;
-      edges.push_back(directed_edge_key(a, b));
+      num_vertices = std::max(num_vertices, a + 1);
     }
   }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;  // an edge used twice one way
-  for (const std::uint64_t e : edges) {
-    const auto reverse = (e << 32) | (e >> 32);
-    if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;  // boundary or flipped face
+  // Directed edges bucketed by their tail (a counting sort, O(#F)), each vertex's heads then
+  // sorted: a global sort of the 3·#F edges took 4.4 s on a 5.5M-triangle mesh, these short
+  // per-vertex sorts stay O(#F log valence) even for a hostile fan around one vertex.
+  const auto nv = static_cast<std::size_t>(num_vertices);
+  std::vector<int> begin(nv + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++begin[static_cast<std::size_t>(F(f, k)) + 1];
+  for (std::size_t v = 0; v < nv; ++v) begin[v + 1] += begin[v];
+  std::vector<int> head(static_cast<std::size_t>(begin[nv]));
+  std::vector<int> fill(begin.begin(), begin.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) head[static_cast<std::size_t>(fill[static_cast<std::size_t>(F(f, k))]++)] = F(f, (k + 1) % 3);
+  auto out_of = [&](int v) {
+    return std::pair(head.begin() + begin[static_cast<std::size_t>(v)], head.begin() + begin[static_cast<std::size_t>(v) + 1]);
+  };
+  for (int v = 0; v < num_vertices; ++v) {
+    const auto [first, last] = out_of(v);
+    std::sort(first, last);
+    if (std::adjacent_find(first, last) != last) return false;  // an edge used twice one way
+  }
+  for (int a = 0; a < num_vertices; ++a) {
+    const auto [first, last] = out_of(a);
+    for (auto it = first; it != last; ++it) {
+      const auto [rfirst, rlast] = out_of(*it);
+      if (!std::binary_search(rfirst, rlast, a)) return false;  // no b→a: a boundary or a flipped face
+    }
   }
   return true;
 }

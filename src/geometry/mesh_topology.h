@@ -10,12 +10,12 @@ namespace arapedit {
 /// True when the triangles form closed, consistently oriented surfaces: every directed edge
 /// (a, b) of a face occurs exactly once and its reverse (b, a) exactly once — so there is no
 /// boundary, no non-manifold edge, no flipped face and no degenerate (repeated-index) face.
-/// Empty F: false. O(#F log #F).
+/// Empty F: false. O(#F · max valence).
 bool is_closed_oriented(const Eigen::MatrixX3i& F);
 
 /// is_closed_oriented(F), and every connected component encloses a positive signed volume
 /// (normals by the right-hand rule point outward), so from outside only front faces (counter-
-/// clockwise on screen) are visible. V is #V×3; F's indices must be < #V. O(#F log #F).
+/// clockwise on screen) are visible. V is #V×3; F's indices must be < #V. O(#F · max valence).
 bool is_closed_outward(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
 }  // namespace arapedit

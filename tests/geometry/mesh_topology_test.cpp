@@ -66,3 +66,19 @@ TEST_CASE("is_closed_outward: orientation per component") {
   CHECK(is_closed_outward(V, F));
   CHECK_FALSE(is_closed_outward(arapedit::make_plane_grid(4, 4, 1.0, 1.0).V, arapedit::make_plane_grid(4, 4, 1.0, 1.0).F));
 }
+
+TEST_CASE("is_closed_oriented: a fan of 200,000 triangles around one vertex is answered (open) without quadratic work") {
+  const int n = 200000;
+  Eigen::MatrixX3i F(n, 3);
+  for (int i = 0; i < n; ++i) F.row(i) << 0, 1 + i, 2 + i;  // every triangle shares vertex 0
+  CHECK_FALSE(is_closed_oriented(F));
+  // Closed up as a double cone (two fans over one ring): closed and oriented.
+  const int ring = 1000;
+  Eigen::MatrixX3i cone(2 * ring, 3);
+  for (int i = 0; i < ring; ++i) {
+    const int a = 2 + i, b = 2 + (i + 1) % ring;
+    cone.row(i) << 0, a, b;
+    cone.row(ring + i) << 1, b, a;
+  }
+  CHECK(is_closed_oriented(cone));
+}
