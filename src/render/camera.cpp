@@ -33,7 +33,9 @@ void require_viewport(int width, int height) {
 Eigen::Matrix4d look_at_matrix(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                const Eigen::Vector3d& up) {
   const Eigen::Vector3d f = (target - eye).normalized();
-  const Eigen::Vector3d s = f.cross(up).normalized();
+  Eigen::Vector3d s = f.cross(up);
+  if (s.norm() < 1e-12) s = f.cross(Eigen::Vector3d::UnitX());  // up parallel to the view
+  s.normalize();
   const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m.block<1, 3>(0, 0) = s.transpose();

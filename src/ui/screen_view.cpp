@@ -84,34 +84,6 @@ Eigen::Vector3d ScreenView::view_direction_at(const Eigen::Vector3d& at) const {
   return n > 0.0 ? Eigen::Vector3d(d / n) : forward_;
 }
 
-Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                        const Eigen::Vector3d& up) {
-  const Eigen::Vector3d f = (target - eye).normalized();
-  Eigen::Vector3d s = f.cross(up);
-  if (s.norm() < 1e-12) s = f.cross(Eigen::Vector3d::UnitX());  // up parallel to the view
-  s.normalize();
-  const Eigen::Vector3d u = s.cross(f);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
-Eigen::Matrix4d perspective(double fovy, double aspect, double near, double far) {
-  const double f = 1.0 / std::tan(0.5 * fovy);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
-  m(0, 0) = f / aspect;
-  m(1, 1) = f;
-  m(2, 2) = (far + near) / (near - far);
-  m(2, 3) = 2.0 * far * near / (near - far);
-  m(3, 2) = -1.0;
-  return m;
-}
-
 Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double near,
                              double far) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();

@@ -70,11 +70,7 @@ class ScreenView {
   bool orthographic_ = true;
 };
 
-/// A right-handed look-at view matrix (eye space: x right, y up, looking down −z).
-Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                        const Eigen::Vector3d& up);
-/// OpenGL perspective projection; `fovy` in radians.
-Eigen::Matrix4d perspective(double fovy, double aspect, double near, double far);
+// Look-at and perspective matrices: render/camera.h (look_at_matrix, perspective_matrix).
 /// OpenGL orthographic projection of the box [l,r]×[b,t]×[−near,−far] in eye space.
 Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double near,
                              double far);
