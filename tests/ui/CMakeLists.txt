@@ -31,3 +31,11 @@ if(TARGET arapedit AND ARAPEDIT_XVFB_RUN AND ARAPEDIT_XDOTOOL AND ARAPEDIT_IMPOR
 else()
   message(STATUS "arapedit: editor_e2e skipped (needs xvfb-run, xdotool, ImageMagick import, python3)")
 endif()
+
+# The editor's background open: its job and thread, without a window.
+if(TARGET arapedit_editor_app)
+  arapedit_add_test(test_editor_open
+    SOURCES test_background_open.cpp
+    LIBS arapedit_editor_app
+    LABELS ui)
+endif()
