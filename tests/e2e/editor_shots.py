@@ -197,16 +197,25 @@ def shot_ring(exe, out):
         ed.key("ctrl+z")
         s = ed.wait("the estimate undone", lambda s: s["ring_radius"] == lowered)
 
-        # The session carries the painted r: the autosaved recovery file has it.
-        autosaves = s["autosaves"]
-        s = ed.wait("an autosave", lambda s: s["autosaves"] > autosaves, 30.0)
-        with open(s["recovery_file"]) as f:
-            solver = json.load(f)["solver"]
-        r = solver.get("vertex_ring_radius", [])
-        if solver.get("energy") != "r-ring" or len(r) != s["vertices"] or min(r) != 1 or \
-                sum(1 for x in r if x != solver["ring_radius"]) != lowered["painted"]:
-            raise e2e.Failure(f"autosaved solver settings do not hold the painted r: energy {solver.get('energy')}, "
-                              f"{len(r)} values")
+        # The session carries the painted r: the autosaved recovery file comes to hold it. (Read
+        # the file rather than count autosaves: one may land between the undo and this check.)
+        def autosaved_solver(s):
+            try:
+                with open(s["recovery_file"]) as f:
+                    return json.load(f)["solver"]
+            except (OSError, ValueError, KeyError, TypeError):
+                return None
+
+        def holds_painted_r(s):
+            solver = autosaved_solver(s)
+            if not solver:
+                return False
+            r = solver.get("vertex_ring_radius", [])
+            return solver.get("energy") == "r-ring" and len(r) == s["vertices"] and min(r) == 1 and \
+                sum(1 for x in r if x != solver["ring_radius"]) == lowered["painted"]
+
+        s = ed.wait("an autosave holding the painted r", holds_painted_r, 30.0)
+        r = autosaved_solver(s)["vertex_ring_radius"]
         e2e.log(f"autosaved session: energy r-ring, {len(r)} vertex_ring_radius values, r {min(r)}..{max(r)}")
         ed.key("Escape")
         ed.wait("the select tool", lambda s: s["tool"] == "select")

@@ -627,7 +627,7 @@ bool EditorApp::animating() const {
   const auto stats = live_->stats();
   const bool solving = stats.phase == LivePhase::solving || stats.phase == LivePhase::factorizing;
   return solving || drag_ != Drag::none || modal_.has_value() || screenshot_request_.has_value() ||
-         synced_version_ != doc_version_ || pending_install_.has_value();
+         synced_version_ != doc_version_ || pending_install_.has_value() || ring_estimate_job_.valid();
 }
 
 void EditorApp::request_quit() {
@@ -683,6 +683,7 @@ void EditorApp::update() {
 
   sync_solver();
   update_color_view();
+  take_ring_radius_estimate();
 
   // Autosave while there are unsaved changes (not while a recovery offer is pending: the
   // file on disk is what the user is being asked about).

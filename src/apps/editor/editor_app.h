@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,6 +36,7 @@
 #include "render/camera.h"
 #include "session/session.h"
 #include "ui/editor_document.h"
+#include "solver/energies/ring_radius_estimate.h"
 #include "ui/distortion_worker.h"
 #include "ui/energy_history.h"
 #include "ui/file_browser.h"
@@ -139,7 +141,8 @@ class EditorApp {
   void finish_paint_stroke();
   void reset_rigidity();
   void reset_ring_radius();
-  void estimate_ring_radius();
+  void estimate_ring_radius();       // starts the estimate on its own thread
+  void take_ring_radius_estimate();  // applies a finished estimate (each frame)
   [[nodiscard]] bool rigidity_shown() const;
   [[nodiscard]] bool ring_radius_shown() const;
   [[nodiscard]] bool painting_tool() const { return tool_ == Tool::paint || tool_ == Tool::ring; }
@@ -283,6 +286,11 @@ class EditorApp {
   std::vector<double> paint_ring_;   ///< the r stroke's real-valued working copy
   bool stroke_paints_ring_ = false;  ///< the kind of the stroke in progress
   float ring_estimate_fraction_ = 0.05f;  ///< "Estimate r": target = this × bounding-box diagonal
+  // The running estimate (seconds on millions of vertices), and the mesh it is for: a result
+  // for a mesh that is no longer open is dropped.
+  std::future<RingRadiusEstimate> ring_estimate_job_;
+  std::shared_ptr<const Mesh> ring_estimate_mesh_;
+  std::chrono::steady_clock::time_point ring_estimate_start_;
   Eigen::Vector2d last_dab_ = Eigen::Vector2d::Zero();
   int paint_changed_ = 0;
 

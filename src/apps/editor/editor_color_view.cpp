@@ -3,6 +3,8 @@
 // brush. A stroke paints into its own copy of the field; the session (and with it the solver's
 // factorization) changes once, when the stroke ends, as one undo step.
 #include <algorithm>
+#include <future>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 
@@ -203,10 +205,26 @@ void EditorApp::reset_ring_radius() {
 }
 
 void EditorApp::estimate_ring_radius() {
-  if (!doc_.rest) return;
+  if (!doc_.rest || ring_estimate_job_.valid()) return;
+  // Off the UI thread: ring by ring per vertex, 0.4 s on the armadillo, tens of seconds on
+  // millions of vertices. The mesh is shared and immutable, so the job reads it safely.
+  ring_estimate_mesh_ = doc_.rest;
+  ring_estimate_start_ = std::chrono::steady_clock::now();
+  ring_estimate_job_ = std::async(std::launch::async, [mesh = doc_.rest, fraction = ring_estimate_fraction_,
+                                                       max_radius = ring_brush_.max_radius] {
+    return arapedit::estimate_ring_radius(*mesh, fraction, max_radius);
+  });
+}
+
+void EditorApp::take_ring_radius_estimate() {
+  if (!ring_estimate_job_.valid() ||
+      ring_estimate_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+    return;
+  }
+  const std::shared_ptr<const Mesh> mesh = std::exchange(ring_estimate_mesh_, nullptr);
   try {
-    const RingRadiusEstimate e =
-        arapedit::estimate_ring_radius(*doc_.rest, ring_estimate_fraction_, ring_brush_.max_radius);
+    const RingRadiusEstimate e = ring_estimate_job_.get();
+    if (mesh != doc_.rest) return;  // another mesh was opened meanwhile
     SolverSettings& s = doc_.session.solver;
     std::vector<int> r = e.radius;
     if (ui::ring_radius_painted_count(r, s.ring_radius) == 0) r.clear();  // all at the default: unpainted

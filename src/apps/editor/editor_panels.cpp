@@ -505,7 +505,10 @@ void EditorApp::draw_ring_radius_section() {
   }
   note_widget("ring.default");
   help_marker("The r of vertices without a painted value (session solver.ring_radius).");
-  if (ImGui::Button("Estimate r")) estimate_ring_radius();
+  const bool estimating = ring_estimate_job_.valid();
+  ImGui::BeginDisabled(estimating);
+  if (ImGui::Button(estimating ? "Estimating..." : "Estimate r")) estimate_ring_radius();
+  ImGui::EndDisabled();
   note_widget("ring.estimate");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
