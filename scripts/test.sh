@@ -14,16 +14,20 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== ASan+UBSan build and tests"
+# -O1 -g1 (ASan's own advice: readable reports, and the sanitized build takes far less time
+# than at -O2 -g). Only what the selected tests run: the command-line tests (and the CLI with
+# the renderer they need) run in the Release stage, and the fuzzers cover its parsers under
+# ASan+UBSan.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=address,undefined \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_GUI=OFF
-# Only what the selected tests run (the CLI for the session import tests): the render tests,
-# the stress test and the asset tools would add minutes of sanitized compiling for nothing.
 cmake --build build-asan -j"$jobs" --target geometry_mesh_io_test geometry_bad_input_test \
   geometry_procedural_shapes_test solver_tests solver_energies_tests session_tests session_alloc_test \
-  arapedit_live_core_tests arapedit_live_tests arapedit
+  arapedit_live_core_tests arapedit_live_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "geometry|solver|session|live" -LE "stress|peer"
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "geometry|solver|session|live" -LE "stress|peer" \
+  -E "_cli_"
 
 echo "== TSan build and threaded tests"
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=thread \
