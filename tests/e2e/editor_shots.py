@@ -90,15 +90,21 @@ def shot_rotate(exe, out):
         ed.close()
 
 
+def pose_demo_arm(ed):
+    """Poses the cactus demo: its "right arm tip" handle (found by the status probe) dragged 120
+    pixels along its X arrow, then waits for the solve to settle."""
+    ed.park_mouse()
+    s0 = ed.settled()
+    ed.click(s0["probe"]["pixel"])  # a vertex of the demo's "right arm tip" handle
+    s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
+    e2e.drag_x_axis(ed, s, s["groups"][s["active_group"]]["name"], pixels=120)
+    ed.settled()
+
+
 def shot_paint(exe, out):
     ed = start(exe, os.path.join(out, "paint"), "paint")
     try:
-        ed.park_mouse()
-        s0 = ed.settled()
-        ed.click(s0["probe"]["pixel"])  # a vertex of the demo's "right arm tip" handle
-        s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
-        e2e.drag_x_axis(ed, s, s["groups"][s["active_group"]]["name"], pixels=120)
-        ed.settled()
+        pose_demo_arm(ed)
         # Paint the trunk: a vertical stroke through the middle of the cactus on screen.
         empty = (WINDOW[0] / 2, 120)
         ed.click(empty)
@@ -134,12 +140,7 @@ def shot_paint(exe, out):
 def shot_ring(exe, out):
     ed = start(exe, os.path.join(out, "ring"), "ring")
     try:
-        ed.park_mouse()
-        s0 = ed.settled()
-        ed.click(s0["probe"]["pixel"])  # a vertex of the demo's "right arm tip" handle
-        s = ed.wait("the arm's handle active", lambda s: s["active_group"] >= 0 and "gizmo" in s)
-        e2e.drag_x_axis(ed, s, s["groups"][s["active_group"]]["name"], pixels=120)
-        ed.settled()
+        pose_demo_arm(ed)
         ed.click((WINDOW[0] / 2, 120))
         ed.wait("nothing active", lambda s: s["active_group"] == -1)
         ed.key("n")

@@ -26,6 +26,20 @@ namespace {
 
 constexpr float kLeftWidth = 306.0f, kRightWidth = 316.0f, kStatusHeight = 26.0f;
 
+// The radius, falloff and strength sliders both brushes share; `id` keeps their ImGui ids apart.
+void draw_brush_footprint(ui::BrushFootprint& brush, const char* id) {
+  const std::string suffix = std::string("##") + id;
+  float radius = static_cast<float>(brush.radius);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat(("Radius" + suffix).c_str(), &radius, 3.0f, 300.0f, "%.0f px")) brush.radius = radius;
+  float falloff = static_cast<float>(brush.falloff);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat(("Falloff" + suffix).c_str(), &falloff, 0.0f, 1.0f, "%.2f")) brush.falloff = falloff;
+  float strength = static_cast<float>(brush.strength);
+  ImGui::SetNextItemWidth(150);
+  if (ImGui::SliderFloat(("Strength" + suffix).c_str(), &strength, 0.01f, 1.0f, "%.2f")) brush.strength = strength;
+}
+
 ImVec4 to_imvec(const Eigen::Vector3d& c, float a = 1.0f) {
   return {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()), a};
 }
@@ -417,15 +431,7 @@ void EditorApp::draw_rigidity_section() {
   help_marker("Per-vertex stiffness k scales each cell's energy: stiff regions bend less.\n"
               "Drag on the mesh: stiffer (toward k = 10). Shift+drag: softer (toward k = 0.1).\n"
               "The solver re-factorizes once when a stroke ends. Saved in the session; undoable.");
-  float radius = static_cast<float>(stiffness_brush_.radius);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Radius##paint", &radius, 3.0f, 300.0f, "%.0f px")) stiffness_brush_.radius = radius;
-  float falloff = static_cast<float>(stiffness_brush_.falloff);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Falloff", &falloff, 0.0f, 1.0f, "%.2f")) stiffness_brush_.falloff = falloff;
-  float strength = static_cast<float>(stiffness_brush_.strength);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Strength", &strength, 0.01f, 1.0f, "%.2f")) stiffness_brush_.strength = strength;
+  draw_brush_footprint(stiffness_brush_, "paint");
   const auto& k = doc_.session.solver.vertex_stiffness;
   int painted = 0;
   for (double x : k) painted += x != 1.0 ? 1 : 0;
@@ -472,15 +478,7 @@ void EditorApp::draw_ring_radius_section() {
   }
   help_marker("Top of the brush value, of the colour scale and of Estimate r. r-ring cells grow with r²:\n"
               "large r on a dense mesh makes the factorization and every iteration slower.");
-  float radius = static_cast<float>(ring_brush_.radius);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Radius##ring", &radius, 3.0f, 300.0f, "%.0f px")) ring_brush_.radius = radius;
-  float falloff = static_cast<float>(ring_brush_.falloff);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Falloff##ring", &falloff, 0.0f, 1.0f, "%.2f")) ring_brush_.falloff = falloff;
-  float strength = static_cast<float>(ring_brush_.strength);
-  ImGui::SetNextItemWidth(150);
-  if (ImGui::SliderFloat("Strength##ring", &strength, 0.01f, 1.0f, "%.2f")) ring_brush_.strength = strength;
+  draw_brush_footprint(ring_brush_, "ring");
   const int painted = ui::ring_radius_painted_count(s.vertex_ring_radius, s.ring_radius);
   int lo = s.ring_radius, hi = s.ring_radius;
   if (!s.vertex_ring_radius.empty()) {
