@@ -328,18 +328,26 @@ BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matri
   return key;
 }
 
-void Renderer::draw_cached_backdrop() {
+void Renderer::draw_without_depth(GLsizei vertices, bool blend) {
+  // The buffer-less passes (background, backdrop copy, grid, shadow): vertices come from
+  // gl_VertexID; no depth test or write, blended when translucent.
   gl_.Disable(GL_DEPTH_TEST);
   gl_.DepthMask(GL_FALSE);
+  if (blend) gl_.Enable(GL_BLEND);
+  gl_.BindVertexArray(empty_vao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, vertices);
+  if (blend) gl_.Disable(GL_BLEND);
+  gl_.DepthMask(GL_TRUE);
+}
+
+void Renderer::draw_cached_backdrop() {
   const auto& p = programs_->backdrop_copy;
   p.use();
   p.set("u_backdrop", 0);
   gl_.ActiveTexture(GL_TEXTURE0);
   gl_.BindTexture(GL_TEXTURE_2D, backdrop_.texture());
-  gl_.BindVertexArray(empty_vao_);
-  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  draw_without_depth(3, false);
   gl_.BindTexture(GL_TEXTURE_2D, 0);
-  gl_.DepthMask(GL_TRUE);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: cached backdrop");
 }
 
@@ -349,15 +357,11 @@ void Renderer::draw_backdrop(const BackdropKey& key) {
 }
 
 void Renderer::draw_background(const BackdropKey& key) {
-  gl_.Disable(GL_DEPTH_TEST);
-  gl_.DepthMask(GL_FALSE);
   const auto& p = programs_->background;
   p.use();
   p.set("u_top", vec3(key.top));
   p.set("u_bottom", vec3(key.bottom));
-  gl_.BindVertexArray(empty_vao_);
-  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl_.DepthMask(GL_TRUE);
+  draw_without_depth(3, false);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: background");
 }
 
@@ -403,13 +407,7 @@ void Renderer::draw_grid(const GridUniforms& g) {
   p.set("u_fade_radius", g.fade_radius);
   p.set("u_line_color", vec3(g.line_color));
   // Translucent and depth-less: nothing is drawn yet when it runs, and the surface covers it.
-  gl_.Disable(GL_DEPTH_TEST);
-  gl_.Enable(GL_BLEND);
-  gl_.DepthMask(GL_FALSE);
-  gl_.BindVertexArray(empty_vao_);
-  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl_.DepthMask(GL_TRUE);
-  gl_.Disable(GL_BLEND);
+  draw_without_depth(3, true);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: ground grid");
 }
 
@@ -421,13 +419,7 @@ void Renderer::draw_shadow(const ShadowUniforms& u) {
   p.set("u_axis_u", vec3(u.axis_u));
   p.set("u_axis_v", vec3(u.axis_v));
   p.set("u_shadow_radii", Eigen::Vector2f(u.radii[0], u.radii[1]));
-  gl_.Disable(GL_DEPTH_TEST);
-  gl_.Enable(GL_BLEND);
-  gl_.DepthMask(GL_FALSE);
-  gl_.BindVertexArray(empty_vao_);
-  gl_.DrawArrays(GL_TRIANGLES, 0, 6);
-  gl_.DepthMask(GL_TRUE);
-  gl_.Disable(GL_BLEND);
+  draw_without_depth(6, true);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: contact shadow");
 }
 

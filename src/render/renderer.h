@@ -97,6 +97,7 @@ class Renderer {
                            const RenderStyle& style, ShadowUniforms* shadow) const;
   void draw_backdrop(const BackdropKey& key);
   void draw_cached_backdrop();
+  void draw_without_depth(GLsizei vertices, bool blend);
   void draw_background(const BackdropKey& key);
   void draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width, int height,
                     const RenderStyle& style);
