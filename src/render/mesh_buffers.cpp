@@ -10,6 +10,15 @@
 namespace arapedit {
 namespace {
 enum Attribute : GLuint { kPosition = 0, kNormal = 1, kScalar = 2, kHandleColor = 3, kHandleRadius = 4 };
+
+std::vector<std::uint32_t> row_major_indices(const Eigen::MatrixX3i& F, int num_vertices) {
+  if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= num_vertices))
+    throw InvalidInputError("MeshBuffers: a face index is outside [0, " + std::to_string(num_vertices) + ")");
+  std::vector<std::uint32_t> indices(static_cast<std::size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) indices[static_cast<std::size_t>(3 * f + c)] = static_cast<std::uint32_t>(F(f, c));
+  return indices;
+}
 }
 
 MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
@@ -17,8 +26,8 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   gl_.GenVertexArrays(2, vaos);
   triangle_vao_ = vaos[0];
   handle_vao_ = vaos[1];
-  GLuint buffers[7];
-  gl_.GenBuffers(7, buffers);
+  GLuint buffers[8];
+  gl_.GenBuffers(8, buffers);
   position_vbo_ = buffers[0];
   normal_vbo_ = buffers[1];
   scalar_vbo_ = buffers[2];
@@ -26,6 +35,7 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   handle_radius_vbo_ = buffers[4];
   triangle_ebo_ = buffers[5];
   handle_ebo_ = buffers[6];
+  simplified_ebo_ = buffers[7];
 
   // Attribute pointers are set once; later glBufferData calls keep them valid.
   auto attribute = [&](GLuint index, GLuint buffer, GLint size, GLenum type, GLboolean normalized) {
@@ -54,9 +64,9 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
 }
 
 MeshBuffers::~MeshBuffers() {
-  const GLuint buffers[7] = {position_vbo_, normal_vbo_, scalar_vbo_, handle_color_vbo_,
-                             handle_radius_vbo_, triangle_ebo_, handle_ebo_};
-  gl_.DeleteBuffers(7, buffers);
+  const GLuint buffers[8] = {position_vbo_, normal_vbo_, scalar_vbo_, handle_color_vbo_,
+                             handle_radius_vbo_, triangle_ebo_, handle_ebo_, simplified_ebo_};
+  gl_.DeleteBuffers(8, buffers);
   const GLuint vaos[2] = {triangle_vao_, handle_vao_};
   gl_.DeleteVertexArrays(2, vaos);
 }
@@ -79,8 +89,7 @@ void MeshBuffers::sub_upload(GLenum target, GLuint buffer, std::size_t offset, s
 
 void MeshBuffers::set_topology(const Eigen::MatrixX3i& F, int num_vertices) {
   if (num_vertices < 0) throw InvalidInputError("MeshBuffers: negative vertex count");
-  if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= num_vertices))
-    throw InvalidInputError("MeshBuffers: a face index is outside [0, " + std::to_string(num_vertices) + ")");
+  const std::vector<std::uint32_t> indices = row_major_indices(F, num_vertices);  // validates
   if (num_vertices != num_vertices_ || num_triangles_ == 0) {
     const auto bytes = static_cast<std::size_t>(num_vertices) * 3 * sizeof(float);
     allocate(GL_ARRAY_BUFFER, position_vbo_, bytes, nullptr);
@@ -92,15 +101,24 @@ void MeshBuffers::set_topology(const Eigen::MatrixX3i& F, int num_vertices) {
   }
   num_vertices_ = num_vertices;
   num_handles_ = 0;
-
-  std::vector<std::uint32_t> indices(static_cast<std::size_t>(F.rows()) * 3);  // row-major for GL
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) indices[static_cast<std::size_t>(3 * f + c)] = static_cast<std::uint32_t>(F(f, c));
+  num_simplified_triangles_ = 0;
   gl_.BindVertexArray(triangle_vao_);  // the element binding is VAO state
   allocate(GL_ELEMENT_ARRAY_BUFFER, triangle_ebo_, indices.size() * sizeof(std::uint32_t), indices.data());
   gl_.BindVertexArray(0);
   num_triangles_ = static_cast<int>(F.rows());
   ARAPEDIT_GL_CHECK_ALWAYS(gl_, "MeshBuffers::set_topology");
+}
+
+void MeshBuffers::set_simplified_topology(const Eigen::MatrixX3i& F) {
+  const std::vector<std::uint32_t> indices = row_major_indices(F, num_vertices_);
+  // The element binding is VAO state: bound for the upload, then the full list is restored;
+  // draw_triangles(true) swaps them the same way for its one draw.
+  gl_.BindVertexArray(triangle_vao_);
+  allocate(GL_ELEMENT_ARRAY_BUFFER, simplified_ebo_, indices.size() * sizeof(std::uint32_t), indices.data());
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_ebo_);
+  gl_.BindVertexArray(0);
+  num_simplified_triangles_ = static_cast<int>(F.rows());
+  ARAPEDIT_GL_CHECK_ALWAYS(gl_, "MeshBuffers::set_simplified_topology");
 }
 
 void MeshBuffers::upload_positions_and_normals(std::span<const float> positions, std::span<const float> normals) {
@@ -173,10 +191,16 @@ void MeshBuffers::upload_handles(std::span<const std::uint8_t> colors_rgba, std:
   ARAPEDIT_GL_CHECK(gl_, "MeshBuffers::upload_handles");
 }
 
-void MeshBuffers::draw_triangles() const {
+void MeshBuffers::draw_triangles(bool simplified) const {
   if (num_triangles_ == 0) return;
   gl_.BindVertexArray(triangle_vao_);
-  gl_.DrawElements(GL_TRIANGLES, 3 * num_triangles_, GL_UNSIGNED_INT, nullptr);
+  if (simplified && num_simplified_triangles_ > 0) {
+    gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, simplified_ebo_);
+    gl_.DrawElements(GL_TRIANGLES, 3 * num_simplified_triangles_, GL_UNSIGNED_INT, nullptr);
+    gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_ebo_);
+  } else {
+    gl_.DrawElements(GL_TRIANGLES, 3 * num_triangles_, GL_UNSIGNED_INT, nullptr);
+  }
   gl_.BindVertexArray(0);
 }
 

@@ -37,6 +37,10 @@ class MeshBuffers {
   /// New connectivity: uploads F (indices must be in [0, num_vertices)) and sizes the vertex
   /// buffers for `num_vertices`. Vertex buffers are reallocated only if the count changed.
   void set_topology(const Eigen::MatrixX3i& F, int num_vertices);
+  /// A second, coarser triangle list over the same vertices (e.g. simplify_by_vertex_removal's),
+  /// drawn by draw_triangles(true) with the same position/normal/scalar buffers, so it follows
+  /// every upload for free. Empty F removes it; set_topology removes it too.
+  void set_simplified_topology(const Eigen::MatrixX3i& F);
   /// 3·#V floats each; glBufferSubData into the existing storage.
   void upload_positions_and_normals(std::span<const float> positions, std::span<const float> normals);
   /// #V floats; the buffer is allocated on first use, then updated in place.
@@ -47,11 +51,13 @@ class MeshBuffers {
   void upload_handles(std::span<const std::uint8_t> colors_rgba, std::span<const float> radii, int first,
                       int count, std::span<const std::uint32_t> handle_vertices);
 
-  void draw_triangles() const;
+  /// The simplified list when asked for and present, else the full one.
+  void draw_triangles(bool simplified = false) const;
   void draw_handles() const;
 
   [[nodiscard]] int num_vertices() const { return num_vertices_; }
   [[nodiscard]] int num_triangles() const { return num_triangles_; }
+  [[nodiscard]] int num_simplified_triangles() const { return num_simplified_triangles_; }
   [[nodiscard]] int num_handles() const { return num_handles_; }
   [[nodiscard]] bool has_scalars() const { return scalars_enabled_; }
   [[nodiscard]] const Stats& stats() const { return stats_; }
@@ -63,8 +69,8 @@ class MeshBuffers {
   const GlFunctions& gl_;
   GLuint triangle_vao_ = 0, handle_vao_ = 0;
   GLuint position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, handle_color_vbo_ = 0, handle_radius_vbo_ = 0;
-  GLuint triangle_ebo_ = 0, handle_ebo_ = 0;
-  int num_vertices_ = 0, num_triangles_ = 0, num_handles_ = 0;
+  GLuint triangle_ebo_ = 0, simplified_ebo_ = 0, handle_ebo_ = 0;
+  int num_vertices_ = 0, num_triangles_ = 0, num_simplified_triangles_ = 0, num_handles_ = 0;
   int handle_capacity_ = 0;
   bool scalar_allocated_ = false, handle_attributes_allocated_ = false, scalars_enabled_ = false;
   Stats stats_;

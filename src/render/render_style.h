@@ -58,6 +58,10 @@ struct RenderStyle {
   /// Keep the background and grid in a cache and blit them while they do not change
   /// (single-sampled targets only; the image is the same either way).
   bool cache_backdrop = true;
+  /// Draw the coarse triangle list given to Renderer::set_simplified_faces, if any, instead of
+  /// the full one: the interactive level of detail while the user drags (same vertices, so the
+  /// pose, normals, colours and handles are the full mesh's).
+  bool simplified_surface = false;
 };
 
 }  // namespace arapedit

@@ -89,6 +89,8 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   upload_positions(V);
 }
 
+void Renderer::set_simplified_faces(const Eigen::MatrixX3i& F) { buffers_.set_simplified_topology(F); }
+
 void Renderer::update_positions(const Eigen::MatrixX3d& V) {
   if (V.rows() != buffers_.num_vertices())
     throw InvalidInputError("Renderer::update_positions: " + std::to_string(V.rows()) +
@@ -390,7 +392,7 @@ void Renderer::draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& 
     gl_.Uniform3fv(p.location("u_colormap"), static_cast<GLsizei>(keys.size()), keys.front().data());
     p.set("u_colormap_size", static_cast<int>(keys.size()));
   }
-  buffers_.draw_triangles();
+  buffers_.draw_triangles(style.simplified_surface);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: surface");
 }
 

@@ -59,6 +59,13 @@ class Renderer {
   /// the calling thread. \throw InvalidInputError for wrong sizes or non-finite positions.
   void update_packed(std::span<const float> positions, std::span<const float> normals);
 
+  /// A coarser triangle list over the current mesh's vertices (see simplify_by_vertex_removal),
+  /// drawn instead of the full one when RenderStyle::simplified_surface is set. It must keep the
+  /// full mesh's closed/outward property for back-face culling to stay right (the simplifier's
+  /// collapses do). Empty F removes it; set_mesh removes it too.
+  /// \throw InvalidInputError for indices out of range.
+  void set_simplified_faces(const Eigen::MatrixX3i& F);
+
   /// Replaces the handle markers (vertex indices in range; a vertex listed twice keeps its
   /// last role). Uploads only the range of vertices touched.
   void set_handles(std::span<const HandleMarker> markers);
@@ -77,6 +84,7 @@ class Renderer {
 
   [[nodiscard]] int num_vertices() const { return buffers_.num_vertices(); }
   [[nodiscard]] int num_faces() const { return buffers_.num_triangles(); }
+  [[nodiscard]] int num_simplified_faces() const { return buffers_.num_simplified_triangles(); }
   [[nodiscard]] const BoundingBox& bounds() const { return bounds_; }            ///< current positions
   [[nodiscard]] const BoundingBox& rest_bounds() const { return rest_bounds_; }  ///< at set_mesh
   [[nodiscard]] const MeshBuffers::Stats& buffer_stats() const { return buffers_.stats(); }

@@ -5,9 +5,11 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "geometry/mesh_simplification.h"
 #include "geometry/procedural_shapes.h"
 #include "render/headless_renderer.h"
 #include "render/vertex_normals.h"
+#include "golden_image.h"
 #include "render_scenes.h"
 #include "test_support.h"
 
@@ -195,4 +197,43 @@ TEST_CASE("back faces are culled only on closed, outward meshes, without changin
   CHECK_FALSE(r.culls_back_faces());
   r.set_mesh(make_plane_grid(6, 6, 1.0, 1.0));
   CHECK_FALSE(r.culls_back_faces());
+}
+
+TEST_CASE("the simplified surface: drawn only when asked, follows the same pose, looks nearly the same") {
+  HeadlessRenderer headless(0);
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.5);
+  RenderStyle full, simplified;
+  simplified.simplified_surface = true;
+  const Image reference = headless.render(camera, 192, 128, full);
+  CHECK(headless.render(camera, 192, 128, simplified).rgba == reference.rgba);  // none set yet: the full list
+
+  const auto coarse = simplify_by_vertex_removal(cactus.V, cactus.F, {.target_faces = 1200});
+  r.set_simplified_faces(coarse.F);
+  CHECK(r.num_simplified_faces() == coarse.F.rows());
+  CHECK(r.culls_back_faces());
+  CHECK(headless.render(camera, 192, 128, full).rgba == reference.rgba);
+  const Image rough = headless.render(camera, 192, 128, simplified);
+  CHECK(rough.rgba != reference.rgba);
+  const auto near = test::compare_images(rough, reference, 40);
+  MESSAGE("simplified cactus (", coarse.F.rows(), " of ", cactus.F.rows(), " triangles): ",
+          100.0 * near.differing_fraction, "% of pixels differ by more than 40");
+  CHECK(near.differing_fraction < 0.02);
+
+  // A pose moves both lists: they share the vertex buffers, nothing else is uploaded.
+  const long long allocations = r.buffer_stats().allocations;
+  Eigen::MatrixX3d V = cactus.V;
+  V.col(0).array() += 0.3 * (V.col(1).array() - V.col(1).minCoeff());
+  r.update_positions(V);
+  const Image posed_full = headless.render(camera, 192, 128, full);
+  const Image posed_rough = headless.render(camera, 192, 128, simplified);
+  CHECK(r.buffer_stats().allocations == allocations);
+  CHECK(test::compare_images(posed_rough, rough, 40).differing_fraction > 0.05);
+  CHECK(test::compare_images(posed_rough, posed_full, 40).differing_fraction < 0.02);
+
+  CHECK_THROWS_AS(r.set_simplified_faces(Eigen::MatrixX3i::Constant(1, 3, cactus.num_vertices())), InvalidInputError);
+  r.set_mesh(cactus);  // a new mesh drops the old list
+  CHECK(r.num_simplified_faces() == 0);
 }
