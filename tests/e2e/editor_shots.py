@@ -224,11 +224,17 @@ def shot_ring(exe, out):
         ed.close()
 
 
-def measure_fps(exe, out, mesh, seconds):
+def measure_fps(exe, out, mesh, seconds, full_detail):
     ed = start(exe, os.path.join(out, "fps"), "fps", extra=(mesh,))
     try:
         s = ed.wait("the mesh and its probe", lambda s: s["vertices"] > 0 and "probe" in s, 120)
-        e2e.log(f"{s['vertices']} vertices")
+        e2e.log(f"{s['vertices']} vertices, {s['faces']} triangles")
+        if full_detail:
+            ed.click_widget("view.simplify")  # the View panel's checkbox, as a user would
+            ed.wait("simplification off", lambda s: not s["simplify_while_dragging"], 10)
+        elif s["faces"] > 30000:
+            s = ed.wait("the simplified drag surface", lambda s: s["simplified_faces"] > 0, 60)
+            e2e.log(f"dragging draws {s['simplified_faces']} of {s['faces']} triangles")
         ed.park_mouse()
         s, name, _ = e2e.select_and_make_group(ed, use_shortcut=True)
         ed.settled()
@@ -244,6 +250,7 @@ def measure_fps(exe, out, mesh, seconds):
         t0 = time.time()
         i = 0
         next_sample = t0 + 1.5  # after the first factorization
+        shot_at = t0 + seconds / 2  # what the user sees mid-drag
         while time.time() - t0 < seconds:
             # Back and forth along the axis, 2 px per step, ~60 moves a second.
             phase = (i % 120) / 60.0
@@ -252,6 +259,9 @@ def measure_fps(exe, out, mesh, seconds):
             e2e.xdotool("mousemove", x, y)
             i += 1
             time.sleep(1 / 60)
+            if shot_at and time.time() >= shot_at:
+                shot_at = None
+                e2e.screenshot(os.path.join(out, "fps-during-drag.png"))
             if time.time() >= next_sample:
                 next_sample += 1.0
                 st = ed.status()
@@ -259,9 +269,12 @@ def measure_fps(exe, out, mesh, seconds):
                     e2e.log(f"frame {st['frame']} fps {st['fps']:.1f} frame_ms {st['frame_ms']} "
                             f"solver {st['solver']['phase']} {st['solver']['iterations_per_second']:.0f} it/s")
                     samples.append({"frame": st["frame"], "t": time.time(), "fps": st["fps"], **st["frame_ms"],
-                                    "ips": st["solver"]["iterations_per_second"]})
+                                    "ips": st["solver"]["iterations_per_second"],
+                                    "simplified": st["drawing_simplified"]})
         e2e.xdotool("mouseup", 1)
         ed.frames(2)
+        ed.settled()
+        e2e.screenshot(os.path.join(out, "fps-after-drag.png"))
         if not samples:
             raise e2e.Failure("no frame-rate samples during the drag")
         # Frames drawn per wall second over the sampled span: independent of the editor's own
@@ -273,7 +286,10 @@ def measure_fps(exe, out, mesh, seconds):
         keys = ("update", "scene", "imgui", "swap", "worst_total", "status_write")
         mean = {k: sum(x[k] for x in samples) / len(samples) for k in keys}
         ips = sum(x["ips"] for x in samples) / len(samples)
-        result = {"mesh": mesh, "vertices": s["vertices"], "samples": len(samples), "frames_per_wall_second": drawn,
+        result = {"mesh": mesh, "vertices": s["vertices"], "faces": s["faces"],
+                  "drawn_faces": s["simplified_faces"] if all(x["simplified"] for x in samples) else s["faces"],
+                  "simplified_in_every_sample": all(x["simplified"] for x in samples),
+                  "samples": len(samples), "frames_per_wall_second": drawn,
                   "mouse_moves_per_second": i / seconds, "fps_median": median,
                   "fps_min": fps[0], "fps_max": fps[-1], "frame_ms_mean": mean, "solver_iterations_per_second": ips}
         print(json.dumps(result, indent=1))
@@ -499,6 +515,7 @@ def main():
     p.add_argument("--only", choices=["rotate", "paint", "ring", "fps", "big"], required=True)
     p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
     p.add_argument("--seconds", type=float, default=8.0)
+    p.add_argument("--full-detail", action="store_true", help="fps: untick 'Simplify while dragging' first")
     p.add_argument("--window", default="1280x800", help="editor window size WxH (fps: pixel cost)")
     a = p.parse_args()
     a.arapedit = os.path.abspath(a.arapedit)
@@ -515,7 +532,7 @@ def main():
         elif a.only == "big":
             shot_big(a.arapedit, a.out, os.path.abspath(a.mesh))
         else:
-            measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds)
+            measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds, a.full_detail)
     except e2e.Failure as e:
         print(f"FAILED: {e}")
         return 1

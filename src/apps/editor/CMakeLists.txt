@@ -7,7 +7,6 @@ add_library(arapedit_editor_app STATIC
   editor_viewport.cpp
   editor_color_view.cpp
   editor_loading.cpp
-  background_bvh.cpp
   background_open.cpp
   scene_renderer.cpp
 )

@@ -4,7 +4,7 @@
 // everything that needs no GL context: read_mesh / open_session_with_mesh, --subdivide and the
 // document (its fingerprint hashes the mesh). The UI thread polls progress() each frame and
 // take()s the result to install it (GL uploads stay on the UI thread; the picking BVH is built
-// by BackgroundBvh meanwhile).
+// by a BackgroundMeshTask meanwhile).
 //
 // One job runs at a time: start() supersedes a running job and cancel() drops it; the readers
 // cannot be interrupted mid-file, so a dropped job finishes its current phase on its thread,

@@ -79,7 +79,11 @@ bool EditorApp::modified() const {
 }
 
 EditorApp::EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions options)
-    : window_(window), gl_(gl), options_(std::move(options)) {
+    : window_(window),
+      gl_(gl),
+      options_(std::move(options)),
+      bvh_builder_("the picking structure"),
+      simplifier_("the simplified surface") {
   scene_ = std::make_unique<SceneRenderer>(gl_);
   live_ = std::make_unique<LiveSession>(live_session_options());
   recent_.load(state_dir() / "recent.txt");
@@ -223,7 +227,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       load_warnings_ = file.warnings;
     }
     // The picking BVH is built beside the upload and the first frame, not before them.
-    bvh_builder_.start(file.doc.rest);
+    start_bvh_build(file.doc.rest);
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
     record.upload = install_upload_seconds_;
@@ -660,6 +664,7 @@ void EditorApp::update() {
 
   poll_open();
   take_bvh();
+  sync_simplified_surface();
   take_solver_frames();
 
   draw_menu_bar();
@@ -727,7 +732,9 @@ void EditorApp::render() {
   }
   try {
     if (scene_->has_mesh()) {
-      scene_->draw(camera_, framebuffer_w_, framebuffer_h_, scene_style_);
+      SceneStyle style = scene_style_;
+      style.simplified_surface = simplify_while_dragging_ && interacting();
+      scene_->draw(camera_, framebuffer_w_, framebuffer_h_, style);
     } else {
       scene_->clear(framebuffer_w_, framebuffer_h_);
     }

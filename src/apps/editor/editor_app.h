@@ -28,7 +28,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
-#include "apps/editor/background_bvh.h"
+#include "apps/editor/background_mesh_task.h"
 #include "apps/editor/background_open.h"
 #include "apps/editor/scene_renderer.h"
 #include "geometry/mesh.h"
@@ -161,6 +161,9 @@ class EditorApp {
   void refresh_markers();
   void ensure_bvh();  // big meshes: starts a background build, picking finds nothing until then
   void take_bvh();    // each frame: installs a finished background build
+  void start_bvh_build(std::shared_ptr<const Mesh> mesh);
+  void sync_simplified_surface();  // each frame: (re)builds and installs the drag-time triangle list
+  [[nodiscard]] bool interacting() const;  // a drag of the camera or of a handle is in progress
   bool picking_pending();  // the BVH is still being built (says so in the status bar)
   [[nodiscard]] ui::ScreenView screen_view() const;
   [[nodiscard]] std::optional<ui::GizmoLayout> gizmo_layout() const;
@@ -192,6 +195,7 @@ class EditorApp {
   void draw_transform_section();
   void draw_solver_section();
   void draw_view_section();
+  void draw_drag_detail_controls();
   void draw_history_section();
   void draw_file_dialog();
   void draw_modals();
@@ -295,7 +299,17 @@ class EditorApp {
   int paint_changed_ = 0;
 
   // Picking
-  BackgroundBvh bvh_builder_;
+  BackgroundMeshTask<ui::TriangleBvh> bvh_builder_;
+  // Level of detail while dragging: llvmpipe's cost is per triangle, so a big mesh is drawn
+  // through a simplified triangle list over the same vertices during a drag (see
+  // sync_simplified_surface). `simplified_for_` is the mesh whose list the renderer has or is
+  // being built; 0 faces: the mesh is small enough, or the option is off.
+  BackgroundMeshTask<Eigen::MatrixX3i> simplifier_;
+  std::shared_ptr<const Mesh> simplified_for_;
+  int simplified_target_for_ = 0;
+  bool simplify_while_dragging_ = true;
+  int drag_triangle_budget_ = 20000;
+  int drag_triangle_budget_edit_ = 20000;  // the slider's value until it is let go
   ui::TriangleBvh bvh_;
   std::shared_ptr<const Mesh> bvh_mesh_;
   bool bvh_stale_ = true;

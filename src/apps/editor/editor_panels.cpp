@@ -765,6 +765,28 @@ void EditorApp::draw_solver_section() {
   help_marker("Makes the current pose the new rest shape (the mesh is saved with the session).");
 }
 
+void EditorApp::draw_drag_detail_controls() {
+  ImGui::Checkbox("Simplify while dragging", &simplify_while_dragging_);
+  note_widget("view.simplify");
+  help_marker("Software OpenGL pays per triangle. While you drag the camera or a handle, a big mesh\n"
+              "is drawn through a simplified triangle list over the same vertices, so the pose,\n"
+              "normals and colours are the full mesh's; the full mesh is back when you let go.");
+  if (!simplify_while_dragging_) return;
+  ImGui::SetNextItemWidth(150);
+  ImGui::SliderInt("Triangles", &drag_triangle_budget_edit_, 5000, 200000, "%d", ImGuiSliderFlags_Logarithmic);
+  note_widget("view.simplify_budget");
+  // Each change rebuilds the list: only once the slider is let go.
+  if (ImGui::IsItemDeactivatedAfterEdit()) drag_triangle_budget_ = std::max(drag_triangle_budget_edit_, 1000);
+  if (!renderer_mesh_) return;
+  if (renderer_mesh_ == simplified_for_ && simplifier_.building(renderer_mesh_)) {
+    ImGui::TextDisabled("simplifying... %.1f s", simplifier_.elapsed_seconds());
+  } else if (scene_->num_simplified_faces() > 0) {
+    ImGui::TextDisabled("dragging draws %d of %d triangles", scene_->num_simplified_faces(), renderer_mesh_->num_faces());
+  } else {
+    ImGui::TextDisabled("%d triangles: drawn in full", renderer_mesh_->num_faces());
+  }
+}
+
 void EditorApp::draw_view_section() {
   int shading = scene_style_.flat_shading ? 1 : 0;
   if (ImGui::RadioButton("Smooth", shading == 0)) scene_style_.flat_shading = false;
@@ -777,6 +799,7 @@ void EditorApp::draw_view_section() {
   ImGui::Checkbox("Rest ghost", &show_ghost_);
   ImGui::SameLine();
   ImGui::Checkbox("Grid", &scene_style_.ground_grid);
+  draw_drag_detail_controls();
   static constexpr const char* kColorViewNames[kColorViews] = {"None", "Distortion", "Rigidity", "Ring radius"};
   int view = static_cast<int>(color_view_);
   ImGui::SetNextItemWidth(150);
@@ -978,6 +1001,10 @@ void EditorApp::write_debug_status() {
     j["modified"] = modified();
     j["saves"] = saves_;
     j["vertices"] = doc_.rest ? doc_.rest->num_vertices() : 0;
+    j["faces"] = doc_.rest ? doc_.rest->num_faces() : 0;
+    j["simplified_faces"] = scene_->num_simplified_faces();
+    j["simplify_while_dragging"] = simplify_while_dragging_;
+    j["drawing_simplified"] = simplify_while_dragging_ && interacting() && scene_->num_simplified_faces() > 0;
     j["selected"] = doc_.selection.count();
     j["hover_vertex"] = hover_vertex_;
     j["active_group"] = doc_.active_group;
@@ -1059,7 +1086,9 @@ void EditorApp::write_debug_status() {
                                           camera_.pitch_degrees, camera_.fov_y_degrees, camera_.scene_radius,
                                           static_cast<double>(window_w_), static_cast<double>(window_h_),
                                           visible_only_ ? 1.0 : 0.0};
-      if (key != probe_key_ || probe_mesh_ != doc_.rest) {
+      // Not during a drag: the pose changes every frame then, and tests probe a settled pose
+      // (recomputing it would load the frames a frame-rate test measures).
+      if ((key != probe_key_ || probe_mesh_ != doc_.rest) && !interacting()) {
         probe_key_ = key;
         probe_mesh_ = doc_.rest;
         ensure_bvh();
@@ -1106,7 +1135,7 @@ void EditorApp::write_debug_status() {
           }
           gizmo[ui::to_string(ring.part)] = {{"points", points}};
         }
-                j["gizmo"] = gizmo;
+      j["gizmo"] = gizmo;
       }
       if (gizmo_group() >= 0) {
         const auto& g = doc_.session.groups[static_cast<std::size_t>(gizmo_group())];

@@ -11,6 +11,8 @@
 #include <numbers>
 
 #include "apps/editor/editor_app.h"
+
+#include "geometry/mesh_simplification.h"
 #include "geometry/errors.h"
 #include "live/live_session.h"
 #include "ui/camera_controller.h"
@@ -71,14 +73,14 @@ std::optional<ui::GizmoLayout> EditorApp::gizmo_layout() const {
 constexpr int kBackgroundBvhFaces = 400000;
 
 void EditorApp::take_bvh() {
-  std::optional<BuiltBvh> built = bvh_builder_.take();
+  std::optional<MeshTaskResult<ui::TriangleBvh>> built = bvh_builder_.take();
   if (!built) return;
   if (built->mesh != doc_.rest) return;  // the document moved on (undo, another file)
   if (!built->error.empty()) {
     report_error("Picking is unavailable: " + built->error);
     return;
   }
-  bvh_ = std::move(built->bvh);
+  bvh_ = std::move(built->value);
   bvh_mesh_ = doc_.rest;
   // Built over the rest positions: a pose shown meanwhile is a refit away.
   bvh_stale_ = positions_.rows() != doc_.rest->V.rows() || positions_ != doc_.rest->V;
@@ -88,6 +90,38 @@ void EditorApp::take_bvh() {
     last_open_.picking = built->seconds;
     last_open_.picking_ready = std::chrono::duration<double>(std::chrono::steady_clock::now() - open_started_).count();
   }
+}
+
+void EditorApp::start_bvh_build(std::shared_ptr<const Mesh> mesh) {
+  bvh_builder_.start(std::move(mesh), [](const Mesh& m) { return ui::TriangleBvh(m.V, m.F); });
+}
+
+// Below this many times the budget, drawing the full mesh costs little more than a simplified one.
+constexpr double kSimplifyAboveBudget = 1.5;
+
+void EditorApp::sync_simplified_surface() {
+  if (std::optional<MeshTaskResult<Eigen::MatrixX3i>> built = simplifier_.take()) {
+    if (built->mesh == renderer_mesh_ && built->mesh == simplified_for_) {  // else superseded
+      if (!built->error.empty()) {
+        report_error("Dragging draws the full mesh: simplifying it failed: " + built->error);
+      } else {
+        scene_->set_simplified_faces(built->value);
+      }
+    }
+  }
+  const bool wanted = simplify_while_dragging_ && renderer_mesh_ &&
+                      renderer_mesh_->num_faces() > kSimplifyAboveBudget * drag_triangle_budget_;
+  if (!wanted || (simplified_for_ == renderer_mesh_ && simplified_target_for_ == drag_triangle_budget_)) return;
+  simplified_for_ = renderer_mesh_;
+  simplified_target_for_ = drag_triangle_budget_;
+  const int target = drag_triangle_budget_;
+  simplifier_.start(renderer_mesh_, [target](const Mesh& mesh) {
+    return simplify_by_vertex_removal(mesh.V, mesh.F, {.target_faces = target}).F;
+  });
+}
+
+bool EditorApp::interacting() const {
+  return drag_ == Drag::orbit || drag_ == Drag::pan || drag_ == Drag::gizmo || modal_.has_value();
 }
 
 bool EditorApp::picking_pending() {
@@ -103,7 +137,7 @@ void EditorApp::ensure_bvh() {
   if (bvh_mesh_ != doc_.rest || bvh_.num_faces() != doc_.rest->num_faces() ||
       bvh_.positions().rows() != positions_.rows()) {
     if (doc_.rest->num_faces() >= kBackgroundBvhFaces) {
-      bvh_builder_.start(doc_.rest);
+      start_bvh_build(doc_.rest);
       bvh_ = ui::TriangleBvh();
       bvh_mesh_.reset();
       visibility_.reset();

@@ -22,6 +22,7 @@ struct SceneRenderer::Impl {
     r.show_scalar_field = s.show_scalar_field;
     r.color_map = s.color_map;
     r.pixel_ratio = s.pixel_ratio;
+    r.simplified_surface = s.simplified_surface;
     return r;
   }
 };
@@ -39,6 +40,10 @@ void SceneRenderer::update_positions(const Eigen::MatrixX3d& V) { impl_->rendere
 void SceneRenderer::update_packed(const std::vector<float>& positions, const std::vector<float>& normals) {
   impl_->renderer.update_packed(positions, normals);
 }
+
+void SceneRenderer::set_simplified_faces(const Eigen::MatrixX3i& F) { impl_->renderer.set_simplified_faces(F); }
+
+int SceneRenderer::num_simplified_faces() const { return impl_->renderer.num_simplified_faces(); }
 
 void SceneRenderer::set_markers(const std::vector<Marker>& markers) {
   auto& out = impl_->markers;

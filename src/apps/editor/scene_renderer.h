@@ -35,6 +35,7 @@ struct SceneStyle {
   bool show_scalar_field = false;  ///< the colour view (distortion, stiffness) set below
   ColorMap color_map = ColorMap::sequential;
   float pixel_ratio = 1.0f;
+  bool simplified_surface = false;  ///< draw the list given to set_simplified_faces (while dragging)
 };
 
 class SceneRenderer {
@@ -51,6 +52,10 @@ class SceneRenderer {
   /// Packed float positions and unit normals, 3·#V each (a live frame's): nothing recomputed.
   /// \throw InvalidInputError for wrong sizes or non-finite positions.
   void update_packed(const std::vector<float>& positions, const std::vector<float>& normals);
+  /// The coarse triangle list over the current mesh's vertices drawn while dragging (empty: none).
+  /// set_mesh drops it. \throw InvalidInputError for indices out of range.
+  void set_simplified_faces(const Eigen::MatrixX3i& F);
+  [[nodiscard]] int num_simplified_faces() const;
   /// Replaces the markers (a vertex listed twice keeps its last kind).
   void set_markers(const std::vector<Marker>& markers);
   /// Per-vertex values (#V) for the colour view, `low` → first colour, `high` → last.
