@@ -37,6 +37,8 @@ double evaluate(const Quadric& q, const Quadric& r, const Eigen::Vector3d& p) {
 constexpr int kMaxRemovableValence = 64;
 // Prefers short edges among equally flat ones, so flat regions coarsen evenly, not into slivers.
 constexpr double kEdgeLengthWeight = 1e-3;
+// Up to this valence, neighbour lists are deduplicated and intersected by linear scans.
+constexpr std::size_t kLinearScanValence = 24;
 
 class Simplifier {
  public:
@@ -106,14 +108,28 @@ class Simplifier {
 
   [[nodiscard]] Eigen::Vector3d p(int v) const { return V_.row(v).transpose(); }
 
-  // The distinct neighbours of w, sorted, into `out`.
+  // The distinct neighbours of w, in no particular order, into `out`.
   void neighbours(int w, std::vector<int>& out) const {
     out.clear();
-    for (int f : vertex_faces_[static_cast<std::size_t>(w)])
+    const auto& fan = vertex_faces_[static_cast<std::size_t>(w)];
+    for (int f : fan)
       for (int x : faces_[static_cast<std::size_t>(f)])
         if (x != w) out.push_back(x);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (fan.size() > kLinearScanValence) {  // a big fan: sort, not the quadratic scan
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return;
+    }
+    // Each neighbour appears twice in a fan of a dozen entries: a scan beats a sort (this
+    // function is most of the simplifier's time).
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const int x = out[i];
+      if (std::find(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(kept), x) ==
+          out.begin() + static_cast<std::ptrdiff_t>(kept))
+        out[kept++] = x;
+    }
+    out.resize(kept);
   }
 
   // One closed, consistently oriented fan: walking from each face to the one across its
@@ -144,7 +160,8 @@ class Simplifier {
 
   // Link condition (u and v share exactly the two vertices opposite their edge), no triangle
   // folded onto another, none flipped or turned by more than the allowed angle.
-  [[nodiscard]] bool collapse_is_valid(int u, int v) {
+  // `neighbours_of_u`: neighbours(u), when the caller has them already.
+  [[nodiscard]] bool collapse_is_valid(int u, int v, const std::vector<int>* neighbours_of_u = nullptr) {
     if (vertex_faces_[static_cast<std::size_t>(u)].size() > static_cast<std::size_t>(kMaxRemovableValence))
       return false;
     std::array<int, 2> opposite{};
@@ -158,19 +175,20 @@ class Simplifier {
       ++shared_faces;
     }
     if (shared_faces != 2 || opposite[0] == opposite[1]) return false;
-    neighbours(u, scratch_u_);
+    if (neighbours_of_u == nullptr) {
+      neighbours(u, scratch_u_);
+      neighbours_of_u = &scratch_u_;
+    }
+    const std::vector<int>& nu = *neighbours_of_u;
     neighbours(v, scratch_v_);
     std::size_t common = 0;
-    for (auto a = scratch_u_.begin(), b = scratch_v_.begin(); a != scratch_u_.end() && b != scratch_v_.end();) {
-      if (*a < *b) {
-        ++a;
-      } else if (*b < *a) {
-        ++b;
-      } else {
-        ++common;
-        ++a;
-        ++b;
-      }
+    if (nu.size() <= kLinearScanValence && scratch_v_.size() <= kLinearScanValence) {
+      for (int a : nu) common += static_cast<std::size_t>(std::count(scratch_v_.begin(), scratch_v_.end(), a));
+    } else {
+      scratch_sorted_.assign(nu.begin(), nu.end());
+      std::sort(scratch_sorted_.begin(), scratch_sorted_.end());
+      for (int b : scratch_v_)
+        common += std::binary_search(scratch_sorted_.begin(), scratch_sorted_.end(), b) ? 1 : 0;
     }
     if (common != 2) return false;
     const Eigen::Vector3d pv = p(v);
@@ -203,11 +221,16 @@ class Simplifier {
                           kEdgeLengthWeight * (p(x) - pu).squaredNorm();
       ranked.emplace_back(std::max(cost, 0.0), x);  // rounding can make a zero error negative
     }
-    std::sort(ranked.begin(), ranked.end());
-    for (const auto& [cost, x] : ranked) {
-      if (!collapse_is_valid(u, x)) continue;
-      heap_.push({cost, u, x, stamp_[static_cast<std::size_t>(u)]});
-      return;
+    // Cheapest first; usually the first is valid, so no full sort.
+    while (!ranked.empty()) {
+      const auto best = std::min_element(ranked.begin(), ranked.end());
+      const auto [cost, x] = *best;
+      if (collapse_is_valid(u, x, &scratch_targets_)) {
+        heap_.push({cost, u, x, stamp_[static_cast<std::size_t>(u)]});
+        return;
+      }
+      *best = ranked.back();
+      ranked.pop_back();
     }
   }
 
@@ -231,7 +254,7 @@ class Simplifier {
     removable_[static_cast<std::size_t>(u)] = 0;
     for (std::size_t k = 0; k < Quadric{}.size(); ++k)
       quadrics_[static_cast<std::size_t>(v)][k] += quadrics_[static_cast<std::size_t>(u)][k];
-    std::vector<int> affected;
+    std::vector<int>& affected = scratch_affected_;
     neighbours(v, affected);
     affected.push_back(v);
     for (int w : affected) {
@@ -250,7 +273,7 @@ class Simplifier {
   std::vector<unsigned> stamp_;  // bumped when a vertex's neighbourhood changes: older candidates are stale
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> heap_;
   int alive_faces_ = 0;
-  std::vector<int> scratch_u_, scratch_v_, scratch_targets_;
+  std::vector<int> scratch_u_, scratch_v_, scratch_targets_, scratch_affected_, scratch_sorted_;
   std::vector<std::pair<double, int>> scratch_ranked_;
 };
 

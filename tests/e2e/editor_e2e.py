@@ -175,7 +175,8 @@ class Editor:
             r = again
         self.click(((r[0] + r[2]) / 2, (r[1] + r[3]) / 2))
 
-    def drag(self, start, end, steps=16):
+    def drag(self, start, end, steps=16, during=None):
+        """A left-button drag; `during()` is called halfway, the button still held."""
         self.move(start)
         xdotool("mousedown", 1)
         self.frames(2)
@@ -184,6 +185,8 @@ class Editor:
             x, y = self.at((start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1])))
             xdotool("mousemove", x, y)
             time.sleep(0.04)
+            if during and i == steps // 2:
+                during()
         self.frames(2)
         xdotool("mouseup", 1)
         self.frames(2)
@@ -226,7 +229,7 @@ def select_and_make_group(ed, use_shortcut):
     return s, group["name"], probe
 
 
-def drag_x_axis(ed, s, group_name, pixels=150):
+def drag_x_axis(ed, s, group_name, pixels=150, during=None):
     """Drags the X arrow; returns the cursor's end point and the translation before the drag."""
     before = next(g for g in s["groups"] if g["name"] == group_name)["translation"]
     axis = s["gizmo"]["X axis"]
@@ -238,7 +241,7 @@ def drag_x_axis(ed, s, group_name, pixels=150):
     start = (a[0] + 0.6 * (b[0] - a[0]), a[1] + 0.6 * (b[1] - a[1]))
     end = (start[0] + pixels * d[0], start[1] + pixels * d[1])
     log(f"drag the X axis from {start} to {end}")
-    ed.drag(start, end)
+    ed.drag(start, end, during=during)
 
     def moved(s):
         g = next(g for g in s["groups"] if g["name"] == group_name)
@@ -264,17 +267,32 @@ def test_edit(exe, out):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     state = os.path.join(work, "state")
-    ed = Editor(exe, work, state, "edit")
+    # A small drag budget, so the 5k-triangle cactus is drawn simplified while dragging.
+    budget = 1500
+    ed = Editor(exe, work, state, "edit", extra=("--drag-triangles", str(budget)))
     try:
         ed.ready()
         ed.park_mouse()
         ed.settled()
+        s = ed.wait("the simplified drag surface", lambda s: s["simplified_faces"] > 0)
+        if s["drawing_simplified"] or not 0 < s["simplified_faces"] <= budget:
+            raise Failure(f"before any drag: {s['simplified_faces']} simplified triangles, drawn: "
+                          f"{s['drawing_simplified']} (budget {budget})")
         time.sleep(0.4)
         rest_shot = os.path.join(work, "rest.ppm")
         screenshot(rest_shot)
 
         s, name, probe = select_and_make_group(ed, use_shortcut=False)
-        end, before = drag_x_axis(ed, s, name)
+        mid_drag = {}
+
+        def check_mid_drag():
+            mid_drag.update(ed.wait("the simplified surface while dragging", lambda s: s["drawing_simplified"]))
+
+        end, before = drag_x_axis(ed, s, name, during=check_mid_drag)
+        log(f"mid-drag the editor drew {mid_drag['simplified_faces']} of {mid_drag['faces']} triangles")
+        ed.frames(2)
+        if ed.status()["drawing_simplified"]:
+            raise Failure("the simplified surface is still drawn after the drag ended")
 
         ed.key("ctrl+s")
         ed.wait("the save dialog", lambda s: s["modal"] == "Save session as")

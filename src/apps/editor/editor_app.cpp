@@ -85,6 +85,8 @@ EditorApp::EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions op
       bvh_builder_("the picking structure"),
       simplifier_("the simplified surface") {
   scene_ = std::make_unique<SceneRenderer>(gl_);
+  simplify_while_dragging_ = options_.drag_triangles > 0;
+  if (simplify_while_dragging_) drag_triangle_budget_ = drag_triangle_budget_edit_ = options_.drag_triangles;
   live_ = std::make_unique<LiveSession>(live_session_options());
   recent_.load(state_dir() / "recent.txt");
   last_frame_time_ = std::chrono::steady_clock::now();

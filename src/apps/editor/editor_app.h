@@ -67,6 +67,8 @@ struct EditorOptions {
   std::chrono::milliseconds autosave_interval{3000};
   bool trace_input = false;  ///< print key events (ARAPEDIT_TRACE_INPUT=1)
   int subdivide = 0;  ///< midpoint-subdivide the opened mesh this many times (scale tests)
+  /// Triangle budget while dragging (View > Simplify while dragging); 0 turns it off.
+  int drag_triangles = 20000;
 };
 
 class EditorApp {

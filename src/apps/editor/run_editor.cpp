@@ -59,6 +59,9 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
       } else if (arg == "--subdivide") {
         out.editor.subdivide = std::stoi(value("--subdivide"));
         if (out.editor.subdivide < 0 || out.editor.subdivide > 4) return "--subdivide expects 0..4";
+      } else if (arg == "--drag-triangles") {
+        out.editor.drag_triangles = std::stoi(value("--drag-triangles"));
+        if (out.editor.drag_triangles < 0) return "--drag-triangles expects a count >= 0 (0: always draw every triangle)";
       } else if (arg == "--autosave-seconds") {
         const double s = std::stod(value("--autosave-seconds"));
         if (!(s > 0.0)) return "--autosave-seconds must be positive";
@@ -66,7 +69,7 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
       } else if (!arg.empty() && arg[0] == '-') {
         return "unknown editor option '" + arg +
                "' (known: --debug-status FILE, --state-dir DIR, --window WxH, --subdivide N, "
-               "--autosave-seconds S, --msaa N)";
+               "--autosave-seconds S, --msaa N, --drag-triangles N)";
       } else if (!out.editor.file) {
         out.editor.file = arg;
       } else {
