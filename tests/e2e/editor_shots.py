@@ -270,7 +270,8 @@ def measure_fps(exe, out, mesh, seconds, full_detail):
                             f"solver {st['solver']['phase']} {st['solver']['iterations_per_second']:.0f} it/s")
                     samples.append({"frame": st["frame"], "t": time.time(), "fps": st["fps"], **st["frame_ms"],
                                     "ips": st["solver"]["iterations_per_second"],
-                                    "simplified": st["drawing_simplified"]})
+                                    "simplified": st["drawing_simplified"],
+                                    "factorization_seconds": st["solver"]["factorization_seconds"]})
         e2e.xdotool("mouseup", 1)
         ed.frames(2)
         ed.settled()
@@ -291,7 +292,8 @@ def measure_fps(exe, out, mesh, seconds, full_detail):
                   "simplified_in_every_sample": all(x["simplified"] for x in samples),
                   "samples": len(samples), "frames_per_wall_second": drawn,
                   "mouse_moves_per_second": i / seconds, "fps_median": median,
-                  "fps_min": fps[0], "fps_max": fps[-1], "frame_ms_mean": mean, "solver_iterations_per_second": ips}
+                  "fps_min": fps[0], "fps_max": fps[-1],
+                  "factorization_seconds": samples[-1]["factorization_seconds"], "frame_ms_mean": mean, "solver_iterations_per_second": ips}
         print(json.dumps(result, indent=1))
         with open(os.path.join(out, "fps.json"), "w") as f:
             json.dump(result, f, indent=1)

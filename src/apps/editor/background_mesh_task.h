@@ -34,8 +34,9 @@ struct MeshTaskResult {
 template <class Value>
 class BackgroundMeshTask {
  public:
-  /// `what` names the value in error messages ("the picking structure").
-  explicit BackgroundMeshTask(std::string what) : what_(std::move(what)) {}
+  /// `what` names the value in error messages ("the picking structure"); the thread runs
+  /// `nice_increment` below the UI thread's priority.
+  BackgroundMeshTask(std::string what, int nice_increment) : what_(std::move(what)), nice_(nice_increment) {}
   ~BackgroundMeshTask() {
     current_.reset();  // each ~Job joins its thread
     retired_.clear();
@@ -50,7 +51,10 @@ class BackgroundMeshTask {
     auto job = std::make_shared<Job>();
     job->result.mesh = std::move(mesh);
     Job* raw = job.get();  // the owner outlives the thread: ~Job joins it
-    job->thread = std::jthread([raw, build = std::move(build), what = what_] { raw->run(build, what); });
+    job->thread = std::jthread([raw, build = std::move(build), what = what_, nice = nice_] {
+      lower_this_thread_priority(nice);
+      raw->run(build, what);
+    });
     current_ = std::move(job);
   }
   /// A build for `mesh` runs (or waits to be taken). The mesh pointer is set before the thread starts.
@@ -80,7 +84,6 @@ class BackgroundMeshTask {
     std::jthread thread;  // last member: joined before the rest goes
 
     void run(const std::function<Value(const Mesh&)>& build, const std::string& what) {
-      lower_this_thread_priority(3);  // the UI thread's frames first (see BackgroundOpen)
       try {
         result.value = build(*result.mesh);
       } catch (const std::bad_alloc&) {
@@ -98,6 +101,7 @@ class BackgroundMeshTask {
   }
 
   std::string what_;
+  int nice_ = 0;
   std::shared_ptr<Job> current_;
   std::vector<std::shared_ptr<Job>> retired_;
 };

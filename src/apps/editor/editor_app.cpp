@@ -82,8 +82,10 @@ EditorApp::EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions op
     : window_(window),
       gl_(gl),
       options_(std::move(options)),
-      bvh_builder_("the picking structure"),
-      simplifier_("the simplified surface") {
+      // Picking waits for its BVH: just below the UI thread (see BackgroundOpen). The drag-time
+      // surface is a nicety: below the solver's threads (nice +10), which the user waits for.
+      bvh_builder_("the picking structure", 3),
+      simplifier_("the simplified surface", 19) {
   scene_ = std::make_unique<SceneRenderer>(gl_);
   simplify_while_dragging_ = options_.drag_triangles > 0;
   if (simplify_while_dragging_) drag_triangle_budget_ = drag_triangle_budget_edit_ = options_.drag_triangles;

@@ -1062,6 +1062,7 @@ void EditorApp::write_debug_status() {
     const LiveStats stats = live_->stats();
     j["solver"] = {{"phase", to_string(stats.phase)}, {"converged", stats.converged},
                    {"iterations_per_second", stats.iterations_per_second},
+                   {"factorization_seconds", stats.last_factorization_seconds},
                    {"generation", stats.generation}, {"posted_generation", generation_}};
     nlohmann::json groups = nlohmann::json::array();
     for (const auto& g : doc_.session.groups) {
