@@ -58,6 +58,54 @@ void jacobi_eigen_symmetric(Eigen::Matrix3d& A, Eigen::Matrix3d& V) {
   }
 }
 
+double abs_lanes(double x) { return std::abs(x); }
+Row4 abs_lanes(Row4 x) {
+  for (int l = 0; l < 4; ++l) x[l] = std::abs(x[l]);
+  return x;
+}
+double all_above(double d0, double d1, double d2, double floor) {
+  return d0 > floor && d1 > floor && d2 > floor ? 1.0 : 0.0;
+}
+Row4 all_above(Row4 d0, Row4 d1, Row4 d2, Row4 floor) {
+  Row4 ok;
+  for (int l = 0; l < 4; ++l) ok[l] = all_above(d0[l], d1[l], d2[l], floor[l]);
+  return ok;
+}
+
+// One Newton step of max f(R) = tr(Rᵀ A) on SO(3) (see fit_rotation_from), from B = Rᵀ A:
+// gradient g = vee(B − Bᵀ), Hessian M = tr(B) I − sym(B), θ = M⁻¹ g by M = L D Lᵀ. T is one
+// cell (double) or four (Row4, a lane per cell: fit_rotations_from_x4). `ok` is 1 where every
+// pivot is clearly positive, else 0: no maximum within reach (a rank-1 cell, or a start near a
+// saddle) and θ is meaningless (but finite: a failed pivot divides by 1).
+template <class T>
+struct NewtonStep {
+  T th0, th1, th2, ok;
+};
+
+template <class T>
+NewtonStep<T> newton_step(const T (&b)[3][3]) {
+  const T g0 = b[2][1] - b[1][2], g1 = b[0][2] - b[2][0], g2 = b[1][0] - b[0][1];
+  const T t = b[0][0] + b[1][1] + b[2][2];
+  const T m00 = t - b[0][0], m11 = t - b[1][1], m22 = t - b[2][2];
+  const T m01 = -0.5 * (b[0][1] + b[1][0]), m02 = -0.5 * (b[0][2] + b[2][0]), m12 = -0.5 * (b[1][2] + b[2][1]);
+  const T floor = 1e-9 * (abs_lanes(m00) + abs_lanes(m11) + abs_lanes(m22));
+  const T one = T{} + 1.0;
+  const T d0 = m00;
+  const T inv0 = 1.0 / (d0 > floor ? d0 : one);
+  const T l10 = m01 * inv0, l20 = m02 * inv0;
+  const T d1 = m11 - l10 * m01;
+  const T inv1 = 1.0 / (d1 > floor ? d1 : one);
+  const T m12_reduced = m12 - l10 * m02;
+  const T l21 = m12_reduced * inv1;
+  const T d2 = m22 - l20 * m02 - l21 * m12_reduced;
+  const T inv2 = 1.0 / (d2 > floor ? d2 : one);
+  const T y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
+  const T th2 = y2 * inv2;
+  const T th1 = y1 * inv1 - l21 * th2;
+  const T th0 = y0 * inv0 - l10 * th1 - l20 * th2;
+  return {th0, th1, th2, all_above(d0, d1, d2, floor)};
+}
+
 Eigen::Vector3d any_orthogonal_unit(const Eigen::Vector3d& u) {
   const Eigen::Vector3d axis = std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return u.cross(axis).normalized();
@@ -112,7 +160,8 @@ Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& covariance, Eigen::Matrix3d&
 
 Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quaterniond& orientation) {
   // Maximise f(R) = tr(R S) = tr(Rᵀ A), A = Sᵀ. With R → R exp([θ]×) and B = Rᵀ A:
-  // f ≈ f(R) + gᵀθ − ½ θᵀ M θ, g = vee(B − Bᵀ), M = tr(B) I − sym(B); Newton: θ = M⁻¹ g.
+  // f ≈ f(R) + gᵀθ − ½ θᵀ M θ, g = vee(B − Bᵀ), M = tr(B) I − sym(B); Newton: θ = M⁻¹ g
+  // (newton_step, shared with the 4-lane fit).
   // Newton's step is invariant to scaling S, so S is rescaled only where M's products could
   // underflow or overflow.
   const double scale = covariance.cwiseAbs().maxCoeff();
@@ -127,28 +176,10 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quat
   Eigen::Matrix3d R = q.toRotationMatrix();
   for (int step = 0; step < kMaxSteps; ++step) {
     const Eigen::Matrix3d B = R.transpose() * A;
-    const double g0 = B(2, 1) - B(1, 2), g1 = B(0, 2) - B(2, 0), g2 = B(1, 0) - B(0, 1);
-    const double t = B.trace();
-    const double m00 = t - B(0, 0), m11 = t - B(1, 1), m22 = t - B(2, 2);
-    const double m01 = -0.5 * (B(0, 1) + B(1, 0)), m02 = -0.5 * (B(0, 2) + B(2, 0)), m12 = -0.5 * (B(1, 2) + B(2, 1));
-    // M = L D Lᵀ (unit lower L). A pivot that is not clearly positive means no maximum within
-    // reach (a rank-1 cell, or a start near a saddle): leave it to the robust fit.
-    const double floor = 1e-9 * (std::abs(m00) + std::abs(m11) + std::abs(m22));
-    const double d0 = m00;
-    if (!(d0 > floor)) break;
-    const double inv0 = 1.0 / d0;
-    const double l10 = m01 * inv0, l20 = m02 * inv0;
-    const double d1 = m11 - l10 * m01;
-    if (!(d1 > floor)) break;
-    const double inv1 = 1.0 / d1;
-    const double m12_reduced = m12 - l10 * m02;
-    const double l21 = m12_reduced * inv1;
-    const double d2 = m22 - l20 * m02 - l21 * m12_reduced;
-    if (!(d2 > floor)) break;
-    const double y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
-    const double th2 = y2 / d2;
-    const double th1 = y1 * inv1 - l21 * th2;
-    const double th0 = y0 * inv0 - l10 * th1 - l20 * th2;
+    const double b[3][3] = {{B(0, 0), B(0, 1), B(0, 2)}, {B(1, 0), B(1, 1), B(1, 2)}, {B(2, 0), B(2, 1), B(2, 2)}};
+    const NewtonStep<double> newton = newton_step(b);
+    if (newton.ok == 0.0) break;  // leave it to the robust fit
+    const double th0 = newton.th0, th1 = newton.th1, th2 = newton.th2;
     // Apply exp([θ]×) to second order through the unit quaternion (1, θ/2)/‖·‖: a rotation exactly.
     q = (q * Eigen::Quaterniond(1.0, 0.5 * th0, 0.5 * th1, 0.5 * th2)).normalized();
     R = q.toRotationMatrix();
@@ -197,31 +228,11 @@ void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* 
     Row4 b[3][3];  // B = Rᵀ A
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) b[i][j] = r[0][i] * a[0][j] + r[1][i] * a[1][j] + r[2][i] * a[2][j];
-    const Row4 g0 = b[2][1] - b[1][2], g1 = b[0][2] - b[2][0], g2 = b[1][0] - b[0][1];
-    const Row4 t = b[0][0] + b[1][1] + b[2][2];
-    const Row4 m00 = t - b[0][0], m11 = t - b[1][1], m22 = t - b[2][2];
-    const Row4 m01 = -0.5 * (b[0][1] + b[1][0]), m02 = -0.5 * (b[0][2] + b[2][0]), m12 = -0.5 * (b[1][2] + b[2][1]);
-    Row4 floor;
-    for (int l = 0; l < 4; ++l) floor[l] = 1e-9 * (std::abs(m00[l]) + std::abs(m11[l]) + std::abs(m22[l]));
-    // LDLᵀ of M per lane; a lane whose pivot is not clearly positive is marked unusable and
-    // its (meaningless) step replaced by zero so the other lanes go on undisturbed.
-    const Row4 d0 = m00;
-    const Row4 ok0 = d0 > floor ? Row4{} + 1.0 : Row4{};  // vector compare → 0/−1 masks as integers
-    const Row4 inv0 = 1.0 / (d0 > floor ? d0 : Row4{} + 1.0);
-    const Row4 l10 = m01 * inv0, l20 = m02 * inv0;
-    const Row4 d1 = m11 - l10 * m01;
-    const Row4 inv1 = 1.0 / (d1 > floor ? d1 : Row4{} + 1.0);
-    const Row4 m12_reduced = m12 - l10 * m02;
-    const Row4 l21 = m12_reduced * inv1;
-    const Row4 d2 = m22 - l20 * m02 - l21 * m12_reduced;
-    const Row4 inv2 = 1.0 / (d2 > floor ? d2 : Row4{} + 1.0);
-    Row4 ok;
-    for (int l = 0; l < 4; ++l) ok[l] = (ok0[l] != 0.0 && d1[l] > floor[l] && d2[l] > floor[l]) ? 1.0 : 0.0;
-    usable *= ok;
-    const Row4 y0 = g0, y1 = g1 - l10 * y0, y2 = g2 - l20 * y0 - l21 * y1;
-    const Row4 th2 = y2 * inv2 * usable;
-    const Row4 th1 = (y1 * inv1 - l21 * th2) * usable;
-    const Row4 th0 = (y0 * inv0 - l10 * th1 - l20 * th2) * usable;
+    // A lane whose pivot is not clearly positive is marked unusable for good and its step
+    // replaced by zero, so the other lanes go on undisturbed.
+    const NewtonStep<Row4> newton = newton_step(b);
+    usable *= newton.ok;
+    const Row4 th0 = newton.th0 * usable, th1 = newton.th1 * usable, th2 = newton.th2 * usable;
     // q ← normalise(q ⊗ (1, θ/2))
     const Row4 hx = 0.5 * th0, hy = 0.5 * th1, hz = 0.5 * th2;
     const Row4 nw = qw - qx * hx - qy * hy - qz * hz;
