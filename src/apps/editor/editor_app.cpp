@@ -631,11 +631,16 @@ double EditorApp::frames_per_second() const {
   return count >= 10 && total > 0.0f ? 1000.0 * count / total : 0.0;
 }
 
-bool EditorApp::animating() const {
-  const auto stats = live_->stats();
-  const bool solving = stats.phase == LivePhase::solving || stats.phase == LivePhase::factorizing;
-  return solving || drag_ != Drag::none || modal_.has_value() || screenshot_request_.has_value() ||
-         synced_version_ != doc_version_ || pending_install_.has_value() || ring_estimate_job_.valid();
+EditorApp::FramePace EditorApp::frame_pace() const {
+  const LivePhase phase = live_->stats().phase;
+  if (phase == LivePhase::solving || drag_ != Drag::none || modal_.has_value() || screenshot_request_.has_value() ||
+      synced_version_ != doc_version_ || pending_install_.has_value() || ring_estimate_job_.valid()) {
+    return FramePace::interactive;
+  }
+  // A free-running loop redrawing an unchanged scene took the cores from the factorizer
+  // (nice +10): 0.15 s alone on the armadillo took 0.7-1.0 s in the editor.
+  if (phase == LivePhase::factorizing || loading()) return FramePace::background;
+  return FramePace::idle;
 }
 
 void EditorApp::request_quit() {

@@ -87,9 +87,12 @@ class EditorApp {
   [[nodiscard]] bool quit_confirmed() const { return quit_confirmed_; }
   /// Paths dropped on the window (GLFW drop callback): the first one is opened.
   void drop_files(const std::vector<std::filesystem::path>& paths);
-  /// True while something changes without input (solver running, autosave pending, modal
-  /// transform): the loop then polls instead of waiting for events.
-  [[nodiscard]] bool animating() const;
+  /// How often the loop should draw when there is no input: `interactive` while something the
+  /// user watches changes (solver frames, a drag, a modal transform) — poll, up to 60 fps;
+  /// `background` while only a progress display moves (a file loading, a factorization) —
+  /// ~10 fps, so the loader or the factorizer, not llvmpipe, gets the cores; else `idle`.
+  enum class FramePace { idle, background, interactive };
+  [[nodiscard]] FramePace frame_pace() const;
   /// A file is being read (or its result waits for the GPU upload of the next frame).
   [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs

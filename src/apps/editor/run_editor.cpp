@@ -7,6 +7,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -207,14 +208,18 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       using Clock = std::chrono::steady_clock;
       const auto min_frame = std::chrono::microseconds(1000000 / 60);
       int quiet_frames = 0;
+      double last_frame_seconds = 0.0;  // update to swap, without the wait for events
       while (!app->quit_confirmed()) {
         const auto frame_start = Clock::now();
         // Poll while anything moves; otherwise sleep until input (0% CPU at rest), waking a
         // few times a second for the autosave timer and the status line.
-        if (quiet_frames > 4 && !app->animating()) {
-          // While a file loads, ~10 frames a second keep its elapsed time and bar moving and
-          // leave the reader (and llvmpipe) the CPU a free-running loop would take.
-          glfwWaitEventsTimeout(app->loading() ? 0.1 : 0.25);
+        const EditorApp::FramePace pace = app->frame_pace();
+        if (quiet_frames > 4 && pace != EditorApp::FramePace::interactive) {
+          // While a file loads or a factorization runs, a few frames a second keep its progress
+          // moving and leave the reader or factorizer the CPU a free-running loop would take:
+          // at most a quarter of it, however long a frame takes (0.4 s on 5.5M triangles).
+          glfwWaitEventsTimeout(pace == EditorApp::FramePace::background ? std::max(0.1, 3.0 * last_frame_seconds)
+                                                                          : 0.25);
         } else {
           glfwPollEvents();
         }
@@ -239,6 +244,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         const auto t3 = Clock::now();
         glfwSwapBuffers(window);
         const auto t4 = Clock::now();
+        last_frame_seconds = std::chrono::duration<double>(t4 - t0).count();
         {
           auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
           app->note_frame_phases(ms(t1 - t0), ms(t2 - t1), ms(t3 - t2), ms(t4 - t3));
