@@ -13,6 +13,7 @@ add_library(arapedit_solver
   energies/vertex_coloring.cpp
   energies/spokes_cells.cpp
   energies/spokes_rims_cells.cpp
+  energies/ring_walker.cpp
   energies/r_ring_cells.cpp
   energies/ring_radius_estimate.cpp
   energies/sr_arap_local_step.cpp

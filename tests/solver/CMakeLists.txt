@@ -16,7 +16,7 @@ endif()
 arapedit_add_test(solver_energies_tests
   SOURCES energies_spokes_rims_test.cpp energies_sr_arap_test.cpp energies_stiffness_test.cpp
           energies_r_ring_test.cpp energies_material_test.cpp energies_distortion_test.cpp
-          ring_radius_estimate_test.cpp
+          ring_radius_estimate_test.cpp ring_walker_test.cpp
   LIBS arapedit_solver
   LABELS solver)
 if(TARGET arapedit_peer_cgal)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "geometry/errors.h"
+#include "solver/energies/ring_walker.h"
 #include "solver/energies/vertex_adjacency.h"
 
 namespace arapedit {
@@ -25,29 +26,19 @@ ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int r
 
   using Entry = std::pair<std::pair<int, int>, double>;
   std::vector<std::vector<Entry>> cell_edges(static_cast<std::size_t>(n));
-  // Stamps instead of clearing: vertex_seen[v] == i means v is already in cell i's ring.
-  std::vector<int> vertex_seen(static_cast<std::size_t>(n), -1), edge_seen(weights.w.size(), -1);
-  std::vector<int> frontier, next, ring;
+  // Stamps instead of clearing: edge_seen[e] == i means e is already in cell i.
+  std::vector<int> edge_seen(weights.w.size(), -1);
+  RingWalker rings(adj.begin, adj.neighbor);
+  std::vector<int> ring;
   long long total = 0;
   for (int i = 0; i < n; ++i) {
     const int r = vertex_radius.empty() ? radius : vertex_radius[static_cast<std::size_t>(i)];
     const double k = stiffness.empty() ? 1.0 : stiffness[static_cast<std::size_t>(i)];
-    // Breadth-first: `ring` collects the vertices within r − 1 rings of i, nearest first.
+    // `ring` collects the vertices within r − 1 rings of i, nearest first.
+    rings.start(i);
     ring.assign(1, i);
-    frontier.assign(1, i);
-    vertex_seen[static_cast<std::size_t>(i)] = i;
-    for (int depth = 1; depth < r && !frontier.empty(); ++depth) {
-      next.clear();
-      for (int v : frontier)
-        for (int s = adj.begin[static_cast<std::size_t>(v)]; s < adj.begin[static_cast<std::size_t>(v) + 1]; ++s) {
-          const int u = adj.neighbor[static_cast<std::size_t>(s)];
-          if (vertex_seen[static_cast<std::size_t>(u)] == i) continue;
-          vertex_seen[static_cast<std::size_t>(u)] = i;
-          next.push_back(u);
-        }
-      ring.insert(ring.end(), next.begin(), next.end());
-      frontier.swap(next);
-    }
+    for (int depth = 1; depth < r && rings.advance(); ++depth)
+      ring.insert(ring.end(), rings.ring().begin(), rings.ring().end());
     auto& list = cell_edges[static_cast<std::size_t>(i)];
     for (int v : ring)
       for (int s = adj.begin[static_cast<std::size_t>(v)]; s < adj.begin[static_cast<std::size_t>(v) + 1]; ++s) {

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "geometry/errors.h"
+#include "solver/energies/ring_walker.h"
 
 namespace arapedit {
 namespace {
@@ -79,32 +80,21 @@ RingRadiusEstimate estimate_ring_radius(const Mesh& mesh, double fraction, int m
   RingRadiusEstimate out;
   out.target_length = target;
   out.radius.assign(static_cast<std::size_t>(n), 1);
-  // Stamps instead of clearing: seen[v] == i means v is already in vertex i's rings.
-  std::vector<int> seen(static_cast<std::size_t>(n), -1), frontier, next;
+  RingWalker rings(adj.begin, adj.neighbor);
   for (int i = 0; i < n; ++i) {
     if (faces[static_cast<std::size_t>(i)] == 0) continue;  // in no triangle: no cell to size
-    seen[static_cast<std::size_t>(i)] = i;
-    frontier.assign(1, i);
+    rings.start(i);
     double covered = 0.0;
     int r = 0;
-    while (r < max_radius && !frontier.empty()) {
+    while (r < max_radius) {
       double step = 0.0;
-      for (int v : frontier) step += h[static_cast<std::size_t>(v)];
-      step /= static_cast<double>(frontier.size());
+      for (int v : rings.ring()) step += h[static_cast<std::size_t>(v)];
+      step /= static_cast<double>(rings.ring().size());
       // Ring r + 1 would cover `covered + step`: take it unless ring r is nearer the target.
       if (r >= 1 && covered + step - target > target - covered) break;
-      next.clear();
-      for (int v : frontier)
-        for (int s = adj.begin[static_cast<std::size_t>(v)]; s < adj.begin[static_cast<std::size_t>(v) + 1]; ++s) {
-          const int u = adj.neighbor[static_cast<std::size_t>(s)];
-          if (seen[static_cast<std::size_t>(u)] == i) continue;
-          seen[static_cast<std::size_t>(u)] = i;
-          next.push_back(u);
-        }
-      if (next.empty()) break;  // the component ends: a larger r would add no edges
+      if (!rings.advance()) break;  // the component ends: a larger r would add no edges
       covered += step;
       ++r;
-      frontier.swap(next);
       if (covered >= target) break;
     }
     out.radius[static_cast<std::size_t>(i)] = std::max(1, r);
