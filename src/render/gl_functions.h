@@ -36,6 +36,7 @@ using GlProcLoader = GlProc (*)(const char* name);
   X(void, Enable, (GLenum cap)) \
   X(void, Disable, (GLenum cap)) \
   X(void, Viewport, (GLint x, GLint y, GLsizei width, GLsizei height)) \
+  X(void, Scissor, (GLint x, GLint y, GLsizei width, GLsizei height)) \
   X(void, Clear, (GLbitfield mask)) \
   X(void, ClearColor, (GLfloat red, GLfloat green, GLfloat blue, GLfloat alpha)) \
   X(void, ClearDepth, (GLdouble depth)) \

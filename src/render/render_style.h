@@ -3,6 +3,8 @@
 // renderer reads it every draw, so changing it costs nothing (no uploads, no recompiles).
 // Colours are sRGB in [0, 1]. Lengths are in pixels at pixel_ratio 1.
 // Thread-safety: a plain value type.
+#include <optional>
+
 #include "render/color_map.h"
 
 namespace arapedit {
@@ -24,6 +26,12 @@ struct HandleStyle {
   float emphasized_radius = 6.5f;///< pixels, selected and hovered vertices
   float occluded_opacity = 0.3f; ///< handles behind the surface show faintly (0 hides them)
   bool operator==(const HandleStyle&) const = default;
+};
+
+/// A rectangle of the viewport in pixels, GL convention (origin bottom-left).
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool operator==(const PixelRect&) const = default;
 };
 
 struct RenderStyle {
@@ -62,6 +70,10 @@ struct RenderStyle {
   /// the full one: the interactive level of detail while the user drags (same vertices, so the
   /// pose, normals, colours and handles are the full mesh's).
   bool simplified_surface = false;
+  /// Draw only this part of the viewport; outside it the framebuffer is only cleared, or left
+  /// as it was (the editor's opaque side panels cover it, and llvmpipe's backdrop copy costs
+  /// per pixel). Unset: the whole viewport.
+  std::optional<PixelRect> visible_region;
 };
 
 }  // namespace arapedit

@@ -228,6 +228,15 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   const BackdropKey key = backdrop_key(camera, projection * view, width, height, style, &shadow);
 
   gl_.Viewport(0, 0, width, height);
+  gl_.Disable(GL_SCISSOR_TEST);  // the backdrop cache is always drawn whole
+  // What is drawn into the target is limited to the visible region; clears are not: llvmpipe
+  // clears a whole surface per tile for free, a scissored clear pixel by pixel.
+  auto limit_to_visible_region = [&] {
+    if (!style.visible_region) return;
+    const PixelRect& r = *style.visible_region;
+    gl_.Enable(GL_SCISSOR_TEST);
+    gl_.Scissor(r.x, r.y, std::max(r.width, 0), std::max(r.height, 0));
+  };
   gl_.DepthMask(GL_TRUE);
   gl_.ClearColor(key.bottom[0], key.bottom[1], key.bottom[2], 1.0f);
   gl_.ClearDepth(1.0);
@@ -253,9 +262,11 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
       gl_.Viewport(0, 0, width, height);
     }
     gl_.Clear(GL_DEPTH_BUFFER_BIT);
+    limit_to_visible_region();
     draw_cached_backdrop();
   } else {
     gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    limit_to_visible_region();
     draw_backdrop(key);
   }
   if (key.grid) draw_shadow(shadow);  // with the grid: under the mesh, seen from above
@@ -274,6 +285,7 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   gl_.DepthMask(GL_TRUE);
   gl_.DepthFunc(GL_LESS);
   gl_.Disable(GL_BLEND);
+  gl_.Disable(GL_SCISSOR_TEST);
   gl_.UseProgram(0);
   gl_.BindVertexArray(0);
   ARAPEDIT_GL_CHECK(gl_, "Renderer::draw");

@@ -224,8 +224,9 @@ def shot_ring(exe, out):
         ed.close()
 
 
-def measure_fps(exe, out, mesh, seconds, full_detail):
-    ed = start(exe, os.path.join(out, "fps"), "fps", extra=(mesh,))
+def measure_fps(exe, out, mesh, seconds, full_detail, drag_triangles=None):
+    extra = (mesh,) if drag_triangles is None else (mesh, "--drag-triangles", str(drag_triangles))
+    ed = start(exe, os.path.join(out, "fps"), "fps", extra=extra)
     try:
         s = ed.wait("the mesh and its probe", lambda s: s["vertices"] > 0 and "probe" in s, 120)
         e2e.log(f"{s['vertices']} vertices, {s['faces']} triangles")
@@ -517,6 +518,7 @@ def main():
     p.add_argument("--only", choices=["rotate", "paint", "ring", "fps", "big"], required=True)
     p.add_argument("--mesh", default=os.path.join(os.path.dirname(__file__), "../../../shared/meshes/armadillo.obj"))
     p.add_argument("--seconds", type=float, default=8.0)
+    p.add_argument("--drag-triangles", type=int, help="fps: the editor's --drag-triangles budget")
     p.add_argument("--full-detail", action="store_true", help="fps: untick 'Simplify while dragging' first")
     p.add_argument("--window", default="1280x800", help="editor window size WxH (fps: pixel cost)")
     a = p.parse_args()
@@ -534,7 +536,7 @@ def main():
         elif a.only == "big":
             shot_big(a.arapedit, a.out, os.path.abspath(a.mesh))
         else:
-            measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds, a.full_detail)
+            measure_fps(a.arapedit, a.out, os.path.abspath(a.mesh), a.seconds, a.full_detail, a.drag_triangles)
     except e2e.Failure as e:
         print(f"FAILED: {e}")
         return 1

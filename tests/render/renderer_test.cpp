@@ -237,3 +237,40 @@ TEST_CASE("the simplified surface: drawn only when asked, follows the same pose,
   r.set_mesh(cactus);  // a new mesh drops the old list
   CHECK(r.num_simplified_faces() == 0);
 }
+
+TEST_CASE("a visible region: the same pixels inside it, nothing drawn outside it") {
+  HeadlessRenderer headless(0);  // single-sampled: the cached-backdrop path the editor takes
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.5);
+  const int w = 120, h = 80;
+  RenderStyle red;
+  red.background_top = red.background_bottom = {1.0f, 0.0f, 0.0f};
+  const Image before = headless.render(camera, w, h, red);
+  const Image full = headless.render(camera, w, h, RenderStyle{});
+
+  (void)headless.render(camera, w, h, red);
+  RenderStyle limited;
+  limited.visible_region = PixelRect{20, 10, 60, 50};
+  const Image partial = headless.render(camera, w, h, limited);
+  int inside_equal = 0, inside = 0, outside_kept = 0, outside = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // Image rows run top to bottom; GL's y runs bottom to top.
+      const int gl_y = h - 1 - y;
+      const bool in = x >= 20 && x < 80 && gl_y >= 10 && gl_y < 60;
+      const auto at = static_cast<std::size_t>(4 * (y * w + x));
+      bool same_as_full = true, same_as_before = true;
+      for (int c = 0; c < 4; ++c) {
+        same_as_full = same_as_full && partial.rgba[at + c] == full.rgba[at + c];
+        same_as_before = same_as_before && partial.rgba[at + c] == before.rgba[at + c];
+      }
+      (in ? inside : outside) += 1;
+      if (in) inside_equal += same_as_full ? 1 : 0;
+      if (!in) outside_kept += same_as_before ? 1 : 0;
+    }
+  CHECK(inside_equal == inside);
+  CHECK(outside_kept == outside);
+  CHECK(r.backdrop_redraws() >= 3);  // the cache is always drawn whole, whatever the region
+}

@@ -743,6 +743,7 @@ void EditorApp::render() {
     if (scene_->has_mesh()) {
       SceneStyle style = scene_style_;
       style.simplified_surface = simplify_while_dragging_ && interacting();
+      style.visible_region = scene_visible_region();
       scene_->draw(camera_, framebuffer_w_, framebuffer_h_, style);
     } else {
       scene_->clear(framebuffer_w_, framebuffer_h_);

@@ -201,6 +201,7 @@ class EditorApp {
   void draw_solver_section();
   void draw_view_section();
   void draw_drag_detail_controls();
+  [[nodiscard]] std::array<int, 4> scene_visible_region() const;  // see SceneStyle::visible_region
   void draw_history_section();
   void draw_file_dialog();
   void draw_modals();

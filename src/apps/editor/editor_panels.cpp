@@ -361,6 +361,19 @@ void EditorApp::draw_menu_bar() {
   ImGui::EndMainMenuBar();
 }
 
+std::array<int, 4> EditorApp::scene_visible_region() const {
+  // Between the opaque side panels, menu bar and status bar (window points → framebuffer
+  // pixels), one pixel wider on each side so no seam is left undrawn.
+  const double sx = static_cast<double>(framebuffer_w_) / window_w_, sy = static_cast<double>(framebuffer_h_) / window_h_;
+  const double left = show_left_ ? kLeftWidth : 0.0, right = show_right_ ? kRightWidth : 0.0;
+  const double top = ImGui::GetFrameHeight();
+  const int x0 = std::max(0, static_cast<int>(std::floor(left * sx)) - 1);
+  const int x1 = std::min(framebuffer_w_, static_cast<int>(std::ceil((window_w_ - right) * sx)) + 1);
+  const int y0 = std::max(0, static_cast<int>(std::floor(kStatusHeight * sy)) - 1);
+  const int y1 = std::min(framebuffer_h_, static_cast<int>(std::ceil((window_h_ - top) * sy)) + 1);
+  return {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+}
+
 void EditorApp::draw_left_panel() {
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);

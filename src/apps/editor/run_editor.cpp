@@ -112,7 +112,8 @@ void setup_style(float scale) {
   style.FramePadding = ImVec2(6, 3);
   style.ItemSpacing = ImVec2(7, 5);
   ImVec4* c = style.Colors;
-  c[ImGuiCol_WindowBg] = ImVec4(0.13f, 0.14f, 0.16f, 0.94f);
+  // Opaque: the scene is drawn only between the panels (SceneStyle::visible_region).
+  c[ImGuiCol_WindowBg] = ImVec4(0.13f, 0.14f, 0.16f, 1.0f);
   c[ImGuiCol_PopupBg] = ImVec4(0.15f, 0.16f, 0.18f, 0.98f);
   c[ImGuiCol_Header] = ImVec4(0.24f, 0.34f, 0.50f, 0.75f);
   c[ImGuiCol_HeaderHovered] = ImVec4(0.30f, 0.44f, 0.66f, 0.85f);

@@ -23,6 +23,10 @@ struct SceneRenderer::Impl {
     r.color_map = s.color_map;
     r.pixel_ratio = s.pixel_ratio;
     r.simplified_surface = s.simplified_surface;
+    if (s.visible_region) {
+      const auto& v = *s.visible_region;
+      r.visible_region = PixelRect{v[0], v[1], v[2], v[3]};
+    }
     return r;
   }
 };

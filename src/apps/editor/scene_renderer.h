@@ -4,7 +4,9 @@
 // and off-screen screenshots. Only scene_renderer.cpp includes the renderer's headers, which
 // keeps the GL side in one file and its names away from the session layer's.
 // Thread-safety: GL thread only (the thread whose context is current).
+#include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +38,9 @@ struct SceneStyle {
   ColorMap color_map = ColorMap::sequential;
   float pixel_ratio = 1.0f;
   bool simplified_surface = false;  ///< draw the list given to set_simplified_faces (while dragging)
+  /// Framebuffer pixels (x, y, width, height; origin bottom-left) the scene is drawn into; the
+  /// rest is under opaque panels and left alone. Unset: everything.
+  std::optional<std::array<int, 4>> visible_region;
 };
 
 class SceneRenderer {
