@@ -28,7 +28,9 @@ struct SimplificationOptions {
 struct SimplifiedTriangles {
   Eigen::MatrixX3i F;       ///< #F'×3 indices into the input V
   int removed_vertices = 0; ///< collapses taken
-  double max_collapse_error = 0.0;  ///< the largest quadric error accepted (squared distance units)
+  /// The largest collapse cost accepted: quadric error plus a 1e-3 × squared edge length tie-break
+  /// (squared distance units).
+  double max_collapse_error = 0.0;
 };
 
 SimplifiedTriangles simplify_by_vertex_removal(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,

@@ -742,7 +742,7 @@ void EditorApp::render() {
   try {
     if (scene_->has_mesh()) {
       SceneStyle style = scene_style_;
-      style.simplified_surface = simplify_while_dragging_ && interacting();
+      style.simplified_surface = wants_simplified_surface();
       style.visible_region = scene_visible_region();
       scene_->draw(camera_, framebuffer_w_, framebuffer_h_, style);
     } else {

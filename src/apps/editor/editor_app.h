@@ -169,6 +169,8 @@ class EditorApp {
   void start_bvh_build(std::shared_ptr<const Mesh> mesh);
   void sync_simplified_surface();  // each frame: (re)builds and installs the drag-time triangle list
   [[nodiscard]] bool interacting() const;  // a drag of the camera or of a handle is in progress
+  // This frame asks for the simplified surface (the renderer falls back to the full list until it has one).
+  [[nodiscard]] bool wants_simplified_surface() const { return simplify_while_dragging_ && interacting(); }
   bool picking_pending();  // the BVH is still being built (says so in the status bar)
   [[nodiscard]] ui::ScreenView screen_view() const;
   [[nodiscard]] std::optional<ui::GizmoLayout> gizmo_layout() const;

@@ -1017,7 +1017,7 @@ void EditorApp::write_debug_status() {
     j["faces"] = doc_.rest ? doc_.rest->num_faces() : 0;
     j["simplified_faces"] = scene_->num_simplified_faces();
     j["simplify_while_dragging"] = simplify_while_dragging_;
-    j["drawing_simplified"] = simplify_while_dragging_ && interacting() && scene_->num_simplified_faces() > 0;
+    j["drawing_simplified"] = wants_simplified_surface() && scene_->num_simplified_faces() > 0;
     j["selected"] = doc_.selection.count();
     j["hover_vertex"] = hover_vertex_;
     j["active_group"] = doc_.active_group;
