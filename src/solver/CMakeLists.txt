@@ -5,6 +5,8 @@ add_library(arapedit_solver
   rotation_fit.cpp
   arap_cells.cpp
   parallel_for.cpp
+  mesh_edge_pattern.cpp
+  supernodal_cholesky.cpp
   sparse_cholesky.cpp
   anderson_acceleration.cpp
   arap_solver.cpp

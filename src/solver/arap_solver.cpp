@@ -22,7 +22,9 @@
 #include "solver/parallel_for.h"
 #include "solver/rotation_fit.h"
 #include "solver/simd_row.h"
+#include "solver/mesh_edge_pattern.h"
 #include "solver/sparse_cholesky.h"
+#include "solver/supernodal_cholesky.h"
 
 namespace arapedit {
 namespace {
@@ -87,6 +89,7 @@ struct ArapSolver::Impl {
   std::vector<char> held;            // held at the initial guess (component without constraint)
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
   SparseCholesky cholesky;
+  SupernodalCholesky mesh_analysis;  // ordering and structure of the whole mesh's system
 
   ParallelFor pool;
   std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
@@ -99,6 +102,48 @@ struct ArapSolver::Impl {
   std::optional<MaterialLocalStep> material;
 
   Impl(const Mesh& rest, SolverSettings s) : mesh(rest), settings(std::move(s)), pool(std::max(1, settings.threads)) {}
+
+  // Weights, cells and the whole mesh's system matrix (the first of the precompute's tasks).
+  void build_cells_and_matrix() {
+    auto start = Clock::now();
+    const EdgeWeights weights = cotan_edge_weights(mesh.V, mesh.F, settings.weights);
+    report.num_edges = static_cast<int>(weights.w.size());
+    report.clamped_weights = weights.clamped;
+    report.degenerate_triangles = weights.degenerate_triangles;
+    std::vector<char> referenced(static_cast<std::size_t>(mesh.num_vertices()), 0);
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(mesh.F(f, c))] = 1;
+    report.unreferenced_vertices = static_cast<int>(std::count(referenced.begin(), referenced.end(), 0));
+    const std::vector<double>& stiffness = settings.vertex_stiffness;
+    switch (settings.energy) {
+      case EnergyVariant::spokes:
+        cells = build_spokes_cells(mesh, weights, stiffness);
+        break;
+      case EnergyVariant::spokes_rims:
+        cells = build_spokes_rims_cells(mesh, settings.weights, stiffness, &report.clamped_weights);
+        break;
+      case EnergyVariant::r_ring:
+        cells = build_r_ring_cells(mesh, weights, settings.ring_radius, settings.vertex_ring_radius, stiffness);
+        break;
+      case EnergyVariant::sr_arap:
+        cells = build_spokes_cells(mesh, weights, stiffness);
+        sr_arap.emplace(mesh, vertex_adjacency(mesh.num_vertices(), weights), settings.sr_alpha, stiffness);
+        break;
+      case EnergyVariant::material:
+        cells = build_spokes_cells(mesh, weights, stiffness);
+        material.emplace(cells, settings.material_lambda);
+        break;
+    }
+    report.energy = to_string(settings.energy);
+    report.cell_edges = static_cast<long long>(cells.edges.size());
+    report.weights_seconds = seconds_since(start);
+
+    start = Clock::now();
+    L = cells.system_matrix();
+    component = weighted_components(cells, num_components);
+    energy_scale = std::accumulate(cells.rest_energy.begin(), cells.rest_energy.end(), 0.0);
+    report.matrix_seconds = seconds_since(start);
+  }
 
   // How a local step treats the per-cell state in R when the cells' maps depend on more than X
   // (SR-ARAP's coupled rotations, the material energy's Newton iterate); the plain rotation
@@ -228,44 +273,16 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
   PrecomputeReport& report = s.report;
   report.num_vertices = rest.num_vertices();
 
-  auto start = Clock::now();
-  const EdgeWeights weights = cotan_edge_weights(rest.V, rest.F, s.settings.weights);
-  report.num_edges = static_cast<int>(weights.w.size());
-  report.clamped_weights = weights.clamped;
-  report.degenerate_triangles = weights.degenerate_triangles;
-  std::vector<char> referenced(static_cast<std::size_t>(rest.num_vertices()), 0);
-  for (Eigen::Index f = 0; f < rest.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(rest.F(f, c))] = 1;
-  report.unreferenced_vertices = static_cast<int>(std::count(referenced.begin(), referenced.end(), 0));
-  const std::vector<double>& stiffness = s.settings.vertex_stiffness;
-  switch (s.settings.energy) {
-    case EnergyVariant::spokes:
-      s.cells = build_spokes_cells(rest, weights, stiffness);
-      break;
-    case EnergyVariant::spokes_rims:
-      s.cells = build_spokes_rims_cells(rest, s.settings.weights, stiffness, &report.clamped_weights);
-      break;
-    case EnergyVariant::r_ring:
-      s.cells = build_r_ring_cells(rest, weights, s.settings.ring_radius, s.settings.vertex_ring_radius, stiffness);
-      break;
-    case EnergyVariant::sr_arap:
-      s.cells = build_spokes_cells(rest, weights, stiffness);
-      s.sr_arap.emplace(rest, vertex_adjacency(rest.num_vertices(), weights), s.settings.sr_alpha, stiffness);
-      break;
-    case EnergyVariant::material:
-      s.cells = build_spokes_cells(rest, weights, stiffness);
-      s.material.emplace(s.cells, s.settings.material_lambda);
-      break;
-  }
-  report.energy = to_string(s.settings.energy);
-  report.cell_edges = static_cast<long long>(s.cells.edges.size());
-  report.weights_seconds = seconds_since(start);
-
-  start = Clock::now();
-  s.L = s.cells.system_matrix();
-  s.component = weighted_components(s.cells, s.num_components);
-  s.energy_scale = std::accumulate(s.cells.rest_energy.begin(), s.cells.rest_energy.end(), 0.0);
-  report.matrix_seconds = seconds_since(start);
+  // The factorization's ordering and structure depend on the topology only: they are computed
+  // once per mesh, on the pool's second thread while this one computes weights and cells
+  // (with one thread, after them). Each constrained set then restricts them.
+  s.pool.run_beside([&] { s.build_cells_and_matrix(); },
+                    [&] {
+                      const auto start = Clock::now();
+                      const SparsityPattern pattern = mesh_edge_pattern(rest.num_vertices(), rest.F);
+                      s.mesh_analysis.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
+                      report.analysis_seconds = seconds_since(start);
+                    });
 }
 
 ArapSolver::~ArapSolver() = default;
@@ -338,7 +355,7 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   s.report.matrix_seconds += seconds_since(start);
 
   start = Clock::now();
-  s.cholesky.factorize(L_ff);
+  s.cholesky.factorize(L_ff, s.mesh_analysis.restricted(s.free_of_vertex));
   s.report.factor_seconds = seconds_since(start);
   s.report.factor_nonzeros = s.cholesky.factor_nonzeros();
   s.report.factorization = s.cholesky.method();

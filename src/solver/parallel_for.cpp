@@ -50,6 +50,23 @@ void ParallelFor::run(std::size_t n, const std::function<void(std::size_t, std::
     if (n > 0) body(0, n, 0);
     return;
   }
+  dispatch(n, body);
+}
+
+void ParallelFor::run_beside(const std::function<void()>& here, const std::function<void()>& beside) {
+  if (workers_.empty()) {
+    here();
+    beside();
+    return;
+  }
+  // One index per thread: the caller takes index 0, the first worker index 1.
+  dispatch(workers_.size() + 1, [&](std::size_t begin, std::size_t, int) {
+    if (begin == 0) here();
+    if (begin == 1) beside();
+  });
+}
+
+void ParallelFor::dispatch(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     body_ = &body;

@@ -24,10 +24,15 @@ class ParallelFor {
   /// are done. Exceptions from a chunk are rethrown here.
   void run(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
 
+  /// Runs `here` on the calling thread while a worker runs `beside` (with one thread: one after
+  /// the other); returns when both are done. An exception from either is rethrown here.
+  void run_beside(const std::function<void()>& here, const std::function<void()>& beside);
+
   [[nodiscard]] int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
  private:
   void worker_loop(int index);
+  void dispatch(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;

@@ -1,7 +1,8 @@
 #pragma once
 // Factorization of the reduced ARAP system (symmetric positive definite for the clamped
-// policy): CHOLMOD supernodal LLᵀ with its fill-reducing ordering, falling back to Eigen's
-// SimplicialLDLT when LLᵀ fails (raw weights can make the matrix indefinite).
+// policy): supernodal LLᵀ on CHOLMOD's fill-reducing analysis (supernodal_cholesky.h),
+// falling back to Eigen's SimplicialLDLT when LLᵀ fails (raw weights can make the matrix
+// indefinite).
 // Thread-safety: not thread-safe; one instance per solver.
 #include <memory>
 #include <string>
@@ -10,6 +11,8 @@
 #include <Eigen/SparseCore>
 
 namespace arapedit {
+
+class SupernodalCholesky;
 
 class SparseCholesky {
  public:
@@ -21,6 +24,9 @@ class SparseCholesky {
   /// Factorizes A (n×n, symmetric; both triangles stored). \throw SolverError when neither
   /// LLᵀ nor LDLᵀ succeeds (singular matrix).
   void factorize(const Eigen::SparseMatrix<double>& A);
+  /// The same on a given supernodal structure (e.g. SupernodalCholesky::restricted from the
+  /// mesh's analysis), skipping the analysis; A's own is computed only if A does not fit it.
+  void factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure);
 
   /// Solves A X = B for the n×3 right-hand side in place (one multi-RHS solve).
   void solve_in_place(Eigen::MatrixX3d& B) const;

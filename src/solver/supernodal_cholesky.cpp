@@ -1,0 +1,392 @@
+#include "solver/supernodal_cholesky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cholmod.h>
+
+#include "geometry/errors.h"
+
+namespace arapedit {
+namespace {
+
+struct CholmodCommon {
+  cholmod_common c{};
+  CholmodCommon() { cholmod_start(&c); }
+  ~CholmodCommon() { cholmod_finish(&c); }
+  CholmodCommon(const CholmodCommon&) = delete;
+  CholmodCommon& operator=(const CholmodCommon&) = delete;
+};
+
+template <class T>
+std::vector<T> copy_array(const void* p, std::size_t count) {
+  const T* begin = static_cast<const T*>(p);
+  return std::vector<T>(begin, begin + count);
+}
+
+constexpr double kSingularPivot = 1e-13;
+struct PatternMismatch {};
+// Below these sizes Eigen's blocked kernels cost more in set-up than they save.
+constexpr long long kDenseProductWork = 16384;
+constexpr int kDenseBlockColumns = 32;
+
+using Stride = Eigen::OuterStride<>;
+
+// Factors one supernode's block in place (rows × cols, column-major, its first cols rows the
+// diagonal block): L11 L11ᵀ = A11, then L21 = A21 L11⁻ᵀ. `diagonal` holds A's diagonal
+// entries of these columns, the scale against which a pivot counts as cancelled.
+bool factor_block(double* Ls, int rows, int cols, const double* diagonal) {
+  if (cols >= kDenseBlockColumns) {
+    Eigen::Map<Eigen::MatrixXd, 0, Stride> block(Ls, rows, cols, Stride(rows));
+    auto a11 = block.topRows(cols);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(a11);  // in place
+    if (llt.info() != Eigen::Success) return false;
+    for (int j = 0; j < cols; ++j) {
+      const double ljj = a11(j, j);
+      if (!(ljj * ljj > kSingularPivot * diagonal[j]) || !std::isfinite(ljj)) return false;
+    }
+    if (rows > cols) {
+      auto a21 = block.bottomRows(rows - cols);
+      a11.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(a21);
+    }
+    return true;
+  }
+  // Column by column, right-looking within the block.
+  for (int j = 0; j < cols; ++j) {
+    double* cj = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+    const double pivot = cj[j];
+    // A pivot that cancelled to round-off of its diagonal entry means a singular matrix.
+    if (!(pivot > kSingularPivot * diagonal[j]) || !std::isfinite(pivot)) return false;
+    const double ljj = std::sqrt(pivot), inv = 1.0 / ljj;
+    cj[j] = ljj;
+    for (int i = j + 1; i < rows; ++i) cj[i] *= inv;
+    for (int k = j + 1; k < cols; ++k) {
+      double* ck = Ls + static_cast<std::ptrdiff_t>(k) * rows;
+      const double a = cj[k];
+      for (int i = k; i < rows; ++i) ck[i] -= cj[i] * a;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != A.cols()) throw SolverError("analyze: the matrix is not square");
+  if (!A.isCompressed()) {
+    Eigen::SparseMatrix<double> compressed = A;
+    compressed.makeCompressed();
+    analyze(static_cast<int>(compressed.rows()), compressed.outerIndexPtr(), compressed.innerIndexPtr());
+    return;
+  }
+  analyze(static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr());
+}
+
+void SupernodalCholesky::analyze(int n, const int* column_start, const int* row) {
+  n_ = n;
+  CholmodCommon common;
+  cholmod_common& c = common.c;
+  // AMD alone: mesh Laplacians never reach the fill at which CHOLMOD's default would also try
+  // METIS (whose analysis alone costs more than this whole factorization).
+  c.nmethods = 1;
+  c.method[0].ordering = CHOLMOD_AMD;
+  c.postorder = 1;
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  // A view of the lower triangle (stype −1 ignores the upper one); CHOLMOD reads the pattern.
+  cholmod_sparse view{};
+  view.nrow = view.ncol = static_cast<std::size_t>(n);
+  view.nzmax = static_cast<std::size_t>(column_start[n]);
+  view.p = const_cast<int*>(column_start);
+  view.i = const_cast<int*>(row);
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_PATTERN;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  cholmod_factor* analyzed = cholmod_analyze(&view, &c);
+  if (!analyzed || !analyzed->is_super || c.status != CHOLMOD_OK) {
+    if (analyzed) cholmod_free_factor(&analyzed, &c);
+    throw SolverError("symbolic analysis of the " + std::to_string(n_) + "-row system failed (CHOLMOD status " +
+                      std::to_string(c.status) + ")");
+  }
+  const std::size_t nsuper = analyzed->nsuper;
+  perm_ = copy_array<int>(analyzed->Perm, static_cast<std::size_t>(n_));
+  super_ = copy_array<int>(analyzed->super, nsuper + 1);
+  const std::vector<int> pi = copy_array<int>(analyzed->pi, nsuper + 1);
+  row_index_ = copy_array<int>(analyzed->s, static_cast<std::size_t>(pi[nsuper]));
+  cholmod_free_factor(&analyzed, &c);
+  row_start_.assign(pi.begin(), pi.end());
+  finish_structure();
+}
+
+SupernodalCholesky SupernodalCholesky::restricted(const std::vector<int>& index) const {
+  if (static_cast<int>(index.size()) != n_)
+    throw SolverError("restricted: " + std::to_string(index.size()) + " indices for " + std::to_string(n_) +
+                      " unknowns");
+  SupernodalCholesky r;
+  std::vector<int> position(static_cast<std::size_t>(n_), -1);  // full position → restricted one
+  for (int k = 0; k < n_; ++k) {
+    const int kept = index[static_cast<std::size_t>(perm_[static_cast<std::size_t>(k)])];
+    if (kept < 0) continue;
+    position[static_cast<std::size_t>(k)] = static_cast<int>(r.perm_.size());
+    r.perm_.push_back(kept);
+  }
+  r.n_ = static_cast<int>(r.perm_.size());
+  r.row_start_.push_back(0);
+  r.row_index_.reserve(row_index_.size());
+  for (std::size_t s = 0; s + 1 < super_.size(); ++s) {
+    int first = -1;
+    for (int k = super_[s]; k < super_[s + 1] && first < 0; ++k) first = position[static_cast<std::size_t>(k)];
+    if (first < 0) continue;  // every column struck out
+    r.super_.push_back(first);
+    for (std::int64_t p = row_start_[s]; p < row_start_[s + 1]; ++p) {
+      const int kept = position[static_cast<std::size_t>(row_index_[static_cast<std::size_t>(p)])];
+      if (kept >= 0) r.row_index_.push_back(kept);
+    }
+    r.row_start_.push_back(static_cast<std::int64_t>(r.row_index_.size()));
+  }
+  r.super_.push_back(r.n_);
+  r.finish_structure();
+  return r;
+}
+
+// The arrays derived from perm_, super_, row_start_ and row_index_.
+void SupernodalCholesky::finish_structure() {
+  const std::size_t nsuper = super_.size() - 1;
+  inverse_perm_.assign(static_cast<std::size_t>(n_), 0);
+  for (int k = 0; k < n_; ++k) inverse_perm_[static_cast<std::size_t>(perm_[static_cast<std::size_t>(k)])] = k;
+  super_of_column_.assign(static_cast<std::size_t>(n_), 0);
+  value_start_.assign(nsuper + 1, 0);
+  max_rows_ = 0;
+  nonzeros_ = 0;
+  for (std::size_t s = 0; s < nsuper; ++s) {
+    const int cols = super_[s + 1] - super_[s];
+    const std::int64_t rows = row_start_[s + 1] - row_start_[s];
+    for (int k = super_[s]; k < super_[s + 1]; ++k) super_of_column_[static_cast<std::size_t>(k)] = static_cast<int>(s);
+    max_rows_ = std::max(max_rows_, static_cast<int>(rows));
+    value_start_[s + 1] = value_start_[s] + rows * cols;
+    nonzeros_ += rows * cols - static_cast<long long>(cols) * (cols - 1) / 2;
+  }
+  values_.clear();
+  work_.assign(static_cast<std::size_t>(n_), Row4{});
+  tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
+}
+
+long long SupernodalCholesky::factor_bytes() const {
+  return static_cast<long long>(value_start_.empty() ? 0 : value_start_.back()) * 8 +
+         static_cast<long long>(row_index_.size()) * 4;
+}
+
+// Column j' = inverse_perm(j) of the permuted matrix takes the entries of A's column j whose
+// permuted row is ≥ j'; A stores both triangles, so every off-diagonal pair lands once.
+void SupernodalCholesky::permute_lower(const Eigen::SparseMatrix<double>& A) {
+  const int* Ap = A.outerIndexPtr();
+  const int* Ai = A.innerIndexPtr();
+  const double* Ax = A.valuePtr();
+  const int* ip = inverse_perm_.data();
+  lower_start_.assign(static_cast<std::size_t>(n_) + 1, 0);
+  for (int j = 0; j < n_; ++j) {
+    const int jp = ip[j];
+    for (int p = Ap[j]; p < Ap[j + 1]; ++p) lower_start_[static_cast<std::size_t>(jp) + 1] += ip[Ai[p]] >= jp ? 1 : 0;
+  }
+  for (int j = 0; j < n_; ++j) lower_start_[static_cast<std::size_t>(j) + 1] += lower_start_[static_cast<std::size_t>(j)];
+  const std::size_t count = static_cast<std::size_t>(lower_start_.back());
+  lower_row_.resize(count);
+  lower_value_.resize(count);
+  diagonal_.assign(static_cast<std::size_t>(n_), 0.0);
+  for (int j = 0; j < n_; ++j) {
+    const int jp = ip[j];
+    int q = lower_start_[static_cast<std::size_t>(jp)];
+    for (int p = Ap[j]; p < Ap[j + 1]; ++p) {
+      const int ir = ip[Ai[p]];
+      if (ir < jp) continue;
+      lower_row_[static_cast<std::size_t>(q)] = ir;
+      lower_value_[static_cast<std::size_t>(q)] = Ax[p];
+      if (ir == jp) diagonal_[static_cast<std::size_t>(jp)] = Ax[p];
+      ++q;
+    }
+  }
+}
+
+// Left-looking: supernode s gathers the updates of every earlier supernode d whose rows reach
+// its columns. Each d waits in a linked list keyed by the supernode that holds its next row
+// (CHOLMOD's and Ng & Peyton's scheme), so each d is visited only by the supernodes it updates.
+bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != n_ || A.cols() != n_)
+    throw SolverError("factorize: the matrix has " + std::to_string(A.rows()) + " rows, the analysis " +
+                      std::to_string(n_));
+  permute_lower(A);
+  try {
+    return factorize_permuted();
+  } catch (const PatternMismatch&) {
+    throw SolverError("factorize: the matrix has entries outside the analyzed pattern");
+  }
+}
+
+bool SupernodalCholesky::factorize_permuted() {
+  const int num_super = num_supernodes();
+  values_.assign(static_cast<std::size_t>(value_start_.back()), 0.0);
+  std::vector<int> row_map(static_cast<std::size_t>(n_), 0), row_owner(static_cast<std::size_t>(n_), -1);
+  std::vector<int> head(static_cast<std::size_t>(num_super), -1), next(static_cast<std::size_t>(num_super), -1);
+  std::vector<std::int64_t> next_row(static_cast<std::size_t>(num_super), 0);  // d's first row not yet used
+  std::vector<double> update(static_cast<std::size_t>(max_rows_) * static_cast<std::size_t>(max_rows_));
+  const int* Cp = lower_start_.data();
+  const int* Ci = lower_row_.data();
+  const double* Cx = lower_value_.data();
+
+  for (int s = 0; s < num_super; ++s) {
+    const int k1 = super_[static_cast<std::size_t>(s)], k2 = super_[static_cast<std::size_t>(s) + 1];
+    const int cols = k2 - k1;
+    const int* rows = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+    const int nrows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+    double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
+    for (int i = 0; i < nrows; ++i) {
+      row_map[static_cast<std::size_t>(rows[i])] = i;
+      row_owner[static_cast<std::size_t>(rows[i])] = s;
+    }
+    for (int j = k1; j < k2; ++j) {
+      double* col = Ls + static_cast<std::ptrdiff_t>(j - k1) * nrows;
+      for (int p = Cp[j]; p < Cp[j + 1]; ++p) {
+        const std::size_t row = static_cast<std::size_t>(Ci[p]);
+        if (row_owner[row] != s) throw PatternMismatch{};
+        col[row_map[row]] = Cx[p];
+      }
+    }
+
+    for (int d = head[static_cast<std::size_t>(s)]; d != -1;) {
+      const int d_next = next[static_cast<std::size_t>(d)];
+      const int d_cols = super_[static_cast<std::size_t>(d) + 1] - super_[static_cast<std::size_t>(d)];
+      const int* d_rows = row_index_.data() + row_start_[static_cast<std::size_t>(d)];
+      const int d_nrows = static_cast<int>(row_start_[static_cast<std::size_t>(d) + 1] - row_start_[static_cast<std::size_t>(d)]);
+      const double* Ld = values_.data() + value_start_[static_cast<std::size_t>(d)];
+      const int p1 = static_cast<int>(next_row[static_cast<std::size_t>(d)]);
+      int p2 = p1;
+      while (p2 < d_nrows && d_rows[p2] < k2) ++p2;
+      const int in_s = p2 - p1, below = d_nrows - p1;  // rows in s's columns; rows from p1 on
+      // update(i, j) = Σ_k Ld(p1 + i, k) Ld(p1 + j, k) for j < in_s, i ≥ j; then subtracted
+      // from s's block at the rows' positions. Big blocks (near the root) go through Eigen's
+      // blocked product; the many small ones through loops without its set-up cost.
+      const double* Lp = Ld + p1;
+      if (static_cast<long long>(below) * in_s * d_cols >= kDenseProductWork) {
+        Eigen::Map<const Eigen::MatrixXd, 0, Stride> rows_from_p1(Lp, below, d_cols, Stride(d_nrows));
+        Eigen::Map<Eigen::MatrixXd> u(update.data(), below, in_s);
+        u.noalias() = rows_from_p1 * rows_from_p1.topRows(in_s).transpose();
+      } else {
+        for (int j = 0; j < in_s; ++j) {
+          double* u = update.data() + static_cast<std::ptrdiff_t>(j) * below;
+          for (int i = j; i < below; ++i) u[i] = 0.0;
+          for (int k = 0; k < d_cols; ++k) {
+            const double* lk = Lp + static_cast<std::ptrdiff_t>(k) * d_nrows;
+            const double a = lk[j];
+            for (int i = j; i < below; ++i) u[i] += lk[i] * a;
+          }
+        }
+      }
+      for (int j = 0; j < in_s; ++j) {
+        const double* u = update.data() + static_cast<std::ptrdiff_t>(j) * below;
+        double* target = Ls + static_cast<std::ptrdiff_t>(d_rows[p1 + j] - k1) * nrows;
+        for (int i = j; i < below; ++i) target[row_map[static_cast<std::size_t>(d_rows[p1 + i])]] -= u[i];
+      }
+      if (p2 < d_nrows) {
+        const int t = super_of_column_[static_cast<std::size_t>(d_rows[p2])];
+        next_row[static_cast<std::size_t>(d)] = p2;
+        next[static_cast<std::size_t>(d)] = head[static_cast<std::size_t>(t)];
+        head[static_cast<std::size_t>(t)] = d;
+      }
+      d = d_next;
+    }
+
+    if (!factor_block(Ls, nrows, cols, diagonal_.data() + k1)) return false;
+    if (nrows > cols) {
+      const int t = super_of_column_[static_cast<std::size_t>(rows[cols])];
+      next_row[static_cast<std::size_t>(s)] = cols;
+      next[static_cast<std::size_t>(s)] = head[static_cast<std::size_t>(t)];
+      head[static_cast<std::size_t>(t)] = s;
+    }
+  }
+  for (double v : values_)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+// Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
+// three right-hand sides this does the work of per-supernode BLAS calls in far fewer
+// instructions.
+void SupernodalCholesky::forward(Row4* w, Row4* tmp) const {
+  const int num_super = num_supernodes();
+  for (int s = 0; s < num_super; ++s) {
+    const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
+    const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+    const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+    const double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
+    Row4* y = w + k1;
+    // Diagonal block: dense forward substitution on consecutive rows.
+    for (int j = 0; j < cols; ++j) {
+      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+      const Row4 yj = y[j] / col[j];
+      y[j] = yj;
+      for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
+    }
+    // Below the block: tmp = L_below · y_block, then subtract at the scattered rows.
+    const int below = rows - cols;
+    if (below == 0) continue;
+    for (int i = 0; i < below; ++i) tmp[i] = Row4{};
+    for (int j = 0; j < cols; ++j) {
+      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+      const Row4 yj = y[j];
+      for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
+    }
+    for (int i = 0; i < below; ++i) w[ri[cols + i]] -= tmp[i];
+  }
+}
+
+void SupernodalCholesky::backward(Row4* w, Row4* tmp) const {
+  for (int s = num_supernodes() - 1; s >= 0; --s) {
+    const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
+    const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+    const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+    const double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
+    Row4* x = w + k1;
+    const int below = rows - cols;
+    // x_block −= L_belowᵀ · x_below (gathered once).
+    if (below > 0) {
+      for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
+      for (int j = 0; j < cols; ++j) {
+        const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+        Row4 acc{};
+        for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
+        x[j] -= acc;
+      }
+    }
+    // Diagonal block: dense backward substitution with its transpose.
+    for (int j = cols - 1; j >= 0; --j) {
+      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+      Row4 acc = x[j];
+      for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
+      x[j] = acc / col[j];
+    }
+  }
+}
+
+void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
+  if (B.rows() != n_)
+    throw SolverError("solve: right-hand side has " + std::to_string(B.rows()) + " rows, the system " +
+                      std::to_string(n_));
+  Row4* w = work_.data();
+  for (int k = 0; k < n_; ++k) {
+    const int r = perm_[static_cast<std::size_t>(k)];
+    w[k] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
+  }
+  forward(w, tmp_.data());
+  backward(w, tmp_.data());
+  for (int k = 0; k < n_; ++k) {
+    const int r = perm_[static_cast<std::size_t>(k)];
+    for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];
+  }
+}
+
+}  // namespace arapedit

@@ -1,0 +1,83 @@
+#pragma once
+// Supernodal LLᵀ of a symmetric positive definite matrix: CHOLMOD's symbolic analysis (AMD
+// ordering, relaxed supernodes, their row structure), then our own left-looking numeric
+// factorization and 3-column triangular solves on that structure.
+//
+// Why not CHOLMOD's numeric factorization: a mesh Laplacian's supernodes are mostly 8-16
+// columns by ~24 rows, where CHOLMOD spends its time in per-supernode BLAS calls and in the
+// OpenMP regions Debian's build opens (and wakes 4 threads for) around each one; on the
+// armadillo it ran at 0.6 GFLOP/s. Plain loops over the same column-major blocks do the same
+// arithmetic 5x faster, and the factor then lives in our own arrays (no CHOLMOD object kept,
+// visible to ThreadSanitizer).
+// Thread-safety: not thread-safe; one instance per solver.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "solver/simd_row.h"
+
+namespace arapedit {
+
+class SupernodalCholesky {
+ public:
+  /// Computes the ordering and the supernodal structure of A (n×n, both triangles stored;
+  /// only the pattern is read). \throw SolverError when the analysis fails (out of memory).
+  void analyze(const Eigen::SparseMatrix<double>& A);
+  /// The same from a pattern in compressed columns (n + 1 column starts, sorted rows); only
+  /// its lower triangle is read.
+  void analyze(int n, const int* column_start, const int* row);
+
+  /// The structure for the principal submatrix of the unknowns k with index[k] ≥ 0, where
+  /// index[k] (increasing in k) is the unknown's index in the submatrix: this analysis's
+  /// ordering and supernodes with the other rows and columns struck out. Eliminating a subset
+  /// in the induced order fills no entry the whole matrix's elimination does not, so the
+  /// result holds the submatrix's factor: the mesh is analyzed once and every constrained set
+  /// costs only this pass and the numeric factorization.
+  [[nodiscard]] SupernodalCholesky restricted(const std::vector<int>& index) const;
+
+  /// Numeric factorization of A, whose pattern must lie within the one given to analyze()
+  /// (\throw SolverError otherwise, or for another size). Returns
+  /// false when A is not positive definite: a pivot not finite, or ≤ 1e-13 of its
+  /// diagonal entry (cancelled to round-off, numerically singular).
+  [[nodiscard]] bool factorize(const Eigen::SparseMatrix<double>& A);
+
+  /// Solves A X = B for the n×3 right-hand side in place.
+  void solve_in_place(Eigen::MatrixX3d& B) const;
+
+  [[nodiscard]] int size() const { return n_; }
+  /// Non-zeros of L's supernodal blocks (lower triangles of the diagonal blocks and the rows
+  /// below; relaxed supernodes count their explicit zeros).
+  [[nodiscard]] long long nonzeros() const { return nonzeros_; }
+  /// Bytes one triangular solve streams: the blocks' values plus one row index per block row.
+  [[nodiscard]] long long factor_bytes() const;
+  [[nodiscard]] int num_supernodes() const { return static_cast<int>(super_.size()) - 1; }
+
+ private:
+  void finish_structure();
+  void permute_lower(const Eigen::SparseMatrix<double>& A);
+  bool factorize_permuted();
+  void forward(Row4* w, Row4* tmp) const;
+  void backward(Row4* w, Row4* tmp) const;
+
+  int n_ = 0;
+  long long nonzeros_ = 0;
+  int max_rows_ = 0;
+  std::vector<int> perm_;          // L Lᵀ = A(perm, perm)
+  std::vector<int> inverse_perm_;  // inverse_perm_[perm_[k]] = k
+  std::vector<int> super_;         // first column of each supernode, then n
+  std::vector<int> super_of_column_;
+  std::vector<std::int64_t> row_start_;    // offsets into row_index_ (num_supernodes + 1)
+  std::vector<std::int64_t> value_start_;  // offsets into values_ (num_supernodes + 1)
+  std::vector<int> row_index_;     // each supernode's rows: its own columns, then those below
+  std::vector<double> values_;     // each supernode's rows × columns block, column-major
+
+  // The lower triangle of A(perm, perm) by columns (rows unsorted), rebuilt per factorization.
+  std::vector<int> lower_start_, lower_row_;
+  std::vector<double> lower_value_;
+  std::vector<double> diagonal_;  // A(perm, perm)'s diagonal, the scale of each pivot
+
+  mutable std::vector<Row4> work_, tmp_;  // solve scratch
+};
+
+}  // namespace arapedit

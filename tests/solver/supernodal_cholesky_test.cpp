@@ -1,0 +1,198 @@
+// Our numeric factorization on CHOLMOD's supernodal structure: L Lᵀ must reproduce A and the
+// solve must agree with an independent factorization on shapes that exercise every path —
+// narrow supernodes (a thin grid), wide ones (a 3D box), one dense supernode, a forest of
+// disconnected blocks; matrices that are not positive definite must be refused, not factored.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <Eigen/SparseCholesky>
+
+#include "geometry/errors.h"
+#include "solver/cotan_weights.h"
+#include "solver/mesh_edge_pattern.h"
+#include "solver/supernodal_cholesky.h"
+#include "test_support.h"
+
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// Graph Laplacian of the mesh edges with random positive weights plus `shift` on the diagonal.
+SparseMatrix weighted_laplacian(const arapedit::Mesh& m, double shift, unsigned seed) {
+  const auto w = arapedit::cotan_edge_weights(m.V, m.F, arapedit::WeightPolicy::clamped);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.1, 2.0);
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t e = 0; e < w.w.size(); ++e) {
+    const double we = u(rng);
+    t.emplace_back(w.i[e], w.i[e], we);
+    t.emplace_back(w.j[e], w.j[e], we);
+    t.emplace_back(w.i[e], w.j[e], -we);
+    t.emplace_back(w.j[e], w.i[e], -we);
+  }
+  for (int v = 0; v < m.num_vertices(); ++v) t.emplace_back(v, v, shift);
+  SparseMatrix A(m.num_vertices(), m.num_vertices());
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+SparseMatrix dense_spd(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = u(rng);
+  const Eigen::MatrixXd S = M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  return S.sparseView();
+}
+
+Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixX3d B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) B(i, c) = u(rng);
+  return B;
+}
+
+void check_solves(const SparseMatrix& A) {
+  arapedit::SupernodalCholesky chol;
+  chol.analyze(A);
+  REQUIRE(chol.factorize(A));
+  CHECK(chol.size() == A.rows());
+  CHECK(chol.nonzeros() >= A.rows());
+  CHECK(chol.factor_bytes() >= chol.nonzeros() * 8);
+  const Eigen::MatrixX3d B = random_rhs(A.rows(), 3);
+  Eigen::MatrixX3d X = B;
+  chol.solve_in_place(X);
+  CHECK((A * X - B).norm() <= 1e-11 * B.norm());
+  const Eigen::MatrixX3d reference = Eigen::SimplicialLDLT<SparseMatrix>(A).solve(B);
+  CHECK((X - reference).norm() <= 1e-9 * reference.norm());
+  // Refactoring new values on the same pattern reuses the analysis.
+  const SparseMatrix A2 = 2.0 * A;
+  REQUIRE(chol.factorize(A2));
+  Eigen::MatrixX3d X2 = B;
+  chol.solve_in_place(X2);
+  CHECK((X2 - 0.5 * X).norm() <= 1e-11 * X.norm());
+}
+
+}  // namespace
+
+TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconnected blocks") {
+  SUBCASE("grid 300x3") { check_solves(weighted_laplacian(arapedit::test::make_grid(300, 3), 1e-3, 1)); }
+  SUBCASE("box 14x14x14") { check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)); }
+  SUBCASE("dense 260") {
+    const SparseMatrix A = dense_spd(260, 4);
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(A);
+    CHECK(chol.num_supernodes() == 1);
+    check_solves(A);
+  }
+  SUBCASE("four disconnected grids") {
+    const SparseMatrix block = weighted_laplacian(arapedit::test::make_grid(30, 20), 1e-2, 5);
+    const Eigen::Index n = block.rows();
+    std::vector<Eigen::Triplet<double>> t;
+    for (int b = 0; b < 4; ++b)
+      for (int k = 0; k < block.outerSize(); ++k)
+        for (SparseMatrix::InnerIterator it(block, k); it; ++it)
+          t.emplace_back(it.row() + b * n, it.col() + b * n, it.value() * (b + 1));
+    SparseMatrix A(4 * n, 4 * n);
+    A.setFromTriplets(t.begin(), t.end());
+    check_solves(A);
+  }
+}
+
+TEST_CASE("supernodal factorization refuses matrices that are not positive definite") {
+  const SparseMatrix base = weighted_laplacian(arapedit::test::make_grid(12, 12), 1e-3, 6);
+  SUBCASE("a negative pivot") {
+    SparseMatrix A = base;
+    A.coeffRef(70, 70) = -1.0;
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(A);
+    CHECK_FALSE(chol.factorize(A));
+  }
+  SUBCASE("singular: the pure Laplacian") {
+    const SparseMatrix A = weighted_laplacian(arapedit::test::make_grid(12, 12), 0.0, 6);
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(A);
+    CHECK_FALSE(chol.factorize(A));
+  }
+  SUBCASE("a NaN entry") {
+    SparseMatrix A = base;
+    A.coeffRef(3, 3) = std::numeric_limits<double>::quiet_NaN();
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(A);
+    CHECK_FALSE(chol.factorize(A));
+  }
+  SUBCASE("a matrix of another size") {
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(base);
+    const SparseMatrix other = weighted_laplacian(arapedit::test::make_grid(5, 5), 1e-3, 7);
+    CHECK_THROWS_AS((void)chol.factorize(other), arapedit::SolverError);
+  }
+}
+
+TEST_CASE("supernodal factorization: a pattern wider than the analyzed one is refused by name") {
+  const SparseMatrix analyzed = weighted_laplacian(arapedit::test::make_grid(12, 12), 1e-3, 8);
+  arapedit::SupernodalCholesky chol;
+  chol.analyze(analyzed);
+  SparseMatrix wider = analyzed;
+  wider.coeffRef(0, 143) = -0.01;  // opposite corners: never in the grid's factor pattern
+  wider.coeffRef(143, 0) = -0.01;
+  CHECK_THROWS_WITH_AS((void)chol.factorize(wider), doctest::Contains("outside the analyzed pattern"),
+                       arapedit::SolverError);
+  // A narrower pattern (an edge removed) is a subset, and factors.
+  SparseMatrix narrower = analyzed;
+  narrower.coeffRef(0, 0) += narrower.coeffRef(0, 1);
+  narrower.coeffRef(1, 1) += narrower.coeffRef(0, 1);
+  narrower.coeffRef(0, 1) = 0.0;
+  narrower.coeffRef(1, 0) = 0.0;
+  narrower.prune(0.0);
+  CHECK(narrower.nonZeros() == analyzed.nonZeros() - 2);
+  CHECK(chol.factorize(narrower));
+}
+
+TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's system") {
+  const arapedit::Mesh mesh = arapedit::test::make_box(10, 10, 10, 1, 1, 1);
+  const int n = mesh.num_vertices();
+  const arapedit::SparsityPattern pattern = arapedit::mesh_edge_pattern(n, mesh.F);
+  // The lower triangle of the edge graph plus the diagonal: V + E entries.
+  const auto edges = arapedit::cotan_edge_weights(mesh.V, mesh.F, arapedit::WeightPolicy::clamped);
+  CHECK(pattern.row.size() == static_cast<std::size_t>(n) + edges.w.size());
+  arapedit::SupernodalCholesky whole;
+  whole.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
+
+  // Constrain a cap (x < 0.25) as the editor's handle groups do; keep the rest in order.
+  std::vector<int> index(static_cast<std::size_t>(n), -1);
+  int kept = 0;
+  for (int v = 0; v < n; ++v)
+    if (!(mesh.V(v, 0) < 0.25)) index[static_cast<std::size_t>(v)] = kept++;
+  const SparseMatrix L = weighted_laplacian(mesh, 1e-3, 9);
+  std::vector<int> vertex_of(static_cast<std::size_t>(kept));
+  for (int v = 0; v < n; ++v)
+    if (index[static_cast<std::size_t>(v)] >= 0) vertex_of[static_cast<std::size_t>(index[static_cast<std::size_t>(v)])] = v;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < L.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(L, k); it; ++it)
+      if (index[static_cast<std::size_t>(it.row())] >= 0 && index[static_cast<std::size_t>(it.col())] >= 0)
+        t.emplace_back(index[static_cast<std::size_t>(it.row())], index[static_cast<std::size_t>(it.col())], it.value());
+  SparseMatrix L_ff(kept, kept);
+  L_ff.setFromTriplets(t.begin(), t.end());
+
+  arapedit::SupernodalCholesky restricted = whole.restricted(index);
+  CHECK(restricted.size() == kept);
+  REQUIRE(restricted.factorize(L_ff));  // throws if L_ff left the restricted structure
+  const Eigen::MatrixX3d B = random_rhs(kept, 10);
+  Eigen::MatrixX3d X = B;
+  restricted.solve_in_place(X);
+  CHECK((L_ff * X - B).norm() <= 1e-11 * B.norm());
+  // Struck-out rows add little for a cap: within 10% of the subsystem's own analysis.
+  arapedit::SupernodalCholesky own;
+  own.analyze(L_ff);
+  CHECK(restricted.nonzeros() <= own.nonzeros() * 11 / 10);
+  CHECK(restricted.nonzeros() >= own.nonzeros() / 2);
+  CHECK_THROWS_AS((void)whole.restricted(std::vector<int>(3, 0)), arapedit::SolverError);
+}
