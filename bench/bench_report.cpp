@@ -184,6 +184,7 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
     row(out, "  weights / matrix / factor",
         seconds_text(a.weights_seconds) + " / " + seconds_text(a.matrix_seconds) + " / " + seconds_text(a.factor_seconds),
         c_ok ? "+ mesh " + seconds_text(r.cgal->mesh_build_seconds) : "");
+    row(out, "  analysis (beside weights + matrix)", seconds_text(a.analysis_seconds), "");
   }
   q = {};
   if (a.ok && c_ok) q = ratio_of(sa.per_iteration_seconds, true, sc.per_iteration_seconds, true, 0.2);
@@ -292,6 +293,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
       j["weights_seconds"] = p.weights_seconds;
       j["matrix_seconds"] = p.matrix_seconds;
       j["factor_seconds"] = p.factor_seconds;
+      j["analysis_seconds"] = p.analysis_seconds;
       j["local_seconds"] = p.local_seconds;
       j["rhs_seconds"] = p.rhs_seconds;
       j["solve_seconds"] = p.solve_seconds;

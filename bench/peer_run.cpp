@@ -154,6 +154,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
     w.put_f64(report.weights_seconds);
     w.put_f64(report.matrix_seconds);
     w.put_f64(report.factor_seconds);
+    w.put_f64(report.analysis_seconds);
     w.put_i64(report.factor_nonzeros);
     w.put_i64(factor_bytes_of(report));
     w.put_string(report.factorization);
@@ -203,6 +204,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
   run.weights_seconds = r.get_f64();
   run.matrix_seconds = r.get_f64();
   run.factor_seconds = r.get_f64();
+  run.analysis_seconds = r.get_f64();
   run.factor_nonzeros = r.get_i64();
   run.factor_bytes = r.get_i64();
   run.factorization = r.get_string();
