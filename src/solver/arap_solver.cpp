@@ -355,7 +355,7 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   s.report.matrix_seconds += seconds_since(start);
 
   start = Clock::now();
-  s.cholesky.factorize(L_ff, s.mesh_analysis.restricted(s.free_of_vertex));
+  s.cholesky.factorize(L_ff, s.mesh_analysis.restricted(s.free_of_vertex), &s.pool);
   s.report.factor_seconds = seconds_since(start);
   s.report.factor_nonzeros = s.cholesky.factor_nonzeros();
   s.report.factorization = s.cholesky.method();

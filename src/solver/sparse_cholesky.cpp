@@ -28,10 +28,10 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   SupernodalCholesky structure;
   if (A.rows() > 0) structure.analyze(A);
-  factorize(A, std::move(structure));
+  factorize(A, std::move(structure), nullptr);
 }
 
-void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure) {
+void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure, ParallelFor* pool) {
   Impl& s = *impl_;
   s.supernodal.reset();
   s.ldlt.reset();
@@ -45,10 +45,10 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalC
   auto supernodal = std::make_unique<SupernodalCholesky>(std::move(structure));
   bool factored = false;
   try {
-    factored = supernodal->factorize(A);
+    factored = supernodal->factorize(A, pool);
   } catch (const SolverError&) {  // another size or a wider pattern than the structure's
     supernodal->analyze(A);
-    factored = supernodal->factorize(A);
+    factored = supernodal->factorize(A, pool);
   }
   if (factored) {
     s.nonzeros = supernodal->nonzeros();

@@ -12,6 +12,7 @@
 
 namespace arapedit {
 
+class ParallelFor;
 class SupernodalCholesky;
 
 class SparseCholesky {
@@ -26,7 +27,8 @@ class SparseCholesky {
   void factorize(const Eigen::SparseMatrix<double>& A);
   /// The same on a given supernodal structure (e.g. SupernodalCholesky::restricted from the
   /// mesh's analysis), skipping the analysis; A's own is computed only if A does not fit it.
-  void factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure);
+  /// With a pool of ≥ 2 threads the numeric factorization uses two.
+  void factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure, ParallelFor* pool);
 
   /// Solves A X = B for the n×3 right-hand side in place (one multi-RHS solve).
   void solve_in_place(Eigen::MatrixX3d& B) const;

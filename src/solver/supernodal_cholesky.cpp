@@ -9,6 +9,7 @@
 #include <cholmod.h>
 
 #include "geometry/errors.h"
+#include "solver/parallel_for.h"
 
 namespace arapedit {
 namespace {
@@ -171,7 +172,7 @@ void SupernodalCholesky::finish_structure() {
     value_start_[s + 1] = value_start_[s] + rows * cols;
     nonzeros_ += rows * cols - static_cast<long long>(cols) * (cols - 1) / 2;
   }
-  values_.clear();
+  values_.reset();
   work_.assign(static_cast<std::size_t>(n_), Row4{});
   tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
 }
@@ -215,101 +216,223 @@ void SupernodalCholesky::permute_lower(const Eigen::SparseMatrix<double>& A) {
 // Left-looking: supernode s gathers the updates of every earlier supernode d whose rows reach
 // its columns. Each d waits in a linked list keyed by the supernode that holds its next row
 // (CHOLMOD's and Ng & Peyton's scheme), so each d is visited only by the supernodes it updates.
-bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool) {
   if (A.rows() != n_ || A.cols() != n_)
     throw SolverError("factorize: the matrix has " + std::to_string(A.rows()) + " rows, the analysis " +
                       std::to_string(n_));
   permute_lower(A);
   try {
-    return factorize_permuted();
+    return factorize_permuted(pool);
   } catch (const PatternMismatch&) {
     throw SolverError("factorize: the matrix has entries outside the analyzed pattern");
   }
 }
 
-bool SupernodalCholesky::factorize_permuted() {
-  const int num_super = num_supernodes();
-  values_.assign(static_cast<std::size_t>(value_start_.back()), 0.0);
-  std::vector<int> row_map(static_cast<std::size_t>(n_), 0), row_owner(static_cast<std::size_t>(n_), -1);
-  std::vector<int> head(static_cast<std::size_t>(num_super), -1), next(static_cast<std::size_t>(num_super), -1);
-  std::vector<std::int64_t> next_row(static_cast<std::size_t>(num_super), 0);  // d's first row not yet used
-  std::vector<double> update(static_cast<std::size_t>(max_rows_) * static_cast<std::size_t>(max_rows_));
+// One thread's scratch for the left-looking loop. `head` holds the lists of supernodes waiting
+// to update each later one; a thread pushes only its own supernodes, into its own lists.
+struct SupernodalCholesky::Workspace {
+  std::vector<int> row_map, row_owner, head;
+  std::vector<double> update;
+  Workspace(int n, int num_super, int max_rows)
+      : row_map(static_cast<std::size_t>(n), 0),
+        row_owner(static_cast<std::size_t>(n), -1),
+        head(static_cast<std::size_t>(num_super), -1),
+        update(static_cast<std::size_t>(max_rows) * static_cast<std::size_t>(max_rows)) {}
+};
+
+// Assembles, updates and factors supernode s. Returns false for a pivot that is not positive.
+bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
   const int* Cp = lower_start_.data();
   const int* Ci = lower_row_.data();
   const double* Cx = lower_value_.data();
-
-  for (int s = 0; s < num_super; ++s) {
-    const int k1 = super_[static_cast<std::size_t>(s)], k2 = super_[static_cast<std::size_t>(s) + 1];
-    const int cols = k2 - k1;
-    const int* rows = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-    const int nrows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
-    double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
-    for (int i = 0; i < nrows; ++i) {
-      row_map[static_cast<std::size_t>(rows[i])] = i;
-      row_owner[static_cast<std::size_t>(rows[i])] = s;
-    }
-    for (int j = k1; j < k2; ++j) {
-      double* col = Ls + static_cast<std::ptrdiff_t>(j - k1) * nrows;
-      for (int p = Cp[j]; p < Cp[j + 1]; ++p) {
-        const std::size_t row = static_cast<std::size_t>(Ci[p]);
-        if (row_owner[row] != s) throw PatternMismatch{};
-        col[row_map[row]] = Cx[p];
-      }
-    }
-
-    for (int d = head[static_cast<std::size_t>(s)]; d != -1;) {
-      const int d_next = next[static_cast<std::size_t>(d)];
-      const int d_cols = super_[static_cast<std::size_t>(d) + 1] - super_[static_cast<std::size_t>(d)];
-      const int* d_rows = row_index_.data() + row_start_[static_cast<std::size_t>(d)];
-      const int d_nrows = static_cast<int>(row_start_[static_cast<std::size_t>(d) + 1] - row_start_[static_cast<std::size_t>(d)]);
-      const double* Ld = values_.data() + value_start_[static_cast<std::size_t>(d)];
-      const int p1 = static_cast<int>(next_row[static_cast<std::size_t>(d)]);
-      int p2 = p1;
-      while (p2 < d_nrows && d_rows[p2] < k2) ++p2;
-      const int in_s = p2 - p1, below = d_nrows - p1;  // rows in s's columns; rows from p1 on
-      // update(i, j) = Σ_k Ld(p1 + i, k) Ld(p1 + j, k) for j < in_s, i ≥ j; then subtracted
-      // from s's block at the rows' positions. Big blocks (near the root) go through Eigen's
-      // blocked product; the many small ones through loops without its set-up cost.
-      const double* Lp = Ld + p1;
-      if (static_cast<long long>(below) * in_s * d_cols >= kDenseProductWork) {
-        Eigen::Map<const Eigen::MatrixXd, 0, Stride> rows_from_p1(Lp, below, d_cols, Stride(d_nrows));
-        Eigen::Map<Eigen::MatrixXd> u(update.data(), below, in_s);
-        u.noalias() = rows_from_p1 * rows_from_p1.topRows(in_s).transpose();
-      } else {
-        for (int j = 0; j < in_s; ++j) {
-          double* u = update.data() + static_cast<std::ptrdiff_t>(j) * below;
-          for (int i = j; i < below; ++i) u[i] = 0.0;
-          for (int k = 0; k < d_cols; ++k) {
-            const double* lk = Lp + static_cast<std::ptrdiff_t>(k) * d_nrows;
-            const double a = lk[j];
-            for (int i = j; i < below; ++i) u[i] += lk[i] * a;
-          }
-        }
-      }
-      for (int j = 0; j < in_s; ++j) {
-        const double* u = update.data() + static_cast<std::ptrdiff_t>(j) * below;
-        double* target = Ls + static_cast<std::ptrdiff_t>(d_rows[p1 + j] - k1) * nrows;
-        for (int i = j; i < below; ++i) target[row_map[static_cast<std::size_t>(d_rows[p1 + i])]] -= u[i];
-      }
-      if (p2 < d_nrows) {
-        const int t = super_of_column_[static_cast<std::size_t>(d_rows[p2])];
-        next_row[static_cast<std::size_t>(d)] = p2;
-        next[static_cast<std::size_t>(d)] = head[static_cast<std::size_t>(t)];
-        head[static_cast<std::size_t>(t)] = d;
-      }
-      d = d_next;
-    }
-
-    if (!factor_block(Ls, nrows, cols, diagonal_.data() + k1)) return false;
-    if (nrows > cols) {
-      const int t = super_of_column_[static_cast<std::size_t>(rows[cols])];
-      next_row[static_cast<std::size_t>(s)] = cols;
-      next[static_cast<std::size_t>(s)] = head[static_cast<std::size_t>(t)];
-      head[static_cast<std::size_t>(t)] = s;
+  const int k1 = super_[static_cast<std::size_t>(s)], k2 = super_[static_cast<std::size_t>(s) + 1];
+  const int cols = k2 - k1;
+  const int* rows = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+  const int nrows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+  double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+  std::fill(Ls, Ls + static_cast<std::ptrdiff_t>(nrows) * cols, 0.0);  // first touch, in cache
+  for (int i = 0; i < nrows; ++i) {
+    w.row_map[static_cast<std::size_t>(rows[i])] = i;
+    w.row_owner[static_cast<std::size_t>(rows[i])] = s;
+  }
+  for (int j = k1; j < k2; ++j) {
+    double* col = Ls + static_cast<std::ptrdiff_t>(j - k1) * nrows;
+    for (int p = Cp[j]; p < Cp[j + 1]; ++p) {
+      const std::size_t row = static_cast<std::size_t>(Ci[p]);
+      if (w.row_owner[row] != s) throw PatternMismatch{};
+      col[w.row_map[row]] = Cx[p];
     }
   }
-  for (double v : values_)
-    if (!std::isfinite(v)) return false;
+
+  for (int d = w.head[static_cast<std::size_t>(s)]; d != -1;) {
+    const int d_next = next_[static_cast<std::size_t>(d)];
+    const int d_cols = super_[static_cast<std::size_t>(d) + 1] - super_[static_cast<std::size_t>(d)];
+    const int* d_rows = row_index_.data() + row_start_[static_cast<std::size_t>(d)];
+    const int d_nrows = static_cast<int>(row_start_[static_cast<std::size_t>(d) + 1] - row_start_[static_cast<std::size_t>(d)]);
+    const double* Ld = values_.get() + value_start_[static_cast<std::size_t>(d)];
+    const int p1 = next_row_[static_cast<std::size_t>(d)];
+    int p2 = p1;
+    while (p2 < d_nrows && d_rows[p2] < k2) ++p2;
+    const int in_s = p2 - p1, below = d_nrows - p1;  // rows in s's columns; rows from p1 on
+    // update(i, j) = Σ_k Ld(p1 + i, k) Ld(p1 + j, k) for j < in_s, i ≥ j; then subtracted
+    // from s's block at the rows' positions. Big blocks (near the root) go through Eigen's
+    // blocked product; the many small ones through loops without its set-up cost.
+    const double* Lp = Ld + p1;
+    double* update = w.update.data();
+    if (static_cast<long long>(below) * in_s * d_cols >= kDenseProductWork) {
+      Eigen::Map<const Eigen::MatrixXd, 0, Stride> rows_from_p1(Lp, below, d_cols, Stride(d_nrows));
+      Eigen::Map<Eigen::MatrixXd> u(update, below, in_s);
+      u.noalias() = rows_from_p1 * rows_from_p1.topRows(in_s).transpose();
+    } else {
+      for (int j = 0; j < in_s; ++j) {
+        double* u = update + static_cast<std::ptrdiff_t>(j) * below;
+        for (int i = j; i < below; ++i) u[i] = 0.0;
+        for (int k = 0; k < d_cols; ++k) {
+          const double* lk = Lp + static_cast<std::ptrdiff_t>(k) * d_nrows;
+          const double a = lk[j];
+          for (int i = j; i < below; ++i) u[i] += lk[i] * a;
+        }
+      }
+    }
+    for (int j = 0; j < in_s; ++j) {
+      const double* u = update + static_cast<std::ptrdiff_t>(j) * below;
+      double* target = Ls + static_cast<std::ptrdiff_t>(d_rows[p1 + j] - k1) * nrows;
+      for (int i = j; i < below; ++i) target[w.row_map[static_cast<std::size_t>(d_rows[p1 + i])]] -= u[i];
+    }
+    if (p2 < d_nrows) {
+      const int t = super_of_column_[static_cast<std::size_t>(d_rows[p2])];
+      next_row_[static_cast<std::size_t>(d)] = p2;
+      next_[static_cast<std::size_t>(d)] = w.head[static_cast<std::size_t>(t)];
+      w.head[static_cast<std::size_t>(t)] = d;
+    }
+    d = d_next;
+  }
+
+  if (!factor_block(Ls, nrows, cols, diagonal_.data() + k1)) return false;
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(nrows) * cols; ++i)
+    if (!std::isfinite(Ls[i])) return false;
+  if (nrows > cols) {
+    const int t = super_of_column_[static_cast<std::size_t>(rows[cols])];
+    next_row_[static_cast<std::size_t>(s)] = cols;
+    next_[static_cast<std::size_t>(s)] = w.head[static_cast<std::size_t>(t)];
+    w.head[static_cast<std::size_t>(t)] = s;
+  }
+  return true;
+}
+
+// Splits the supernodal elimination tree for two threads: disjoint subtrees, whose updates
+// stay inside them, go to thread 0 or 1; what remains above them (owner −1) runs afterwards on
+// one thread. Greedy: expand the heaviest subtree into its children while that shortens the
+// estimated makespan (cost of a supernode ~ columns × rows², its own and its updates' flops).
+std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
+  const int num_super = num_supernodes();
+  std::vector<int> parent(static_cast<std::size_t>(num_super), -1);
+  std::vector<double> cost(static_cast<std::size_t>(num_super)), subtree(static_cast<std::size_t>(num_super), 0.0);
+  std::vector<int> child_count(static_cast<std::size_t>(num_super) + 1, 0);
+  double total = 0.0;
+  for (int s = 0; s < num_super; ++s) {
+    const std::size_t us = static_cast<std::size_t>(s);
+    const int cols = super_[us + 1] - super_[us];
+    const double rows = static_cast<double>(row_start_[us + 1] - row_start_[us]);
+    cost[us] = cols * rows * rows;
+    total += cost[us];
+    subtree[us] += cost[us];
+    if (rows > cols) {
+      parent[us] = super_of_column_[static_cast<std::size_t>(row_index_[static_cast<std::size_t>(row_start_[us]) + static_cast<std::size_t>(cols)])];
+      subtree[static_cast<std::size_t>(parent[us])] += subtree[us];
+      ++child_count[static_cast<std::size_t>(parent[us])];
+    }
+  }
+  // Children in compressed rows.
+  std::vector<int> child_start(static_cast<std::size_t>(num_super) + 1, 0), children(static_cast<std::size_t>(num_super));
+  for (int s = 0; s < num_super; ++s) child_start[static_cast<std::size_t>(s) + 1] = child_start[static_cast<std::size_t>(s)] + child_count[static_cast<std::size_t>(s)];
+  std::vector<int> fill(child_start.begin(), child_start.end() - 1);
+  std::vector<int> candidates;
+  for (int s = 0; s < num_super; ++s) {
+    const int p = parent[static_cast<std::size_t>(s)];
+    if (p >= 0) children[static_cast<std::size_t>(fill[static_cast<std::size_t>(p)]++)] = s;
+    else candidates.push_back(s);
+  }
+
+  std::vector<signed char> owner(static_cast<std::size_t>(num_super), -1);
+  double above = 0.0, best = total;
+  std::vector<std::pair<int, int>> best_assignment;  // (subtree root, thread)
+  for (int step = 0; step < 256 && !candidates.empty(); ++step) {
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return subtree[static_cast<std::size_t>(a)] > subtree[static_cast<std::size_t>(b)]; });
+    double bin[2] = {0.0, 0.0};
+    std::vector<std::pair<int, int>> assignment;
+    for (int c : candidates) {
+      const int t = bin[0] <= bin[1] ? 0 : 1;
+      bin[t] += subtree[static_cast<std::size_t>(c)];
+      assignment.emplace_back(c, t);
+    }
+    const double makespan = above + std::max(bin[0], bin[1]);
+    if (makespan < best) {
+      best = makespan;
+      best_assignment = std::move(assignment);
+    }
+    // Expand the heaviest subtree: its root moves above, its children become candidates.
+    const int heaviest = candidates.front();
+    candidates.erase(candidates.begin());
+    above += cost[static_cast<std::size_t>(heaviest)];
+    for (int k = child_start[static_cast<std::size_t>(heaviest)]; k < child_start[static_cast<std::size_t>(heaviest) + 1]; ++k)
+      candidates.push_back(children[static_cast<std::size_t>(k)]);
+  }
+  if (best > 0.85 * total) return owner;  // not worth a second thread
+  std::vector<int> stack;
+  for (const auto& [root, thread] : best_assignment) {
+    stack.push_back(root);
+    while (!stack.empty()) {
+      const int s = stack.back();
+      stack.pop_back();
+      owner[static_cast<std::size_t>(s)] = static_cast<signed char>(thread);
+      for (int k = child_start[static_cast<std::size_t>(s)]; k < child_start[static_cast<std::size_t>(s) + 1]; ++k)
+        stack.push_back(children[static_cast<std::size_t>(k)]);
+    }
+  }
+  return owner;
+}
+
+bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
+  const int num_super = num_supernodes();
+  values_.reset(new double[static_cast<std::size_t>(value_start_.back())]);  // zeroed block by block
+  next_.assign(static_cast<std::size_t>(num_super), -1);
+  next_row_.assign(static_cast<std::size_t>(num_super), 0);
+  Workspace first(n_, num_super, max_rows_);
+  // Two threads only where the work pays for waking one (~0.3 ms of flops at least).
+  double flops = 0.0;
+  for (int s = 0; s < num_super; ++s)
+    flops += static_cast<double>(super_[static_cast<std::size_t>(s) + 1] - super_[static_cast<std::size_t>(s)]) *
+             std::pow(static_cast<double>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]), 2);
+  std::vector<signed char> owner;
+  if (pool && pool->threads() >= 2 && flops > 1e6) owner = split_for_two_threads();
+  const bool split = !owner.empty() && std::any_of(owner.begin(), owner.end(), [](signed char o) { return o >= 0; });
+  threads_used_ = split ? 2 : 1;
+  if (!split) {
+    for (int s = 0; s < num_super; ++s)
+      if (!factor_supernode(s, first)) return false;
+    return true;
+  }
+  Workspace second(n_, num_super, max_rows_);
+  bool ok[2] = {true, true};
+  auto run = [&](int thread, Workspace& w) {
+    for (int s = 0; s < num_super && ok[thread]; ++s)
+      if (owner[static_cast<std::size_t>(s)] == thread) ok[thread] = factor_supernode(s, w);
+  };
+  pool->run_beside([&] { run(0, first); }, [&] { run(1, second); });
+  if (!ok[0] || !ok[1]) return false;
+  // The second thread's waiting lists join the first's for the supernodes above the split.
+  // (A list is live only for supernodes not factored yet: those above.)
+  for (int t = 0; t < num_super; ++t) {
+    int d = second.head[static_cast<std::size_t>(t)];
+    if (owner[static_cast<std::size_t>(t)] >= 0 || d == -1) continue;
+    while (next_[static_cast<std::size_t>(d)] != -1) d = next_[static_cast<std::size_t>(d)];
+    next_[static_cast<std::size_t>(d)] = first.head[static_cast<std::size_t>(t)];
+    first.head[static_cast<std::size_t>(t)] = second.head[static_cast<std::size_t>(t)];
+  }
+  for (int s = 0; s < num_super; ++s)
+    if (owner[static_cast<std::size_t>(s)] < 0 && !factor_supernode(s, first)) return false;
   return true;
 }
 
@@ -322,7 +445,7 @@ void SupernodalCholesky::forward(Row4* w, Row4* tmp) const {
     const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
     const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
     const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-    const double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
+    const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
     Row4* y = w + k1;
     // Diagonal block: dense forward substitution on consecutive rows.
     for (int j = 0; j < cols; ++j) {
@@ -349,7 +472,7 @@ void SupernodalCholesky::backward(Row4* w, Row4* tmp) const {
     const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
     const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
     const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-    const double* Ls = values_.data() + value_start_[static_cast<std::size_t>(s)];
+    const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
     Row4* x = w + k1;
     const int below = rows - cols;
     // x_block −= L_belowᵀ · x_below (gathered once).

@@ -11,6 +11,7 @@
 // visible to ThreadSanitizer).
 // Thread-safety: not thread-safe; one instance per solver.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -18,6 +19,8 @@
 #include "solver/simd_row.h"
 
 namespace arapedit {
+
+class ParallelFor;
 
 class SupernodalCholesky {
  public:
@@ -40,7 +43,9 @@ class SupernodalCholesky {
   /// (\throw SolverError otherwise, or for another size). Returns
   /// false when A is not positive definite: a pivot not finite, or ≤ 1e-13 of its
   /// diagonal entry (cancelled to round-off, numerically singular).
-  [[nodiscard]] bool factorize(const Eigen::SparseMatrix<double>& A);
+  /// With a pool of ≥ 2 threads, independent subtrees of the elimination tree are factored on
+  /// two threads.
+  [[nodiscard]] bool factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool = nullptr);
 
   /// Solves A X = B for the n×3 right-hand side in place.
   void solve_in_place(Eigen::MatrixX3d& B) const;
@@ -52,17 +57,23 @@ class SupernodalCholesky {
   /// Bytes one triangular solve streams: the blocks' values plus one row index per block row.
   [[nodiscard]] long long factor_bytes() const;
   [[nodiscard]] int num_supernodes() const { return static_cast<int>(super_.size()) - 1; }
+  /// Threads the last factorization ran on (2 when its tree split into balanced subtrees).
+  [[nodiscard]] int threads_used() const { return threads_used_; }
 
  private:
   void finish_structure();
   void permute_lower(const Eigen::SparseMatrix<double>& A);
-  bool factorize_permuted();
+  struct Workspace;
+  bool factorize_permuted(ParallelFor* pool);
+  bool factor_supernode(int s, Workspace& w);
+  [[nodiscard]] std::vector<signed char> split_for_two_threads() const;
   void forward(Row4* w, Row4* tmp) const;
   void backward(Row4* w, Row4* tmp) const;
 
   int n_ = 0;
   long long nonzeros_ = 0;
   int max_rows_ = 0;
+  int threads_used_ = 1;
   std::vector<int> perm_;          // L Lᵀ = A(perm, perm)
   std::vector<int> inverse_perm_;  // inverse_perm_[perm_[k]] = k
   std::vector<int> super_;         // first column of each supernode, then n
@@ -70,7 +81,7 @@ class SupernodalCholesky {
   std::vector<std::int64_t> row_start_;    // offsets into row_index_ (num_supernodes + 1)
   std::vector<std::int64_t> value_start_;  // offsets into values_ (num_supernodes + 1)
   std::vector<int> row_index_;     // each supernode's rows: its own columns, then those below
-  std::vector<double> values_;     // each supernode's rows × columns block, column-major
+  std::unique_ptr<double[]> values_;  // each supernode's rows × columns block, column-major
 
   // The lower triangle of A(perm, perm) by columns (rows unsorted), rebuilt per factorization.
   std::vector<int> lower_start_, lower_row_;
@@ -78,6 +89,8 @@ class SupernodalCholesky {
   std::vector<double> diagonal_;  // A(perm, perm)'s diagonal, the scale of each pivot
 
   mutable std::vector<Row4> work_, tmp_;  // solve scratch
+  // The factorization's waiting lists: the next supernode d updates, from row next_row_[d] on.
+  std::vector<int> next_, next_row_;
 };
 
 }  // namespace arapedit

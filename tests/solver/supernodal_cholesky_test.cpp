@@ -13,6 +13,7 @@
 #include "geometry/errors.h"
 #include "solver/cotan_weights.h"
 #include "solver/mesh_edge_pattern.h"
+#include "solver/parallel_for.h"
 #include "solver/supernodal_cholesky.h"
 #include "test_support.h"
 
@@ -58,7 +59,7 @@ Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
   return B;
 }
 
-void check_solves(const SparseMatrix& A) {
+int check_solves(const SparseMatrix& A) {
   arapedit::SupernodalCholesky chol;
   chol.analyze(A);
   REQUIRE(chol.factorize(A));
@@ -71,19 +72,30 @@ void check_solves(const SparseMatrix& A) {
   CHECK((A * X - B).norm() <= 1e-11 * B.norm());
   const Eigen::MatrixX3d reference = Eigen::SimplicialLDLT<SparseMatrix>(A).solve(B);
   CHECK((X - reference).norm() <= 1e-9 * reference.norm());
+  // Two threads (independent subtrees side by side) give the same factor to round-off.
+  arapedit::ParallelFor pool(2);
+  arapedit::SupernodalCholesky parallel;
+  parallel.analyze(A);
+  REQUIRE(parallel.factorize(A, &pool));
+  Eigen::MatrixX3d Xp = B;
+  parallel.solve_in_place(Xp);
+  CHECK((Xp - X).norm() <= 1e-12 * X.norm());
   // Refactoring new values on the same pattern reuses the analysis.
   const SparseMatrix A2 = 2.0 * A;
   REQUIRE(chol.factorize(A2));
   Eigen::MatrixX3d X2 = B;
   chol.solve_in_place(X2);
   CHECK((X2 - 0.5 * X).norm() <= 1e-11 * X.norm());
+  return parallel.threads_used();
 }
 
 }  // namespace
 
 TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconnected blocks") {
   SUBCASE("grid 300x3") { check_solves(weighted_laplacian(arapedit::test::make_grid(300, 3), 1e-3, 1)); }
-  SUBCASE("box 14x14x14") { check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)); }
+  SUBCASE("box 14x14x14") {
+    CHECK(check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)) == 2);
+  }
   SUBCASE("dense 260") {
     const SparseMatrix A = dense_spd(260, 4);
     arapedit::SupernodalCholesky chol;
@@ -101,7 +113,7 @@ TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconn
           t.emplace_back(it.row() + b * n, it.col() + b * n, it.value() * (b + 1));
     SparseMatrix A(4 * n, 4 * n);
     A.setFromTriplets(t.begin(), t.end());
-    check_solves(A);
+    CHECK(check_solves(A) == 2);  // a forest: four roots, two per thread
   }
 }
 
@@ -113,6 +125,18 @@ TEST_CASE("supernodal factorization refuses matrices that are not positive defin
     arapedit::SupernodalCholesky chol;
     chol.analyze(A);
     CHECK_FALSE(chol.factorize(A));
+  }
+  SUBCASE("a negative pivot, two threads") {
+    const arapedit::Mesh box = arapedit::test::make_box(14, 14, 14, 1, 1, 1);
+    for (int v : {0, 1000, box.num_vertices() - 1}) {
+      CAPTURE(v);
+      SparseMatrix A = weighted_laplacian(box, 1e-3, 6);
+      A.coeffRef(v, v) = -1.0;
+      arapedit::ParallelFor pool(2);
+      arapedit::SupernodalCholesky chol;
+      chol.analyze(A);
+      CHECK_FALSE(chol.factorize(A, &pool));
+    }
   }
   SUBCASE("singular: the pure Laplacian") {
     const SparseMatrix A = weighted_laplacian(arapedit::test::make_grid(12, 12), 0.0, 6);
