@@ -6,6 +6,7 @@ add_library(arapedit_solver
   arap_cells.cpp
   parallel_for.cpp
   mesh_edge_pattern.cpp
+  supernodal_symbolic.cpp
   supernodal_cholesky.cpp
   sparse_cholesky.cpp
   anderson_acceleration.cpp
@@ -22,5 +23,5 @@ add_library(arapedit_solver
   energies/material_local_step.cpp
 )
 target_include_directories(arapedit_solver PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(arapedit_solver PUBLIC arapedit_geometry Threads::Threads PRIVATE arapedit_cholmod)
+target_link_libraries(arapedit_solver PUBLIC arapedit_geometry Threads::Threads PRIVATE arapedit_amd)
 arapedit_strict_warnings(arapedit_solver)

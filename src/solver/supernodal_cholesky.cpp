@@ -6,27 +6,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <cholmod.h>
+#include <amd.h>
 
 #include "geometry/errors.h"
 #include "solver/parallel_for.h"
+#include "solver/supernodal_symbolic.h"
 
 namespace arapedit {
 namespace {
-
-struct CholmodCommon {
-  cholmod_common c{};
-  CholmodCommon() { cholmod_start(&c); }
-  ~CholmodCommon() { cholmod_finish(&c); }
-  CholmodCommon(const CholmodCommon&) = delete;
-  CholmodCommon& operator=(const CholmodCommon&) = delete;
-};
-
-template <class T>
-std::vector<T> copy_array(const void* p, std::size_t count) {
-  const T* begin = static_cast<const T*>(p);
-  return std::vector<T>(begin, begin + count);
-}
 
 constexpr double kSingularPivot = 1e-13;
 struct PatternMismatch {};
@@ -88,39 +75,20 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 
 void SupernodalCholesky::analyze(int n, const int* column_start, const int* row) {
   n_ = n;
-  CholmodCommon common;
-  cholmod_common& c = common.c;
-  // AMD alone: mesh Laplacians never reach the fill at which CHOLMOD's default would also try
-  // METIS (whose analysis alone costs more than this whole factorization).
-  c.nmethods = 1;
-  c.method[0].ordering = CHOLMOD_AMD;
-  c.postorder = 1;
-  c.supernodal = CHOLMOD_SUPERNODAL;
-  // A view of the lower triangle (stype −1 ignores the upper one); CHOLMOD reads the pattern.
-  cholmod_sparse view{};
-  view.nrow = view.ncol = static_cast<std::size_t>(n);
-  view.nzmax = static_cast<std::size_t>(column_start[n]);
-  view.p = const_cast<int*>(column_start);
-  view.i = const_cast<int*>(row);
-  view.stype = -1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_PATTERN;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
-  cholmod_factor* analyzed = cholmod_analyze(&view, &c);
-  if (!analyzed || !analyzed->is_super || c.status != CHOLMOD_OK) {
-    if (analyzed) cholmod_free_factor(&analyzed, &c);
-    throw SolverError("symbolic analysis of the " + std::to_string(n_) + "-row system failed (CHOLMOD status " +
-                      std::to_string(c.status) + ")");
+  std::vector<int> ordering(static_cast<std::size_t>(n));
+  if (n > 0) {
+    double control[AMD_CONTROL], info[AMD_INFO];
+    amd_defaults(control);
+    const int status = amd_order(n, column_start, row, ordering.data(), control, info);
+    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
+      throw SolverError("fill-reducing ordering of the " + std::to_string(n) + "-row system failed (AMD status " +
+                        std::to_string(status) + (status == AMD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
   }
-  const std::size_t nsuper = analyzed->nsuper;
-  perm_ = copy_array<int>(analyzed->Perm, static_cast<std::size_t>(n_));
-  super_ = copy_array<int>(analyzed->super, nsuper + 1);
-  const std::vector<int> pi = copy_array<int>(analyzed->pi, nsuper + 1);
-  row_index_ = copy_array<int>(analyzed->s, static_cast<std::size_t>(pi[nsuper]));
-  cholmod_free_factor(&analyzed, &c);
-  row_start_.assign(pi.begin(), pi.end());
+  SupernodalStructure structure = supernodal_symbolic(n, column_start, row, ordering.data());
+  perm_ = std::move(structure.perm);
+  super_ = std::move(structure.super);
+  row_start_ = std::move(structure.row_start);
+  row_index_ = std::move(structure.row_index);
   finish_structure();
 }
 
@@ -232,12 +200,13 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
 // to update each later one; a thread pushes only its own supernodes, into its own lists.
 struct SupernodalCholesky::Workspace {
   std::vector<int> row_map, row_owner, head;
-  std::vector<double> update;
+  // Written before read: left uninitialized, so its pages are touched only as far as used.
+  std::unique_ptr<double[]> update;
   Workspace(int n, int num_super, int max_rows)
       : row_map(static_cast<std::size_t>(n), 0),
         row_owner(static_cast<std::size_t>(n), -1),
         head(static_cast<std::size_t>(num_super), -1),
-        update(static_cast<std::size_t>(max_rows) * static_cast<std::size_t>(max_rows)) {}
+        update(new double[static_cast<std::size_t>(max_rows) * static_cast<std::size_t>(max_rows)]) {}
 };
 
 // Assembles, updates and factors supernode s. Returns false for a pivot that is not positive.
@@ -278,7 +247,7 @@ bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
     // from s's block at the rows' positions. Big blocks (near the root) go through Eigen's
     // blocked product; the many small ones through loops without its set-up cost.
     const double* Lp = Ld + p1;
-    double* update = w.update.data();
+    double* update = w.update.get();
     if (static_cast<long long>(below) * in_s * d_cols >= kDenseProductWork) {
       Eigen::Map<const Eigen::MatrixXd, 0, Stride> rows_from_p1(Lp, below, d_cols, Stride(d_nrows));
       Eigen::Map<Eigen::MatrixXd> u(update, below, in_s);

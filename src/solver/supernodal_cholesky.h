@@ -1,7 +1,7 @@
 #pragma once
-// Supernodal LLᵀ of a symmetric positive definite matrix: CHOLMOD's symbolic analysis (AMD
-// ordering, relaxed supernodes, their row structure), then our own left-looking numeric
-// factorization and 3-column triangular solves on that structure.
+// Supernodal LLᵀ of a symmetric positive definite matrix: SuiteSparse's AMD ordering, our
+// symbolic analysis (supernodal_symbolic.h: CHOLMOD's relaxed supernodes and row structure),
+// our left-looking numeric factorization and 3-column triangular solves on that structure.
 //
 // Why not CHOLMOD's numeric factorization: a mesh Laplacian's supernodes are mostly 8-16
 // columns by ~24 rows, where CHOLMOD spends its time in per-supernode BLAS calls and in the

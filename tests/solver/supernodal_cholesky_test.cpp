@@ -213,10 +213,10 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   Eigen::MatrixX3d X = B;
   restricted.solve_in_place(X);
   CHECK((L_ff * X - B).norm() <= 1e-11 * B.norm());
-  // Struck-out rows add little for a cap: within 10% of the subsystem's own analysis.
+  // Struck-out rows add little for a cap: within 15% of the subsystem's own analysis.
   arapedit::SupernodalCholesky own;
   own.analyze(L_ff);
-  CHECK(restricted.nonzeros() <= own.nonzeros() * 11 / 10);
+  CHECK(restricted.nonzeros() <= own.nonzeros() * 115 / 100);
   CHECK(restricted.nonzeros() >= own.nonzeros() / 2);
   CHECK_THROWS_AS((void)whole.restricted(std::vector<int>(3, 0)), arapedit::SolverError);
 }

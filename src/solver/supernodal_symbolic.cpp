@@ -1,0 +1,224 @@
+#include "solver/supernodal_symbolic.h"
+
+#include <algorithm>
+#include <cstddef>
+
+namespace arapedit {
+namespace {
+
+using Index = std::size_t;
+
+// Compressed columns of the strictly lower entries (r > c) of the input, relabelled by `label`
+// (unknown → position) and oriented by `upper`: each pair goes to column max (rows below it
+// are the row pattern of the upper triangle) or to column min.
+void relabelled_pattern(int n, const int* column_start, const int* row, const std::vector<int>& label, bool upper,
+                        std::vector<int>& start, std::vector<int>& rows) {
+  start.assign(static_cast<Index>(n) + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
+      const int r = row[p];
+      if (r <= c) continue;
+      const int a = label[static_cast<Index>(r)], b = label[static_cast<Index>(c)];
+      ++start[static_cast<Index>(upper ? std::max(a, b) : std::min(a, b)) + 1];
+    }
+  for (int k = 0; k < n; ++k) start[static_cast<Index>(k) + 1] += start[static_cast<Index>(k)];
+  rows.resize(static_cast<Index>(start[static_cast<Index>(n)]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
+      const int r = row[p];
+      if (r <= c) continue;
+      const int a = label[static_cast<Index>(r)], b = label[static_cast<Index>(c)];
+      const int column = upper ? std::max(a, b) : std::min(a, b);
+      rows[static_cast<Index>(fill[static_cast<Index>(column)]++)] = upper ? std::min(a, b) : std::max(a, b);
+    }
+}
+
+// CHOLMOD's default relaxation (nrelax 4/16/48, zrelax 0.8/0.1/0.05): merge a supernode into
+// its parent when the result stays small or gains few explicit zeros.
+bool worth_merging(long long columns, double zero_fraction) {
+  return columns <= 4 || (columns <= 16 && zero_fraction < 0.8) || (columns <= 48 && zero_fraction < 0.1) ||
+         zero_fraction < 0.05;
+}
+
+// Entries of a dense lower-trapezoidal block with `columns` columns and `rows` rows.
+long long block_entries(long long columns, long long rows) { return columns * rows - columns * (columns - 1) / 2; }
+
+}  // namespace
+
+SupernodalStructure supernodal_symbolic(int n, const int* column_start, const int* row, const int* ordering) {
+  SupernodalStructure out;
+  out.row_start.push_back(0);
+  if (n == 0) {
+    out.super.push_back(0);
+    return out;
+  }
+  const Index un = static_cast<Index>(n);
+
+  // Elimination tree of the permuted matrix (Liu's algorithm with path compression), from the
+  // rows of each column's upper triangle.
+  std::vector<int> position(un);
+  for (int k = 0; k < n; ++k) position[static_cast<Index>(ordering[k])] = k;
+  std::vector<int> upper_start, upper_row;
+  relabelled_pattern(n, column_start, row, position, true, upper_start, upper_row);
+  std::vector<int> parent(un, -1), ancestor(un, -1);
+  for (int k = 0; k < n; ++k)
+    for (int p = upper_start[static_cast<Index>(k)]; p < upper_start[static_cast<Index>(k) + 1]; ++p) {
+      for (int i = upper_row[static_cast<Index>(p)]; i != -1 && i < k;) {
+        const int next = ancestor[static_cast<Index>(i)];
+        ancestor[static_cast<Index>(i)] = k;
+        if (next == -1) parent[static_cast<Index>(i)] = k;
+        i = next;
+      }
+    }
+
+  // Column counts: row i of L is the subtree of the etree spanned by the rows of column i's
+  // upper triangle, walked up to the first node already marked for i.
+  std::vector<int> count(un, 1), mark(un, -1);
+  for (int i = 0; i < n; ++i) {
+    mark[static_cast<Index>(i)] = i;
+    for (int p = upper_start[static_cast<Index>(i)]; p < upper_start[static_cast<Index>(i) + 1]; ++p)
+      for (int j = upper_row[static_cast<Index>(p)]; mark[static_cast<Index>(j)] != i; j = parent[static_cast<Index>(j)]) {
+        mark[static_cast<Index>(j)] = i;
+        ++count[static_cast<Index>(j)];
+      }
+  }
+  std::vector<int>().swap(upper_start);
+  std::vector<int>().swap(upper_row);
+
+  // Postorder (children in increasing order), so that every subtree is a range of columns.
+  std::vector<int> first_child(un, -1), next_sibling(un, -1);
+  for (int j = n - 1; j >= 0; --j) {
+    const int p = parent[static_cast<Index>(j)];
+    if (p < 0) continue;
+    next_sibling[static_cast<Index>(j)] = first_child[static_cast<Index>(p)];
+    first_child[static_cast<Index>(p)] = j;
+  }
+  std::vector<int> post;  // post[k]: the node at postorder position k
+  post.reserve(un);
+  std::vector<int> stack;
+  for (int root = 0; root < n; ++root) {
+    if (parent[static_cast<Index>(root)] != -1) continue;
+    stack.push_back(root);
+    while (!stack.empty()) {
+      const int j = stack.back();
+      const int child = first_child[static_cast<Index>(j)];
+      if (child == -1) {
+        post.push_back(j);
+        stack.pop_back();
+      } else {
+        first_child[static_cast<Index>(j)] = next_sibling[static_cast<Index>(child)];
+        stack.push_back(child);
+      }
+    }
+  }
+  std::vector<int> post_position(un);
+  for (int k = 0; k < n; ++k) post_position[static_cast<Index>(post[static_cast<Index>(k)])] = k;
+  out.perm.resize(un);
+  std::vector<int> parent_post(un, -1), count_post(un), children(un, 0);
+  for (int k = 0; k < n; ++k) {
+    const int j = post[static_cast<Index>(k)];
+    out.perm[static_cast<Index>(k)] = ordering[j];
+    count_post[static_cast<Index>(k)] = count[static_cast<Index>(j)];
+    const int p = parent[static_cast<Index>(j)];
+    if (p >= 0) {
+      parent_post[static_cast<Index>(k)] = post_position[static_cast<Index>(p)];
+      ++children[static_cast<Index>(parent_post[static_cast<Index>(k)])];
+    }
+  }
+
+  // Fundamental supernodes: a column joins the previous one's when it is that column's only
+  // parent, its only child, and its count is one less.
+  std::vector<int> fundamental;  // first column of each
+  for (int k = 0; k < n; ++k)
+    if (k == 0 || parent_post[static_cast<Index>(k) - 1] != k || count_post[static_cast<Index>(k) - 1] != count_post[static_cast<Index>(k)] + 1 ||
+        children[static_cast<Index>(k)] != 1)
+      fundamental.push_back(k);
+  const int nf = static_cast<int>(fundamental.size());
+  fundamental.push_back(n);
+  std::vector<int> fundamental_of(un);
+  for (int f = 0; f < nf; ++f)
+    for (int k = fundamental[static_cast<Index>(f)]; k < fundamental[static_cast<Index>(f) + 1]; ++k) fundamental_of[static_cast<Index>(k)] = f;
+
+  // Relaxed amalgamation, from the last supernode back: f merges into the block that starts
+  // right after it when its parent lies in that block (in postorder only a last child can).
+  std::vector<int> block_end(static_cast<Index>(nf));
+  std::vector<long long> block_columns(static_cast<Index>(nf)), block_rows(static_cast<Index>(nf)), block_zeros(static_cast<Index>(nf), 0);
+  std::vector<char> starts_block(static_cast<Index>(nf), 1);
+  for (int f = 0; f < nf; ++f) {
+    block_end[static_cast<Index>(f)] = f;
+    block_columns[static_cast<Index>(f)] = fundamental[static_cast<Index>(f) + 1] - fundamental[static_cast<Index>(f)];
+    block_rows[static_cast<Index>(f)] = count_post[static_cast<Index>(fundamental[static_cast<Index>(f)])];
+  }
+  for (int f = nf - 2; f >= 0; --f) {
+    const Index uf = static_cast<Index>(f), g = uf + 1;
+    const int last = fundamental[g] - 1;
+    const int p = parent_post[static_cast<Index>(last)];
+    if (p < 0) continue;
+    const int pf = fundamental_of[static_cast<Index>(p)];
+    if (pf < static_cast<int>(g) || pf > block_end[g]) continue;
+    const long long cols_f = block_columns[uf], rows_f = block_rows[uf];
+    const long long columns = cols_f + block_columns[g], rows = cols_f + block_rows[g];
+    const long long entries = block_entries(columns, rows);
+    const long long nonzeros = block_entries(cols_f, rows_f) + block_entries(block_columns[g], block_rows[g]) - block_zeros[g];
+    const long long zeros = entries - nonzeros;
+    if (!worth_merging(columns, static_cast<double>(zeros) / static_cast<double>(entries))) continue;
+    block_end[uf] = block_end[g];
+    block_columns[uf] = columns;
+    block_rows[uf] = rows;
+    block_zeros[uf] = zeros;
+    starts_block[g] = 0;
+  }
+  for (int f = 0; f < nf; ++f)
+    if (starts_block[static_cast<Index>(f)]) out.super.push_back(fundamental[static_cast<Index>(f)]);
+  out.super.push_back(n);
+  const int num_super = static_cast<int>(out.super.size()) - 1;
+  std::vector<int> super_of(un);
+  for (int s = 0; s < num_super; ++s)
+    for (int k = out.super[static_cast<Index>(s)]; k < out.super[static_cast<Index>(s) + 1]; ++k) super_of[static_cast<Index>(k)] = s;
+
+  // Row structure: a supernode's columns, then the union of its columns' rows below it and its
+  // child supernodes' rows below it.
+  std::vector<int> final_position(un);
+  for (int k = 0; k < n; ++k) final_position[static_cast<Index>(out.perm[static_cast<Index>(k)])] = k;
+  std::vector<int> lower_start, lower_row;
+  relabelled_pattern(n, column_start, row, final_position, false, lower_start, lower_row);
+  std::vector<int> child_head(static_cast<Index>(num_super), -1), child_next(static_cast<Index>(num_super), -1);
+  std::fill(mark.begin(), mark.end(), -1);
+  std::vector<int> below;
+  out.row_index.reserve(un * 4);
+  for (int s = 0; s < num_super; ++s) {
+    const int first = out.super[static_cast<Index>(s)], last = out.super[static_cast<Index>(s) + 1] - 1;
+    below.clear();
+    for (int c = first; c <= last; ++c)
+      for (int p = lower_start[static_cast<Index>(c)]; p < lower_start[static_cast<Index>(c) + 1]; ++p) {
+        const int r = lower_row[static_cast<Index>(p)];
+        if (r > last && mark[static_cast<Index>(r)] != s) {
+          mark[static_cast<Index>(r)] = s;
+          below.push_back(r);
+        }
+      }
+    for (int t = child_head[static_cast<Index>(s)]; t != -1; t = child_next[static_cast<Index>(t)]) {
+      const int t_cols = out.super[static_cast<Index>(t) + 1] - out.super[static_cast<Index>(t)];
+      for (std::int64_t p = out.row_start[static_cast<Index>(t)] + t_cols; p < out.row_start[static_cast<Index>(t) + 1]; ++p) {
+        const int r = out.row_index[static_cast<Index>(p)];
+        if (r > last && mark[static_cast<Index>(r)] != s) {
+          mark[static_cast<Index>(r)] = s;
+          below.push_back(r);
+        }
+      }
+    }
+    std::sort(below.begin(), below.end());
+    for (int c = first; c <= last; ++c) out.row_index.push_back(c);
+    out.row_index.insert(out.row_index.end(), below.begin(), below.end());
+    out.row_start.push_back(static_cast<std::int64_t>(out.row_index.size()));
+    if (!below.empty()) {
+      const int p = super_of[static_cast<Index>(below.front())];
+      child_next[static_cast<Index>(s)] = child_head[static_cast<Index>(p)];
+      child_head[static_cast<Index>(p)] = s;
+    }
+  }
+  return out;
+}
+
+}  // namespace arapedit
