@@ -435,7 +435,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     it.rhs_seconds = seconds_since(start);
 
     start = Clock::now();
-    s.cholesky.solve_in_place(B);  // B = G(x): the plain local/global step's result
+    s.cholesky.solve_in_place(B, &s.pool);  // B = G(x): the plain local/global step's result
     it.solve_seconds = seconds_since(start);
 
     const double previous = energy;

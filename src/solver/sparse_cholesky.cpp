@@ -72,14 +72,14 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalC
   s.ldlt = std::move(ldlt);
 }
 
-void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
+void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) const {
   Impl& s = *impl_;
   if (B.rows() == 0) return;
   if (B.rows() != s.size)
     throw SolverError("solve: right-hand side has " + std::to_string(B.rows()) + " rows, the system " +
                       std::to_string(s.size));
   if (s.supernodal) {
-    s.supernodal->solve_in_place(B);
+    s.supernodal->solve_in_place(B, pool);
   } else if (s.ldlt) {
     B = s.ldlt->solve(B);
   } else {

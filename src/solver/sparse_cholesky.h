@@ -30,8 +30,9 @@ class SparseCholesky {
   /// With a pool of ≥ 2 threads the numeric factorization uses two.
   void factorize(const Eigen::SparseMatrix<double>& A, SupernodalCholesky structure, ParallelFor* pool);
 
-  /// Solves A X = B for the n×3 right-hand side in place (one multi-RHS solve).
-  void solve_in_place(Eigen::MatrixX3d& B) const;
+  /// Solves A X = B for the n×3 right-hand side in place (one multi-RHS solve), on two of the
+  /// pool's threads where the factorization split its tree.
+  void solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool = nullptr) const;
 
   [[nodiscard]] long long factor_nonzeros() const;
   /// Bytes of factor values and indices one triangular solve streams.

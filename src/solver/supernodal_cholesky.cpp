@@ -123,6 +123,25 @@ SupernodalCholesky SupernodalCholesky::restricted(const std::vector<int>& index)
   return r;
 }
 
+// The triangular solves follow the factorization's split: its subtrees on two threads.
+void SupernodalCholesky::set_solve_split(std::vector<signed char> owner) {
+  owner_ = std::move(owner);
+  top_columns_.clear();
+  column_is_top_.clear();
+  for (auto& v : top_delta_) v.clear();
+  for (auto& v : thread_tmp_) v.clear();
+  if (owner_.empty()) return;
+  column_is_top_.assign(static_cast<std::size_t>(n_), 0);
+  for (std::size_t s = 0; s < owner_.size(); ++s)
+    if (owner_[s] < 0)
+      for (int k = super_[s]; k < super_[s + 1]; ++k) {
+        column_is_top_[static_cast<std::size_t>(k)] = 1;
+        top_columns_.push_back(k);
+      }
+  for (auto& v : top_delta_) v.assign(static_cast<std::size_t>(n_), Row4{});
+  for (auto& v : thread_tmp_) v.assign(static_cast<std::size_t>(max_rows_), Row4{});
+}
+
 // The arrays derived from perm_, super_, row_start_ and row_index_.
 void SupernodalCholesky::finish_structure() {
   const std::size_t nsuper = super_.size() - 1;
@@ -141,6 +160,7 @@ void SupernodalCholesky::finish_structure() {
     nonzeros_ += rows * cols - static_cast<long long>(cols) * (cols - 1) / 2;
   }
   values_.reset();
+  set_solve_split({});
   work_.assign(static_cast<std::size_t>(n_), Row4{});
   tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
 }
@@ -378,6 +398,7 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
   if (pool && pool->threads() >= 2 && flops > 1e6) owner = split_for_two_threads();
   const bool split = !owner.empty() && std::any_of(owner.begin(), owner.end(), [](signed char o) { return o >= 0; });
   threads_used_ = split ? 2 : 1;
+  set_solve_split(split ? owner : std::vector<signed char>{});
   if (!split) {
     for (int s = 0; s < num_super; ++s)
       if (!factor_supernode(s, first)) return false;
@@ -407,64 +428,70 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 
 // Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
 // three right-hand sides this does the work of per-supernode BLAS calls in far fewer
-// instructions.
-void SupernodalCholesky::forward(Row4* w, Row4* tmp) const {
-  const int num_super = num_supernodes();
-  for (int s = 0; s < num_super; ++s) {
-    const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
-    const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
-    const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-    const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
-    Row4* y = w + k1;
-    // Diagonal block: dense forward substitution on consecutive rows.
-    for (int j = 0; j < cols; ++j) {
-      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
-      const Row4 yj = y[j] / col[j];
-      y[j] = yj;
-      for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
+// instructions. With `top_delta`, updates of rows above the two-thread split are gathered
+// there instead of in w (the other thread may be updating the same rows).
+void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const {
+  const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
+  const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+  const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+  const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+  Row4* y = w + k1;
+  // Diagonal block: dense forward substitution on consecutive rows.
+  for (int j = 0; j < cols; ++j) {
+    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+    const Row4 yj = y[j] / col[j];
+    y[j] = yj;
+    for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
+  }
+  // Below the block: tmp = L_below · y_block, then subtract at the scattered rows.
+  const int below = rows - cols;
+  if (below == 0) return;
+  for (int i = 0; i < below; ++i) tmp[i] = Row4{};
+  for (int j = 0; j < cols; ++j) {
+    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+    const Row4 yj = y[j];
+    for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
+  }
+  if (top_delta) {
+    for (int i = 0; i < below; ++i) {
+      const int r = ri[cols + i];
+      if (column_is_top_[static_cast<std::size_t>(r)])
+        top_delta[r] += tmp[i];
+      else
+        w[r] -= tmp[i];
     }
-    // Below the block: tmp = L_below · y_block, then subtract at the scattered rows.
-    const int below = rows - cols;
-    if (below == 0) continue;
-    for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-    for (int j = 0; j < cols; ++j) {
-      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
-      const Row4 yj = y[j];
-      for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
-    }
+  } else {
     for (int i = 0; i < below; ++i) w[ri[cols + i]] -= tmp[i];
   }
 }
 
-void SupernodalCholesky::backward(Row4* w, Row4* tmp) const {
-  for (int s = num_supernodes() - 1; s >= 0; --s) {
-    const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
-    const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
-    const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-    const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
-    Row4* x = w + k1;
-    const int below = rows - cols;
-    // x_block −= L_belowᵀ · x_below (gathered once).
-    if (below > 0) {
-      for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
-      for (int j = 0; j < cols; ++j) {
-        const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
-        Row4 acc{};
-        for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
-        x[j] -= acc;
-      }
+void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
+  const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
+  const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
+  const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
+  const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+  Row4* x = w + k1;
+  const int below = rows - cols;
+  // x_block −= L_belowᵀ · x_below (gathered once).
+  if (below > 0) {
+    for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
+    for (int j = 0; j < cols; ++j) {
+      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+      Row4 acc{};
+      for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
+      x[j] -= acc;
     }
-    // Diagonal block: dense backward substitution with its transpose.
-    for (int j = cols - 1; j >= 0; --j) {
-      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
-      Row4 acc = x[j];
-      for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
-      x[j] = acc / col[j];
-    }
+  }
+  // Diagonal block: dense backward substitution with its transpose.
+  for (int j = cols - 1; j >= 0; --j) {
+    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+    Row4 acc = x[j];
+    for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
+    x[j] = acc / col[j];
   }
 }
 
-void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
+void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) const {
   if (B.rows() != n_)
     throw SolverError("solve: right-hand side has " + std::to_string(B.rows()) + " rows, the system " +
                       std::to_string(n_));
@@ -473,8 +500,34 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B) const {
     const int r = perm_[static_cast<std::size_t>(k)];
     w[k] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
   }
-  forward(w, tmp_.data());
-  backward(w, tmp_.data());
+  const int num_super = num_supernodes();
+  if (pool && pool->threads() >= 2 && !owner_.empty()) {
+    // Forward: the two threads' subtrees side by side, then the part above them, which also
+    // takes the updates they gathered. Backward: the part above first, then the subtrees.
+    auto forward_subtrees = [&](int thread) {
+      for (int s = 0; s < num_super; ++s)
+        if (owner_[static_cast<std::size_t>(s)] == thread)
+          forward_supernode(s, w, thread_tmp_[static_cast<std::size_t>(thread)].data(),
+                            top_delta_[static_cast<std::size_t>(thread)].data());
+    };
+    pool->run_beside([&] { forward_subtrees(0); }, [&] { forward_subtrees(1); });
+    for (int r : top_columns_) {
+      w[r] -= top_delta_[0][static_cast<std::size_t>(r)] + top_delta_[1][static_cast<std::size_t>(r)];
+      top_delta_[0][static_cast<std::size_t>(r)] = top_delta_[1][static_cast<std::size_t>(r)] = Row4{};
+    }
+    for (int s = 0; s < num_super; ++s)
+      if (owner_[static_cast<std::size_t>(s)] < 0) forward_supernode(s, w, tmp_.data(), nullptr);
+    for (int s = num_super - 1; s >= 0; --s)
+      if (owner_[static_cast<std::size_t>(s)] < 0) backward_supernode(s, w, tmp_.data());
+    auto backward_subtrees = [&](int thread) {
+      for (int s = num_super - 1; s >= 0; --s)
+        if (owner_[static_cast<std::size_t>(s)] == thread) backward_supernode(s, w, thread_tmp_[static_cast<std::size_t>(thread)].data());
+    };
+    pool->run_beside([&] { backward_subtrees(0); }, [&] { backward_subtrees(1); });
+  } else {
+    for (int s = 0; s < num_super; ++s) forward_supernode(s, w, tmp_.data(), nullptr);
+    for (int s = num_super - 1; s >= 0; --s) backward_supernode(s, w, tmp_.data());
+  }
   for (int k = 0; k < n_; ++k) {
     const int r = perm_[static_cast<std::size_t>(k)];
     for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];

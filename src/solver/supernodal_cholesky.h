@@ -47,8 +47,9 @@ class SupernodalCholesky {
   /// two threads.
   [[nodiscard]] bool factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool = nullptr);
 
-  /// Solves A X = B for the n×3 right-hand side in place.
-  void solve_in_place(Eigen::MatrixX3d& B) const;
+  /// Solves A X = B for the n×3 right-hand side in place; with a pool of ≥ 2 threads, on the
+  /// factorization's two-thread split when it had one.
+  void solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool = nullptr) const;
 
   [[nodiscard]] int size() const { return n_; }
   /// Non-zeros of L's supernodal blocks (lower triangles of the diagonal blocks and the rows
@@ -67,8 +68,9 @@ class SupernodalCholesky {
   bool factorize_permuted(ParallelFor* pool);
   bool factor_supernode(int s, Workspace& w);
   [[nodiscard]] std::vector<signed char> split_for_two_threads() const;
-  void forward(Row4* w, Row4* tmp) const;
-  void backward(Row4* w, Row4* tmp) const;
+  void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
+  void backward_supernode(int s, Row4* w, Row4* tmp) const;
+  void set_solve_split(std::vector<signed char> owner);
 
   int n_ = 0;
   long long nonzeros_ = 0;
@@ -89,6 +91,13 @@ class SupernodalCholesky {
   std::vector<double> diagonal_;  // A(perm, perm)'s diagonal, the scale of each pivot
 
   mutable std::vector<Row4> work_, tmp_;  // solve scratch
+  // The two-thread split of the last factorization (empty: none): each supernode's thread, or
+  // −1 above the split; the columns above it; per thread, the updates of those columns
+  // gathered during the forward solve, and scratch.
+  std::vector<signed char> owner_;
+  std::vector<char> column_is_top_;
+  std::vector<int> top_columns_;
+  mutable std::vector<Row4> top_delta_[2], thread_tmp_[2];
   // The factorization's waiting lists: the next supernode d updates, from row next_row_[d] on.
   std::vector<int> next_, next_row_;
 };

@@ -80,6 +80,13 @@ int check_solves(const SparseMatrix& A) {
   Eigen::MatrixX3d Xp = B;
   parallel.solve_in_place(Xp);
   CHECK((Xp - X).norm() <= 1e-12 * X.norm());
+  // ...and so does the solve on the factorization's two-thread split, twice in a row (its
+  // gathered updates must be cleared between solves).
+  for (int round = 0; round < 2; ++round) {
+    Eigen::MatrixX3d Xs = B;
+    parallel.solve_in_place(Xs, &pool);
+    CHECK((Xs - X).norm() <= 1e-12 * X.norm());
+  }
   // Refactoring new values on the same pattern reuses the analysis.
   const SparseMatrix A2 = 2.0 * A;
   REQUIRE(chol.factorize(A2));
