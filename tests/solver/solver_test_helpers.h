@@ -1,11 +1,12 @@
 #pragma once
 // Scenes and measurements shared by the solver tests (arap_solver_test, the energy variants,
-// the degenerate inputs).
+// the degenerate inputs, the factorizations).
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,16 @@
 #include "solver/arap_solver.h"
 
 namespace arapedit::test {
+
+/// An n×3 right-hand side of uniform values in [-1, 1], reproducible from `seed`.
+inline Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixX3d B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) B(i, c) = u(rng);
+  return B;
+}
 
 inline SolverSettings settings_for(EnergyVariant energy) {
   SolverSettings s;

@@ -10,9 +10,12 @@
 #include "geometry/errors.h"
 #include "solver/cotan_weights.h"
 #include "solver/sparse_cholesky.h"
+#include "solver_test_helpers.h"
 #include "test_support.h"
 
 namespace {
+
+using arapedit::test::random_rhs;
 
 // Uniform-weight graph Laplacian of the mesh edges plus `shift` on the diagonal (SPD for shift > 0).
 Eigen::SparseMatrix<double> shifted_laplacian(const arapedit::Mesh& m, double shift) {
@@ -32,15 +35,6 @@ Eigen::SparseMatrix<double> shifted_laplacian(const arapedit::Mesh& m, double sh
 
 double relative_residual(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& B) {
   return (A * X - B).norm() / B.norm();
-}
-
-Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixX3d B(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) B(i, c) = u(rng);
-  return B;
 }
 
 }  // namespace

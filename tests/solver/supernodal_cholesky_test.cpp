@@ -15,9 +15,12 @@
 #include "solver/mesh_edge_pattern.h"
 #include "solver/parallel_for.h"
 #include "solver/supernodal_cholesky.h"
+#include "solver_test_helpers.h"
 #include "test_support.h"
 
 namespace {
+
+using arapedit::test::random_rhs;
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
@@ -48,15 +51,6 @@ SparseMatrix dense_spd(int n, unsigned seed) {
     for (int j = 0; j < n; ++j) M(i, j) = u(rng);
   const Eigen::MatrixXd S = M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
   return S.sparseView();
-}
-
-Eigen::MatrixX3d random_rhs(Eigen::Index n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixX3d B(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) B(i, c) = u(rng);
-  return B;
 }
 
 int check_solves(const SparseMatrix& A) {
