@@ -7,8 +7,9 @@
 // columns by ~24 rows, where CHOLMOD spends its time in per-supernode BLAS calls and in the
 // OpenMP regions Debian's build opens (and wakes 4 threads for) around each one; on the
 // armadillo it ran at 0.6 GFLOP/s. Plain loops over the same column-major blocks do the same
-// arithmetic 5x faster, and the factor then lives in our own arrays (no CHOLMOD object kept,
-// visible to ThreadSanitizer).
+// arithmetic 5x faster (Eigen's blocked kernels take the few big blocks near the root), the
+// tree's independent subtrees run on two threads, and the factor lives in our own arrays,
+// visible to ThreadSanitizer.
 // Thread-safety: not thread-safe; one instance per solver.
 #include <cstdint>
 #include <memory>
