@@ -131,14 +131,14 @@ void SupernodalCholesky::set_solve_split(std::vector<signed char> owner) {
   for (auto& v : top_delta_) v.clear();
   for (auto& v : thread_tmp_) v.clear();
   if (owner_.empty()) return;
-  column_is_top_.assign(static_cast<std::size_t>(n_), 0);
+  column_is_top_.assign(static_cast<std::size_t>(n_), -1);
   for (std::size_t s = 0; s < owner_.size(); ++s)
     if (owner_[s] < 0)
       for (int k = super_[s]; k < super_[s + 1]; ++k) {
-        column_is_top_[static_cast<std::size_t>(k)] = 1;
+        column_is_top_[static_cast<std::size_t>(k)] = static_cast<int>(top_columns_.size());
         top_columns_.push_back(k);
       }
-  for (auto& v : top_delta_) v.assign(static_cast<std::size_t>(n_), Row4{});
+  for (auto& v : top_delta_) v.assign(top_columns_.size(), Row4{});
   for (auto& v : thread_tmp_) v.assign(static_cast<std::size_t>(max_rows_), Row4{});
 }
 
@@ -161,8 +161,8 @@ void SupernodalCholesky::finish_structure() {
   }
   values_.reset();
   set_solve_split({});
-  work_.assign(static_cast<std::size_t>(n_), Row4{});
-  tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
+  work_.clear();
+  tmp_.clear();
 }
 
 long long SupernodalCholesky::factor_bytes() const {
@@ -209,11 +209,29 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
     throw SolverError("factorize: the matrix has " + std::to_string(A.rows()) + " rows, the analysis " +
                       std::to_string(n_));
   permute_lower(A);
+  bool factored = false;
   try {
-    return factorize_permuted(pool);
+    factored = factorize_permuted(pool);
   } catch (const PatternMismatch&) {
+    release_permuted_copy();
     throw SolverError("factorize: the matrix has entries outside the analyzed pattern");
   }
+  release_permuted_copy();
+  if (!factored) {
+    values_.reset();
+    return false;
+  }
+  work_.assign(static_cast<std::size_t>(n_), Row4{});
+  tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
+  return true;
+}
+
+// The permuted copy of A is needed only while factoring (the solves read the factor).
+void SupernodalCholesky::release_permuted_copy() {
+  std::vector<int>().swap(lower_start_);
+  std::vector<int>().swap(lower_row_);
+  std::vector<double>().swap(lower_value_);
+  std::vector<double>().swap(diagonal_);
 }
 
 // One thread's scratch for the left-looking loop. `head` holds the lists of supernodes waiting
@@ -455,8 +473,9 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   if (top_delta) {
     for (int i = 0; i < below; ++i) {
       const int r = ri[cols + i];
-      if (column_is_top_[static_cast<std::size_t>(r)])
-        top_delta[r] += tmp[i];
+      const int slot = column_is_top_[static_cast<std::size_t>(r)];
+      if (slot >= 0)
+        top_delta[slot] += tmp[i];
       else
         w[r] -= tmp[i];
     }
@@ -495,6 +514,7 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
   if (B.rows() != n_)
     throw SolverError("solve: right-hand side has " + std::to_string(B.rows()) + " rows, the system " +
                       std::to_string(n_));
+  if (!values_) throw SolverError("solve called before a successful factorization");
   Row4* w = work_.data();
   for (int k = 0; k < n_; ++k) {
     const int r = perm_[static_cast<std::size_t>(k)];
@@ -511,9 +531,9 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
                             top_delta_[static_cast<std::size_t>(thread)].data());
     };
     pool->run_beside([&] { forward_subtrees(0); }, [&] { forward_subtrees(1); });
-    for (int r : top_columns_) {
-      w[r] -= top_delta_[0][static_cast<std::size_t>(r)] + top_delta_[1][static_cast<std::size_t>(r)];
-      top_delta_[0][static_cast<std::size_t>(r)] = top_delta_[1][static_cast<std::size_t>(r)] = Row4{};
+    for (std::size_t t = 0; t < top_columns_.size(); ++t) {
+      w[top_columns_[t]] -= top_delta_[0][t] + top_delta_[1][t];
+      top_delta_[0][t] = top_delta_[1][t] = Row4{};
     }
     for (int s = 0; s < num_super; ++s)
       if (owner_[static_cast<std::size_t>(s)] < 0) forward_supernode(s, w, tmp_.data(), nullptr);

@@ -67,6 +67,7 @@ class SupernodalCholesky {
   void permute_lower(const Eigen::SparseMatrix<double>& A);
   struct Workspace;
   bool factorize_permuted(ParallelFor* pool);
+  void release_permuted_copy();
   bool factor_supernode(int s, Workspace& w);
   [[nodiscard]] std::vector<signed char> split_for_two_threads() const;
   void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
@@ -96,7 +97,7 @@ class SupernodalCholesky {
   // −1 above the split; the columns above it; per thread, the updates of those columns
   // gathered during the forward solve, and scratch.
   std::vector<signed char> owner_;
-  std::vector<char> column_is_top_;
+  std::vector<int> column_is_top_;  // a column's slot in top_columns_, or −1
   std::vector<int> top_columns_;
   mutable std::vector<Row4> top_delta_[2], thread_tmp_[2];
   // The factorization's waiting lists: the next supernode d updates, from row next_row_[d] on.
