@@ -184,9 +184,12 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   const arapedit::Mesh mesh = arapedit::test::make_box(10, 10, 10, 1, 1, 1);
   const int n = mesh.num_vertices();
   const arapedit::SparsityPattern pattern = arapedit::mesh_edge_pattern(n, mesh.F);
-  // The lower triangle of the edge graph plus the diagonal: V + E entries.
+  // The edge graph strictly below the diagonal: one entry per edge.
   const auto edges = arapedit::cotan_edge_weights(mesh.V, mesh.F, arapedit::WeightPolicy::clamped);
-  CHECK(pattern.row.size() == static_cast<std::size_t>(n) + edges.w.size());
+  CHECK(pattern.row.size() == edges.w.size());
+  for (int c = 0; c < n; ++c)
+    for (int p = pattern.column_start[static_cast<std::size_t>(c)]; p < pattern.column_start[static_cast<std::size_t>(c) + 1]; ++p)
+      CHECK(pattern.row[static_cast<std::size_t>(p)] > c);
   arapedit::SupernodalCholesky whole;
   whole.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
 
