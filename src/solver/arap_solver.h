@@ -50,7 +50,7 @@ struct PrecomputeReport {
   double weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;
   /// The mesh's ordering and factor structure, once per mesh, beside the weights (second thread).
   double analysis_seconds = 0.0;
-  std::string factorization;        ///< e.g. "CHOLMOD supernodal LLᵀ (AMD)"
+  std::string factorization;        ///< e.g. "supernodal LLT (AMD)"
   std::string energy;               ///< the variant's name, e.g. "spokes-rims"
   long long cell_edges = 0;         ///< edges summed over all cells (the local step's work)
 };

@@ -53,7 +53,7 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalC
   if (factored) {
     s.nonzeros = supernodal->nonzeros();
     s.bytes = supernodal->factor_bytes();
-    s.method = "supernodal LLT (CHOLMOD analysis)";
+    s.method = "supernodal LLT (AMD)";
     s.supernodal = std::move(supernodal);
     return;
   }

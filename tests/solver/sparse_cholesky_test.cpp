@@ -46,7 +46,7 @@ TEST_CASE("supernodal solve: A X = B to round-off on wide and narrow supernodes"
     const auto A = shifted_laplacian(mesh, 1e-3);
     arapedit::SparseCholesky chol;
     chol.factorize(A);
-    CHECK(chol.method() == "supernodal LLT (CHOLMOD analysis)");
+    CHECK(chol.method() == "supernodal LLT (AMD)");
     CHECK(chol.factor_nonzeros() >= A.rows());
     const Eigen::MatrixX3d B = random_rhs(A.rows(), 7);
     Eigen::MatrixX3d X = B;
