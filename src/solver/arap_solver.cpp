@@ -19,10 +19,10 @@
 #include "solver/energies/spokes_rims_cells.h"
 #include "solver/energies/sr_arap_local_step.h"
 #include "solver/energies/vertex_adjacency.h"
+#include "solver/mesh_edge_pattern.h"
 #include "solver/parallel_for.h"
 #include "solver/rotation_fit.h"
 #include "solver/simd_row.h"
-#include "solver/mesh_edge_pattern.h"
 #include "solver/sparse_cholesky.h"
 #include "solver/supernodal_cholesky.h"
 

@@ -16,7 +16,6 @@ namespace arapedit {
 namespace {
 
 constexpr double kSingularPivot = 1e-13;
-struct PatternMismatch {};
 // Below these sizes Eigen's blocked kernels cost more in set-up than they save.
 constexpr long long kDenseProductWork = 16384;
 constexpr int kDenseBlockColumns = 32;
@@ -212,9 +211,9 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
   bool factored = false;
   try {
     factored = factorize_permuted(pool);
-  } catch (const PatternMismatch&) {
+  } catch (...) {
     release_permuted_copy();
-    throw SolverError("factorize: the matrix has entries outside the analyzed pattern");
+    throw;
   }
   release_permuted_copy();
   if (!factored) {
@@ -266,7 +265,7 @@ bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
     double* col = Ls + static_cast<std::ptrdiff_t>(j - k1) * nrows;
     for (int p = Cp[j]; p < Cp[j + 1]; ++p) {
       const std::size_t row = static_cast<std::size_t>(Ci[p]);
-      if (w.row_owner[row] != s) throw PatternMismatch{};
+      if (w.row_owner[row] != s) throw SolverError("factorize: the matrix has entries outside the analyzed pattern");
       col[w.row_map[row]] = Cx[p];
     }
   }
@@ -331,6 +330,7 @@ bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
 // stay inside them, go to thread 0 or 1; what remains above them (owner −1) runs afterwards on
 // one thread. Greedy: expand the heaviest subtree into its children while that shortens the
 // estimated makespan (cost of a supernode ~ columns × rows², its own and its updates' flops).
+// Empty when one thread is as good.
 std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
   const int num_super = num_supernodes();
   std::vector<int> parent(static_cast<std::size_t>(num_super), -1);
@@ -386,7 +386,8 @@ std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
     for (int k = child_start[static_cast<std::size_t>(heaviest)]; k < child_start[static_cast<std::size_t>(heaviest) + 1]; ++k)
       candidates.push_back(children[static_cast<std::size_t>(k)]);
   }
-  if (best > 0.85 * total) return owner;  // not worth a second thread
+  // Not worth waking a second thread: too little work (~0.3 ms of flops) or too little gain.
+  if (total < 1e6 || best > 0.85 * total) return {};
   std::vector<int> stack;
   for (const auto& [root, thread] : best_assignment) {
     stack.push_back(root);
@@ -407,16 +408,10 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
   next_.assign(static_cast<std::size_t>(num_super), -1);
   next_row_.assign(static_cast<std::size_t>(num_super), 0);
   Workspace first(n_, num_super, max_rows_);
-  // Two threads only where the work pays for waking one (~0.3 ms of flops at least).
-  double flops = 0.0;
-  for (int s = 0; s < num_super; ++s)
-    flops += static_cast<double>(super_[static_cast<std::size_t>(s) + 1] - super_[static_cast<std::size_t>(s)]) *
-             std::pow(static_cast<double>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]), 2);
   std::vector<signed char> owner;
-  if (pool && pool->threads() >= 2 && flops > 1e6) owner = split_for_two_threads();
-  const bool split = !owner.empty() && std::any_of(owner.begin(), owner.end(), [](signed char o) { return o >= 0; });
-  threads_used_ = split ? 2 : 1;
-  set_solve_split(split ? owner : std::vector<signed char>{});
+  if (pool && pool->threads() >= 2) owner = split_for_two_threads();
+  const bool split = !owner.empty();
+  set_solve_split(owner);
   if (!split) {
     for (int s = 0; s < num_super; ++s)
       if (!factor_supernode(s, first)) return false;

@@ -60,7 +60,7 @@ class SupernodalCholesky {
   [[nodiscard]] long long factor_bytes() const;
   [[nodiscard]] int num_supernodes() const { return static_cast<int>(super_.size()) - 1; }
   /// Threads the last factorization ran on (2 when its tree split into balanced subtrees).
-  [[nodiscard]] int threads_used() const { return threads_used_; }
+  [[nodiscard]] int threads_used() const { return owner_.empty() ? 1 : 2; }
 
  private:
   void finish_structure();
@@ -77,7 +77,6 @@ class SupernodalCholesky {
   int n_ = 0;
   long long nonzeros_ = 0;
   int max_rows_ = 0;
-  int threads_used_ = 1;
   std::vector<int> perm_;          // L Lᵀ = A(perm, perm)
   std::vector<int> inverse_perm_;  // inverse_perm_[perm_[k]] = k
   std::vector<int> super_;         // first column of each supernode, then n
