@@ -61,7 +61,17 @@ void BackgroundFactorizer::run(std::stop_token stop) {
     const auto start = std::chrono::steady_clock::now();
     try {
       if (before_job_) before_job_(job.id);
-      auto solver = std::make_unique<ArapSolver>(*job.mesh, job.settings);
+      std::unique_ptr<ArapSolver> solver;
+      if (cached_precompute_ && cached_mesh_.lock() == job.mesh && cached_settings_ == job.settings) {
+        solver = std::make_unique<ArapSolver>(cached_precompute_);
+        result.reused_precompute = true;
+      } else {
+        cached_precompute_.reset();  // free the old mesh's data before building the new
+        solver = std::make_unique<ArapSolver>(*job.mesh, job.settings);
+        cached_precompute_ = solver->shared_precompute();
+        cached_mesh_ = job.mesh;
+        cached_settings_ = job.settings;
+      }
       solver->set_constrained_vertices(job.constrained);
       result.solver = std::move(solver);
     } catch (const std::exception& e) {

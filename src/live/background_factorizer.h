@@ -1,8 +1,12 @@
 #pragma once
-// Builds ArapSolvers (precompute + CHOLMOD factorization) on a helper std::jthread owned by the
-// live session, so the session's worker stays responsive while a large mesh factorizes: it
-// keeps reporting progress, and stop() returns within one iteration instead of waiting for a
-// factorization that CHOLMOD cannot interrupt.
+// Builds ArapSolvers (precompute + factorization) on a helper std::jthread owned by the live
+// session, so the session's worker stays responsive while a large mesh factorizes: it keeps
+// reporting progress, and stop() returns within one iteration instead of waiting for a
+// factorization that cannot be interrupted.
+//
+// A job on the same mesh (the same shared_ptr) with the same settings as the last one reuses
+// that job's precompute (weights, cells, matrix, the mesh's ordering and structure): a new
+// handle set then costs only its own factorization.
 //
 // Latest wins: submit() replaces a queued job; a job that is already factorizing runs to the
 // end (it cannot be cancelled) and its result is discarded if a newer job was submitted
@@ -41,6 +45,7 @@ class BackgroundFactorizer {
     std::unique_ptr<ArapSolver> solver;  ///< null when `error` is set
     std::string error;                   ///< what the precompute or factorization threw
     double seconds = 0.0;                ///< precompute + factorization wall time
+    bool reused_precompute = false;      ///< only the factorization ran (same mesh and settings)
   };
 
   /// `on_result` is called on the helper thread after a result is ready for take_result().
@@ -74,6 +79,11 @@ class BackgroundFactorizer {
   std::function<void()> on_result_;
   std::function<void(std::uint64_t)> before_job_;
   int thread_nice_ = 0;
+  // The helper's own: the last job's precompute and what it was made from. The mesh is held
+  // weakly, so a mesh the session has let go of is not kept alive for the cache's sake.
+  std::weak_ptr<const Mesh> cached_mesh_;
+  SolverSettings cached_settings_;
+  std::shared_ptr<const ArapSolver::SharedPrecompute> cached_precompute_;
   std::jthread thread_;  // last member: started after, and joined before, the state above
 };
 

@@ -216,6 +216,28 @@ LiveDragFigures measure_live_drag(const Mesh& mesh_in, const std::string& label,
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const double idle_wall = Seconds(Clock::now() - idle0).count();
   fig.idle_cpu_percent = 100.0 * (cpu_seconds() - cpu0) / idle_wall;
+
+  // A handle set changes (a vertex leaves the moved group) while the pose stays where the drag
+  // left it: what a click in the editor costs before the mesh follows again.
+  StructuralChange changed = change;
+  changed.constrained.pop_back();
+  changed.targets = drag.targets(1.0).topRows(static_cast<Eigen::Index>(changed.constrained.size()));
+  changed.generation = static_cast<std::uint64_t>(options.updates) + 1;
+  while (session.try_take_frame(frame)) {
+  }
+  const auto change_posted = Clock::now();
+  session.post_structure(changed);
+  const auto change_deadline = change_posted + settle_timeout;
+  for (;;) {
+    throw_if_error(session);
+    if (session.try_take_frame(frame) && frame.generation >= changed.generation) break;
+    if (Clock::now() > change_deadline) throw SolverError("live benchmark: " + label + " handle change timed out");
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  fig.handle_change_first_frame_seconds = Seconds(Clock::now() - change_posted).count();
+  const LiveStats changed_stats = session.stats();
+  fig.handle_change_factorization_seconds = changed_stats.last_factorization_seconds;
+  fig.handle_change_reused_precompute = changed_stats.last_precompute_reused;
   return fig;
 }
 
@@ -251,8 +273,12 @@ int run_live_benchmark(const LiveBenchmarkOptions& options) {
     std::printf("  converged after the drag     %8.3f s  (%d iterations, %.1f iterations/s%s)\n",
                 f.settle_seconds, f.settle_iterations, f.settle_iterations_per_second,
                 f.settled ? "" : ", NOT converged: iteration cap or timeout");
-    std::printf("  CPU when idle                %8.2f %% of one core (getrusage over 1 s)\n\n",
+    std::printf("  CPU when idle                %8.2f %% of one core (getrusage over 1 s)\n",
                 f.idle_cpu_percent);
+    std::printf("  new handle set, same mesh    %8.3f s factorization%s; first frame %.3f s after the post\n\n",
+                f.handle_change_factorization_seconds,
+                f.handle_change_reused_precompute ? " (mesh precompute reused)" : " (full precompute)",
+                f.handle_change_first_frame_seconds);
     std::fflush(stdout);
   }
 

@@ -53,6 +53,11 @@ struct LiveDragFigures {
   double settle_iterations_per_second = 0;
   bool settled = false;                  ///< false: the final solve hit the cap or timed out
   double idle_cpu_percent = 0;           ///< process CPU over a 1 s idle window, % of one core
+  /// A new handle set on the same mesh after the drag (the moved handles lose their last
+  /// vertex): its factorization, and post → first frame of the new structure taken.
+  double handle_change_factorization_seconds = 0;
+  double handle_change_first_frame_seconds = 0;
+  bool handle_change_reused_precompute = false;
 };
 
 /// Replays the drag on `mesh` (already loaded). \throw InvalidInputError for an unusable mesh,

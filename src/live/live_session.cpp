@@ -180,6 +180,7 @@ struct LiveSession::Worker {
     std::lock_guard lock(s.stats_mutex_);
     ++s.stats_.factorizations;
     s.stats_.last_factorization_seconds = result.seconds;
+    s.stats_.last_precompute_reused = result.reused_precompute;
     s.stats_.num_vertices = m.num_vertices();
     s.stats_.structure_id = structure_id;
     s.stats_.phase = LivePhase::solving;

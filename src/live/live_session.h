@@ -63,6 +63,7 @@ struct LiveStats {
   int num_vertices = 0;             ///< of the installed structure
   double iterations_per_second = 0; ///< over the last ~0.5 s of solving; 0 when asleep
   double last_factorization_seconds = 0;  ///< precompute + factorization of the installed one
+  bool last_precompute_reused = false;    ///< the mesh's precompute was reused: factorization only
   double factorizing_for_seconds = 0;     ///< time since the running factorization started
   double last_update_latency_seconds = 0; ///< target post → first published frame reflecting it
   double energy = 0;                ///< of the newest published frame

@@ -71,37 +71,24 @@ const char* to_string(SolveStatus status) {
   return "unknown";
 }
 
-struct ArapSolver::Impl {
+// What depends on the mesh and the settings alone: built once, then shared read-only by every
+// solver made from it (ArapSolver::shared_precompute), whatever their constrained sets.
+struct ArapSolver::SharedPrecompute {
   Mesh mesh;
   SolverSettings settings;
-  PrecomputeReport report;
+  PrecomputeReport report;        // the mesh's part: weights, cells, analysis
   ArapCells cells;
   Eigen::SparseMatrix<double> L;  // full #V×#V system matrix
   std::vector<int> component;     // weighted component per vertex
   int num_components = 0;
   double energy_scale = 0.0;      // Σ rest energies: "zero" energy is judged against it
-
-  // Per constrained set.
-  std::vector<int> constrained;
-  bool factorized = false;
-  std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
-  std::vector<int> vertex_of_free;   // reduced row → vertex
-  std::vector<char> held;            // held at the initial guess (component without constraint)
-  Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
-  SparseCholesky cholesky;
   SupernodalCholesky mesh_analysis;  // ordering and structure of the whole mesh's system
-
-  ParallelFor pool;
-  std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
-  std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
-  std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
-  std::vector<Row4> padded_positions;            // local-step scratch (see local_step)
-
-  // Variants whose local step is not "fit each cell's rotation to X alone" (null otherwise).
+  // Variants whose local step is not "fit each cell's rotation to X alone". SR-ARAP's keeps
+  // scratch, so each solver runs a copy; the material one is read-only.
   std::optional<SrArapLocalStep> sr_arap;
   std::optional<MaterialLocalStep> material;
 
-  Impl(const Mesh& rest, SolverSettings s) : mesh(rest), settings(std::move(s)), pool(std::max(1, settings.threads)) {}
+  SharedPrecompute(const Mesh& rest, SolverSettings s) : mesh(rest), settings(std::move(s)) {}
 
   // Weights, cells and the whole mesh's system matrix (the first of the precompute's tasks).
   void build_cells_and_matrix() {
@@ -145,6 +132,69 @@ struct ArapSolver::Impl {
     report.matrix_seconds = seconds_since(start);
   }
 
+};
+
+struct ArapSolver::Impl {
+  ParallelFor pool;  // first: the precompute runs on it while the members below are bound
+  std::shared_ptr<const SharedPrecompute> shared;
+  const Mesh& mesh;
+  const SolverSettings& settings;
+  const ArapCells& cells;
+  const Eigen::SparseMatrix<double>& L;
+  const std::vector<int>& component;
+  const int num_components;
+  const double energy_scale;
+  const SupernodalCholesky& mesh_analysis;
+  const MaterialLocalStep* material;  // null unless the material energy
+  PrecomputeReport report;
+
+  // Per constrained set.
+  std::vector<int> constrained;
+  bool factorized = false;
+  std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
+  std::vector<int> vertex_of_free;   // reduced row → vertex
+  std::vector<char> held;            // held at the initial guess (component without constraint)
+  Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
+  SparseCholesky cholesky;
+
+  std::optional<SrArapLocalStep> sr_arap;  // this solver's copy of the shared one
+  std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
+  std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
+  std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
+  std::vector<Row4> padded_positions;            // local-step scratch (see local_step)
+
+  // Reads `pre` only, after building it through `to_build` (the same object, or null when it
+  // is built already): weights and cells on this thread, the mesh's analysis on the pool's second.
+  Impl(std::shared_ptr<const SharedPrecompute> pre, SharedPrecompute* to_build)
+      : pool(std::max(1, pre->settings.threads)),
+        shared(to_build ? built(std::move(pre), *to_build) : std::move(pre)),
+        mesh(shared->mesh),
+        settings(shared->settings),
+        cells(shared->cells),
+        L(shared->L),
+        component(shared->component),
+        num_components(shared->num_components),
+        energy_scale(shared->energy_scale),
+        mesh_analysis(shared->mesh_analysis),
+        material(shared->material ? &*shared->material : nullptr),
+        report(shared->report),
+        sr_arap(shared->sr_arap) {}
+
+  // The factorization's ordering and structure depend on the topology only: they are computed
+  // once per mesh, on the pool's second thread while this one computes weights and cells
+  // (with one thread, after them). Each constrained set then restricts them.
+  std::shared_ptr<const SharedPrecompute> built(std::shared_ptr<const SharedPrecompute> ptr, SharedPrecompute& pre) {
+    pre.report.num_vertices = pre.mesh.num_vertices();
+    pool.run_beside([&] { pre.build_cells_and_matrix(); },
+                    [&] {
+                      const auto start = Clock::now();
+                      const SparsityPattern pattern = mesh_edge_pattern(pre.mesh.num_vertices(), pre.mesh.F);
+                      pre.mesh_analysis.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
+                      pre.report.analysis_seconds = seconds_since(start);
+                    });
+    return ptr;
+  }
+
   // How a local step treats the per-cell state in R when the cells' maps depend on more than X
   // (SR-ARAP's coupled rotations, the material energy's Newton iterate); the plain rotation
   // variants ignore it: their local step is a function of X alone.
@@ -153,7 +203,7 @@ struct ArapSolver::Impl {
     warm,   // every later iteration: continue from the state in R
     relax,  // energy queries: the best state for X (SR-ARAP: sweeps to convergence; material: two starts)
   };
-  [[nodiscard]] bool stateful() const { return sr_arap.has_value() || material.has_value(); }
+  [[nodiscard]] bool stateful() const { return sr_arap.has_value() || material != nullptr; }
 
   // Local step: fits every cell's map to `X`, returns the total energy of X.
   double local_step(const RowPositions& X, std::vector<Eigen::Matrix3d>& R, std::vector<Eigen::Matrix3d>& basis,
@@ -268,22 +318,20 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
     throw InvalidInputError("material_lambda must be a finite value > 0, got " +
                             std::to_string(settings.material_lambda));
 
-  impl_ = std::make_unique<Impl>(rest, std::move(settings));
-  Impl& s = *impl_;
-  PrecomputeReport& report = s.report;
-  report.num_vertices = rest.num_vertices();
-
-  // The factorization's ordering and structure depend on the topology only: they are computed
-  // once per mesh, on the pool's second thread while this one computes weights and cells
-  // (with one thread, after them). Each constrained set then restricts them.
-  s.pool.run_beside([&] { s.build_cells_and_matrix(); },
-                    [&] {
-                      const auto start = Clock::now();
-                      const SparsityPattern pattern = mesh_edge_pattern(rest.num_vertices(), rest.F);
-                      s.mesh_analysis.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
-                      report.analysis_seconds = seconds_since(start);
-                    });
+  auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings));
+  SharedPrecompute* to_build = pre.get();
+  impl_ = std::make_unique<Impl>(std::move(pre), to_build);
 }
+
+ArapSolver::ArapSolver(std::shared_ptr<const SharedPrecompute> precompute) {
+  if (!precompute) throw InvalidInputError("no precompute given");
+  impl_ = std::make_unique<Impl>(std::move(precompute), nullptr);
+  // Nothing was computed for this solver: its precompute figures are those of none.
+  PrecomputeReport& report = impl_->report;
+  report.weights_seconds = report.matrix_seconds = report.analysis_seconds = 0.0;
+}
+
+std::shared_ptr<const ArapSolver::SharedPrecompute> ArapSolver::shared_precompute() const { return impl_->shared; }
 
 ArapSolver::~ArapSolver() = default;
 ArapSolver::ArapSolver(ArapSolver&&) noexcept = default;

@@ -7,7 +7,7 @@
 // rotations; the material energy's per-cell linear maps); the global step is shared.
 //
 // Thread-safety: an ArapSolver is not thread-safe; use one instance per thread. Distinct
-// instances share nothing.
+// instances share at most their read-only precompute (see SharedPrecompute).
 #include <memory>
 #include <vector>
 
@@ -57,10 +57,21 @@ struct PrecomputeReport {
 
 class ArapSolver {
  public:
+  /// What a solver computes from the mesh and its settings alone (weights, cells, the system
+  /// matrix, the factorization's ordering and structure): immutable, shared between solvers.
+  struct SharedPrecompute;
+
   /// Precomputes weights and cells for `rest`. No constrained set yet: call
   /// set_constrained_vertices before solve.
   /// \throw InvalidInputError for an invalid mesh (bad indices, non-finite positions) or settings.
   explicit ArapSolver(const Mesh& rest, SolverSettings settings = {});
+  /// A solver on another's precompute (same mesh and settings), with no constrained set: its
+  /// set_constrained_vertices only restricts the shared analysis and factorizes. The two may
+  /// then run on different threads: they share only what neither writes.
+  /// \throw InvalidInputError for a null precompute.
+  explicit ArapSolver(std::shared_ptr<const SharedPrecompute> precompute);
+  /// This solver's precompute, for further solvers of the same mesh and settings.
+  [[nodiscard]] std::shared_ptr<const SharedPrecompute> shared_precompute() const;
   ~ArapSolver();
   ArapSolver(ArapSolver&&) noexcept;
   ArapSolver& operator=(ArapSolver&&) noexcept;

@@ -51,6 +51,8 @@ struct SolverSettings {
   /// multiplies cell i's energy (and SR-ARAP's coupling of i) by k_i.
   std::vector<double> vertex_stiffness;
   int threads = 2;               ///< worker threads for the local step and RHS (≥ 1)
+
+  bool operator==(const SolverSettings&) const = default;
 };
 
 /// Per-iteration figures. Times in seconds.

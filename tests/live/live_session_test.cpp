@@ -181,6 +181,7 @@ TEST_CASE("live session: a new constrained set continues from the current pose")
   REQUIRE(session.wait_until_settled(hang_timeout));
   LiveFrame bent;
   REQUIRE(drain_frames(session, bent));
+  CHECK_FALSE(session.stats().last_precompute_reused);  // the first structure computes it
 
   // Same mesh, only the fixed end constrained now; no targets: it stays where the pose has it.
   StructuralChange change = bar_structure(bar, {}, 2);
@@ -188,6 +189,7 @@ TEST_CASE("live session: a new constrained set continues from the current pose")
   session.post_structure(change);
   REQUIRE(session.wait_until_settled(hang_timeout));
   CHECK_FALSE(session.take_error());
+  CHECK(session.stats().last_precompute_reused);  // same mesh and settings: factorization only
   LiveFrame frame;
   REQUIRE(drain_frames(session, frame));
   CHECK(frame.structure_id > bent.structure_id);
@@ -195,12 +197,20 @@ TEST_CASE("live session: a new constrained set continues from the current pose")
   // With the handle released the bar relaxes toward rest (it must have moved from the bent pose).
   CHECK(relative_difference(frame.positions, bent.positions) > 1e-3);
 
+  // Other settings on the same mesh need their own precompute.
+  StructuralChange rims = change;
+  rims.settings.energy = EnergyVariant::spokes_rims;
+  session.post_structure(rims);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  CHECK_FALSE(session.stats().last_precompute_reused);
+
   // A different mesh starts from its own rest pose.
   const BarCase other = make_bar_case(10, 2, 4.0);
   session.post_structure(bar_structure(other, {}, 3));
   REQUIRE(session.wait_until_settled(hang_timeout));
   REQUIRE(drain_frames(session, frame));
   CHECK(frame.mesh == other.mesh);
+  CHECK_FALSE(session.stats().last_precompute_reused);
   CHECK(relative_difference(frame.positions, other.mesh->V) <= 1e-12);
 }
 

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <thread>
+
 #include <Eigen/Geometry>
 
 #include "geometry/errors.h"
@@ -84,6 +86,52 @@ TEST_CASE("the factorization is reused across solves with new targets") {
   CHECK(solver.report().factor_seconds == factor_time);  // no refactorization happened
   for (std::size_t k = 0; k < c.indices.size(); ++k)
     CHECK(warm.positions.row(c.indices[k]) == c.targets.row(static_cast<Eigen::Index>(k)));
+}
+
+TEST_CASE("a solver on a shared precompute solves as one built afresh, beside it on another thread") {
+  const Mesh bar = make_bar({});
+  const Constraints c = bend_bar(bar);
+  // A second handle set on the same mesh: the moved end loses half its vertices.
+  Constraints fewer = c;
+  fewer.indices.resize(c.indices.size() - 4);
+  fewer.targets = c.targets.topRows(static_cast<Eigen::Index>(fewer.indices.size()));
+  SolveOptions options;
+  options.max_iterations = 25;
+  options.relative_tolerance = 0.0;
+  auto relative_difference = [](const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
+    return (a - b).norm() / b.norm();
+  };
+  for (EnergyVariant variant : {EnergyVariant::spokes, EnergyVariant::spokes_rims, EnergyVariant::sr_arap,
+                                EnergyVariant::r_ring, EnergyVariant::material}) {
+    CAPTURE(to_string(variant));
+    SolverSettings settings;
+    settings.energy = variant;
+    ArapSolver original(bar, settings);
+    ArapSolver shared(original.shared_precompute());
+    CHECK(shared.shared_precompute() == original.shared_precompute());
+    CHECK(shared.report().weights_seconds == 0.0);  // nothing was recomputed
+    CHECK(shared.settings() == settings);
+    original.set_constrained_vertices(c.indices);
+    shared.set_constrained_vertices(fewer.indices);
+    // Both solve at once: they share only read-only data (ThreadSanitizer watches this).
+    SolveResult from_shared;
+    std::thread beside([&] { from_shared = shared.solve(fewer.targets, nullptr, options); });
+    const SolveResult from_original = original.solve(c.targets, nullptr, options);
+    beside.join();
+
+    ArapSolver fresh(bar, settings);
+    fresh.set_constrained_vertices(fewer.indices);
+    const SolveResult expected = fresh.solve(fewer.targets, nullptr, options);
+    CHECK(relative_difference(from_shared.positions, expected.positions) <= 1e-12);
+    CHECK(from_shared.energy == doctest::Approx(expected.energy).epsilon(1e-12));
+    // The original's own constrained set is untouched by the other's.
+    ArapSolver fresh_all(bar, settings);
+    fresh_all.set_constrained_vertices(c.indices);
+    CHECK(relative_difference(from_original.positions, fresh_all.solve(c.targets, nullptr, options).positions) <=
+          1e-12);
+  }
+  CHECK_THROWS_WITH_AS(ArapSolver(std::shared_ptr<const ArapSolver::SharedPrecompute>{}), "no precompute given",
+                       InvalidInputError);
 }
 
 TEST_CASE("unreferenced vertices and components without constraints stay where they are") {

@@ -764,8 +764,8 @@ void EditorApp::draw_solver_section() {
   note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", stats.status.empty() ? to_string(stats.phase) : stats.status.c_str());
-  ImGui::Text("%d vertices, factor %.0f ms", doc_.rest ? doc_.rest->num_vertices() : 0,
-              1000.0 * stats.last_factorization_seconds);
+  ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
+              1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (mesh precompute reused)" : "");
   ImGui::Text("%.0f it/s, %s", stats.iterations_per_second,
               stats.phase == LivePhase::empty ? "no handles"
               : stats.converged              ? "converged"
