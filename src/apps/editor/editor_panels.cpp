@@ -765,7 +765,10 @@ void EditorApp::draw_solver_section() {
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", stats.status.empty() ? to_string(stats.phase) : stats.status.c_str());
   ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
-              1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (mesh precompute reused)" : "");
+              1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (reused)" : "");
+  if (stats.last_precompute_reused && ImGui::IsItemHovered())
+    ImGui::SetTooltip("Same mesh and solver settings as the last handle set:\nits weights, matrix and ordering were "
+                      "reused, only the factorization ran.");
   ImGui::Text("%.0f it/s, %s", stats.iterations_per_second,
               stats.phase == LivePhase::empty ? "no handles"
               : stats.converged              ? "converged"
