@@ -89,7 +89,11 @@ PeerScore score_peer(const PeerRun& run, const BenchScenario& scenario, const Ar
       s.per_iteration_seconds = std::min(s.per_iteration_seconds, run.back_to_back_seconds);
     }
   }
-  s.iterations_to_tolerance = iterations_to_relative_change(run.energies, tolerance);
+  // arapedit: where its solver stops (with Anderson, only a plain step's small change counts,
+  // so an extrapolation that stalls is not taken for convergence); CGAL: the first crossing.
+  s.iterations_to_tolerance = !is_arapedit               ? iterations_to_relative_change(run.energies, tolerance)
+                              : run.status == "converged" ? run.iterations
+                                                          : -1;
   s.time_to_tolerance = time_of_first(run.iteration_seconds,
                                       s.iterations_to_tolerance >= 0 ? s.iterations_to_tolerance : run.iterations);
   return s;

@@ -528,7 +528,13 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
       const Eigen::MatrixX3d current = X;
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
-    if (previous - energy <= options.relative_tolerance * previous) return publish(SolveStatus::converged, energy);
+    if (previous - energy <= options.relative_tolerance * previous) {
+      if (!it.accelerated) return publish(SolveStatus::converged, energy);
+      // An accelerated step that barely lowers E can be the extrapolation stalling far from
+      // the minimum, not convergence: only a plain step's small decrease (the paper's test)
+      // ends the solve, so the next step is plain (the history restarts).
+      anderson->reset();
+    }
   }
   return publish(energy <= zero_energy ? SolveStatus::converged : SolveStatus::iteration_cap, energy);
 }

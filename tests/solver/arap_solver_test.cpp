@@ -72,6 +72,29 @@ TEST_CASE("the energy never increases on the shared meshes") {
   }
 }
 
+TEST_CASE("with Anderson acceleration a solve ends on a plain step, not on a stalled extrapolation") {
+  // On the armadillo's benchmark scenario a history of 3 once met the 1e-4 test after 25
+  // iterations with an accelerated step that barely lowered E, 10% above the minimum.
+  auto path = test::shared_mesh("armadillo.obj");
+  if (!path) return;
+  const Mesh mesh = read_mesh(*path);
+  const BenchmarkScenario scenario = make_benchmark_scenario(mesh);
+  ArapSolver solver(mesh);
+  solver.set_constrained_vertices(scenario.constraints.indices);
+  SolveOptions options;
+  options.max_iterations = 2000;
+  const SolveResult plain = solver.solve(scenario.constraints.targets, nullptr, options);
+  REQUIRE(plain.status == SolveStatus::converged);
+  options.anderson_history = 3;
+  const SolveResult accelerated = solver.solve(scenario.constraints.targets, nullptr, options);
+  MESSAGE("armadillo: plain " << plain.iterations << " iterations, E " << plain.energy << "; Anderson m = 3 "
+                              << accelerated.iterations << " iterations, E " << accelerated.energy);
+  REQUIRE(accelerated.status == SolveStatus::converged);
+  CHECK_FALSE(accelerated.history.back().accelerated);
+  CHECK(accelerated.energy <= 1.005 * plain.energy);
+  CHECK(accelerated.iterations < plain.iterations);
+}
+
 TEST_CASE("the factorization is reused across solves with new targets") {
   const Mesh bar = make_bar({});
   Constraints c = bend_bar(bar);
