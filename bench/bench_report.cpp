@@ -185,8 +185,9 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   row(out, "  CPU (all threads; CGAL incl. mesh)", A(seconds_text(a.precompute_cpu_seconds)),
       C(seconds_text(c_ok ? r.cgal->precompute_cpu_seconds : 0.0)));
   if (a.ok) {
-    row(out, "  weights / matrix / factor",
-        seconds_text(a.weights_seconds) + " / " + seconds_text(a.matrix_seconds) + " / " + seconds_text(a.factor_seconds),
+    row(out, "  reorder / weights / matrix / factor",
+        seconds_text(a.reorder_seconds) + " / " + seconds_text(a.weights_seconds) + " / " +
+            seconds_text(a.matrix_seconds) + " / " + seconds_text(a.factor_seconds),
         c_ok ? "+ mesh " + seconds_text(r.cgal->mesh_build_seconds) : "");
     row(out, "  analysis (beside weights + matrix)", seconds_text(a.analysis_seconds), "");
   }
@@ -294,6 +295,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                      {"energy", s.energy}, {"energy_cgal_weights", s.energy_cgal_weights},
                      {"max_edge_strain", s.max_edge_strain}};
     if (p.peer == "arapedit") {
+      j["reorder_seconds"] = p.reorder_seconds;
       j["weights_seconds"] = p.weights_seconds;
       j["matrix_seconds"] = p.matrix_seconds;
       j["factor_seconds"] = p.factor_seconds;

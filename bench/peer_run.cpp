@@ -151,6 +151,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
     ByteWriter w;
     w.put_f64(precompute);
     w.put_f64(precompute_cpu);
+    w.put_f64(report.reorder_seconds);
     w.put_f64(report.weights_seconds);
     w.put_f64(report.matrix_seconds);
     w.put_f64(report.factor_seconds);
@@ -201,6 +202,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
   ByteReader r(outcome.result);
   run.precompute_seconds = r.get_f64();
   run.precompute_cpu_seconds = r.get_f64();
+  run.reorder_seconds = r.get_f64();
   run.weights_seconds = r.get_f64();
   run.matrix_seconds = r.get_f64();
   run.factor_seconds = r.get_f64();

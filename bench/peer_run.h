@@ -25,7 +25,7 @@ struct PeerRun {
   double precompute_seconds = 0.0;  ///< arapedit: constructor + set_constrained_vertices;
                                     ///< CGAL: weights + ROI + assembly + SparseLU (preprocess)
   double mesh_build_seconds = 0.0;  ///< CGAL only: V/F → Surface_mesh, not in precompute
-  double weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;  ///< arapedit split
+  double reorder_seconds = 0.0, weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;  ///< arapedit split
   double analysis_seconds = 0.0;  ///< arapedit's mesh analysis, on a second thread beside the weights
 
   /// energies[0]: initial guess; energies[k]: after iteration k. arapedit: the solver's own

@@ -6,6 +6,7 @@ add_library(arapedit_solver
   arap_cells.cpp
   parallel_for.cpp
   mesh_edge_pattern.cpp
+  vertex_locality_order.cpp
   supernodal_symbolic.cpp
   supernodal_cholesky.cpp
   sparse_cholesky.cpp

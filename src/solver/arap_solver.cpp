@@ -25,6 +25,7 @@
 #include "solver/simd_row.h"
 #include "solver/sparse_cholesky.h"
 #include "solver/supernodal_cholesky.h"
+#include "solver/vertex_locality_order.h"
 
 namespace arapedit {
 namespace {
@@ -73,9 +74,14 @@ const char* to_string(SolveStatus status) {
 
 // What depends on the mesh and the settings alone: built once, then shared read-only by every
 // solver made from it (ArapSolver::shared_precompute), whatever their constrained sets.
+//
+// Inside, vertices are numbered in a locality order (vertex_locality_order.h): `mesh` and
+// everything built from it use that numbering; the interface converts at the boundary.
 struct ArapSolver::SharedPrecompute {
-  Mesh mesh;
-  SolverSettings settings;
+  VertexOrder order;
+  Mesh mesh;                      // in the internal order
+  Eigen::MatrixX3d rest_external; // the caller's rest positions, in the caller's order
+  SolverSettings settings;        // as the caller gave them
   PrecomputeReport report;        // the mesh's part: weights, cells, analysis
   ArapCells cells;
   Eigen::SparseMatrix<double> L;  // full #V×#V system matrix
@@ -88,7 +94,22 @@ struct ArapSolver::SharedPrecompute {
   std::optional<SrArapLocalStep> sr_arap;
   std::optional<MaterialLocalStep> material;
 
-  SharedPrecompute(const Mesh& rest, SolverSettings s) : mesh(rest), settings(std::move(s)) {}
+  SharedPrecompute(const Mesh& rest, SolverSettings s, Clock::time_point start)
+      : order(morton_vertex_order(rest.V)),
+        mesh(reordered_mesh(rest, order)),
+        rest_external(rest.V),
+        settings(std::move(s)) {
+    report.reorder_seconds = seconds_since(start);
+  }
+
+  [[nodiscard]] int to_internal(int v) const { return order.internal_of[static_cast<std::size_t>(v)]; }
+  template <typename T>
+  [[nodiscard]] std::vector<T> values_to_internal(const std::vector<T>& external) const {
+    if (external.empty()) return {};
+    std::vector<T> internal(external.size());
+    for (std::size_t i = 0; i < internal.size(); ++i) internal[i] = external[static_cast<std::size_t>(order.external_of[i])];
+    return internal;
+  }
 
   // Weights, cells and the whole mesh's system matrix (the first of the precompute's tasks).
   void build_cells_and_matrix() {
@@ -101,7 +122,7 @@ struct ArapSolver::SharedPrecompute {
     for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
       for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(mesh.F(f, c))] = 1;
     report.unreferenced_vertices = static_cast<int>(std::count(referenced.begin(), referenced.end(), 0));
-    const std::vector<double>& stiffness = settings.vertex_stiffness;
+    const std::vector<double> stiffness = values_to_internal(settings.vertex_stiffness);
     switch (settings.energy) {
       case EnergyVariant::spokes:
         cells = build_spokes_cells(mesh, weights, stiffness);
@@ -110,7 +131,8 @@ struct ArapSolver::SharedPrecompute {
         cells = build_spokes_rims_cells(mesh, settings.weights, stiffness, &report.clamped_weights);
         break;
       case EnergyVariant::r_ring:
-        cells = build_r_ring_cells(mesh, weights, settings.ring_radius, settings.vertex_ring_radius, stiffness);
+        cells = build_r_ring_cells(mesh, weights, settings.ring_radius, values_to_internal(settings.vertex_ring_radius),
+                                   stiffness);
         break;
       case EnergyVariant::sr_arap:
         cells = build_spokes_cells(mesh, weights, stiffness);
@@ -121,6 +143,10 @@ struct ArapSolver::SharedPrecompute {
         material.emplace(cells, settings.material_lambda);
         break;
     }
+    // The interface maps cells to the caller's vertices one to one (ArapSolver::cell_energies).
+    if (cells.num_cells() != mesh.num_vertices())
+      throw SolverError("internal: " + std::to_string(cells.num_cells()) + " cells for " +
+                        std::to_string(mesh.num_vertices()) + " vertices");
     report.energy = to_string(settings.energy);
     report.cell_edges = static_cast<long long>(cells.edges.size());
     report.weights_seconds = seconds_since(start);
@@ -137,7 +163,8 @@ struct ArapSolver::SharedPrecompute {
 struct ArapSolver::Impl {
   ParallelFor pool;  // first: the precompute runs on it while the members below are bound
   std::shared_ptr<const SharedPrecompute> shared;
-  const Mesh& mesh;
+  const VertexOrder& order;
+  const Mesh& mesh;  // internal order, as everything below but `constrained`
   const SolverSettings& settings;
   const ArapCells& cells;
   const Eigen::SparseMatrix<double>& L;
@@ -149,7 +176,8 @@ struct ArapSolver::Impl {
   PrecomputeReport report;
 
   // Per constrained set.
-  std::vector<int> constrained;
+  std::vector<int> constrained;           // the caller's indices, in the caller's order
+  std::vector<int> constrained_internal;  // the same vertices, internal indices
   bool factorized = false;
   std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
   std::vector<int> vertex_of_free;   // reduced row → vertex
@@ -168,6 +196,7 @@ struct ArapSolver::Impl {
   Impl(std::shared_ptr<const SharedPrecompute> pre, SharedPrecompute* to_build)
       : pool(std::max(1, pre->settings.threads)),
         shared(to_build ? built(std::move(pre), *to_build) : std::move(pre)),
+        order(shared->order),
         mesh(shared->mesh),
         settings(shared->settings),
         cells(shared->cells),
@@ -311,6 +340,16 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
         throw InvalidInputError("vertex_stiffness[" + std::to_string(i) + "] must be a finite value > 0");
   }
   // The parameters of the chosen variant (the others' are ignored, so a session may carry them).
+  // Per-vertex values are checked here, where the indices are still the caller's.
+  if (settings.energy == EnergyVariant::r_ring && !settings.vertex_ring_radius.empty()) {
+    if (static_cast<int>(settings.vertex_ring_radius.size()) != rest.num_vertices())
+      throw InvalidInputError("vertex_ring_radius has " + std::to_string(settings.vertex_ring_radius.size()) +
+                              " values for " + std::to_string(rest.num_vertices()) + " vertices");
+    for (std::size_t v = 0; v < settings.vertex_ring_radius.size(); ++v)
+      if (settings.vertex_ring_radius[v] < 1)
+        throw InvalidInputError("vertex_ring_radius[" + std::to_string(v) + "] must be >= 1, got " +
+                                std::to_string(settings.vertex_ring_radius[v]));
+  }
   if (settings.energy == EnergyVariant::sr_arap && (!(settings.sr_alpha >= 0.0) || !std::isfinite(settings.sr_alpha)))
     throw InvalidInputError("sr_alpha must be a finite value >= 0, got " + std::to_string(settings.sr_alpha));
   if (settings.energy == EnergyVariant::material &&
@@ -318,7 +357,7 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
     throw InvalidInputError("material_lambda must be a finite value > 0, got " +
                             std::to_string(settings.material_lambda));
 
-  auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings));
+  auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings), Clock::now());
   SharedPrecompute* to_build = pre.get();
   impl_ = std::make_unique<Impl>(std::move(pre), to_build);
 }
@@ -328,7 +367,7 @@ ArapSolver::ArapSolver(std::shared_ptr<const SharedPrecompute> precompute) {
   impl_ = std::make_unique<Impl>(std::move(precompute), nullptr);
   // Nothing was computed for this solver: its precompute figures are those of none.
   PrecomputeReport& report = impl_->report;
-  report.weights_seconds = report.matrix_seconds = report.analysis_seconds = 0.0;
+  report.reorder_seconds = report.weights_seconds = report.matrix_seconds = report.analysis_seconds = 0.0;
 }
 
 std::shared_ptr<const ArapSolver::SharedPrecompute> ArapSolver::shared_precompute() const { return impl_->shared; }
@@ -340,22 +379,25 @@ ArapSolver& ArapSolver::operator=(ArapSolver&&) noexcept = default;
 void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   Impl& s = *impl_;
   const int n = s.mesh.num_vertices();
-  std::vector<char> is_constrained(static_cast<std::size_t>(n), 0);
+  std::vector<char> is_constrained(static_cast<std::size_t>(n), 0);  // by internal index
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const int v = indices[k];
     if (v < 0 || v >= n)
       throw InvalidInputError("constrained vertex " + std::to_string(v) + " (entry " + std::to_string(k) +
                               ") is outside [0, " + std::to_string(n) + ")");
-    if (is_constrained[static_cast<std::size_t>(v)])
+    const int internal = s.shared->to_internal(v);
+    if (is_constrained[static_cast<std::size_t>(internal)])
       throw InvalidInputError("vertex " + std::to_string(v) + " is constrained twice");
-    is_constrained[static_cast<std::size_t>(v)] = 1;
+    is_constrained[static_cast<std::size_t>(internal)] = 1;
   }
   s.factorized = false;
   s.constrained = indices;
+  s.constrained_internal.resize(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) s.constrained_internal[k] = s.shared->to_internal(indices[k]);
 
   // A component without a constrained vertex would make the system singular: hold it rigid.
   std::vector<char> component_anchored(static_cast<std::size_t>(s.num_components), 0);
-  for (int v : indices) component_anchored[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])] = 1;
+  for (int v : s.constrained_internal) component_anchored[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])] = 1;
   s.held.assign(static_cast<std::size_t>(n), 0);
   s.free_of_vertex.assign(static_cast<std::size_t>(n), -1);
   s.vertex_of_free.clear();
@@ -427,15 +469,15 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   if (options.max_iterations < 0) throw InvalidInputError("max_iterations must be >= 0");
   if (!(options.relative_tolerance >= 0.0)) throw InvalidInputError("relative_tolerance must be >= 0");
 
-  RowPositions X = initial_guess ? RowPositions(*initial_guess) : RowPositions(s.mesh.V);
-  for (std::size_t k = 0; k < s.constrained.size(); ++k)
-    X.row(s.constrained[k]) = targets.row(static_cast<Eigen::Index>(k));
+  RowPositions X = initial_guess ? rows_to_internal<RowPositions>(*initial_guess, s.order) : RowPositions(s.mesh.V);
+  for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
+    X.row(s.constrained_internal[k]) = targets.row(static_cast<Eigen::Index>(k));
 
   SolveResult result;
   auto publish = [&](SolveStatus status, double energy) {
     result.status = status;
     result.energy = energy;
-    result.positions = X;
+    result.positions = rows_to_external<Eigen::MatrixX3d>(X, s.order);
     return result;
   };
 
@@ -525,7 +567,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     result.solve_seconds += it.solve_seconds;
     result.history.push_back(it);
     if (options.on_iteration) {
-      const Eigen::MatrixX3d current = X;
+      const Eigen::MatrixX3d current = rows_to_external<Eigen::MatrixX3d>(X, s.order);
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
     if (previous - energy <= options.relative_tolerance * previous) {
@@ -550,23 +592,29 @@ void check_positions(const Eigen::MatrixX3d& positions, int n, const char* what)
 double ArapSolver::energy(const Eigen::MatrixX3d& positions) const {
   check_positions(positions, impl_->mesh.num_vertices(), "energy");
   std::vector<Eigen::Matrix3d> R, basis;
-  return impl_->local_step(RowPositions(positions), R, basis, nullptr, Impl::Start::relax);
+  return impl_->local_step(rows_to_internal<RowPositions>(positions, impl_->order), R, basis, nullptr,
+                           Impl::Start::relax);
 }
 
+// Every variant has one cell per vertex, cell c at vertex c, so per-cell values come back to
+// the caller's order as per-vertex ones do.
 Eigen::VectorXd ArapSolver::cell_energies(const Eigen::MatrixX3d& positions) const {
   check_positions(positions, impl_->mesh.num_vertices(), "cell_energies");
   std::vector<Eigen::Matrix3d> R, basis;
   std::vector<double> per_cell(static_cast<std::size_t>(impl_->cells.num_cells()), 0.0);
-  impl_->local_step(RowPositions(positions), R, basis, &per_cell, Impl::Start::relax);
-  return Eigen::Map<const Eigen::VectorXd>(per_cell.data(), static_cast<Eigen::Index>(per_cell.size()));
+  impl_->local_step(rows_to_internal<RowPositions>(positions, impl_->order), R, basis, &per_cell, Impl::Start::relax);
+  Eigen::VectorXd external(static_cast<Eigen::Index>(per_cell.size()));
+  for (std::size_t c = 0; c < per_cell.size(); ++c) external[impl_->order.external_of[c]] = per_cell[c];
+  return external;
 }
 
 Eigen::VectorXd ArapSolver::vertex_distortion(const Eigen::MatrixX3d& positions) const {
   Eigen::VectorXd e = cell_energies(positions);
   const std::vector<double>& rest = impl_->cells.rest_energy;
-  for (Eigen::Index c = 0; c < e.size(); ++c) {
-    const double r = rest[static_cast<std::size_t>(c)];
-    e[c] = r > 0.0 ? e[c] / r : 0.0;
+  for (std::size_t c = 0; c < rest.size(); ++c) {
+    const double r = rest[c];
+    double& value = e[impl_->order.external_of[c]];
+    value = r > 0.0 ? value / r : 0.0;
   }
   return e;
 }
@@ -574,7 +622,7 @@ Eigen::VectorXd ArapSolver::vertex_distortion(const Eigen::MatrixX3d& positions)
 const PrecomputeReport& ArapSolver::report() const { return impl_->report; }
 const SolverSettings& ArapSolver::settings() const { return impl_->settings; }
 const std::vector<int>& ArapSolver::constrained_vertices() const { return impl_->constrained; }
-const Eigen::MatrixX3d& ArapSolver::rest_positions() const { return impl_->mesh.V; }
+const Eigen::MatrixX3d& ArapSolver::rest_positions() const { return impl_->shared->rest_external; }
 
 SolveResult deform(const Mesh& mesh, const Constraints& constraints, const SolverSettings& settings,
                    const SolveOptions& options, PrecomputeReport* report) {

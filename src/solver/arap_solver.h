@@ -48,6 +48,8 @@ struct PrecomputeReport {
   int free_vertices = 0;            ///< size of the factorized system
   long long factor_nonzeros = 0;
   double weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;
+  /// Renumbering the vertices for locality (before the weights; see vertex_locality_order.h).
+  double reorder_seconds = 0.0;
   /// The mesh's ordering and factor structure, once per mesh, beside the weights (second thread).
   double analysis_seconds = 0.0;
   std::string factorization;        ///< e.g. "supernodal LLT (AMD)"

@@ -1,7 +1,7 @@
 arapedit_add_test(solver_tests
   SOURCES cotan_weights_test.cpp rotation_fit_test.cpp arap_solver_test.cpp weight_policy_test.cpp
           sparse_cholesky_test.cpp supernodal_cholesky_test.cpp supernodal_symbolic_test.cpp
-          degenerate_topology_test.cpp
+          degenerate_topology_test.cpp vertex_locality_order_test.cpp
   LIBS arapedit_solver
   LABELS solver)
 

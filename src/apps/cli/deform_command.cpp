@@ -48,9 +48,10 @@ void print_precompute(const PrecomputeReport& r) {
     std::printf("note: %d unreferenced vertices; %d components without a constrained vertex held rigid at rest "
                 "(%d vertices held)\n",
                 r.unreferenced_vertices, r.unconstrained_components, r.held_vertices);
-  std::printf("precompute: weights %.3f s, matrix %.3f s, factorization %.3f s (%s, %lld non-zeros, %d free vertices)\n",
-              r.weights_seconds, r.matrix_seconds, r.factor_seconds, r.factorization.c_str(), r.factor_nonzeros,
-              r.free_vertices);
+  std::printf("precompute: reorder %.3f s, weights %.3f s, matrix %.3f s, analysis %.3f s (beside the weights),"
+              " factorization %.3f s (%s, %lld non-zeros, %d free vertices)\n",
+              r.reorder_seconds, r.weights_seconds, r.matrix_seconds, r.analysis_seconds, r.factor_seconds,
+              r.factorization.c_str(), r.factor_nonzeros, r.free_vertices);
 }
 
 void run_deform(const DeformArguments& args) {

@@ -51,7 +51,7 @@ ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int r
     total += static_cast<long long>(list.size());
     if (total > kMaxRingCellEdges)
       throw InvalidInputError("r-ring cells would hold more than " + std::to_string(kMaxRingCellEdges) +
-                              " edges at vertex " + std::to_string(i) + " (radius " + std::to_string(r) +
+                              " edges (radius " + std::to_string(r) + " where the count passed it" +
                               "): lower ring_radius / vertex_ring_radius");
   }
   return make_cells(mesh.V, n, cell_edges);
