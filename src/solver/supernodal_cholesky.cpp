@@ -220,6 +220,13 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
     values_.reset();
     return false;
   }
+  inverse_pivot_.resize(static_cast<std::size_t>(n_));
+  for (int s = 0; s < num_supernodes(); ++s) {
+    const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
+    const auto rows = row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)];
+    const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+    for (int j = 0; j < cols; ++j) inverse_pivot_[static_cast<std::size_t>(k1 + j)] = 1.0 / Ls[j * rows + j];
+  }
   work_.assign(static_cast<std::size_t>(n_), Row4{});
   tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
   return true;
@@ -449,10 +456,11 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
   const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
   Row4* y = w + k1;
+  const double* inverse_pivot = inverse_pivot_.data() + k1;
   // Diagonal block: dense forward substitution on consecutive rows.
   for (int j = 0; j < cols; ++j) {
     const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
-    const Row4 yj = y[j] / col[j];
+    const Row4 yj = y[j] * inverse_pivot[j];
     y[j] = yj;
     for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
   }
@@ -497,11 +505,12 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
     }
   }
   // Diagonal block: dense backward substitution with its transpose.
+  const double* inverse_pivot = inverse_pivot_.data() + k1;
   for (int j = cols - 1; j >= 0; --j) {
     const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
     Row4 acc = x[j];
     for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
-    x[j] = acc / col[j];
+    x[j] = acc * inverse_pivot[j];
   }
 }
 

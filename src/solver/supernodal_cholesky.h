@@ -85,6 +85,9 @@ class SupernodalCholesky {
   std::vector<std::int64_t> value_start_;  // offsets into values_ (num_supernodes + 1)
   std::vector<int> row_index_;     // each supernode's rows: its own columns, then those below
   std::unique_ptr<double[]> values_;  // each supernode's rows × columns block, column-major
+  // 1 / L(k, k) per column: a multiply in the triangular solves' dependency chains instead of
+  // a division several times as slow.
+  std::vector<double> inverse_pivot_;
 
   // The lower triangle of A(perm, perm) by columns (rows unsorted), rebuilt per factorization.
   std::vector<int> lower_start_, lower_row_;
