@@ -94,11 +94,12 @@ struct ArapSolver::SharedPrecompute {
   std::optional<SrArapLocalStep> sr_arap;
   std::optional<MaterialLocalStep> material;
 
-  SharedPrecompute(const Mesh& rest, SolverSettings s, Clock::time_point start)
-      : order(morton_vertex_order(rest.V)),
-        mesh(reordered_mesh(rest, order)),
-        rest_external(rest.V),
-        settings(std::move(s)) {
+  SharedPrecompute(const Mesh& rest, SolverSettings s) : rest_external(rest.V), settings(std::move(s)) {}
+
+  void reorder(const Mesh& rest) {
+    const auto start = Clock::now();
+    order = morton_vertex_order(rest.V);
+    mesh = reordered_mesh(rest, order);
     report.reorder_seconds = seconds_since(start);
   }
 
@@ -191,11 +192,11 @@ struct ArapSolver::Impl {
   std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
   std::vector<Row4> padded_positions;            // local-step scratch (see local_step)
 
-  // Reads `pre` only, after building it through `to_build` (the same object, or null when it
-  // is built already): weights and cells on this thread, the mesh's analysis on the pool's second.
-  Impl(std::shared_ptr<const SharedPrecompute> pre, SharedPrecompute* to_build)
+  // Reads `pre` only, after building it from `rest` through `to_build` (the same object, or
+  // null when it is built already).
+  Impl(std::shared_ptr<const SharedPrecompute> pre, SharedPrecompute* to_build, const Mesh* rest)
       : pool(std::max(1, pre->settings.threads)),
-        shared(to_build ? built(std::move(pre), *to_build) : std::move(pre)),
+        shared(to_build ? built(std::move(pre), *to_build, *rest) : std::move(pre)),
         order(shared->order),
         mesh(shared->mesh),
         settings(shared->settings),
@@ -210,17 +211,25 @@ struct ArapSolver::Impl {
         sr_arap(shared->sr_arap) {}
 
   // The factorization's ordering and structure depend on the topology only: they are computed
-  // once per mesh, on the pool's second thread while this one computes weights and cells
-  // (with one thread, after them). Each constrained set then restricts them.
-  std::shared_ptr<const SharedPrecompute> built(std::shared_ptr<const SharedPrecompute> ptr, SharedPrecompute& pre) {
-    pre.report.num_vertices = pre.mesh.num_vertices();
-    pool.run_beside([&] { pre.build_cells_and_matrix(); },
-                    [&] {
-                      const auto start = Clock::now();
-                      const SparsityPattern pattern = mesh_edge_pattern(pre.mesh.num_vertices(), pre.mesh.F);
-                      pre.mesh_analysis.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
-                      pre.report.analysis_seconds = seconds_since(start);
-                    });
+  // once per mesh, on the pool's second thread while this one renumbers the vertices and
+  // computes weights and cells (with one thread, after them). The analysis reads the caller's
+  // triangles, so it need not wait for the renumbering; it takes it afterwards. Each
+  // constrained set then restricts it.
+  std::shared_ptr<const SharedPrecompute> built(std::shared_ptr<const SharedPrecompute> ptr, SharedPrecompute& pre,
+                                                const Mesh& rest) {
+    pre.report.num_vertices = rest.num_vertices();
+    pool.run_beside(
+        [&] {
+          pre.reorder(rest);
+          pre.build_cells_and_matrix();
+        },
+        [&] {
+          const auto start = Clock::now();
+          const SparsityPattern pattern = mesh_edge_pattern(rest.num_vertices(), rest.F);
+          pre.mesh_analysis.analyze(pattern.n, pattern.column_start.data(), pattern.row.data());
+          pre.report.analysis_seconds = seconds_since(start);
+        });
+    pre.mesh_analysis.renumber_unknowns(pre.order.internal_of);
     return ptr;
   }
 
@@ -357,14 +366,14 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
     throw InvalidInputError("material_lambda must be a finite value > 0, got " +
                             std::to_string(settings.material_lambda));
 
-  auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings), Clock::now());
+  auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings));
   SharedPrecompute* to_build = pre.get();
-  impl_ = std::make_unique<Impl>(std::move(pre), to_build);
+  impl_ = std::make_unique<Impl>(std::move(pre), to_build, &rest);
 }
 
 ArapSolver::ArapSolver(std::shared_ptr<const SharedPrecompute> precompute) {
   if (!precompute) throw InvalidInputError("no precompute given");
-  impl_ = std::make_unique<Impl>(std::move(precompute), nullptr);
+  impl_ = std::make_unique<Impl>(std::move(precompute), nullptr, nullptr);
   // Nothing was computed for this solver: its precompute figures are those of none.
   PrecomputeReport& report = impl_->report;
   report.reorder_seconds = report.weights_seconds = report.matrix_seconds = report.analysis_seconds = 0.0;

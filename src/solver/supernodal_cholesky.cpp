@@ -122,6 +122,24 @@ SupernodalCholesky SupernodalCholesky::restricted(const std::vector<int>& index)
   return r;
 }
 
+void SupernodalCholesky::renumber_unknowns(const std::vector<int>& new_index) {
+  if (static_cast<int>(new_index.size()) != n_)
+    throw SolverError("renumber_unknowns: " + std::to_string(new_index.size()) + " indices for " +
+                      std::to_string(n_) + " unknowns");
+  std::vector<int> perm(perm_.size());  // checked whole before anything changes
+  std::vector<char> taken(static_cast<std::size_t>(n_), 0);
+  for (std::size_t k = 0; k < perm_.size(); ++k) {
+    const int to = new_index[static_cast<std::size_t>(perm_[k])];
+    if (to < 0 || to >= n_ || taken[static_cast<std::size_t>(to)])
+      throw SolverError("renumber_unknowns: not a permutation (index " + std::to_string(to) + ")");
+    taken[static_cast<std::size_t>(to)] = 1;
+    perm[k] = to;
+  }
+  perm_ = std::move(perm);
+  for (int k = 0; k < n_; ++k) inverse_perm_[static_cast<std::size_t>(perm_[static_cast<std::size_t>(k)])] = k;
+  values_.reset();  // a factor of the old numbering would no longer match
+}
+
 // The triangular solves follow the factorization's split: its subtrees on two threads.
 void SupernodalCholesky::set_solve_split(std::vector<signed char> owner) {
   owner_ = std::move(owner);

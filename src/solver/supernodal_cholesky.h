@@ -39,6 +39,10 @@ class SupernodalCholesky {
   /// result holds the submatrix's factor: the mesh is analyzed once and every constrained set
   /// costs only this pass and the numeric factorization.
   [[nodiscard]] SupernodalCholesky restricted(const std::vector<int>& index) const;
+  /// The same analysis for the system with its unknowns renumbered: unknown u becomes
+  /// new_index[u] (a permutation). Lets the analysis run before the renumbering is known.
+  /// \throw SolverError when new_index is not a permutation of the unknowns.
+  void renumber_unknowns(const std::vector<int>& new_index);
 
   /// Numeric factorization of A, whose pattern must lie within the one given to analyze()
   /// (\throw SolverError otherwise, or for another size). Returns

@@ -7,14 +7,15 @@
 namespace arapedit {
 namespace {
 
-// The 21 low bits of x spread to every third bit.
+constexpr int kBitsPerAxis = 10;  // a 1024³ grid: finer buys no locality a cache can see
+
+// The 10 low bits of x spread to every third bit.
 std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
+  x &= 0x3ff;
+  x = (x | x << 16) & 0x30000ffULL;
+  x = (x | x << 8) & 0x300f00fULL;
+  x = (x | x << 4) & 0x30c30c3ULL;
+  x = (x | x << 2) & 0x9249249ULL;
   return x;
 }
 
@@ -29,18 +30,19 @@ VertexOrder morton_vertex_order(const Eigen::MatrixX3d& V) {
     const Eigen::RowVector3d low = V.colwise().minCoeff(), extent = V.colwise().maxCoeff() - low;
     const double largest = extent.maxCoeff();
     if (largest > 0.0) {
-      const double scale = static_cast<double>((1u << 21) - 1) / largest;
-      std::vector<std::uint64_t> code(n);
+      // Sorted as one integer each, the code above the vertex index: ties keep the caller's order.
+      const double top = static_cast<double>((1u << kBitsPerAxis) - 1), scale = top / largest;
+      std::vector<std::uint64_t> keyed(n);
       for (std::size_t v = 0; v < n; ++v) {
-        std::uint64_t key = 0;
+        std::uint64_t code = 0;
         for (int axis = 0; axis < 3; ++axis) {
           const double q = (V(static_cast<Eigen::Index>(v), axis) - low[axis]) * scale;
-          key |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, scale * largest))) << axis;
+          code |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, top))) << axis;
         }
-        code[v] = key;
+        keyed[v] = code << 32 | v;
       }
-      std::stable_sort(order.external_of.begin(), order.external_of.end(),
-                       [&](int a, int b) { return code[static_cast<std::size_t>(a)] < code[static_cast<std::size_t>(b)]; });
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t i = 0; i < n; ++i) order.external_of[i] = static_cast<int>(keyed[i] & 0xffffffffULL);
     }
   }
   order.internal_of.resize(n);

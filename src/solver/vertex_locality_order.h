@@ -16,8 +16,8 @@ struct VertexOrder {
   std::vector<int> external_of;  ///< internal index → caller's vertex
 };
 
-/// Z-order (Morton) of the vertex positions on a 2^21 grid over the bounding box; ties keep the
-/// caller's order. A flat or single-point mesh keeps its order along the axes it has.
+/// Z-order (Morton) of the vertex positions on a 1024³ grid over the bounding box; ties keep
+/// the caller's order. A flat or single-point mesh keeps its order along the axes it has.
 VertexOrder morton_vertex_order(const Eigen::MatrixX3d& V);
 
 /// `mesh`'s positions and triangles in `order` (attributes other than V and F are dropped: the

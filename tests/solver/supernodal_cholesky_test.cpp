@@ -224,3 +224,36 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   CHECK(restricted.nonzeros() >= own.nonzeros() / 2);
   CHECK_THROWS_AS((void)whole.restricted(std::vector<int>(3, 0)), arapedit::SolverError);
 }
+
+TEST_CASE("an analysis renumbered afterwards factors the renumbered system") {
+  const arapedit::Mesh mesh = arapedit::test::make_box(8, 8, 8, 1, 1, 1);
+  const int n = mesh.num_vertices();
+  const SparseMatrix A = weighted_laplacian(mesh, 1e-3, 5);
+  // Unknown u becomes new_index[u]: a reversal, the worst case for a stale numbering.
+  std::vector<int> new_index(static_cast<std::size_t>(n));
+  for (int u = 0; u < n; ++u) new_index[static_cast<std::size_t>(u)] = n - 1 - u;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it)
+      t.emplace_back(new_index[static_cast<std::size_t>(it.row())], new_index[static_cast<std::size_t>(it.col())],
+                     it.value());
+  SparseMatrix renumbered(n, n);
+  renumbered.setFromTriplets(t.begin(), t.end());
+
+  arapedit::SupernodalCholesky chol;
+  chol.analyze(A);
+  const long long nonzeros = chol.nonzeros();
+  chol.renumber_unknowns(new_index);
+  CHECK(chol.nonzeros() == nonzeros);  // the same elimination, only relabelled
+  REQUIRE(chol.factorize(renumbered));  // throws if the pattern no longer matched
+  const Eigen::MatrixX3d B = random_rhs(n, 4);
+  Eigen::MatrixX3d X = B;
+  chol.solve_in_place(X);
+  CHECK((renumbered * X - B).norm() <= 1e-11 * B.norm());
+
+  arapedit::SupernodalCholesky other;
+  other.analyze(A);
+  std::vector<int> repeated(static_cast<std::size_t>(n), 0);
+  CHECK_THROWS_WITH_AS(other.renumber_unknowns(repeated), doctest::Contains("not a permutation"), arapedit::SolverError);
+  CHECK_THROWS_AS(other.renumber_unknowns(std::vector<int>(3, 0)), arapedit::SolverError);
+}
