@@ -34,6 +34,56 @@ void relabelled_pattern(int n, const int* column_start, const int* row, const st
     }
 }
 
+// Nonzeros of each column of L, diagonal included, in O(|A| α(n)) (Gilbert, Ng & Peyton 1994):
+// row i's pattern in L is the row subtree spanned by the columns j < i with A(i, j) ≠ 0, so
+// column j's count is the number of row subtrees it lies in. Each leaf of a row subtree adds 1
+// at itself and takes 1 back at the least common ancestor with the subtree's previous leaf;
+// summing these differences up the tree counts every subtree once. `parent` must follow its
+// children and each subtree be a range of columns (a postordered etree); the lower pattern
+// holds, per column j, its rows i > j.
+std::vector<int> column_counts(int n, const std::vector<int>& parent, const std::vector<int>& lower_start,
+                               const std::vector<int>& lower_row) {
+  const Index un = static_cast<Index>(n);
+  std::vector<int> delta(un, 0), first(un, -1);
+  for (int k = 0; k < n; ++k) {
+    if (first[static_cast<Index>(k)] == -1) delta[static_cast<Index>(k)] = 1;  // an etree leaf: its diagonal
+    for (int j = k; j != -1 && first[static_cast<Index>(j)] == -1; j = parent[static_cast<Index>(j)])
+      first[static_cast<Index>(j)] = k;  // first descendant: the subtree of j is [first[j], j]
+  }
+  std::vector<int> max_first(un, -1), previous_leaf(un, -1), ancestor(un);
+  for (int i = 0; i < n; ++i) ancestor[static_cast<Index>(i)] = i;
+  for (int j = 0; j < n; ++j) {
+    const int p = parent[static_cast<Index>(j)];
+    if (p != -1) --delta[static_cast<Index>(p)];  // j's own count is not its parent's
+    for (int e = lower_start[static_cast<Index>(j)]; e < lower_start[static_cast<Index>(j) + 1]; ++e) {
+      const int i = lower_row[static_cast<Index>(e)];
+      // j is a leaf of row subtree i unless a column met earlier for i lies in j's subtree.
+      if (first[static_cast<Index>(j)] <= max_first[static_cast<Index>(i)]) continue;
+      max_first[static_cast<Index>(i)] = first[static_cast<Index>(j)];
+      const int previous = previous_leaf[static_cast<Index>(i)];
+      previous_leaf[static_cast<Index>(i)] = j;
+      ++delta[static_cast<Index>(j)];
+      if (previous == -1) continue;
+      // The least common ancestor of the two leaves: the root of `previous` in the forest of
+      // finished subtrees (path compression keeps the walks short).
+      int q = previous;
+      while (q != ancestor[static_cast<Index>(q)]) q = ancestor[static_cast<Index>(q)];
+      for (int v = previous; v != q;) {
+        const int next = ancestor[static_cast<Index>(v)];
+        ancestor[static_cast<Index>(v)] = q;
+        v = next;
+      }
+      --delta[static_cast<Index>(q)];
+    }
+    if (p != -1) ancestor[static_cast<Index>(j)] = p;
+  }
+  for (int j = 0; j < n; ++j) {
+    const int p = parent[static_cast<Index>(j)];
+    if (p != -1) delta[static_cast<Index>(p)] += delta[static_cast<Index>(j)];
+  }
+  return delta;
+}
+
 // CHOLMOD's default relaxation (nrelax 4/16/48, zrelax 0.8/0.1/0.05): merge a supernode into
 // its parent when the result stays small or gains few explicit zeros.
 bool worth_merging(long long columns, double zero_fraction) {
@@ -72,17 +122,6 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
       }
     }
 
-  // Column counts: row i of L is the subtree of the etree spanned by the rows of column i's
-  // upper triangle, walked up to the first node already marked for i.
-  std::vector<int> count(un, 1), mark(un, -1);
-  for (int i = 0; i < n; ++i) {
-    mark[static_cast<Index>(i)] = i;
-    for (int p = upper_start[static_cast<Index>(i)]; p < upper_start[static_cast<Index>(i) + 1]; ++p)
-      for (int j = upper_row[static_cast<Index>(p)]; mark[static_cast<Index>(j)] != i; j = parent[static_cast<Index>(j)]) {
-        mark[static_cast<Index>(j)] = i;
-        ++count[static_cast<Index>(j)];
-      }
-  }
   std::vector<int>().swap(upper_start);
   std::vector<int>().swap(upper_row);
 
@@ -115,17 +154,24 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
   std::vector<int> post_position(un);
   for (int k = 0; k < n; ++k) post_position[static_cast<Index>(post[static_cast<Index>(k)])] = k;
   out.perm.resize(un);
-  std::vector<int> parent_post(un, -1), count_post(un), children(un, 0);
+  std::vector<int> parent_post(un, -1), children(un, 0);
   for (int k = 0; k < n; ++k) {
     const int j = post[static_cast<Index>(k)];
     out.perm[static_cast<Index>(k)] = ordering[j];
-    count_post[static_cast<Index>(k)] = count[static_cast<Index>(j)];
     const int p = parent[static_cast<Index>(j)];
     if (p >= 0) {
       parent_post[static_cast<Index>(k)] = post_position[static_cast<Index>(p)];
       ++children[static_cast<Index>(parent_post[static_cast<Index>(k)])];
     }
   }
+
+  // From here on unknowns are numbered by their final position (postorder of the etree), in
+  // which every parent follows its children and every subtree is a range of columns.
+  std::vector<int> final_position(un);
+  for (int k = 0; k < n; ++k) final_position[static_cast<Index>(out.perm[static_cast<Index>(k)])] = k;
+  std::vector<int> lower_start, lower_row;
+  relabelled_pattern(n, column_start, row, final_position, false, lower_start, lower_row);
+  const std::vector<int> count_post = column_counts(n, parent_post, lower_start, lower_row);
 
   // Fundamental supernodes: a column joins the previous one's when it is that column's only
   // parent, its only child, and its count is one less.
@@ -169,8 +215,12 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
     block_zeros[uf] = zeros;
     starts_block[g] = 0;
   }
+  std::int64_t total_rows = 0;  // each block's row count is known now: row_index is sized once
   for (int f = 0; f < nf; ++f)
-    if (starts_block[static_cast<Index>(f)]) out.super.push_back(fundamental[static_cast<Index>(f)]);
+    if (starts_block[static_cast<Index>(f)]) {
+      out.super.push_back(fundamental[static_cast<Index>(f)]);
+      total_rows += block_rows[static_cast<Index>(f)];
+    }
   out.super.push_back(n);
   const int num_super = static_cast<int>(out.super.size()) - 1;
   std::vector<int> super_of(un);
@@ -179,14 +229,11 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
 
   // Row structure: a supernode's columns, then the union of its columns' rows below it and its
   // child supernodes' rows below it.
-  std::vector<int> final_position(un);
-  for (int k = 0; k < n; ++k) final_position[static_cast<Index>(out.perm[static_cast<Index>(k)])] = k;
-  std::vector<int> lower_start, lower_row;
-  relabelled_pattern(n, column_start, row, final_position, false, lower_start, lower_row);
+  std::vector<int> mark(un, -1);
   std::vector<int> child_head(static_cast<Index>(num_super), -1), child_next(static_cast<Index>(num_super), -1);
-  std::fill(mark.begin(), mark.end(), -1);
   std::vector<int> below;
-  out.row_index.reserve(un * 4);
+  out.row_index.reserve(static_cast<Index>(total_rows));
+  out.row_start.reserve(static_cast<Index>(num_super) + 1);
   for (int s = 0; s < num_super; ++s) {
     const int first = out.super[static_cast<Index>(s)], last = out.super[static_cast<Index>(s) + 1] - 1;
     below.clear();
