@@ -284,7 +284,7 @@ int run_live_benchmark(const LiveBenchmarkOptions& options) {
 
   if (options.measure_stop) {
     // Stop in the middle of a factorization of the largest mesh: stop() returns within one
-    // iteration; the destructor waits for the helper's uninterruptible CHOLMOD call.
+    // iteration; the destructor waits for the helper's uninterruptible factorization.
     const auto& [label, mesh] = meshes.back();
     auto shared = std::make_shared<const Mesh>(mesh);
     const BenchmarkScenario scenario = make_benchmark_scenario(*shared);

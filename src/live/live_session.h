@@ -5,17 +5,18 @@
 //
 //   UI thread ── post_targets / post_structure ──▶ LiveMailbox (latest wins) ──▶ worker
 //   worker ── ArapSolver::solve, one iteration at a time ──▶ TripleBuffer<LiveFrame> ──▶ renderer
-//   worker ── structural change ──▶ BackgroundFactorizer (helper thread, CHOLMOD) ──▶ worker
+//   worker ── structural change ──▶ BackgroundFactorizer (helper thread) ──▶ worker
 //
 // - A new target update ends the running solve after its current iteration (every solve
 //   completes at least one, so posting faster than an iteration still makes progress); the
 //   solve restarts from the current pose with the newest targets (a burst = one restart).
-// - A structural change (mesh, constrained set, settings) is factorized on a helper thread;
+// - A structural change (mesh, constrained set, settings) is factorized on a helper thread (a
+//   new constrained set on the same mesh and settings reuses the mesh's precompute);
 //   meanwhile the last frame stays visible and stats().status says "factorizing 173,000
 //   vertices…". When ready, solving continues from the current pose when the new mesh has the
 //   same vertices and triangles, else from the new mesh's rest pose. A newer change supersedes
-//   one being factorized (the running factorization completes and is discarded; CHOLMOD cannot
-//   be interrupted).
+//   one being factorized (the running factorization completes and is discarded; it cannot be
+//   interrupted).
 // - When a solve converges (or reaches its iteration cap, or fails), the worker sleeps on a
 //   condition variable until the next post: no polling, 0% CPU at rest.
 // - Exceptions on the worker or the helper are caught and queued for take_error(); the worker
@@ -92,7 +93,7 @@ struct LiveSessionOptions {
   /// Test hook: runs on the worker after every iteration (may throw or block).
   std::function<void(int iteration)> iteration_hook_for_testing;
   /// Test hook: runs on the factorizer's helper thread before each precompute (may throw or
-  /// block, standing in for a long CHOLMOD factorization).
+  /// block, standing in for a long factorization).
   std::function<void(std::uint64_t structure)> factorization_hook_for_testing;
 };
 
@@ -101,8 +102,8 @@ class LiveSession {
   /// Starts the worker and the factorizer threads (both idle until the first post).
   /// Thread-safety: construct and destroy from one thread.
   explicit LiveSession(LiveSessionOptions options = {});
-  /// stop(), then joins the factorizer (waits for a factorization in flight, which CHOLMOD
-  /// cannot interrupt). Never throws.
+  /// stop(), then joins the factorizer (waits for a factorization in flight, which cannot be
+  /// interrupted). Never throws.
   ~LiveSession();
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;

@@ -385,14 +385,14 @@ TEST_CASE("live session: exceptions in the worker reach take_error and the sessi
     LiveSessionOptions options;
     std::atomic<bool> once{true};
     options.factorization_hook_for_testing = [&](std::uint64_t) {
-      if (once.exchange(false)) throw SolverError("simulated CHOLMOD failure");
+      if (once.exchange(false)) throw SolverError("simulated factorization failure");
     };
     LiveSession session(options);
     session.post_structure(bar_structure(bar, {}));
     REQUIRE(session.wait_until_settled(hang_timeout));
     auto error = session.take_error();
     REQUIRE(error);
-    CHECK(error->find("simulated CHOLMOD failure") != std::string::npos);
+    CHECK(error->find("simulated factorization failure") != std::string::npos);
     CHECK(session.stats().phase == LivePhase::failed);
     // Targets for the failed structure are refused with a message, not a crash.
     session.post_targets(bar_targets(bar, 10.0, 0.0), 1);
