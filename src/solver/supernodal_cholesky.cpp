@@ -486,7 +486,23 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int below = rows - cols;
   if (below == 0) return;
   for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-  for (int j = 0; j < cols; ++j) {
+  // Four columns per pass over tmp: a quarter of its loads and stores, the same sums in the
+  // same order as one column at a time.
+  int j = 0;
+  for (; j + 4 <= cols; j += 4) {
+    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
+    const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3];
+    for (int i = 0; i < below; ++i) {
+      Row4 t = tmp[i];
+      t += c0[i] * y0;
+      t += c1[i] * y1;
+      t += c2[i] * y2;
+      t += c3[i] * y3;
+      tmp[i] = t;
+    }
+  }
+  for (; j < cols; ++j) {
     const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
     const Row4 yj = y[j];
     for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
@@ -515,7 +531,26 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // x_block −= L_belowᵀ · x_below (gathered once).
   if (below > 0) {
     for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
-    for (int j = 0; j < cols; ++j) {
+    // Four columns' dot products side by side: four independent multiply-add chains instead of
+    // one waiting on its own latency, each summed in the same order as alone.
+    int j = 0;
+    for (; j + 4 <= cols; j += 4) {
+      const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+      const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
+      Row4 a0{}, a1{}, a2{}, a3{};
+      for (int i = 0; i < below; ++i) {
+        const Row4 t = tmp[i];
+        a0 += c0[i] * t;
+        a1 += c1[i] * t;
+        a2 += c2[i] * t;
+        a3 += c3[i] * t;
+      }
+      x[j] -= a0;
+      x[j + 1] -= a1;
+      x[j + 2] -= a2;
+      x[j + 3] -= a3;
+    }
+    for (; j < cols; ++j) {
       const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
       Row4 acc{};
       for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
