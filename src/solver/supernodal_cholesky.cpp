@@ -557,13 +557,14 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
       x[j] -= acc;
     }
   }
-  // Diagonal block: dense backward substitution with its transpose.
+  // Diagonal block: dense backward substitution with its transpose, by rows of Lᵀ: once x[i]
+  // is final it leaves every x[j < i] at once, so the updates are independent instead of one
+  // dot product's chain per column.
   const double* inverse_pivot = inverse_pivot_.data() + k1;
-  for (int j = cols - 1; j >= 0; --j) {
-    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
-    Row4 acc = x[j];
-    for (int i = j + 1; i < cols; ++i) acc -= col[i] * x[i];
-    x[j] = acc * inverse_pivot[j];
+  for (int i = cols - 1; i >= 0; --i) {
+    const Row4 xi = x[i] * inverse_pivot[i];
+    x[i] = xi;
+    for (int j = 0; j < i; ++j) x[j] -= Ls[static_cast<std::ptrdiff_t>(j) * rows + i] * xi;
   }
 }
 
