@@ -158,7 +158,6 @@ struct ArapSolver::SharedPrecompute {
     energy_scale = std::accumulate(cells.rest_energy.begin(), cells.rest_energy.end(), 0.0);
     report.matrix_seconds = seconds_since(start);
   }
-
 };
 
 struct ArapSolver::Impl {
