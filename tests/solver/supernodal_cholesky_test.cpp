@@ -53,6 +53,19 @@ SparseMatrix dense_spd(int n, unsigned seed) {
   return S.sparseView();
 }
 
+// A's entries at the unknowns `index` keeps (index[u] = the new number, or −1 to drop u).
+SparseMatrix relabelled(const SparseMatrix& A, const std::vector<int>& index, int size) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it) {
+      const int r = index[static_cast<std::size_t>(it.row())], c = index[static_cast<std::size_t>(it.col())];
+      if (r >= 0 && c >= 0) t.emplace_back(r, c, it.value());
+    }
+  SparseMatrix out(size, size);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
 int check_solves(const SparseMatrix& A) {
   arapedit::SupernodalCholesky chol;
   chol.analyze(A);
@@ -199,16 +212,7 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   for (int v = 0; v < n; ++v)
     if (!(mesh.V(v, 0) < 0.25)) index[static_cast<std::size_t>(v)] = kept++;
   const SparseMatrix L = weighted_laplacian(mesh, 1e-3, 9);
-  std::vector<int> vertex_of(static_cast<std::size_t>(kept));
-  for (int v = 0; v < n; ++v)
-    if (index[static_cast<std::size_t>(v)] >= 0) vertex_of[static_cast<std::size_t>(index[static_cast<std::size_t>(v)])] = v;
-  std::vector<Eigen::Triplet<double>> t;
-  for (int k = 0; k < L.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(L, k); it; ++it)
-      if (index[static_cast<std::size_t>(it.row())] >= 0 && index[static_cast<std::size_t>(it.col())] >= 0)
-        t.emplace_back(index[static_cast<std::size_t>(it.row())], index[static_cast<std::size_t>(it.col())], it.value());
-  SparseMatrix L_ff(kept, kept);
-  L_ff.setFromTriplets(t.begin(), t.end());
+  const SparseMatrix L_ff = relabelled(L, index, kept);
 
   arapedit::SupernodalCholesky restricted = whole.restricted(index);
   CHECK(restricted.size() == kept);
@@ -232,13 +236,7 @@ TEST_CASE("an analysis renumbered afterwards factors the renumbered system") {
   // Unknown u becomes new_index[u]: a reversal, the worst case for a stale numbering.
   std::vector<int> new_index(static_cast<std::size_t>(n));
   for (int u = 0; u < n; ++u) new_index[static_cast<std::size_t>(u)] = n - 1 - u;
-  std::vector<Eigen::Triplet<double>> t;
-  for (int k = 0; k < A.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(A, k); it; ++it)
-      t.emplace_back(new_index[static_cast<std::size_t>(it.row())], new_index[static_cast<std::size_t>(it.col())],
-                     it.value());
-  SparseMatrix renumbered(n, n);
-  renumbered.setFromTriplets(t.begin(), t.end());
+  const SparseMatrix renumbered = relabelled(A, new_index, n);
 
   arapedit::SupernodalCholesky chol;
   chol.analyze(A);
