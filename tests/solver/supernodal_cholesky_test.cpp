@@ -66,6 +66,14 @@ SparseMatrix relabelled(const SparseMatrix& A, const std::vector<int>& index, in
   return out;
 }
 
+// ‖A X − B‖ / ‖B‖ for X solved by `chol` (factorized for A) from a random B with 3 columns.
+double relative_residual(const arapedit::SupernodalCholesky& chol, const SparseMatrix& A, unsigned seed) {
+  const Eigen::MatrixX3d B = random_rhs(A.rows(), seed);
+  Eigen::MatrixX3d X = B;
+  chol.solve_in_place(X);
+  return (A * X - B).norm() / B.norm();
+}
+
 int check_solves(const SparseMatrix& A) {
   arapedit::SupernodalCholesky chol;
   chol.analyze(A);
@@ -217,10 +225,7 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   arapedit::SupernodalCholesky restricted = whole.restricted(index);
   CHECK(restricted.size() == kept);
   REQUIRE(restricted.factorize(L_ff));  // throws if L_ff left the restricted structure
-  const Eigen::MatrixX3d B = random_rhs(kept, 10);
-  Eigen::MatrixX3d X = B;
-  restricted.solve_in_place(X);
-  CHECK((L_ff * X - B).norm() <= 1e-11 * B.norm());
+  CHECK(relative_residual(restricted, L_ff, 10) <= 1e-11);
   // Struck-out rows add little for a cap: within 15% of the subsystem's own analysis.
   arapedit::SupernodalCholesky own;
   own.analyze(L_ff);
@@ -244,10 +249,7 @@ TEST_CASE("an analysis renumbered afterwards factors the renumbered system") {
   chol.renumber_unknowns(new_index);
   CHECK(chol.nonzeros() == nonzeros);  // the same elimination, only relabelled
   REQUIRE(chol.factorize(renumbered));  // throws if the pattern no longer matched
-  const Eigen::MatrixX3d B = random_rhs(n, 4);
-  Eigen::MatrixX3d X = B;
-  chol.solve_in_place(X);
-  CHECK((renumbered * X - B).norm() <= 1e-11 * B.norm());
+  CHECK(relative_residual(chol, renumbered, 4) <= 1e-11);
 
   arapedit::SupernodalCholesky other;
   other.analyze(A);
