@@ -43,12 +43,8 @@ TriangleCotangents triangle_cotangents(const Eigen::MatrixX3d& V, const Eigen::M
     // A zero-area triangle carries no shape to preserve: it contributes nothing at all.
     const bool zero_area = cots[0] == 0.0 && cots[1] == 0.0 && cots[2] == 0.0;
     for (int c = 0; c < 3; ++c) out.cot(f, c) = zero_area ? 0.0 : cots[c];
-    if (degenerate) {
-      ++out.degenerate_triangles;
-      if (!zero_area) {
-        // One angle ~0 while the others are fine: its huge cotangent is already bounded.
-      }
-    }
+    // A sliver (one angle ~0, the others fine) keeps its cotangents, the huge one bounded.
+    if (degenerate) ++out.degenerate_triangles;
   }
   return out;
 }

@@ -1,9 +1,16 @@
+# Under TSan, the suite "long_single_solve" (hundreds of iterations on one mesh, single-solver
+# numerics) is left out: it took 110 of the stage's 150 s and exercises the same pool code as
+# the shorter solves, which still run. The Release and ASan+UBSan builds run it.
+if(ARAPEDIT_SANITIZE MATCHES "thread")
+  set(solver_tests_args --test-suite-exclude=long_single_solve)
+endif()
 arapedit_add_test(solver_tests
   SOURCES cotan_weights_test.cpp rotation_fit_test.cpp arap_solver_test.cpp weight_policy_test.cpp
           sparse_cholesky_test.cpp supernodal_cholesky_test.cpp supernodal_symbolic_test.cpp
           degenerate_topology_test.cpp vertex_locality_order_test.cpp
   LIBS arapedit_solver
-  LABELS solver)
+  LABELS solver
+  ARGS ${solver_tests_args})
 
 # Agreement with the CGAL peer (built with the benchmark).
 if(TARGET arapedit_peer_cgal)

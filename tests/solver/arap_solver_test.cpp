@@ -72,7 +72,8 @@ TEST_CASE("the energy never increases on the shared meshes") {
   }
 }
 
-TEST_CASE("with Anderson acceleration a solve ends on a plain step, not on a stalled extrapolation") {
+TEST_CASE("with Anderson acceleration a solve ends on a plain step, not on a stalled extrapolation" *
+          doctest::test_suite("long_single_solve")) {
   // On the armadillo's benchmark scenario a history of 3 once met the 1e-4 test after 25
   // iterations with an accelerated step that barely lowered E, 10% above the minimum.
   auto path = test::shared_mesh("armadillo.obj");

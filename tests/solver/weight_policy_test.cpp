@@ -21,7 +21,8 @@ double max_edge_strain(const Mesh& mesh, const Eigen::MatrixX3d& deformed) {
 }
 }  // namespace
 
-TEST_CASE("clamped weights keep the armadillo's edges near their length where raw weights stretch them") {
+TEST_CASE("clamped weights keep the armadillo's edges near their length where raw weights stretch them" *
+          doctest::test_suite("long_single_solve")) {
   auto path = test::shared_mesh("armadillo.obj");
   if (!path) return;
   const Mesh mesh = read_mesh(*path);
