@@ -26,8 +26,10 @@ struct LiveFrame {
   std::uint64_t structure_id = 0;  ///< increases with every structural change that was installed
   std::uint64_t generation = 0;    ///< generation of the targets this pose is iterated toward
   std::uint64_t sequence = 0;      ///< 1, 2, 3… per published frame of the session
-  int iteration = 0;               ///< iteration of the current solve (0 = not iterated yet)
-  double energy = 0.0;             ///< ARAP energy of `positions`
+  /// Iteration of the current solve: 0 = not iterated yet, or the first iteration's global
+  /// step shown before its local step (then energy is NaN: not evaluated yet).
+  int iteration = 0;
+  double energy = 0.0;             ///< ARAP energy of `positions` (NaN: see iteration)
   /// Energy after each iteration 1..iteration of the current solve (index k = iteration k+1),
   /// so a plot is complete even though a renderer takes only some of the frames.
   std::vector<double> energy_history;

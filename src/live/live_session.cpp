@@ -1,7 +1,9 @@
 #include "live/live_session.h"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,6 +75,7 @@ struct LiveSession::Worker {
   LiveClock::time_point last_publish{};
   bool publish_next = false;  // publish the next iterate whatever the interval
   bool dirty = false;         // an iterate newer than the last published frame exists
+  bool first_pose_shown = false;  // this solve's first global step is on screen already
   std::vector<double> solve_energies;  // energy after each iteration of the current solve
   int last_iteration = 0;
   double last_energy = 0.0;
@@ -202,7 +205,7 @@ struct LiveSession::Worker {
     f.iteration = iteration;
     f.energy = energy;
     f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
-    f.converged = converged;
+    f.converged = converged;  // energy: NaN for a first global step's pose (not evaluated yet)
     const auto now = LiveClock::now();
     f.published_at = now;
     s.frames_.publish();
@@ -211,12 +214,21 @@ struct LiveSession::Worker {
     dirty = false;
     std::lock_guard lock(s.stats_mutex_);
     ++s.stats_.frames_published;
-    s.stats_.energy = energy;
+    if (std::isfinite(energy)) s.stats_.energy = energy;
     s.stats_.generation = generation;
     if (latency_pending) {
       s.stats_.last_update_latency_seconds = Seconds(now - targets_posted_at).count();
       latency_pending = false;
     }
+  }
+
+  // New targets reach the screen after the first global step, before its local step: one
+  // local step sooner than after the whole iteration.
+  void on_first_global_step(const Eigen::MatrixX3d& X) {
+    first_pose_shown = publish_next;
+    if (!publish_next) return;
+    solve_energies.clear();
+    publish(X, 0, std::numeric_limits<double>::quiet_NaN(), false);
   }
 
   // Returns false to end the solve: newer mail is waiting.
@@ -226,14 +238,16 @@ struct LiveSession::Worker {
     last_energy = report.energy;
     if (report.iteration == 1) solve_energies.clear();
     solve_energies.push_back(report.energy);
-    dirty = true;
+    // The first iteration's pose is its global step's (the local step only refits rotations):
+    // when that is on screen, only the energy is new.
+    dirty = !(report.iteration == 1 && first_pose_shown);
     // Checked here, after the iteration, not through SolveOptions::cancel (which the solver
     // checks before each iteration): every solve then completes at least one iteration, so
     // targets posted faster than a restart costs (setup + one iteration on a big mesh) still
     // make progress instead of restarting forever.
     const bool interrupted = s.mailbox_.interrupt_flag()->load(std::memory_order_acquire);
     const auto now = LiveClock::now();
-    if (interrupted || publish_next || now - last_publish >= s.options_.publish_interval) {
+    if ((interrupted && dirty) || publish_next || (dirty && now - last_publish >= s.options_.publish_interval)) {
       publish(X, report.iteration, report.energy, false);
     }
     ++window_iterations;
@@ -258,6 +272,10 @@ struct LiveSession::Worker {
     options.on_iteration = [this](const IterationReport& report, const Eigen::MatrixX3d& X) {
       return on_iteration(report, X);
     };
+    // Each solve continues from the last one's pose and rotations (see on_first_global_step).
+    options.continue_rotations = true;
+    first_pose_shown = false;
+    options.on_first_global_step = [this](const Eigen::MatrixX3d& X) { on_first_global_step(X); };
     const auto start = LiveClock::now();
     if (!in_run) {  // waking up or after a factorization: a fresh rate window
       window_start = start;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -498,8 +499,16 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   auto start = Clock::now();
   // A caller's guess continues from the variant's state (live editing solves again and again
   // from the last pose); the rest-based guess starts it afresh, so equal calls give equal results.
-  double energy = s.local_step(X, s.rotations, s.bases, nullptr, initial_guess ? Impl::Start::warm : Impl::Start::fresh);
-  result.local_seconds += seconds_since(start);
+  // The energy of the pose the next global step starts from; unknown (NaN) when that step
+  // takes the last solve's rotations as they are.
+  const bool rotations_from_last_solve = options.continue_rotations && initial_guess && options.max_iterations > 0 &&
+                                         !s.vertex_of_free.empty() &&
+                                         s.rotations.size() == static_cast<std::size_t>(s.cells.num_cells());
+  double energy = std::numeric_limits<double>::quiet_NaN();
+  if (!rotations_from_last_solve) {
+    energy = s.local_step(X, s.rotations, s.bases, nullptr, initial_guess ? Impl::Start::warm : Impl::Start::fresh);
+    result.local_seconds += seconds_since(start);
+  }
   result.initial_energy = energy;
   if (s.vertex_of_free.empty()) return publish(SolveStatus::no_free_vertices, energy);
 
@@ -535,6 +544,12 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     start = Clock::now();
     s.cholesky.solve_in_place(B, &s.pool);  // B = G(x): the plain local/global step's result
     it.solve_seconds = seconds_since(start);
+    if (iteration == 1 && options.on_first_global_step) {
+      Eigen::MatrixX3d pose = rows_to_external<Eigen::MatrixX3d>(X, s.order);  // the fixed rows
+      for (Eigen::Index r = 0; r < n_free; ++r)
+        pose.row(s.order.external_of[static_cast<std::size_t>(s.vertex_of_free[static_cast<std::size_t>(r)])]) = B.row(r);
+      options.on_first_global_step(pose);
+    }
 
     const double previous = energy;
     start = Clock::now();
@@ -578,7 +593,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
       const Eigen::MatrixX3d current = rows_to_external<Eigen::MatrixX3d>(X, s.order);
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
-    if (previous - energy <= options.relative_tolerance * previous) {
+    if (previous - energy <= options.relative_tolerance * previous) {  // false while `previous` is NaN
       if (!it.accelerated) return publish(SolveStatus::converged, energy);
       // An accelerated step that barely lowers E can be the extrapolation stalling far from
       // the minimum, not convergence: only a plain step's small decrease (the paper's test)

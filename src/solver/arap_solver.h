@@ -31,7 +31,9 @@ struct SolveResult {
   SolveStatus status = SolveStatus::iteration_cap;
   int iterations = 0;
   double energy = 0.0;          ///< energy of `positions`
-  double initial_energy = 0.0;  ///< energy of the initial guess (handles at their targets)
+  /// Energy of the initial guess (handles at their targets); NaN when not evaluated
+  /// (SolveOptions::continue_rotations).
+  double initial_energy = 0.0;
   std::vector<IterationReport> history;
   double local_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;
 };

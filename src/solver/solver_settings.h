@@ -78,6 +78,16 @@ struct SolveOptions {
   /// Called after every iteration with the report and the current #V×3 positions.
   /// Returning false stops the solve (status cancelled).
   std::function<bool(const IterationReport&, const Eigen::MatrixX3d&)> on_iteration;
+  /// Live dragging, where each solve continues from the last one's pose: the first global
+  /// step uses the rotations the previous solve on this solver ended with instead of fitting
+  /// them to the initial guess first, which saves one local step per solve. The result's
+  /// initial_energy is then NaN (not evaluated). Ignored on a solver's first solve and when
+  /// max_iterations is 0.
+  bool continue_rotations = false;
+  /// Called once, after the first iteration's global step, with its #V×3 pose: the new
+  /// targets' first effect, one local step sooner than on_iteration sees it (with Anderson
+  /// acceleration the first step is plain, so on_iteration's first pose is the same one).
+  std::function<void(const Eigen::MatrixX3d&)> on_first_global_step;
 };
 
 }  // namespace arapedit

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <latch>
 #include <limits>
 #include <memory>
@@ -30,7 +31,7 @@ double seconds_since(Clock::time_point t) {
 
 }  // namespace
 
-TEST_CASE("live session: the converged pose equals the synchronous solve (1e-9 relative)") {
+TEST_CASE("live session: the converged pose equals the synchronous solve") {
   const BarCase bar = make_bar_case(24, 3, 8.0);
   const Eigen::MatrixX3d T = bar_targets(bar, 60.0, 2.0);
   const Eigen::MatrixX3d reference =
@@ -77,7 +78,9 @@ TEST_CASE("live session: the converged pose equals the synchronous solve (1e-9 r
     CHECK(frame.generation == 9);
     const double diff = relative_difference(frame.positions, reference);
     MESSAGE("relative difference to the synchronous solve: " << diff);
-    CHECK(diff <= 1e-9);
+    // Another path to the minimum: the session's first global step keeps the rotations of the
+    // settled pose (SolveOptions::continue_rotations), the synchronous solve refits them first.
+    CHECK(diff <= warm_start_agreement);
     // The float array is the same pose, ready for upload.
     for (Eigen::Index i = 0; i < frame.positions.rows(); ++i) {
       for (int c = 0; c < 3; ++c) {
@@ -87,6 +90,41 @@ TEST_CASE("live session: the converged pose equals the synchronous solve (1e-9 r
     }
     CHECK(session.stats().last_update_latency_seconds > 0.0);
   }
+}
+
+TEST_CASE("live session: new targets reach a frame after the first global step, before its local step") {
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  std::atomic<bool> armed{false};
+  std::latch entered(1), release(1);
+  LiveSessionOptions options;
+  options.iteration_hook_for_testing = [&](int iteration) {
+    if (iteration == 1 && armed.exchange(false)) {  // hold the worker at the end of iteration 1
+      entered.count_down();
+      release.wait();
+    }
+  };
+  LiveSession session(options);
+  session.post_structure(bar_structure(bar, {}));
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  LiveFrame frame;
+  drain_frames(session, frame);
+
+  armed = true;
+  session.post_targets(bar_targets(bar, 30.0, 1.0), 1);
+  entered.wait();  // iteration 1's local step has run; on_iteration has not published yet
+  REQUIRE(drain_frames(session, frame));
+  CHECK(frame.generation == 1);
+  CHECK(frame.iteration == 0);
+  CHECK(std::isnan(frame.energy));  // not evaluated yet
+  CHECK(frame.energy_history.empty());
+  const Eigen::MatrixX3d first_pose = frame.positions;
+  CHECK(relative_difference(first_pose, bar.mesh->V) > 1e-3);  // it moved toward the targets
+  release.count_down();
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  REQUIRE(drain_frames(session, frame));
+  CHECK(frame.converged);
+  CHECK(std::isfinite(frame.energy));
+  CHECK(std::isfinite(session.stats().energy));
 }
 
 TEST_CASE("live session: a burst of 100 target posts costs one restart; the last target wins") {

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <thread>
 
 #include <Eigen/Geometry>
@@ -110,6 +111,63 @@ TEST_CASE("the factorization is reused across solves with new targets") {
   CHECK(solver.report().factor_seconds == factor_time);  // no refactorization happened
   for (std::size_t k = 0; k < c.indices.size(); ++k)
     CHECK(warm.positions.row(c.indices[k]) == c.targets.row(static_cast<Eigen::Index>(k)));
+}
+
+TEST_CASE("continuing from the last solve's rotations skips one local step and reaches the same pose") {
+  const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});
+  const Constraints c = bend_bar(bar);
+  Constraints moved = c;
+  moved.targets.col(2).array() += 0.3;
+  SolveOptions first_options;
+  first_options.max_iterations = 30;
+  for (EnergyVariant variant : all_variants()) {
+    CAPTURE(to_string(variant));
+    for (int history : {0, 5}) {
+      CAPTURE(history);
+      // Plain iterations converge linearly: the agreement of the two paths' end poses is
+      // checked with Anderson acceleration, which gets there in far fewer.
+      SolveOptions tight;
+      tight.anderson_history = history;
+      tight.max_iterations = history > 0 ? 20000 : 40;
+      tight.relative_tolerance = history > 0 ? 1e-13 : 0.0;
+      // Two solvers on the same path so far; one continues from its rotations, one refits them.
+      ArapSolver continuing(bar, settings_for(variant)), refitting(bar, settings_for(variant));
+      continuing.set_constrained_vertices(c.indices);
+      refitting.set_constrained_vertices(c.indices);
+      SolveOptions options = tight;
+      options.continue_rotations = true;
+      ArapSolver fresh(bar, settings_for(variant));
+      fresh.set_constrained_vertices(c.indices);
+      SolveOptions first_continuing = first_options;
+      first_continuing.continue_rotations = true;  // nothing to continue from on a solver's first solve
+      CHECK(std::isfinite(fresh.solve(c.targets, &bar.V, first_continuing).initial_energy));
+      const SolveResult start = continuing.solve(c.targets, nullptr, first_options);
+      refitting.solve(c.targets, nullptr, first_options);
+
+      int first_steps = 0;
+      Eigen::MatrixX3d first_step_pose, first_iterate;
+      options.on_first_global_step = [&](const Eigen::MatrixX3d& X) {
+        ++first_steps;
+        first_step_pose = X;
+      };
+      options.on_iteration = [&](const IterationReport& it, const Eigen::MatrixX3d& X) {
+        if (it.iteration == 1) first_iterate = X;
+        return true;
+      };
+      const SolveResult continued = continuing.solve(moved.targets, &start.positions, options);
+      const SolveResult refitted = refitting.solve(moved.targets, &start.positions, tight);
+      CHECK(std::isnan(continued.initial_energy));
+      CHECK(std::isfinite(refitted.initial_energy));
+      check_monotone(continued);
+      CHECK(first_steps == 1);
+      CHECK(first_step_pose == first_iterate);  // the first iteration's pose is its global step's
+      if (history == 0) continue;
+      REQUIRE(continued.status == SolveStatus::converged);
+      const double difference = (continued.positions - refitted.positions).norm() / refitted.positions.norm();
+      CHECK(difference <= 1e-7);  // two paths to one minimum: the energy, flat there, resolves it to ~1e-8
+      CHECK(continued.energy == doctest::Approx(refitted.energy).epsilon(1e-10));
+    }
+  }
 }
 
 TEST_CASE("a solver on a shared precompute solves as one built afresh, beside it on another thread") {

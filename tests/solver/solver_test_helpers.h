@@ -88,9 +88,11 @@ inline Constraints rigid_scene(const Mesh& mesh, Eigen::Matrix3d& R, Eigen::Vect
   return rigid_constraints(mesh, handles, R, t);
 }
 
-/// Every iteration's energy is at most the previous one (relative slack for rounding).
+/// Every iteration's energy is at most the previous one (relative slack for rounding); from
+/// the first iteration's when the initial energy was not evaluated (NaN).
 inline void check_monotone(const SolveResult& result, double slack = 1e-12) {
-  double previous = result.initial_energy;
+  double previous = std::isnan(result.initial_energy) && !result.history.empty() ? result.history.front().energy
+                                                                                 : result.initial_energy;
   int violations = 0;
   for (const IterationReport& it : result.history) {
     if (!(it.energy <= previous * (1.0 + slack) + 1e-300)) ++violations;

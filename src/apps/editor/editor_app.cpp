@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 
 #include <GLFW/glfw3.h>
@@ -589,8 +590,10 @@ void EditorApp::take_solver_frames() {
   for (int k = energy_history_.recorded_through(frame_.generation); k < known; ++k)
     energy_history_.add(frame_.generation, k + 1, frame_.energy_history[static_cast<std::size_t>(k)]);
   energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
-  last_iteration_ = frame_.iteration;
-  last_energy_ = frame_.energy;
+  if (std::isfinite(frame_.energy)) {  // a first global step's pose comes before its energy
+    last_iteration_ = frame_.iteration;
+    last_energy_ = frame_.energy;
+  }
   frame_converged_ = frame_.converged;
 }
 
