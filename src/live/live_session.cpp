@@ -255,6 +255,7 @@ struct LiveSession::Worker {
     std::lock_guard lock(s.stats_mutex_);
     ++s.stats_.total_iterations;
     s.stats_.iteration = report.iteration;
+    s.stats_.energy = report.energy;
     if (window >= 0.1) {
       rate = window_iterations / window;
       s.stats_.iterations_per_second = rate;

@@ -9,7 +9,8 @@
 //
 // - A new target update ends the running solve after its current iteration (every solve
 //   completes at least one, so posting faster than an iteration still makes progress); the
-//   solve restarts from the current pose with the newest targets (a burst = one restart).
+//   solve restarts from the current pose and rotations with the newest targets (a burst = one
+//   restart), and its first global step is on screen before that iteration's local step runs.
 // - A structural change (mesh, constrained set, settings) is factorized on a helper thread (a
 //   new constrained set on the same mesh and settings reuses the mesh's precompute);
 //   meanwhile the last frame stays visible and stats().status says "factorizing 173,000
@@ -67,7 +68,9 @@ struct LiveStats {
   bool last_precompute_reused = false;    ///< the mesh's precompute was reused: factorization only
   double factorizing_for_seconds = 0;     ///< time since the running factorization started
   double last_update_latency_seconds = 0; ///< target post → first published frame reflecting it
-  double energy = 0;                ///< of the newest published frame
+  /// Of the newest iterate. Frames of a first global step carry none yet (NaN); this one is
+  /// the newest evaluated, for HUDs.
+  double energy = 0;
   bool converged = false;           ///< the newest targets are converged
   int iteration = 0;                ///< of the current solve
   std::uint64_t generation = 0;     ///< targets generation of the newest published frame

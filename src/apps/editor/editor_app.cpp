@@ -590,9 +590,13 @@ void EditorApp::take_solver_frames() {
   for (int k = energy_history_.recorded_through(frame_.generation); k < known; ++k)
     energy_history_.add(frame_.generation, k + 1, frame_.energy_history[static_cast<std::size_t>(k)]);
   energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
-  if (std::isfinite(frame_.energy)) {  // a first global step's pose comes before its energy
+  if (std::isfinite(frame_.energy)) {
     last_iteration_ = frame_.iteration;
     last_energy_ = frame_.energy;
+  } else {  // a first global step's pose comes before its energy: show the newest evaluated one
+    const LiveStats stats = live_->stats();
+    last_iteration_ = stats.iteration;
+    last_energy_ = stats.energy;
   }
   frame_converged_ = frame_.converged;
 }
