@@ -44,4 +44,17 @@ struct LiveFrame {
 void pack_frame_vertices(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3i& F,
                          bool with_normals, LiveFrame& frame);
 
+// The two passes of pack_frame_vertices, for callers that split them between threads (faces
+// in ranges, each range into its own sums; then vertices in ranges).
+
+/// Adds the normals of faces [begin, end) of F, of length twice their area, to `sums`
+/// (3·#V floats, x y z per vertex). \throw InvalidInputError if a face index is out of range.
+void add_face_normals(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3i& F, Eigen::Index begin,
+                      Eigen::Index end, float* sums);
+/// For vertices [begin, end): frame.vertices from positions and, when frame.normals holds
+/// sums, the unit normal of those sums plus `more_sums` (null when there are none). The
+/// frame's arrays are sized already (3·#V floats).
+void finish_frame_vertices(const Eigen::MatrixX3d& positions, const float* more_sums, Eigen::Index begin,
+                           Eigen::Index end, LiveFrame& frame);
+
 }  // namespace arapedit

@@ -10,6 +10,7 @@
 
 #include "geometry/errors.h"
 #include "live/thread_priority.h"
+#include "solver/parallel_for.h"
 
 namespace arapedit {
 
@@ -70,7 +71,10 @@ struct LiveSession::Worker {
   std::optional<TargetUpdate> held_targets;
   bool refusal_reported = false;  // targets refused since the last structure failed: said once
 
-  // Publishing.
+  // Publishing. Packing a frame (floats and normals: 3 ms on 173k vertices) is on the path from
+  // new targets to the screen, and the solver's threads are idle meanwhile: it takes two.
+  ParallelFor pack_pool{2};
+  std::vector<float> normal_sums;  // the second thread's half of the faces
   std::uint64_t frame_sequence = 0;
   LiveClock::time_point last_publish{};
   bool publish_next = false;  // publish the next iterate whatever the interval
@@ -190,6 +194,31 @@ struct LiveSession::Worker {
     s.stats_.status = "solving";
   }
 
+  void pack(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, LiveFrame& f) {
+    const Eigen::Index n = X.rows();
+    f.vertices.resize(static_cast<std::size_t>(3 * n));
+    if (!s.options_.compute_normals) {
+      f.normals.clear();
+      finish_frame_vertices(X, nullptr, 0, n, f);
+      return;
+    }
+    f.normals.resize(static_cast<std::size_t>(3 * n));
+    normal_sums.resize(static_cast<std::size_t>(3 * n));
+    const Eigen::Index half = F.rows() / 2;
+    pack_pool.run_beside(
+        [&] {
+          std::fill(f.normals.begin(), f.normals.end(), 0.0f);
+          add_face_normals(X, F, 0, half, f.normals.data());
+        },
+        [&] {
+          std::fill(normal_sums.begin(), normal_sums.end(), 0.0f);
+          add_face_normals(X, F, half, F.rows(), normal_sums.data());
+        });
+    pack_pool.run(static_cast<std::size_t>(n), [&](std::size_t begin, std::size_t end, int) {
+      finish_frame_vertices(X, normal_sums.data(), static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end), f);
+    });
+  }
+
   void publish(const Eigen::MatrixX3d& X, int iteration, double energy, bool converged) {
     if (!X.allFinite()) {
       throw SolverError("the solver produced non-finite positions at iteration " +
@@ -198,7 +227,7 @@ struct LiveSession::Worker {
     LiveFrame& f = s.frames_.back();
     f.mesh = mesh;
     f.positions = X;  // reuses the recycled frame's storage when the size matches
-    pack_frame_vertices(X, mesh->F, s.options_.compute_normals, f);
+    pack(X, mesh->F, f);
     f.structure_id = structure_id;
     f.generation = generation;
     f.sequence = ++frame_sequence;
