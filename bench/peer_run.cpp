@@ -138,7 +138,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
     std::vector<double> cpu_stamps;
     stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
     cpu_stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
-    solve_options.on_iteration = [&](const IterationReport&, const Eigen::MatrixX3d&) {
+    solve_options.on_iteration = [&](const IterationReport&, const IteratePositions&) {
       stamps.push_back(Clock::now());
       cpu_stamps.push_back(process_cpu_seconds());
       return true;

@@ -261,7 +261,7 @@ struct LiveSession::Worker {
   }
 
   // Returns false to end the solve: newer mail is waiting.
-  bool on_iteration(const IterationReport& report, const Eigen::MatrixX3d& X) {
+  bool on_iteration(const IterationReport& report, const IteratePositions& X) {
     if (s.options_.iteration_hook_for_testing) s.options_.iteration_hook_for_testing(report.iteration);
     last_iteration = report.iteration;
     last_energy = report.energy;
@@ -277,7 +277,7 @@ struct LiveSession::Worker {
     const bool interrupted = s.mailbox_.interrupt_flag()->load(std::memory_order_acquire);
     const auto now = LiveClock::now();
     if ((interrupted && dirty) || publish_next || (dirty && now - last_publish >= s.options_.publish_interval)) {
-      publish(X, report.iteration, report.energy, false);
+      publish(X.get(), report.iteration, report.energy, false);
     }
     ++window_iterations;
     const double window = Seconds(now - window_start).count();
@@ -299,7 +299,7 @@ struct LiveSession::Worker {
   void solve() {
     SolveOptions options = solve_options;
     options.cancel = s.mailbox_.stop_flag();  // stop: at once, even before iteration 1
-    options.on_iteration = [this](const IterationReport& report, const Eigen::MatrixX3d& X) {
+    options.on_iteration = [this](const IterationReport& report, const IteratePositions& X) {
       return on_iteration(report, X);
     };
     // Each solve continues from the last one's pose and rotations (see on_first_global_step).

@@ -590,7 +590,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     result.solve_seconds += it.solve_seconds;
     result.history.push_back(it);
     if (options.on_iteration) {
-      const Eigen::MatrixX3d current = rows_to_external<Eigen::MatrixX3d>(X, s.order);
+      const IteratePositions current([&] { return rows_to_external<Eigen::MatrixX3d>(X, s.order); });
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
     if (previous - energy <= options.relative_tolerance * previous) {  // false while `previous` is NaN

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -65,6 +66,22 @@ struct IterationReport {
   bool accelerated = false;  ///< the Anderson step was accepted
 };
 
+/// The pose after an iteration for SolveOptions::on_iteration, in the caller's vertex order:
+/// converted from the solver's own order on first use only (an O(#V) gather, skipped by
+/// callbacks that watch the energy alone). Valid during the callback.
+class IteratePositions {
+ public:
+  explicit IteratePositions(std::function<Eigen::MatrixX3d()> convert) : convert_(std::move(convert)) {}
+  [[nodiscard]] const Eigen::MatrixX3d& get() const {
+    if (!converted_) converted_ = convert_();
+    return *converted_;
+  }
+
+ private:
+  std::function<Eigen::MatrixX3d()> convert_;
+  mutable std::optional<Eigen::MatrixX3d> converted_;
+};
+
 /// Options that change per solve and never need a new factorization.
 struct SolveOptions {
   int max_iterations = 200;
@@ -77,7 +94,7 @@ struct SolveOptions {
   const std::atomic<bool>* cancel = nullptr;
   /// Called after every iteration with the report and the current #V×3 positions.
   /// Returning false stops the solve (status cancelled).
-  std::function<bool(const IterationReport&, const Eigen::MatrixX3d&)> on_iteration;
+  std::function<bool(const IterationReport&, const IteratePositions&)> on_iteration;
   /// Live dragging, where each solve continues from the last one's pose: the first global
   /// step uses the rotations the previous solve on this solver ended with instead of fitting
   /// them to the initial guess first, which saves one local step per solve. The result's

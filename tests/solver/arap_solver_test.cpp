@@ -150,8 +150,8 @@ TEST_CASE("continuing from the last solve's rotations skips one local step and r
         ++first_steps;
         first_step_pose = X;
       };
-      options.on_iteration = [&](const IterationReport& it, const Eigen::MatrixX3d& X) {
-        if (it.iteration == 1) first_iterate = X;
+      options.on_iteration = [&](const IterationReport& it, const IteratePositions& X) {
+        if (it.iteration == 1) first_iterate = X.get();
         return true;
       };
       const SolveResult continued = continuing.solve(moved.targets, &start.positions, options);

@@ -113,8 +113,8 @@ TEST_CASE("solver results come back in the caller's vertex order, whatever that 
     options.max_iterations = 30;
     options.relative_tolerance = 0.0;
     Eigen::MatrixX3d last_seen;
-    options.on_iteration = [&](const IterationReport&, const Eigen::MatrixX3d& X) {
-      last_seen = X;
+    options.on_iteration = [&](const IterationReport&, const IteratePositions& X) {
+      last_seen = X.get();
       return true;
     };
     ArapSolver solver(bar, settings);

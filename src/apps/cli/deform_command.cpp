@@ -106,7 +106,7 @@ void run_deform(const DeformArguments& args) {
   if (args.given_lambda) settings.material_lambda = args.lambda;
   settings.threads = args.threads;
   if (!args.quiet) {
-    options.on_iteration = [](const IterationReport& it, const Eigen::MatrixX3d&) {
+    options.on_iteration = [](const IterationReport& it, const IteratePositions&) {
       std::printf("iteration %3d  energy %.9e  local %.2f ms  rhs %.2f ms  solve %.2f ms%s\n", it.iteration, it.energy,
                   1e3 * it.local_seconds, 1e3 * it.rhs_seconds, 1e3 * it.solve_seconds,
                   it.accelerated ? "  (anderson)" : "");
