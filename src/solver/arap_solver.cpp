@@ -491,10 +491,14 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   };
 
   // Constant part of the right-hand side: what the fixed (constrained and held) vertices pull.
-  Eigen::MatrixX3d fixed_positions = Eigen::MatrixX3d::Zero(n, 3);
-  for (int v = 0; v < n; ++v)
-    if (s.free_of_vertex[static_cast<std::size_t>(v)] < 0) fixed_positions.row(v) = X.row(v);
-  const Eigen::MatrixX3d fixed_term = -(s.L_free_fixed * fixed_positions);
+  // L_free_fixed's columns are fixed vertices only, so it reads their rows of X directly.
+  Eigen::MatrixX3d fixed_term(s.L_free_fixed.rows(), 3);
+  for (Eigen::Index r = 0; r < s.L_free_fixed.outerSize(); ++r) {
+    Eigen::RowVector3d pull = Eigen::RowVector3d::Zero();
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(s.L_free_fixed, r); it; ++it)
+      pull -= it.value() * X.row(it.col());
+    fixed_term.row(r) = pull;
+  }
 
   auto start = Clock::now();
   // A caller's guess continues from the variant's state (live editing solves again and again
