@@ -30,7 +30,9 @@ struct SolveResult {
   Eigen::MatrixX3d positions;  ///< #V×3
   SolveStatus status = SolveStatus::iteration_cap;
   int iterations = 0;
-  double energy = 0.0;          ///< energy of `positions`
+  /// Energy of `positions`; NaN only when a solve with SolveOptions::continue_rotations was
+  /// cancelled before its first iteration (nothing evaluated it).
+  double energy = 0.0;
   /// Energy of the initial guess (handles at their targets); NaN when not evaluated
   /// (SolveOptions::continue_rotations).
   double initial_energy = 0.0;
