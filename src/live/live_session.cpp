@@ -195,13 +195,12 @@ struct LiveSession::Worker {
   }
 
   void pack(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, LiveFrame& f) {
-    const Eigen::Index n = X.rows();
-    f.vertices.resize(static_cast<std::size_t>(3 * n));
     if (!s.options_.compute_normals) {
-      f.normals.clear();
-      finish_frame_vertices(X, nullptr, 0, n, f);
+      pack_frame_vertices(X, F, false, f);  // floats only: nothing worth a second thread
       return;
     }
+    const Eigen::Index n = X.rows();
+    f.vertices.resize(static_cast<std::size_t>(3 * n));
     f.normals.resize(static_cast<std::size_t>(3 * n));
     normal_sums.resize(static_cast<std::size_t>(3 * n));
     const Eigen::Index half = F.rows() / 2;
@@ -232,9 +231,9 @@ struct LiveSession::Worker {
     f.generation = generation;
     f.sequence = ++frame_sequence;
     f.iteration = iteration;
-    f.energy = energy;
+    f.energy = energy;  // NaN for a first global step's pose (not evaluated yet)
     f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
-    f.converged = converged;  // energy: NaN for a first global step's pose (not evaluated yet)
+    f.converged = converged;
     const auto now = LiveClock::now();
     f.published_at = now;
     s.frames_.publish();

@@ -549,10 +549,8 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     s.cholesky.solve_in_place(B, &s.pool);  // B = G(x): the plain local/global step's result
     it.solve_seconds = seconds_since(start);
     if (iteration == 1 && options.on_first_global_step) {
-      Eigen::MatrixX3d pose = rows_to_external<Eigen::MatrixX3d>(X, s.order);  // the fixed rows
-      for (Eigen::Index r = 0; r < n_free; ++r)
-        pose.row(s.order.external_of[static_cast<std::size_t>(s.vertex_of_free[static_cast<std::size_t>(r)])]) = B.row(r);
-      options.on_first_global_step(pose);
+      scatter(B.data());  // harmless early: X's free rows are scattered again before any read
+      options.on_first_global_step(rows_to_external<Eigen::MatrixX3d>(X, s.order));
     }
 
     const double previous = energy;
