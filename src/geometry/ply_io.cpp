@@ -298,6 +298,9 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
   bool color_is_integer = colors && is_integer(ve->props[static_cast<std::size_t>(ir)].type);
   std::size_t clamped = 0;
   for (const Element& e : elements) {
+    // An element without properties holds no data, whatever its count: nothing to read (its
+    // count is unbounded by the file size, so looping over it could take forever).
+    if (e.props.empty()) continue;
     const bool is_v = &e == ve, is_f = &e == fe;
     if (is_v) {
       b.positions.reserve(3 * nv);  // bounded by the file size above

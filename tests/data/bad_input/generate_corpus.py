@@ -158,6 +158,10 @@ case("ply_extra_elements_and_properties.ply",
      "1 3 0 1 2 6 0 0 1 0 0 1\n0 3 0 2 3 0\n0 2\n",
      "OK", "V=4 F=2")
 
+case("ply_huge_element_without_properties.ply",  # found by fuzzing: looped over 2e11 empty instances
+     "ply\nformat ascii 1.0\nelement marker 218701509440\n" + ASCII_HEAD.split("\n", 2)[2] + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+     "OK", "V=3 F=1")
+
 # ---------------------------------------------------------------- any format
 case("unknown_extension.stl", "solid x\nendsolid x\n", "InvalidInputError", "unknown mesh format '.stl' (supported: .obj, .off, .ply)")
 case("no_extension", OFF_TRI + "3 0 1 2\n", "InvalidInputError", "unknown mesh format '(no extension)'")
