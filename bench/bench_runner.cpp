@@ -91,8 +91,8 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
 
     result.load_before = load_average();
     result.arapedit = run_arapedit_peer(scenario, run_options);
-    // The common energy function, built after the arapedit child so neither child pays for it
-    // in its own allocations. One thread: the parent stays single-threaded for the next fork.
+    // The common energy function, judging CGAL's iterates in this process. One thread: the
+    // parent does nothing else meanwhile.
     SolverSettings judge_settings = run_options.settings;
     judge_settings.threads = 1;
     const ArapSolver judge(scenario.mesh, judge_settings);

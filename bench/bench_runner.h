@@ -2,7 +2,7 @@
 // `arapedit bench`: runs arapedit and the CGAL peer on each scenario in the same run, each in
 // its own child process, and prints the side-by-side table (bench_report.h), the machine facts
 // and the limit estimate; optionally writes everything as JSON.
-// Thread-safety: call from the main thread of a single-threaded process (it forks).
+// Thread-safety: call from one thread (it starts the peers as processes of their own).
 #include <cstdio>
 #include <filesystem>
 #include <string>

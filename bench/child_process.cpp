@@ -7,7 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include <malloc.h>
+#include <fcntl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,7 +16,8 @@ namespace arapedit::bench {
 namespace {
 
 // Frame: kind (1 byte), header size (u64), payload size (u64), then the payload bytes.
-constexpr char kRequest = 'Q', kReply = 'A', kResult = 'R', kError = 'E';
+constexpr char kInput = 'I', kRequest = 'Q', kReply = 'A', kResult = 'R', kError = 'E';
+constexpr int kCannotStart = 127;  // the started process's exit code when exec fails
 
 bool write_all(int fd, const void* data, std::size_t size) {
   const char* p = static_cast<const char*>(data);
@@ -86,22 +87,18 @@ bool reset_peak_rss() {
   return std::fclose(f) == 0 && ok;
 }
 
-[[noreturn]] void child_main(const std::function<std::vector<char>(ChildChannel&)>& body,
-                             int to_parent, int from_parent) {
-  // A crash must end this process and reach the parent as a signal, not run handlers the
-  // parent installed (a test framework's, say, which would report and carry on in the child).
-  for (const int sig : {SIGABRT, SIGSEGV, SIGFPE, SIGILL, SIGBUS}) std::signal(sig, SIG_DFL);
-  const bool reset = reset_peak_rss();
-  const long long baseline = current_rss_bytes();
+/// Runs the body, sends its result (with the memory figures) or its exception's text.
+/// Returns the exit code.
+int run_and_report(const std::function<std::vector<char>(ChildChannel&)>& body, int to_parent, int from_parent) {
   ChildChannel channel(to_parent, from_parent);
   try {
+    channel.start_measuring();
     std::vector<char> result = body(channel);
     ByteWriter header;
-    header.put_i64(baseline);
+    header.put_i64(channel.baseline_rss());
     header.put_i64(channel.marked_peak() > 0 ? channel.marked_peak() : peak_rss_bytes());
-    header.put_i64(reset ? 1 : 0);
-    write_frame(to_parent, kResult, header.bytes(), result.data(), result.size());
-    ::_exit(0);
+    header.put_i64(channel.peak_reset() ? 1 : 0);
+    return write_frame(to_parent, kResult, header.bytes(), result.data(), result.size()) ? 0 : 1;
   } catch (const std::exception& e) {
     ByteWriter w;
     w.put_string(e.what());
@@ -111,8 +108,11 @@ bool reset_peak_rss() {
     w.put_string("unknown exception");
     write_frame(to_parent, kError, w.bytes());
   }
-  ::_exit(1);
+  return 1;
 }
+
+/// Moves `fd` to `target` (dup2 clears close-on-exec). Safe between fork and exec.
+bool move_fd(int fd, int target) { return ::dup2(fd, target) == target && ::close(fd) == 0; }
 
 }  // namespace
 
@@ -129,6 +129,14 @@ void ByteWriter::put_string(const std::string& s) {
 void ByteWriter::put_doubles(const std::vector<double>& v) {
   put_i64(static_cast<std::int64_t>(v.size()));
   put_raw(v.data(), v.size() * sizeof(double));
+}
+void ByteWriter::put_ints(const std::vector<int>& v) {
+  put_i64(static_cast<std::int64_t>(v.size()));
+  put_raw(v.data(), v.size() * sizeof(int));
+}
+void ByteWriter::put_int_matrix(const Eigen::MatrixX3i& m) {
+  put_i64(static_cast<std::int64_t>(m.rows()));
+  put_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(int));
 }
 void ByteWriter::put_matrix(const Eigen::MatrixX3d& m) {
   put_i64(static_cast<std::int64_t>(m.rows()));
@@ -164,6 +172,22 @@ std::vector<double> ByteReader::get_doubles() {
   get_raw(v.data(), n * sizeof(double));
   return v;
 }
+std::vector<int> ByteReader::get_ints() {
+  const auto n = static_cast<std::size_t>(get_i64());
+  if (offset_ + n * sizeof(int) > bytes_.size()) throw std::runtime_error("bench: truncated message from a peer");
+  std::vector<int> v(n);
+  get_raw(v.data(), n * sizeof(int));
+  return v;
+}
+Eigen::MatrixX3i ByteReader::get_int_matrix() {
+  const auto rows = static_cast<Eigen::Index>(get_i64());
+  if (rows < 0 || offset_ + static_cast<std::size_t>(rows) * 3 * sizeof(int) > bytes_.size()) {
+    throw std::runtime_error("bench: truncated message from a peer");
+  }
+  Eigen::MatrixX3i m(rows, 3);
+  get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(int));
+  return m;
+}
 Eigen::MatrixX3d ByteReader::get_matrix() {
   const auto rows = static_cast<Eigen::Index>(get_i64());
   if (rows < 0 || offset_ + static_cast<std::size_t>(rows) * 3 * sizeof(double) > bytes_.size()) {
@@ -190,11 +214,20 @@ std::vector<char> ChildChannel::request(const std::vector<char>& header, const v
 
 void ChildChannel::mark_peak() { marked_peak_ = peak_rss_bytes(); }
 
+void ChildChannel::start_measuring() {
+  peak_reset_ = reset_peak_rss();
+  baseline_rss_ = current_rss_bytes();
+}
+
 long long current_rss_bytes() { return status_field_bytes("VmRSS"); }
 long long peak_rss_bytes() { return status_field_bytes("VmHWM"); }
 
-ChildOutcome run_in_child(const std::function<std::vector<char>(ChildChannel&)>& body,
-                          const RequestHandler& serve) {
+ChildOutcome run_in_new_process(const std::vector<std::string>& argv, const std::vector<char>& input,
+                                const RequestHandler& serve) {
+  if (argv.empty()) throw std::runtime_error("bench: no program to start");
+  std::vector<char*> args;  // built before the fork: the child only calls exec-safe functions
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   int up[2], down[2];  // up: child → parent, down: parent → child
   if (::pipe(up) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
   if (::pipe(down) != 0) {
@@ -202,8 +235,7 @@ ChildOutcome run_in_child(const std::function<std::vector<char>(ChildChannel&)>&
     ::close(up[1]);
     throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
   }
-  std::fflush(nullptr);  // else buffered output would be written twice
-  ::malloc_trim(0);      // hand freed heap pages back so the child cannot reuse them unseen
+  std::fflush(nullptr);  // the parent's pending output before anything the child prints
   const pid_t pid = ::fork();
   if (pid < 0) {
     for (int fd : {up[0], up[1], down[0], down[1]}) ::close(fd);
@@ -212,7 +244,14 @@ ChildOutcome run_in_child(const std::function<std::vector<char>(ChildChannel&)>&
   if (pid == 0) {
     ::close(up[0]);
     ::close(down[1]);
-    child_main(body, up[1], down[0]);
+    // Out of the way of the target numbers first, so neither end lands on the other's target.
+    const int to_parent = ::fcntl(up[1], F_DUPFD, 10), from_parent = ::fcntl(down[0], F_DUPFD, 10);
+    if (to_parent < 0 || from_parent < 0) ::_exit(kCannotStart);
+    ::close(up[1]);
+    ::close(down[0]);
+    if (!move_fd(to_parent, kPeerToParentFd) || !move_fd(from_parent, kPeerFromParentFd)) ::_exit(kCannotStart);
+    ::execv(args[0], args.data());
+    ::_exit(kCannotStart);
   }
   ::close(up[1]);
   ::close(down[0]);
@@ -226,7 +265,9 @@ ChildOutcome run_in_child(const std::function<std::vector<char>(ChildChannel&)>&
   char kind = 0;
   std::uint64_t header_size = 0;
   std::vector<char> payload;
-  while (read_frame(up[0], kind, header_size, payload)) {
+  // A child that cannot start never reads: the failed write (EPIPE) ends the exchange.
+  const bool sent = write_frame(down[1], kInput, input);
+  while (sent && read_frame(up[0], kind, header_size, payload)) {
     if (kind == kRequest) {
       std::vector<char> reply;
       try {
@@ -262,12 +303,29 @@ ChildOutcome run_in_child(const std::function<std::vector<char>(ChildChannel&)>&
     if (WIFSIGNALED(status)) {
       outcome.error = "the peer process was killed by signal " + std::to_string(WTERMSIG(status)) +
                       (WTERMSIG(status) == SIGKILL && !killed ? " (out of memory?)" : "");
+    } else if (WEXITSTATUS(status) == kCannotStart) {
+      outcome.error = "the peer process could not be started (" + argv[0] + ")";
     } else {
       outcome.error = "the peer process exited with status " + std::to_string(WEXITSTATUS(status)) +
                       " without a result";
     }
   }
   return outcome;
+}
+
+int run_as_new_process(const std::function<std::vector<char>(std::vector<char>& input, ChildChannel&)>& body) {
+  // A crash must end this process and reach the parent as a signal, not run handlers.
+  for (const int sig : {SIGABRT, SIGSEGV, SIGFPE, SIGILL, SIGBUS}) std::signal(sig, SIG_DFL);
+  char kind = 0;
+  std::uint64_t header_size = 0;
+  std::vector<char> input;
+  if (!read_frame(kPeerFromParentFd, kind, header_size, input) || kind != kInput) {
+    std::fprintf(stderr, "arapedit: a peer process needs its input from the benchmark on fd %d\n",
+                 kPeerFromParentFd);
+    return 2;
+  }
+  return run_and_report([&](ChildChannel& channel) { return body(input, channel); }, kPeerToParentFd,
+                        kPeerFromParentFd);
 }
 
 }  // namespace arapedit::bench

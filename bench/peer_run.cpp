@@ -44,6 +44,72 @@ long long factor_bytes_of(const Report& report) {
   }
 }
 
+// The program that runs a peer: this one, through the hidden `bench peer-process ROLE`.
+std::vector<std::string> peer_process_argv(const std::string& role) {
+  return {"/proc/self/exe", "bench", "peer-process", role};
+}
+
+/// A peer process's input: the scenario and the options, as encode_peer_input wrote them.
+struct PeerInput {
+  BenchScenario scenario;
+  PeerRunOptions options;
+};
+
+std::vector<char> encode_peer_input(const BenchScenario& scenario, const PeerRunOptions& options) {
+  ByteWriter w;
+  w.put_string(scenario.name);
+  w.put_matrix(scenario.mesh.V);
+  w.put_int_matrix(scenario.mesh.F);
+  w.put_ints(scenario.fixed);
+  w.put_ints(scenario.handles);
+  w.put_matrix(scenario.handle_targets);
+  w.put_i64(options.max_iterations);
+  w.put_f64(options.tolerance);
+  const SolverSettings& settings = options.settings;
+  w.put_string(to_string(settings.energy));
+  w.put_string(to_string(settings.weights));
+  w.put_f64(settings.sr_alpha);
+  w.put_i64(settings.ring_radius);
+  w.put_ints(settings.vertex_ring_radius);
+  w.put_f64(settings.material_lambda);
+  w.put_doubles(settings.vertex_stiffness);
+  w.put_i64(settings.threads);
+  w.put_i64(options.anderson_history);
+  w.put_i64(static_cast<std::int64_t>(options.cgal_energy));
+  w.put_i64(options.cgal_max_iterations);
+  w.put_i64(options.cgal_back_to_back);
+  w.put_i64(options.cgal_split ? 1 : 0);
+  return std::move(w.bytes());
+}
+
+PeerInput decode_peer_input(const std::vector<char>& bytes) {
+  ByteReader r(bytes);
+  PeerInput in;
+  in.scenario.name = r.get_string();
+  in.scenario.mesh.V = r.get_matrix();
+  in.scenario.mesh.F = r.get_int_matrix();
+  in.scenario.fixed = r.get_ints();
+  in.scenario.handles = r.get_ints();
+  in.scenario.handle_targets = r.get_matrix();
+  in.options.max_iterations = static_cast<int>(r.get_i64());
+  in.options.tolerance = r.get_f64();
+  SolverSettings& settings = in.options.settings;
+  settings.energy = energy_variant_from_string(r.get_string());
+  settings.weights = weight_policy_from_string(r.get_string());
+  settings.sr_alpha = r.get_f64();
+  settings.ring_radius = static_cast<int>(r.get_i64());
+  settings.vertex_ring_radius = r.get_ints();
+  settings.material_lambda = r.get_f64();
+  settings.vertex_stiffness = r.get_doubles();
+  settings.threads = static_cast<int>(r.get_i64());
+  in.options.anderson_history = static_cast<int>(r.get_i64());
+  in.options.cgal_energy = static_cast<peer::PeerEnergy>(r.get_i64());
+  in.options.cgal_max_iterations = static_cast<int>(r.get_i64());
+  in.options.cgal_back_to_back = static_cast<int>(r.get_i64());
+  in.options.cgal_split = r.get_i64() != 0;
+  return in;
+}
+
 /// The CGAL child's measured part: build, constrain, iterate with the parent judging each
 /// iterate, then a few uninterrupted iterations. Everything CGAL allocates dies with it.
 void cgal_measured_run(const BenchScenario& scenario, const PeerRunOptions& options,
@@ -101,6 +167,101 @@ void cgal_measured_run(const BenchScenario& scenario, const PeerRunOptions& opti
   w.put_f64(back_to_back);
 }
 
+/// The arapedit peer's measured run, in its own process.
+std::vector<char> arapedit_measured_run(const BenchScenario& scenario, const PeerRunOptions& options) {
+  const double cpu0 = process_cpu_seconds();
+  const auto t0 = Clock::now();
+  ArapSolver solver(scenario.mesh, options.settings);
+  std::vector<int> constrained = scenario.fixed;
+  constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
+  solver.set_constrained_vertices(constrained);
+  const double precompute = seconds_between(t0, Clock::now());
+  const double precompute_cpu = process_cpu_seconds() - cpu0;
+
+  Eigen::MatrixX3d targets(static_cast<Eigen::Index>(constrained.size()), 3);
+  Eigen::Index row = 0;
+  for (const int v : scenario.fixed) targets.row(row++) = scenario.mesh.V.row(v);
+  targets.bottomRows(scenario.handle_targets.rows()) = scenario.handle_targets;
+
+  SolveOptions solve_options;
+  solve_options.max_iterations = options.max_iterations;
+  solve_options.relative_tolerance = options.tolerance;
+  if (options.anderson_history >= 0) solve_options.anderson_history = options.anderson_history;
+  std::vector<Clock::time_point> stamps;
+  std::vector<double> cpu_stamps;
+  stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
+  cpu_stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
+  solve_options.on_iteration = [&](const IterationReport&, const IteratePositions&) {
+    stamps.push_back(Clock::now());
+    cpu_stamps.push_back(process_cpu_seconds());
+    return true;
+  };
+  const double cpu1 = process_cpu_seconds();
+  const auto t1 = Clock::now();
+  const SolveResult result = solver.solve(targets, nullptr, solve_options);
+
+  const PrecomputeReport& report = solver.report();
+  ByteWriter w;
+  w.put_f64(precompute);
+  w.put_f64(precompute_cpu);
+  w.put_f64(report.reorder_seconds);
+  w.put_f64(report.weights_seconds);
+  w.put_f64(report.matrix_seconds);
+  w.put_f64(report.factor_seconds);
+  w.put_f64(report.analysis_seconds);
+  w.put_i64(report.factor_nonzeros);
+  w.put_i64(factor_bytes_of(report));
+  w.put_string(report.factorization);
+  w.put_i64(report.num_edges);
+  w.put_i64(report.clamped_weights);
+  w.put_i64(report.free_vertices);
+  w.put_i64(solve_options.anderson_history);
+  std::vector<double> energies{result.initial_energy}, wall, local, rhs, solve;
+  for (const IterationReport& it : result.history) {
+    energies.push_back(it.energy);
+    local.push_back(it.local_seconds);
+    rhs.push_back(it.rhs_seconds);
+    solve.push_back(it.solve_seconds);
+  }
+  Clock::time_point previous = t1;
+  for (const auto& stamp : stamps) {
+    wall.push_back(seconds_between(previous, stamp));
+    previous = stamp;
+  }
+  std::vector<double> cpu;
+  double previous_cpu = cpu1;
+  for (const double stamp : cpu_stamps) {
+    cpu.push_back(stamp - previous_cpu);
+    previous_cpu = stamp;
+  }
+  w.put_doubles(energies);
+  w.put_doubles(wall);
+  w.put_doubles(cpu);
+  w.put_doubles(local);
+  w.put_doubles(rhs);
+  w.put_doubles(solve);
+  w.put_i64(result.iterations);
+  w.put_string(to_string(result.status));
+  w.put_matrix(result.positions);
+  return std::move(w.bytes());
+}
+
+/// The CGAL peer's run, in its own process: the measured part, then its global step timed
+/// apart (not charged to its peak memory).
+std::vector<char> cgal_run(const BenchScenario& scenario, const PeerRunOptions& options, ChildChannel& channel) {
+  ByteWriter w;
+  cgal_measured_run(scenario, options, channel, w);
+  channel.mark_peak();  // CGAL's deformation object is gone: its memory peak is final
+  double solve = 0.0;
+  if (options.cgal_split) {
+    std::vector<int> constrained = scenario.fixed;
+    constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
+    solve = peer::cgal_global_step_timing(scenario.mesh.V, scenario.mesh.F, constrained).solve_seconds;
+  }
+  w.put_f64(solve);
+  return std::move(w.bytes());
+}
+
 }  // namespace
 
 peer::PeerEnergy cgal_energy_for(EnergyVariant variant) {
@@ -114,89 +275,25 @@ peer::PeerEnergy cgal_energy_for(EnergyVariant variant) {
                           "' energy (use spokes, spokes-rims or sr-arap, or --no-peer)");
 }
 
+int run_peer_process(const std::string& role) {
+  if (role != "arapedit" && role != "CGAL") {
+    throw InvalidInputError("bench peer-process: unknown peer '" + role + "' (expected arapedit or CGAL)");
+  }
+  return run_as_new_process([&](std::vector<char>& bytes, ChildChannel& channel) {
+    const PeerInput input = decode_peer_input(bytes);
+    std::vector<char>().swap(bytes);  // the encoded copy is not the peer's input
+    channel.start_measuring();
+    return role == "arapedit" ? arapedit_measured_run(input.scenario, input.options)
+                              : cgal_run(input.scenario, input.options, channel);
+  });
+}
+
 PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& options) {
-  const auto body = [&](ChildChannel&) -> std::vector<char> {
-    const double cpu0 = process_cpu_seconds();
-    const auto t0 = Clock::now();
-    ArapSolver solver(scenario.mesh, options.settings);
-    std::vector<int> constrained = scenario.fixed;
-    constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
-    solver.set_constrained_vertices(constrained);
-    const double precompute = seconds_between(t0, Clock::now());
-    const double precompute_cpu = process_cpu_seconds() - cpu0;
-
-    Eigen::MatrixX3d targets(static_cast<Eigen::Index>(constrained.size()), 3);
-    Eigen::Index row = 0;
-    for (const int v : scenario.fixed) targets.row(row++) = scenario.mesh.V.row(v);
-    targets.bottomRows(scenario.handle_targets.rows()) = scenario.handle_targets;
-
-    SolveOptions solve_options;
-    solve_options.max_iterations = options.max_iterations;
-    solve_options.relative_tolerance = options.tolerance;
-    if (options.anderson_history >= 0) solve_options.anderson_history = options.anderson_history;
-    std::vector<Clock::time_point> stamps;
-    std::vector<double> cpu_stamps;
-    stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
-    cpu_stamps.reserve(static_cast<std::size_t>(options.max_iterations) + 1);
-    solve_options.on_iteration = [&](const IterationReport&, const IteratePositions&) {
-      stamps.push_back(Clock::now());
-      cpu_stamps.push_back(process_cpu_seconds());
-      return true;
-    };
-    const double cpu1 = process_cpu_seconds();
-    const auto t1 = Clock::now();
-    const SolveResult result = solver.solve(targets, nullptr, solve_options);
-
-    const PrecomputeReport& report = solver.report();
-    ByteWriter w;
-    w.put_f64(precompute);
-    w.put_f64(precompute_cpu);
-    w.put_f64(report.reorder_seconds);
-    w.put_f64(report.weights_seconds);
-    w.put_f64(report.matrix_seconds);
-    w.put_f64(report.factor_seconds);
-    w.put_f64(report.analysis_seconds);
-    w.put_i64(report.factor_nonzeros);
-    w.put_i64(factor_bytes_of(report));
-    w.put_string(report.factorization);
-    w.put_i64(report.num_edges);
-    w.put_i64(report.clamped_weights);
-    w.put_i64(report.free_vertices);
-    w.put_i64(solve_options.anderson_history);
-    std::vector<double> energies{result.initial_energy}, wall, local, rhs, solve;
-    for (const IterationReport& it : result.history) {
-      energies.push_back(it.energy);
-      local.push_back(it.local_seconds);
-      rhs.push_back(it.rhs_seconds);
-      solve.push_back(it.solve_seconds);
-    }
-    Clock::time_point previous = t1;
-    for (const auto& stamp : stamps) {
-      wall.push_back(seconds_between(previous, stamp));
-      previous = stamp;
-    }
-    std::vector<double> cpu;
-    double previous_cpu = cpu1;
-    for (const double stamp : cpu_stamps) {
-      cpu.push_back(stamp - previous_cpu);
-      previous_cpu = stamp;
-    }
-    w.put_doubles(energies);
-    w.put_doubles(wall);
-    w.put_doubles(cpu);
-    w.put_doubles(local);
-    w.put_doubles(rhs);
-    w.put_doubles(solve);
-    w.put_i64(result.iterations);
-    w.put_string(to_string(result.status));
-    w.put_matrix(result.positions);
-    return std::move(w.bytes());
-  };
-
   PeerRun run;
   run.peer = "arapedit";
   run.threads = options.settings.threads;
-  const ChildOutcome outcome = run_in_child(body);
+  const ChildOutcome outcome =
+      run_in_new_process(peer_process_argv("arapedit"), encode_peer_input(scenario, options));
   take_memory(outcome, run);
   if (!outcome.ok) return run;
   ByteReader r(outcome.result);
@@ -228,20 +325,6 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
 
 PeerRun run_cgal_peer(const BenchScenario& scenario, const PeerRunOptions& options,
                       const ArapSolver& judge) {
-  const auto body = [&](ChildChannel& channel) -> std::vector<char> {
-    ByteWriter w;
-    cgal_measured_run(scenario, options, channel, w);
-    channel.mark_peak();  // CGAL's deformation object is gone: its memory peak is final
-    double solve = 0.0;
-    if (options.cgal_split) {
-      std::vector<int> constrained = scenario.fixed;
-      constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
-      solve = peer::cgal_global_step_timing(scenario.mesh.V, scenario.mesh.F, constrained).solve_seconds;
-    }
-    w.put_f64(solve);
-    return std::move(w.bytes());
-  };
-
   const auto serve = [&](const std::vector<char>& message, std::size_t header_size) {
     std::vector<char> header(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(header_size));
     ByteReader r(header);
@@ -260,7 +343,8 @@ PeerRun run_cgal_peer(const BenchScenario& scenario, const PeerRunOptions& optio
 
   PeerRun run;
   run.peer = "CGAL";
-  const ChildOutcome outcome = run_in_child(body, serve);
+  const ChildOutcome outcome =
+      run_in_new_process(peer_process_argv("CGAL"), encode_peer_input(scenario, options), serve);
   take_memory(outcome, run);
   if (!outcome.ok) return run;
   ByteReader r(outcome.result);

@@ -1,10 +1,12 @@
 #pragma once
 // One peer (arapedit's ArapSolver or CGAL's Surface_mesh_deformation) run on one scenario, each
-// in its own forked child process (bench/child_process.h) so peak memory is per peer. The CGAL
-// child asks the parent for the energy of every iterate — the parent holds the common energy
-// function (an arapedit::ArapSolver used only for ArapSolver::energy) — so both peers are judged
-// by the same function and the CGAL child's memory holds nothing but CGAL and its input.
-// Thread-safety: call from one thread (they fork).
+// in a new process of its own (bench/child_process.h) so peak memory and page faults are per
+// peer: this program started again as `bench peer-process ROLE`, which the program routes to
+// run_peer_process, with the scenario sent through a pipe. The CGAL process asks the parent for
+// the energy of every iterate — the parent holds the common energy function (an
+// arapedit::ArapSolver used only for ArapSolver::energy) — so both peers are judged by the same
+// function and the CGAL process's memory holds nothing but CGAL and its input.
+// Thread-safety: call from one thread at a time.
 #include <string>
 #include <vector>
 
@@ -51,8 +53,8 @@ struct PeerRun {
   std::string factorization;
   int num_edges = 0, clamped_weights = 0, free_vertices = 0, threads = 1, anderson_history = 0;
 
-  long long peak_bytes = 0;      ///< the child's peak RSS above its starting RSS
-  long long baseline_bytes = 0;  ///< the child's RSS at start (inherited from the parent)
+  long long peak_bytes = 0;      ///< the peer process's peak RSS above its baseline
+  long long baseline_bytes = 0;  ///< its RSS with the program and the decoded input loaded
   bool peak_reset = false;       ///< whether the kernel let the child reset VmHWM
 };
 
@@ -74,6 +76,11 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
 /// and the same function that score arapedit) or at options.cgal_max_iterations.
 PeerRun run_cgal_peer(const BenchScenario& scenario, const PeerRunOptions& options,
                       const ArapSolver& judge);
+
+/// The started peer's side (`arapedit bench peer-process ROLE`, ROLE arapedit or CGAL): reads
+/// the scenario from the parent, runs the peer, sends its figures. Returns the exit code.
+/// \throw InvalidInputError for an unknown role.
+int run_peer_process(const std::string& role);
 
 /// The CGAL variant that minimises the same energy as arapedit's `variant`.
 /// \throw InvalidInputError for variants CGAL does not implement.

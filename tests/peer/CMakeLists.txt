@@ -1,9 +1,15 @@
 # The CGAL peer and the benchmark's instruments (only when bench/ is built).
 if(TARGET arapedit_bench)
+  # The program the peer-process tests start (bench/child_process.h's run_in_new_process).
+  add_executable(peer_process_fixture peer_process_fixture.cpp)
+  target_link_libraries(peer_process_fixture PRIVATE arapedit_bench)
+  arapedit_strict_warnings(peer_process_fixture)
   arapedit_add_test(peer_tests
     SOURCES peer_cgal_test.cpp bench_support_test.cpp
     LIBS arapedit_bench
     LABELS peer)
+  add_dependencies(peer_tests peer_process_fixture)
+  target_compile_definitions(peer_tests PRIVATE ARAPEDIT_PEER_PROCESS_FIXTURE="$<TARGET_FILE:peer_process_fixture>")
   add_test(NAME peer_bench_smoke
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)

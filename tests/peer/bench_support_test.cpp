@@ -1,4 +1,4 @@
-// The benchmark's instruments: the forked-child runner (results, requests, failures, and the
+// The benchmark's instruments: the peer-process runner (input, requests, failures, and the
 // per-process peak memory it reports) and the convergence / strain metrics.
 #include <doctest/doctest.h>
 
@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "bench/bench_metrics.h"
@@ -17,29 +18,29 @@
 
 using namespace arapedit::bench;
 
-TEST_CASE("run_in_child returns the body's result and answers its requests") {
-  const auto outcome = run_in_child(
-      [](ChildChannel& channel) {
-        ByteWriter header;
-        header.put_i64(21);
-        const double payload[2] = {1.5, 2.5};
-        const std::vector<char> reply = channel.request(header.bytes(), payload, sizeof payload);
-        ByteReader r(reply);
-        ByteWriter w;
-        w.put_f64(r.get_f64());
-        w.put_string("done");
-        return w.bytes();
-      },
-      [](const std::vector<char>& message, std::size_t header_size) {
-        std::vector<char> header(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(header_size));
-        ByteReader r(header);
-        const auto k = r.get_i64();
-        double payload[2];
-        std::memcpy(payload, message.data() + header_size, sizeof payload);
-        ByteWriter w;
-        w.put_f64(static_cast<double>(k) * (payload[0] + payload[1]));
-        return w.bytes();
-      });
+namespace {
+
+/// Starts tests/peer/peer_process_fixture.cpp in `role`.
+ChildOutcome run_fixture(const std::string& role, const std::vector<char>& input = {},
+                         const RequestHandler& serve = {}) {
+  return run_in_new_process({ARAPEDIT_PEER_PROCESS_FIXTURE, role}, input, serve);
+}
+
+}  // namespace
+
+TEST_CASE("a new process gets its input, and its requests are answered") {
+  ByteWriter input;
+  input.put_i64(21);
+  const auto outcome = run_fixture("request", input.bytes(), [](const std::vector<char>& message, std::size_t header_size) {
+    std::vector<char> header(message.begin(), message.begin() + static_cast<std::ptrdiff_t>(header_size));
+    ByteReader r(header);
+    const auto k = r.get_i64();
+    double payload[2];
+    std::memcpy(payload, message.data() + header_size, sizeof payload);
+    ByteWriter w;
+    w.put_f64(static_cast<double>(k) * (payload[0] + payload[1]));
+    return w.bytes();
+  });
   REQUIRE_MESSAGE(outcome.ok, outcome.error);
   ByteReader r(outcome.result);
   CHECK(r.get_f64() == 84.0);
@@ -47,55 +48,51 @@ TEST_CASE("run_in_child returns the body's result and answers its requests") {
   CHECK_THROWS_AS(r.get_f64(), std::runtime_error);  // nothing more: truncation is detected
 }
 
-TEST_CASE("a failing or crashing child is reported, never fatal to the parent") {
-  const auto thrown = run_in_child([](ChildChannel&) -> std::vector<char> { throw std::runtime_error("peer broke"); });
+TEST_CASE("a failing, crashing or missing peer process is reported, never fatal to the parent") {
+  const auto thrown = run_fixture("throw");
   CHECK_FALSE(thrown.ok);
   CHECK(thrown.error == "peer broke");
-  const auto crashed = run_in_child([](ChildChannel&) -> std::vector<char> { std::abort(); });
+  const auto crashed = run_fixture("abort");
   CHECK_FALSE(crashed.ok);
   CHECK(crashed.error.find("signal") != std::string::npos);
   // The parent's handler failing kills the waiting child instead of hanging.
-  const auto refused = run_in_child(
-      [](ChildChannel& channel) {
-        channel.request({});
-        return std::vector<char>{};
-      },
-      [](const std::vector<char>&, std::size_t) -> std::vector<char> { throw std::runtime_error("no"); });
+  const auto refused = run_fixture("request-only", {}, [](const std::vector<char>&, std::size_t) -> std::vector<char> {
+    throw std::runtime_error("no");
+  });
   CHECK_FALSE(refused.ok);
   CHECK(refused.error.find("no") != std::string::npos);
+  const auto missing = run_in_new_process({"/nonexistent/arapedit", "x"}, std::vector<char>(1 << 20));
+  CHECK_FALSE(missing.ok);
+  CHECK(missing.error.find("could not be started (/nonexistent/arapedit)") != std::string::npos);
+  // Started by hand, without the benchmark's pipes, the program says so and fails.
+  CHECK(std::system((std::string(ARAPEDIT_PEER_PROCESS_FIXTURE) + " small 3>&- 4>&- 2>/dev/null").c_str()) != 0);
 }
 
-TEST_CASE("peak memory is the child's own: it sees a 256 MiB allocation and not the parent's") {
-  // The parent holds 128 MiB of touched memory: inherited, so it must not count for the child.
+TEST_CASE("peak memory is the peer's own: a 256 MiB allocation, not the parent's memory or the input") {
+  // The parent holds 128 MiB of touched memory: a new process does not have it at all.
   std::vector<char> parent_block(128u << 20, 1);
-  const auto small = run_in_child([](ChildChannel&) { return std::vector<char>(16, 0); });
-  const auto big = run_in_child([](ChildChannel&) {
-    std::vector<char> block(256u << 20);
-    for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = 1;  // touch every page
-    std::vector<char> out(1, block[12345]);
-    return out;
-  });
-  // What the body does after mark_peak is not charged.
-  const auto marked = run_in_child([](ChildChannel& channel) {
-    channel.mark_peak();
-    std::vector<char> block(128u << 20);
-    for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = 1;
-    return std::vector<char>(1, block[4096]);
-  });
-  REQUIRE(small.ok);
-  REQUIRE(big.ok);
-  REQUIRE(marked.ok);
+  const auto small = run_fixture("small");
+  const auto big = run_fixture("big");
+  const auto marked = run_fixture("marked");
+  const auto decoded = run_fixture("decode", std::vector<char>(96u << 20, 2));
+  REQUIRE_MESSAGE(small.ok, small.error);
+  REQUIRE_MESSAGE(big.ok, big.error);
+  REQUIRE_MESSAGE(marked.ok, marked.error);
+  REQUIRE_MESSAGE(decoded.ok, decoded.error);
   CHECK(parent_block[4096] == 1);
+  CHECK(decoded.result == std::vector<char>{2});
   if (!big.peak_reset) {
-    MESSAGE("this kernel refused /proc/self/clear_refs; peaks include the inherited pages");
+    MESSAGE("this kernel refused /proc/self/clear_refs; peaks include the input");
     return;
   }
-  CHECK(small.baseline_rss_bytes >= (128ll << 20));  // the inherited pages are resident
+  CHECK(small.baseline_rss_bytes < (64ll << 20));      // nothing of the parent's 128 MiB
+  CHECK(decoded.baseline_rss_bytes >= (96ll << 20));   // the decoded input is the baseline's
   CHECK(big.peer_peak_bytes() >= (250ll << 20));
   CHECK(marked.peer_peak_bytes() < (64ll << 20));
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   // Upper bounds only without sanitizers, whose shadow memory is charged to the child too.
-  CHECK(small.peer_peak_bytes() < (16ll << 20));  // ... and not charged to the child
+  CHECK(small.peer_peak_bytes() < (16ll << 20));
+  CHECK(decoded.peer_peak_bytes() < (16ll << 20));
   CHECK(big.peer_peak_bytes() < (256ll << 20) + (16ll << 20));
 #endif
 }

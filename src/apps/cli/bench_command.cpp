@@ -11,6 +11,7 @@
 
 #ifdef ARAPEDIT_HAS_BENCH
 #include "bench/bench_runner.h"
+#include "bench/peer_run.h"
 #include "live/live_benchmark.h"
 #endif
 
@@ -48,6 +49,18 @@ CLI::App* add_bench_live_command(CLI::App& bench) {
     if (code != 0) throw SolverError("bench live: the benchmark failed (see above)");
   });
   return cmd;
+}
+
+// `arapedit bench peer-process ROLE`: not for users (hidden from --help). The benchmark starts
+// the program so to run one peer in a fresh process (bench/peer_run.h).
+void add_bench_peer_process_command(CLI::App& bench) {
+  auto* cmd = bench.add_subcommand("peer-process", "one benchmark peer in a fresh process (internal)");
+  cmd->group("");
+  auto role = std::make_shared<std::string>();
+  cmd->add_option("role", *role, "arapedit or CGAL")->required();
+  cmd->callback([role] {
+    if (bench::run_peer_process(*role) != 0) throw SolverError("bench peer-process: the peer failed");
+  });
 }
 
 }  // namespace
@@ -89,8 +102,9 @@ void add_bench_command(CLI::App& app) {
                 "CI mode: the generated bar, 10 iterations, small bandwidth arrays (seconds)");
   cmd->add_option("--json", options->json_path, "also write every figure as JSON");
   auto* live = add_bench_live_command(*cmd);
-  cmd->callback([options, scenario, energy, no_peer, iterations, live] {
-    if (live->parsed()) return;  // `arapedit bench live` ran in its own callback
+  add_bench_peer_process_command(*cmd);
+  cmd->callback([cmd, options, scenario, energy, no_peer, iterations, live] {
+    if (live->parsed() || cmd->get_subcommand("peer-process")->parsed()) return;  // ran in its own callback
     if (*scenario == "all") {
       options->scenarios = {"armadillo", "armadillo4", "armadillo16"};
     } else {
