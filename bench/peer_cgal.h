@@ -153,7 +153,7 @@ struct CgalGlobalStepTiming {
   double factor_seconds = 0.0;  ///< SparseLU (COLAMD) factorization
   double solve_seconds = 0.0;   ///< three back-substitutions, best of `repeats`
 };
-/// V: #V×3, F: #F×3; constrained: distinct indices. 	hrow InvalidInputError as CgalDeformer;
+/// V: #V×3, F: #F×3; constrained: distinct indices. \throw InvalidInputError as CgalDeformer;
 /// SolverError if the factorization fails.
 CgalGlobalStepTiming cgal_global_step_timing(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
                                              const std::vector<int>& constrained, int repeats = 3);

@@ -11,6 +11,7 @@ add_library(arapedit_solver
   supernodal_cholesky.cpp
   sparse_cholesky.cpp
   anderson_acceleration.cpp
+  affine_drag_response.cpp
   arap_solver.cpp
   benchmark_scenario.cpp
   energies/vertex_adjacency.cpp

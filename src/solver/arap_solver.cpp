@@ -461,6 +461,38 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   s.factorized = true;
 }
 
+Eigen::MatrixXd ArapSolver::constrained_response(const Eigen::MatrixXd& values) {
+  Impl& s = *impl_;
+  if (!s.factorized) throw InvalidInputError("constrained_response called before set_constrained_vertices");
+  if (values.rows() != static_cast<Eigen::Index>(s.constrained.size()))
+    throw InvalidInputError("expected " + std::to_string(s.constrained.size()) + " rows of constraint values, got " +
+                            std::to_string(values.rows()));
+  if (!values.allFinite()) throw InvalidInputError("constraint values must be finite");
+  const Eigen::Index n = s.mesh.num_vertices(), m = values.cols();
+  const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
+  std::vector<int> value_row(static_cast<std::size_t>(n), -1);  // internal vertex → row of `values`
+  for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
+    value_row[static_cast<std::size_t>(s.constrained_internal[k])] = static_cast<int>(k);
+
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, m);
+  for (std::size_t k = 0; k < s.constrained.size(); ++k) G.row(s.constrained[k]) = values.row(static_cast<Eigen::Index>(k));
+  Eigen::MatrixX3d B(n_free, 3);
+  for (Eigen::Index c0 = 0; c0 < m; c0 += 3) {  // the solves take three columns at a time
+    const Eigen::Index width = std::min<Eigen::Index>(3, m - c0);
+    B.setZero();
+    for (Eigen::Index r = 0; r < n_free; ++r)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(s.L_free_fixed, r); it; ++it) {
+        const int k = value_row[static_cast<std::size_t>(it.col())];
+        if (k >= 0) B.row(r).head(width) -= it.value() * values.row(k).segment(c0, width);
+      }
+    s.cholesky.solve_in_place(B, &s.pool);
+    for (Eigen::Index r = 0; r < n_free; ++r)
+      G.row(s.order.external_of[static_cast<std::size_t>(s.vertex_of_free[static_cast<std::size_t>(r)])]).segment(c0, width) =
+          B.row(r).head(width);
+  }
+  return G;
+}
+
 SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::MatrixX3d* initial_guess,
                               const SolveOptions& options) {
   Impl& s = *impl_;

@@ -100,21 +100,31 @@ class ArapSolver {
   SolveResult solve(const Eigen::MatrixX3d& targets, const Eigen::MatrixX3d* initial_guess,
                     const SolveOptions& options = {});
 
+  /// How the global step answers a move of the constrained vertices. For K×m constraint
+  /// values W it returns the #V×m matrix G whose constrained rows are W (row k on vertex
+  /// constrained[k]), whose held rows are 0 and whose free rows solve L_ff·G_f = −L_fc·W. The
+  /// global step is linear in the targets, so for unchanged rotations its result for targets
+  /// t + W·D (D m×3) is its result for t plus G·D: a dragged handle's next pose without a
+  /// solve (the live session's preview). Costs ⌈m/3⌉ back-substitutions.
+  /// \throw InvalidInputError before set_constrained_vertices, for a row count other than K or
+  ///        non-finite values.
+  [[nodiscard]] Eigen::MatrixXd constrained_response(const Eigen::MatrixXd& values);
+
   /// The energy of `positions` (#V×3) with optimal rotations (what solve minimises). For
   /// sr-arap the coupled rotations are relaxed by sweeps until E stops decreasing (so this can
   /// be below SolveResult::energy, which is measured with the solver's current rotations); for
   /// material each cell's T is minimised by Newton from the best rotation and from the
   /// least-squares map, the lower kept (a local minimum: f is not convex in T, so this can
   /// differ from the solver's warm-started figure by a little either way).
-  /// 	hrow InvalidInputError for a wrong row count or non-finite positions.
+  /// \throw InvalidInputError for a wrong row count or non-finite positions.
   [[nodiscard]] double energy(const Eigen::MatrixX3d& positions) const;
   /// Per-vertex (per-cell: every variant has one cell per vertex) energy contributions; they
   /// sum to energy(positions). sr-arap gives each vertex half of each rotation-coupling term it
-  /// is in. 	hrow as energy.
+  /// is in. \throw as energy.
   [[nodiscard]] Eigen::VectorXd cell_energies(const Eigen::MatrixX3d& positions) const;
   /// The distortion view's per-vertex value: cell_energies divided by the cell's rest energy
   /// Σ w ‖rest edge‖² (dimensionless, comparable across the mesh; ≈ the squared relative
-  /// stretch of the cell's edges). 0 for vertices with no cell edges. 	hrow as energy.
+  /// stretch of the cell's edges). 0 for vertices with no cell edges. \throw as energy.
   [[nodiscard]] Eigen::VectorXd vertex_distortion(const Eigen::MatrixX3d& positions) const;
 
   [[nodiscard]] const PrecomputeReport& report() const;

@@ -170,6 +170,67 @@ TEST_CASE("continuing from the last solve's rotations skips one local step and r
   }
 }
 
+TEST_CASE("the constrained response is the global step's answer to a move of the targets") {
+  // Planar grid, boundary held: cotan weights reproduce affine functions on a plane (right
+  // isosceles triangles: no weight clamped), so the response to an affine map of the boundary
+  // is that map on every vertex.
+  const Mesh grid = make_grid(12, 9, 3.0, 2.0);
+  const std::vector<int> boundary = vertices_where(grid, [](const Eigen::Vector3d& p) {
+    return p.x() < 1e-9 || p.y() < 1e-9 || p.x() > 3.0 - 1e-9 || p.y() > 2.0 - 1e-9;
+  });
+  ArapSolver solver(grid);
+  solver.set_constrained_vertices(boundary);
+  Eigen::Matrix3d A;
+  A << 1.2, 0.3, -0.1, -0.4, 0.9, 0.2, 0.5, 0.1, 1.1;
+  const Eigen::RowVector3d t(0.2, -0.7, 1.5);
+  const auto k = static_cast<Eigen::Index>(boundary.size());
+  Eigen::MatrixXd W(k, 4);  // three columns of an affine map and a fourth: plain translation
+  for (Eigen::Index r = 0; r < k; ++r) {
+    W.row(r).head<3>() = grid.V.row(boundary[static_cast<std::size_t>(r)]) * A.transpose() + t;
+    W(r, 3) = 1.0;
+  }
+  const Eigen::MatrixXd G = solver.constrained_response(W);
+  REQUIRE(G.rows() == grid.num_vertices());
+  REQUIRE(G.cols() == 4);
+  const Eigen::MatrixX3d affine = (grid.V * A.transpose()).rowwise() + t;
+  CHECK((G.leftCols<3>() - affine).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK((G.col(3).array() - 1.0).abs().maxCoeff() < 1e-10);  // constants are harmonic
+  CHECK_THROWS_AS((void)solver.constrained_response(Eigen::MatrixXd(k + 1, 3)), InvalidInputError);
+
+  // On a curved mesh, for every energy: a solve that continues from the same rotations puts its
+  // first global step for targets t + W·D exactly at the one for t plus G·D.
+  const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});
+  const Constraints c = bend_bar(bar);
+  const auto kb = static_cast<Eigen::Index>(c.indices.size());
+  Eigen::MatrixXd E(kb, 4);
+  for (Eigen::Index r = 0; r < kb; ++r) E.row(r) << c.targets.row(r), 1.0;
+  Eigen::Matrix<double, 4, 3> D;
+  D << 0.02, 0.01, -0.03, -0.01, 0.03, 0.0, 0.01, 0.0, 0.02, 0.1, -0.2, 0.3;
+  const Eigen::MatrixX3d moved = c.targets + E * D;
+  SolveOptions warm_up;
+  warm_up.max_iterations = 10;
+  SolveOptions one_step;
+  one_step.max_iterations = 1;
+  one_step.continue_rotations = true;
+  for (EnergyVariant variant : all_variants()) {
+    CAPTURE(to_string(variant));
+    ArapSolver a(bar, settings_for(variant)), b(bar, settings_for(variant));
+    a.set_constrained_vertices(c.indices);
+    b.set_constrained_vertices(c.indices);
+    const SolveResult start = a.solve(c.targets, nullptr, warm_up);
+    b.solve(c.targets, nullptr, warm_up);
+    Eigen::MatrixX3d step_a, step_b;
+    SolveOptions capture_a = one_step, capture_b = one_step;
+    capture_a.on_first_global_step = [&](const Eigen::MatrixX3d& X) { step_a = X; };
+    capture_b.on_first_global_step = [&](const Eigen::MatrixX3d& X) { step_b = X; };
+    a.solve(c.targets, &start.positions, capture_a);
+    b.solve(moved, &start.positions, capture_b);
+    const Eigen::MatrixXd response = b.constrained_response(E);
+    const Eigen::MatrixX3d predicted = step_a + response * D;
+    CHECK((predicted - step_b).cwiseAbs().maxCoeff() < 1e-9 * bar.V.cwiseAbs().maxCoeff());
+  }
+}
+
 TEST_CASE("a solver on a shared precompute solves as one built afresh, beside it on another thread") {
   const Mesh bar = make_bar({});
   const Constraints c = bend_bar(bar);
