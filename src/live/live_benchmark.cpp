@@ -203,6 +203,7 @@ LiveDragFigures measure_live_drag(const Mesh& mesh_in, const std::string& label,
   fig.drag_iterations = at_drag_end.total_iterations - before.total_iterations;
   fig.iterations_per_second = drag_seconds > 0 ? fig.drag_iterations / drag_seconds : 0.0;
   fig.restarts = at_drag_end.restarts - before.restarts;
+  fig.previews = at_drag_end.previews - before.previews;
   fig.settled = converged_frame;
   fig.settle_seconds = Seconds(settled_at - last_post).count();
   fig.settle_iterations = after.iteration;
@@ -266,10 +267,10 @@ int run_live_benchmark(const LiveBenchmarkOptions& options) {
     std::printf("  latency p50 / p95 / max      %8.1f / %.1f / %.1f ms  (%d of %d updates observed)\n",
                 1e3 * f.latency_p50, 1e3 * f.latency_p95, 1e3 * f.latency_max,
                 f.latencies_measured, f.updates);
-    std::printf("  iterations/s during the drag %8.1f  (%llu iterations, %llu restarts, %llu frames taken)\n",
+    std::printf("  iterations/s during the drag %8.1f  (%llu iterations, %llu restarts, %llu frames taken, %llu previews)\n",
                 f.iterations_per_second, static_cast<unsigned long long>(f.drag_iterations),
                 static_cast<unsigned long long>(f.restarts),
-                static_cast<unsigned long long>(f.frames_taken));
+                static_cast<unsigned long long>(f.frames_taken), static_cast<unsigned long long>(f.previews));
     std::printf("  converged after the drag     %8.3f s  (%d iterations, %.1f iterations/s%s)\n",
                 f.settle_seconds, f.settle_iterations, f.settle_iterations_per_second,
                 f.settled ? "" : ", NOT converged: iteration cap or timeout");

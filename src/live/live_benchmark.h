@@ -46,6 +46,7 @@ struct LiveDragFigures {
   std::uint64_t drag_iterations = 0;
   std::uint64_t restarts = 0;            ///< solves cancelled by newer targets during the drag
   std::uint64_t frames_taken = 0;        ///< frames the consumer took during the drag
+  std::uint64_t previews = 0;            ///< drag previews published (LiveFrame::preview)
   double settle_seconds = 0;             ///< last post → converged frame for it
   int settle_iterations = 0;             ///< iterations of that final solve
   /// Rate of that final, uninterrupted solve: against iterations_per_second it shows what the

@@ -22,6 +22,7 @@ void LiveMailbox::post_targets(TargetUpdate update) {
                               std::to_string(*latest_constrained_count_) + " vertices");
     }
     ++counters_.target_posts;
+    update.sequence = counters_.target_posts;
     if (targets_) ++counters_.targets_superseded;
     targets_ = std::move(update);
     settled_ = false;
@@ -89,6 +90,12 @@ LiveMailbox::Mail LiveMailbox::take(Wait wait) {
   // Cleared under the mutex: a post after this point raises it again and is seen by the solve.
   interrupt_.store(stop_, std::memory_order_release);
   return mail;
+}
+
+std::optional<TargetUpdate> LiveMailbox::peek_targets() const {
+  std::lock_guard lock(mutex_);
+  if (stop_ || structure_ || !targets_) return std::nullopt;
+  return targets_;
 }
 
 bool LiveMailbox::wait_until_settled(std::chrono::nanoseconds timeout) {

@@ -10,6 +10,7 @@
 
 #include "geometry/errors.h"
 #include "live/thread_priority.h"
+#include "solver/affine_drag_response.h"
 #include "solver/parallel_for.h"
 
 namespace arapedit {
@@ -84,6 +85,16 @@ struct LiveSession::Worker {
   int last_iteration = 0;
   double last_energy = 0.0;
 
+  // Drag previews (AffineDragResponse): the response to the dragged rows' affine motion, the
+  // rows the last update changed (a drag changes the same ones post after post), and the
+  // update on screen ahead of the solve (until the worker takes it, older poses stay off it).
+  AffineDragResponse drag;
+  std::vector<int> last_changed_rows;
+  double mesh_scale = 1.0;  // bounding-box diagonal: "unchanged" and "affine" are relative to it
+  Eigen::MatrixX3d preview_pose;
+  std::uint64_t previewed_sequence = 0;
+  bool preview_ahead = false;
+
   // iterations/s over a sliding window.
   LiveClock::time_point window_start{};
   int window_iterations = 0;
@@ -92,6 +103,7 @@ struct LiveSession::Worker {
 
   void begin_structure(StructuralChange change) {
     const bool superseding = awaited.has_value();
+    preview_ahead = false;  // the previewed targets were dropped with the old constrained set
     awaited_id = ++last_structure_id;
     held_targets.reset();
     needs_solve = false;
@@ -134,7 +146,35 @@ struct LiveSession::Worker {
       std::lock_guard lock(s.stats_mutex_);
       ++s.stats_.restarts;
     }
-    set_targets(std::move(update.targets), update.generation, update.posted_at, true);
+    prepare_drag_preview(update.targets);
+    const bool shown = update.sequence != 0 && update.sequence == previewed_sequence;
+    preview_ahead = false;
+    set_targets(std::move(update.targets), update.generation, update.posted_at, !shown);
+  }
+
+  // The second update in a row that moves the same constrained rows starts a drag: from then on
+  // its updates can be previewed (two back-substitutions, once per drag).
+  void prepare_drag_preview(const Eigen::MatrixX3d& next) {
+    std::vector<int> changed = AffineDragResponse::changed_rows(targets, next, 1e-9 * mesh_scale);
+    if (changed.empty()) return;
+    if (changed == last_changed_rows && !(drag.built() && drag.rows() == changed)) {
+      drag.build(*solver, changed, next, mesh_scale);
+    }
+    last_changed_rows = std::move(changed);
+  }
+
+  // At a check point of the solve, with `pose` its newest global step for `targets`: shows the
+  // waiting update's preview if it is a motion of the dragged rows. True if it did.
+  bool try_preview(const Eigen::MatrixX3d& pose) {
+    if (!drag.built()) return false;
+    std::optional<TargetUpdate> pending = s.mailbox_.peek_targets();
+    if (!pending || pending->sequence == previewed_sequence) return false;
+    if (!drag.predict(pose, targets, pending->targets, preview_pose)) return false;
+    previewed_sequence = pending->sequence;
+    publish_frame(preview_pose, pending->generation, 0, std::numeric_limits<double>::quiet_NaN(), false, true,
+                  pending->posted_at);
+    preview_ahead = true;
+    return true;
   }
 
   void set_targets(Eigen::MatrixX3d t, std::uint64_t gen, LiveClock::time_point posted,
@@ -160,6 +200,10 @@ struct LiveSession::Worker {
                         " constrained) failed: " + result.error);
     }
     const Mesh& m = *change.mesh;
+    drag.reset();
+    last_changed_rows.clear();
+    preview_ahead = false;
+    mesh_scale = std::max((m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm(), 1e-300);
     // Continue from the current pose when the vertex set is the same; otherwise from rest.
     const bool same_vertex_set =
         mesh && positions.rows() == m.V.rows() && mesh->F.rows() == m.F.rows() &&
@@ -218,7 +262,14 @@ struct LiveSession::Worker {
     });
   }
 
+  // Publishes an iterate for the current targets, unless a preview of newer ones is on screen.
   void publish(const Eigen::MatrixX3d& X, int iteration, double energy, bool converged) {
+    if (preview_ahead) return;
+    publish_frame(X, generation, iteration, energy, converged, false, targets_posted_at);
+  }
+
+  void publish_frame(const Eigen::MatrixX3d& X, std::uint64_t frame_generation, int iteration, double energy,
+                     bool converged, bool preview, LiveClock::time_point posted_at) {
     if (!X.allFinite()) {
       throw SolverError("the solver produced non-finite positions at iteration " +
                         std::to_string(iteration));
@@ -228,31 +279,41 @@ struct LiveSession::Worker {
     f.positions = X;  // reuses the recycled frame's storage when the size matches
     pack(X, mesh->F, f);
     f.structure_id = structure_id;
-    f.generation = generation;
+    f.generation = frame_generation;
     f.sequence = ++frame_sequence;
     f.iteration = iteration;
     f.energy = energy;  // NaN for a first global step's pose (not evaluated yet)
     f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
     f.converged = converged;
+    f.preview = preview;
     const auto now = LiveClock::now();
     f.published_at = now;
+    if (s.options_.publish_hook_for_testing) s.options_.publish_hook_for_testing(f);
     s.frames_.publish();
     last_publish = now;
     publish_next = false;
     dirty = false;
     std::lock_guard lock(s.stats_mutex_);
     ++s.stats_.frames_published;
+    if (preview) ++s.stats_.previews;
     if (std::isfinite(energy)) s.stats_.energy = energy;
-    s.stats_.generation = generation;
-    if (latency_pending) {
-      s.stats_.last_update_latency_seconds = Seconds(now - targets_posted_at).count();
+    s.stats_.generation = frame_generation;
+    if (preview) {
+      s.stats_.last_update_latency_seconds = Seconds(now - posted_at).count();
+    } else if (latency_pending) {
+      s.stats_.last_update_latency_seconds = Seconds(now - posted_at).count();
       latency_pending = false;
     }
   }
 
   // New targets reach the screen after the first global step, before its local step: one
   // local step sooner than after the whole iteration.
+  // Newer targets waiting already make this pose stale: their preview goes up instead.
   void on_first_global_step(const Eigen::MatrixX3d& X) {
+    if (try_preview(X)) {
+      first_pose_shown = false;
+      return;
+    }
     first_pose_shown = publish_next;
     if (!publish_next) return;
     solve_energies.clear();
@@ -274,6 +335,7 @@ struct LiveSession::Worker {
     // targets posted faster than a restart costs (setup + one iteration on a big mesh) still
     // make progress instead of restarting forever.
     const bool interrupted = s.mailbox_.interrupt_flag()->load(std::memory_order_acquire);
+    if (interrupted && drag.built()) try_preview(X.get());
     const auto now = LiveClock::now();
     if ((interrupted && dirty) || publish_next || (dirty && now - last_publish >= s.options_.publish_interval)) {
       publish(X.get(), report.iteration, report.energy, false);

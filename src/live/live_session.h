@@ -11,6 +11,11 @@
 //   completes at least one, so posting faster than an iteration still makes progress); the
 //   solve restarts from the current pose and rotations with the newest targets (a burst = one
 //   restart), and its first global step is on screen before that iteration's local step runs.
+// - While a handle is dragged (the same constrained rows moved as one affine body, post after
+//   post), targets reach the screen sooner still: at the solve's next check point (after a
+//   global step, after an iteration) the worker shows the last global step plus its linear
+//   response to the waiting targets (AffineDragResponse, built on the drag's second post: two
+//   back-substitutions), then restarts for them as above.
 // - A structural change (mesh, constrained set, settings) is factorized on a helper thread (a
 //   new constrained set on the same mesh and settings reuses the mesh's precompute);
 //   meanwhile the last frame stays visible and stats().status says "factorizing 173,000
@@ -79,6 +84,7 @@ struct LiveStats {
   double total_solving_seconds = 0; ///< wall time spent inside solves
   std::uint64_t restarts = 0;       ///< solves cancelled by newer targets and restarted
   std::uint64_t frames_published = 0;
+  std::uint64_t previews = 0;       ///< of those, drag previews (LiveFrame::preview)
   std::uint64_t factorizations = 0;            ///< installed structures
   std::uint64_t structures_discarded = 0;      ///< superseded before they could be installed
   LiveMailbox::Counters mail;       ///< posts and latest-wins supersessions
@@ -95,6 +101,8 @@ struct LiveSessionOptions {
   int solver_thread_nice = 0;
   /// Test hook: runs on the worker after every iteration (may throw or block).
   std::function<void(int iteration)> iteration_hook_for_testing;
+  /// Test hook: runs on the worker with every frame just before it is published.
+  std::function<void(const LiveFrame& frame)> publish_hook_for_testing;
   /// Test hook: runs on the factorizer's helper thread before each precompute (may throw or
   /// block, standing in for a long factorization).
   std::function<void(std::uint64_t structure)> factorization_hook_for_testing;

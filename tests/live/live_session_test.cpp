@@ -127,6 +127,85 @@ TEST_CASE("live session: new targets reach a frame after the first global step, 
   CHECK(std::isfinite(session.stats().energy));
 }
 
+TEST_CASE("live session: a drag's next targets are previewed from the linear response, never behind") {
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  struct Seen {
+    std::uint64_t generation;
+    bool preview;
+    int iteration;
+    double energy;
+    Eigen::MatrixX3d positions;
+  };
+  std::vector<Seen> seen;  // written by the worker; read here while it is held or settled
+  // Holds the worker once at the end of iteration 1, on each arming.
+  std::atomic<bool> armed{false};
+  std::unique_ptr<std::latch> entered, release;
+  LiveSessionOptions options;
+  options.iteration_hook_for_testing = [&](int iteration) {
+    if (iteration == 1 && armed.exchange(false)) {
+      entered->count_down();
+      release->wait();
+    }
+  };
+  options.publish_hook_for_testing = [&](const LiveFrame& f) {
+    seen.push_back({f.generation, f.preview, f.iteration, f.energy, f.positions});
+  };
+  LiveSession session(options);
+  // Posts `first` and holds the worker inside its solve; posts `waiting`; lets it go; returns
+  // the index of the first frame published after the hold.
+  auto post_while_held = [&](const Eigen::MatrixX3d& first, std::uint64_t g, const Eigen::MatrixX3d& waiting) {
+    entered = std::make_unique<std::latch>(1);
+    release = std::make_unique<std::latch>(1);
+    armed = true;
+    session.post_targets(first, g);
+    entered->wait();  // iteration 1 toward `first` has run
+    session.post_targets(waiting, g + 1);
+    const std::size_t index = seen.size();
+    release->count_down();
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    CHECK_FALSE(session.take_error());
+    return index;
+  };
+  session.post_structure(bar_structure(bar, {}));
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  // Two updates moving the same rows (the handle) make a drag: the second builds the response.
+  session.post_targets(bar_targets(bar, 10.0, 0.2), 1);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  session.post_targets(bar_targets(bar, 20.0, 0.4), 2);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  CHECK(session.stats().previews == 0);  // nothing was waiting at any check point
+
+  const Eigen::MatrixX3d t4 = bar_targets(bar, 40.0, 0.8);
+  const std::size_t after = post_while_held(bar_targets(bar, 30.0, 0.6), 3, t4);
+  CHECK(session.stats().previews == 1);
+  REQUIRE(seen.size() > after + 1);
+  const Seen& preview = seen[after];  // the first frame after the hold: generation 4's preview
+  CHECK(preview.generation == 4);
+  CHECK(preview.preview);
+  CHECK(preview.iteration == 0);
+  CHECK(std::isnan(preview.energy));
+  for (std::size_t k = 0; k < bar.constrained.size(); ++k)
+    CHECK(preview.positions.row(bar.constrained[k]) == t4.row(static_cast<Eigen::Index>(k)));
+  for (std::size_t i = after; i < seen.size(); ++i) {
+    CHECK(seen[i].generation == 4);  // generation 3's iterate never follows the preview
+    if (i > after) CHECK_FALSE(seen[i].preview);
+  }
+  // It is the global step for generation 4 from generation 3's rotations: close to the first
+  // one the solver takes itself (from rotations one local step newer), far from generation 3's.
+  const Eigen::MatrixX3d& solved_step = seen[after + 1].positions;
+  const Eigen::MatrixX3d& generation3 = seen[after - 1].positions;
+  CHECK(relative_difference(preview.positions, solved_step) < 0.2 * relative_difference(generation3, solved_step));
+
+  // An update that is not one affine motion of the handle is solved, not previewed.
+  Eigen::MatrixX3d bent = bar_targets(bar, 50.0, 1.0);
+  bent(bent.rows() - 1, 1) += 0.05;
+  const std::size_t after_bent = post_while_held(bar_targets(bar, 45.0, 0.9), 5, bent);
+  CHECK(session.stats().previews == 1);
+  REQUIRE(seen.size() > after_bent);
+  CHECK_FALSE(seen[after_bent].preview);
+  CHECK(seen[after_bent].generation == 6);
+}
+
 TEST_CASE("live session: a burst of 100 target posts costs one restart; the last target wins") {
   const BarCase bar = make_bar_case(24, 3, 8.0);
   std::atomic<bool> armed{false};
