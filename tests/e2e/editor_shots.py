@@ -268,9 +268,13 @@ def measure_fps(exe, out, mesh, seconds, full_detail, drag_triangles=None):
                 st = ed.status()
                 if st:
                     e2e.log(f"frame {st['frame']} fps {st['fps']:.1f} frame_ms {st['frame_ms']} "
-                            f"solver {st['solver']['phase']} {st['solver']['iterations_per_second']:.0f} it/s")
+                            f"solver {st['solver']['phase']} {st['solver']['iterations_per_second']:.0f} it/s, "
+                            f"{st['solver'].get('previews', -1)} of {st['solver'].get('frames', -1)} frames previews, "
+                            f"update latency {st['solver'].get('update_latency_ms', -1):.1f} ms")
                     samples.append({"frame": st["frame"], "t": time.time(), "fps": st["fps"], **st["frame_ms"],
                                     "ips": st["solver"]["iterations_per_second"],
+                                    "previews": st["solver"].get("previews", -1), "solver_frames": st["solver"].get("frames", -1),
+                                    "update_latency_ms": st["solver"].get("update_latency_ms", -1),
                                     "simplified": st["drawing_simplified"],
                                     "factorization_seconds": st["solver"]["factorization_seconds"]})
         e2e.xdotool("mouseup", 1)
@@ -294,7 +298,10 @@ def measure_fps(exe, out, mesh, seconds, full_detail, drag_triangles=None):
                   "samples": len(samples), "frames_per_wall_second": drawn,
                   "mouse_moves_per_second": i / seconds, "fps_median": median,
                   "fps_min": fps[0], "fps_max": fps[-1],
-                  "factorization_seconds": samples[-1]["factorization_seconds"], "frame_ms_mean": mean, "solver_iterations_per_second": ips}
+                  "factorization_seconds": samples[-1]["factorization_seconds"], "frame_ms_mean": mean, "solver_iterations_per_second": ips,
+                  "solver_frames_during_drag": samples[-1]["solver_frames"] - samples[0]["solver_frames"],
+                  "previews_during_drag": samples[-1]["previews"] - samples[0]["previews"],
+                  "update_latency_ms_samples": [x["update_latency_ms"] for x in samples]}
         print(json.dumps(result, indent=1))
         with open(os.path.join(out, "fps.json"), "w") as f:
             json.dump(result, f, indent=1)

@@ -1079,7 +1079,9 @@ void EditorApp::write_debug_status() {
     j["solver"] = {{"phase", to_string(stats.phase)}, {"converged", stats.converged},
                    {"iterations_per_second", stats.iterations_per_second},
                    {"factorization_seconds", stats.last_factorization_seconds},
-                   {"generation", stats.generation}, {"posted_generation", generation_}};
+                   {"generation", stats.generation}, {"posted_generation", generation_},
+                   {"frames", stats.frames_published}, {"previews", stats.previews},
+                   {"update_latency_ms", 1e3 * stats.last_update_latency_seconds}};
     nlohmann::json groups = nlohmann::json::array();
     for (const auto& g : doc_.session.groups) {
       groups.push_back({{"name", g.name},
