@@ -31,6 +31,7 @@ add_library(arapedit_bench STATIC
   bench_scenario.cpp bench_scenario.h
   child_process.cpp child_process.h
   machine_facts.cpp machine_facts.h
+  peer_input.cpp peer_input.h
   peer_run.cpp peer_run.h
   text_format.cpp text_format.h
 )

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -144,7 +145,7 @@ void ByteWriter::put_matrix(const Eigen::MatrixX3d& m) {
 }
 
 void ByteReader::get_raw(void* data, std::size_t size) {
-  if (offset_ + size > bytes_.size()) throw std::runtime_error("bench: truncated message from a peer");
+  if (size > bytes_.size() - offset_) throw std::runtime_error("bench: truncated message from a peer");
   std::memcpy(data, bytes_.data() + offset_, size);
   offset_ += size;
 }
@@ -160,28 +161,28 @@ double ByteReader::get_f64() {
 }
 std::string ByteReader::get_string() {
   const auto n = static_cast<std::size_t>(get_i64());
-  if (offset_ + n > bytes_.size()) throw std::runtime_error("bench: truncated message from a peer");
+  if (n > bytes_.size() - offset_) throw std::runtime_error("bench: truncated message from a peer");
   std::string s(bytes_.data() + offset_, n);
   offset_ += n;
   return s;
 }
 std::vector<double> ByteReader::get_doubles() {
   const auto n = static_cast<std::size_t>(get_i64());
-  if (offset_ + n * sizeof(double) > bytes_.size()) throw std::runtime_error("bench: truncated message from a peer");
+  if (n > (bytes_.size() - offset_) / sizeof(double)) throw std::runtime_error("bench: truncated message from a peer");
   std::vector<double> v(n);
   get_raw(v.data(), n * sizeof(double));
   return v;
 }
 std::vector<int> ByteReader::get_ints() {
   const auto n = static_cast<std::size_t>(get_i64());
-  if (offset_ + n * sizeof(int) > bytes_.size()) throw std::runtime_error("bench: truncated message from a peer");
+  if (n > (bytes_.size() - offset_) / sizeof(int)) throw std::runtime_error("bench: truncated message from a peer");
   std::vector<int> v(n);
   get_raw(v.data(), n * sizeof(int));
   return v;
 }
 Eigen::MatrixX3i ByteReader::get_int_matrix() {
   const auto rows = static_cast<Eigen::Index>(get_i64());
-  if (rows < 0 || offset_ + static_cast<std::size_t>(rows) * 3 * sizeof(int) > bytes_.size()) {
+  if (rows < 0 || static_cast<std::size_t>(rows) > (bytes_.size() - offset_) / (3 * sizeof(int))) {
     throw std::runtime_error("bench: truncated message from a peer");
   }
   Eigen::MatrixX3i m(rows, 3);
@@ -190,7 +191,7 @@ Eigen::MatrixX3i ByteReader::get_int_matrix() {
 }
 Eigen::MatrixX3d ByteReader::get_matrix() {
   const auto rows = static_cast<Eigen::Index>(get_i64());
-  if (rows < 0 || offset_ + static_cast<std::size_t>(rows) * 3 * sizeof(double) > bytes_.size()) {
+  if (rows < 0 || static_cast<std::size_t>(rows) > (bytes_.size() - offset_) / (3 * sizeof(double))) {
     throw std::runtime_error("bench: truncated message from a peer");
   }
   Eigen::MatrixX3d m(rows, 3);
@@ -215,6 +216,10 @@ std::vector<char> ChildChannel::request(const std::vector<char>& header, const v
 void ChildChannel::mark_peak() { marked_peak_ = peak_rss_bytes(); }
 
 void ChildChannel::start_measuring() {
+  // Freed memory back to the system first: pages the body reuses from the heap (the encoded
+  // input it has decoded, say) would otherwise never raise the peak, and the peer's memory
+  // would be under-counted by their size.
+  ::malloc_trim(0);
   peak_reset_ = reset_peak_rss();
   baseline_rss_ = current_rss_bytes();
 }
@@ -250,6 +255,7 @@ ChildOutcome run_in_new_process(const std::vector<std::string>& argv, const std:
     ::close(up[1]);
     ::close(down[0]);
     if (!move_fd(to_parent, kPeerToParentFd) || !move_fd(from_parent, kPeerFromParentFd)) ::_exit(kCannotStart);
+    ::close_range(kPeerFromParentFd + 1, ~0u, 0);  // nothing else of the parent's (files, sockets)
     ::execv(args[0], args.data());
     ::_exit(kCannotStart);
   }

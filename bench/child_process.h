@@ -47,6 +47,7 @@ class ByteReader {
   std::vector<double> get_doubles();
   std::vector<int> get_ints();
   Eigen::MatrixX3i get_int_matrix();
+  [[nodiscard]] bool at_end() const { return offset_ == bytes_.size(); }
   Eigen::MatrixX3d get_matrix();
 
  private:

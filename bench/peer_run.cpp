@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "bench/child_process.h"
+#include "bench/peer_input.h"
 #include "geometry/errors.h"
 
 namespace arapedit::bench {
@@ -47,67 +48,6 @@ long long factor_bytes_of(const Report& report) {
 // The program that runs a peer: this one, through the hidden `bench peer-process ROLE`.
 std::vector<std::string> peer_process_argv(const std::string& role) {
   return {"/proc/self/exe", "bench", "peer-process", role};
-}
-
-/// A peer process's input: the scenario and the options, as encode_peer_input wrote them.
-struct PeerInput {
-  BenchScenario scenario;
-  PeerRunOptions options;
-};
-
-std::vector<char> encode_peer_input(const BenchScenario& scenario, const PeerRunOptions& options) {
-  ByteWriter w;
-  w.put_string(scenario.name);
-  w.put_matrix(scenario.mesh.V);
-  w.put_int_matrix(scenario.mesh.F);
-  w.put_ints(scenario.fixed);
-  w.put_ints(scenario.handles);
-  w.put_matrix(scenario.handle_targets);
-  w.put_i64(options.max_iterations);
-  w.put_f64(options.tolerance);
-  const SolverSettings& settings = options.settings;
-  w.put_string(to_string(settings.energy));
-  w.put_string(to_string(settings.weights));
-  w.put_f64(settings.sr_alpha);
-  w.put_i64(settings.ring_radius);
-  w.put_ints(settings.vertex_ring_radius);
-  w.put_f64(settings.material_lambda);
-  w.put_doubles(settings.vertex_stiffness);
-  w.put_i64(settings.threads);
-  w.put_i64(options.anderson_history);
-  w.put_i64(static_cast<std::int64_t>(options.cgal_energy));
-  w.put_i64(options.cgal_max_iterations);
-  w.put_i64(options.cgal_back_to_back);
-  w.put_i64(options.cgal_split ? 1 : 0);
-  return std::move(w.bytes());
-}
-
-PeerInput decode_peer_input(const std::vector<char>& bytes) {
-  ByteReader r(bytes);
-  PeerInput in;
-  in.scenario.name = r.get_string();
-  in.scenario.mesh.V = r.get_matrix();
-  in.scenario.mesh.F = r.get_int_matrix();
-  in.scenario.fixed = r.get_ints();
-  in.scenario.handles = r.get_ints();
-  in.scenario.handle_targets = r.get_matrix();
-  in.options.max_iterations = static_cast<int>(r.get_i64());
-  in.options.tolerance = r.get_f64();
-  SolverSettings& settings = in.options.settings;
-  settings.energy = energy_variant_from_string(r.get_string());
-  settings.weights = weight_policy_from_string(r.get_string());
-  settings.sr_alpha = r.get_f64();
-  settings.ring_radius = static_cast<int>(r.get_i64());
-  settings.vertex_ring_radius = r.get_ints();
-  settings.material_lambda = r.get_f64();
-  settings.vertex_stiffness = r.get_doubles();
-  settings.threads = static_cast<int>(r.get_i64());
-  in.options.anderson_history = static_cast<int>(r.get_i64());
-  in.options.cgal_energy = static_cast<peer::PeerEnergy>(r.get_i64());
-  in.options.cgal_max_iterations = static_cast<int>(r.get_i64());
-  in.options.cgal_back_to_back = static_cast<int>(r.get_i64());
-  in.options.cgal_split = r.get_i64() != 0;
-  return in;
 }
 
 /// The CGAL child's measured part: build, constrain, iterate with the parent judging each

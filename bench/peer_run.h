@@ -1,8 +1,9 @@
 #pragma once
 // One peer (arapedit's ArapSolver or CGAL's Surface_mesh_deformation) run on one scenario, each
 // in a new process of its own (bench/child_process.h) so peak memory and page faults are per
-// peer: this program started again as `bench peer-process ROLE`, which the program routes to
-// run_peer_process, with the scenario sent through a pipe. The CGAL process asks the parent for
+// peer: the running program (/proc/self/exe) started again as `bench peer-process ROLE`, with
+// the scenario sent through a pipe (bench/peer_input.h). So run_*_peer work only in a program
+// that routes that command line to run_peer_process: the arapedit executable. The CGAL process asks the parent for
 // the energy of every iterate — the parent holds the common energy function (an
 // arapedit::ArapSolver used only for ArapSolver::energy) — so both peers are judged by the same
 // function and the CGAL process's memory holds nothing but CGAL and its input.
@@ -67,6 +68,8 @@ struct PeerRunOptions {
   int cgal_max_iterations = 1000;
   int cgal_back_to_back = 3;          ///< extra uninterrupted iterations timed after the run
   bool cgal_split = true;             ///< time CGAL's global step apart (for the split row)
+
+  bool operator==(const PeerRunOptions&) const = default;
 };
 
 /// arapedit's solver, from the rest pose with the handles at their targets.

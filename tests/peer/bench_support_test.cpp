@@ -13,6 +13,7 @@
 #include "bench/bench_metrics.h"
 #include "bench/bench_scenario.h"
 #include "bench/child_process.h"
+#include "bench/peer_input.h"
 #include "bench/text_format.h"
 #include "test_support.h"
 
@@ -75,26 +76,74 @@ TEST_CASE("peak memory is the peer's own: a 256 MiB allocation, not the parent's
   const auto big = run_fixture("big");
   const auto marked = run_fixture("marked");
   const auto decoded = run_fixture("decode", std::vector<char>(96u << 20, 2));
+  // A smaller input stays in the heap when freed under arapedit's malloc tunables (which a peer
+  // process inherits): the peer's next allocation must not reuse it unseen.
+  const char* tunables = "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456";
+  REQUIRE(::setenv("GLIBC_TUNABLES", tunables, 1) == 0);
+  const auto decoded_small = run_fixture("decode", std::vector<char>(8u << 20, 3));
+  ::unsetenv("GLIBC_TUNABLES");
+  REQUIRE_MESSAGE(decoded_small.ok, decoded_small.error);
   REQUIRE_MESSAGE(small.ok, small.error);
   REQUIRE_MESSAGE(big.ok, big.error);
   REQUIRE_MESSAGE(marked.ok, marked.error);
   REQUIRE_MESSAGE(decoded.ok, decoded.error);
   CHECK(parent_block[4096] == 1);
-  CHECK(decoded.result == std::vector<char>{2});
+  CHECK(decoded.result == std::vector<char>{2, 1});
+  CHECK(decoded_small.result == std::vector<char>{3, 1});
   if (!big.peak_reset) {
     MESSAGE("this kernel refused /proc/self/clear_refs; peaks include the input");
     return;
   }
   CHECK(small.baseline_rss_bytes < (64ll << 20));      // nothing of the parent's 128 MiB
   CHECK(decoded.baseline_rss_bytes >= (96ll << 20));   // the decoded input is the baseline's
+  CHECK(decoded.peer_peak_bytes() >= (90ll << 20));    // the block touched after it is the peer's
+  CHECK(decoded_small.peer_peak_bytes() >= (7ll << 20));
   CHECK(big.peer_peak_bytes() >= (250ll << 20));
   CHECK(marked.peer_peak_bytes() < (64ll << 20));
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   // Upper bounds only without sanitizers, whose shadow memory is charged to the child too.
   CHECK(small.peer_peak_bytes() < (16ll << 20));
-  CHECK(decoded.peer_peak_bytes() < (16ll << 20));
+  CHECK(decoded.peer_peak_bytes() < (96ll << 20) + (16ll << 20));
   CHECK(big.peer_peak_bytes() < (256ll << 20) + (16ll << 20));
 #endif
+}
+
+TEST_CASE("a peer's input arrives whole: every scenario field and option") {
+  BenchScenario scenario = make_smoke_scenario();
+  scenario.cgal_iteration_cap = 123;
+  PeerRunOptions options;  // every field away from its default
+  options.max_iterations = 77;
+  options.tolerance = 3.5e-7;
+  options.settings.energy = arapedit::EnergyVariant::r_ring;
+  options.settings.weights = arapedit::WeightPolicy::raw;
+  options.settings.sr_alpha = 0.125;
+  options.settings.ring_radius = 3;
+  options.settings.vertex_ring_radius = {1, 2, 3};
+  options.settings.material_lambda = 4.5;
+  options.settings.vertex_stiffness = {0.5, 2.0};
+  options.settings.threads = 1;
+  options.anderson_history = 7;
+  options.cgal_energy = arapedit::peer::PeerEnergy::sr_arap;
+  options.cgal_max_iterations = 9;
+  options.cgal_back_to_back = 2;
+  options.cgal_split = false;
+  REQUIRE_FALSE(options == PeerRunOptions{});
+  const std::vector<char> bytes = encode_peer_input(scenario, options);
+  const PeerInput in = decode_peer_input(bytes);
+  CHECK(in.options == options);
+  CHECK(in.scenario.name == scenario.name);
+  CHECK(in.scenario.description == scenario.description);
+  CHECK(in.scenario.cgal_iteration_cap == 123);
+  CHECK(in.scenario.mesh.V == scenario.mesh.V);
+  CHECK(in.scenario.mesh.F == scenario.mesh.F);
+  CHECK(in.scenario.fixed == scenario.fixed);
+  CHECK(in.scenario.handles == scenario.handles);
+  CHECK(in.scenario.handle_targets == scenario.handle_targets);
+  // Truncated or padded bytes are refused, not read as something else.
+  CHECK_THROWS_AS(decode_peer_input(std::vector<char>(bytes.begin(), bytes.end() - 1)), std::runtime_error);
+  std::vector<char> padded = bytes;
+  padded.push_back(0);
+  CHECK_THROWS_AS(decode_peer_input(padded), std::runtime_error);
 }
 
 TEST_CASE("convergence metrics follow their definitions") {

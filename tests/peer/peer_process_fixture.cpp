@@ -45,11 +45,12 @@ std::vector<char> run_role(const std::string& role, std::vector<char>& input, Ch
     channel.mark_peak();
     return {touch_block(128u << 20)};
   }
-  if (role == "decode") {  // keeps a decoded copy of its (large) input: the baseline's, not the peer's
+  if (role == "decode") {  // keeps a decoded copy of its input (the baseline's), then works
     std::vector<char> decoded(input.begin(), input.end());
+    const std::size_t size = input.size();
     std::vector<char>().swap(input);
     channel.start_measuring();
-    return {decoded[decoded.size() / 2]};
+    return {decoded[decoded.size() / 2], touch_block(size)};  // as much again: the peer's own
   }
   throw std::runtime_error("unknown role " + role);
 }

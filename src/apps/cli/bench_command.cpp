@@ -59,7 +59,8 @@ void add_bench_peer_process_command(CLI::App& bench) {
   auto role = std::make_shared<std::string>();
   cmd->add_option("role", *role, "arapedit or CGAL")->required();
   cmd->callback([role] {
-    if (bench::run_peer_process(*role) != 0) throw SolverError("bench peer-process: the peer failed");
+    // The failure went to the benchmark through the pipe already: only the exit code is left.
+    if (const int code = bench::run_peer_process(*role); code != 0) throw CLI::RuntimeError(code);
   });
 }
 
