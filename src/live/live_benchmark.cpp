@@ -149,14 +149,17 @@ LiveDragFigures measure_live_drag(const Mesh& mesh_in, const std::string& label,
   // The drag. post_times[g] for generation g = 1..updates; latency of g = time the first frame
   // with generation >= g was taken (a later generation shows g's motion and more).
   std::vector<Clock::time_point> post_times(static_cast<std::size_t>(options.updates) + 1);
-  std::vector<double> latencies;
-  std::uint64_t next_unseen = 1;
+  std::vector<double> latencies, solved_latencies;
+  std::uint64_t next_unseen = 1, next_unsolved = 1;
   auto poll = [&] {
     while (session.try_take_frame(frame)) {
       const auto now = Clock::now();
       ++fig.frames_taken;
       for (; next_unseen <= frame.generation && next_unseen < post_times.size(); ++next_unseen) {
         latencies.push_back(Seconds(now - post_times[next_unseen]).count());
+      }
+      for (; !frame.preview && next_unsolved <= frame.generation && next_unsolved < post_times.size(); ++next_unsolved) {
+        solved_latencies.push_back(Seconds(now - post_times[next_unsolved]).count());
       }
       if (frame.converged && frame.generation == static_cast<std::uint64_t>(options.updates)) {
         return true;
@@ -200,6 +203,8 @@ LiveDragFigures measure_live_drag(const Mesh& mesh_in, const std::string& label,
   fig.latency_p50 = percentile(latencies, 0.50);
   fig.latency_p95 = percentile(latencies, 0.95);
   fig.latency_max = latencies.empty() ? 0.0 : *std::max_element(latencies.begin(), latencies.end());
+  fig.solved_latency_p50 = percentile(solved_latencies, 0.50);
+  fig.solved_latency_p95 = percentile(solved_latencies, 0.95);
   fig.drag_iterations = at_drag_end.total_iterations - before.total_iterations;
   fig.iterations_per_second = drag_seconds > 0 ? fig.drag_iterations / drag_seconds : 0.0;
   fig.restarts = at_drag_end.restarts - before.restarts;
@@ -267,6 +272,9 @@ int run_live_benchmark(const LiveBenchmarkOptions& options) {
     std::printf("  latency p50 / p95 / max      %8.1f / %.1f / %.1f ms  (%d of %d updates observed)\n",
                 1e3 * f.latency_p50, 1e3 * f.latency_p95, 1e3 * f.latency_max,
                 f.latencies_measured, f.updates);
+    std::printf("  ... to a non-preview frame   %8.1f / %.1f ms  (p50 / p95: previews left out; on a big mesh they\n"
+                "                                            replace most of the solver's own frames during a drag)\n",
+                1e3 * f.solved_latency_p50, 1e3 * f.solved_latency_p95);
     std::printf("  iterations/s during the drag %8.1f  (%llu iterations, %llu restarts, %llu frames taken, %llu previews)\n",
                 f.iterations_per_second, static_cast<unsigned long long>(f.drag_iterations),
                 static_cast<unsigned long long>(f.restarts),

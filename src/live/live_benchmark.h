@@ -41,6 +41,9 @@ struct LiveDragFigures {
   int updates = 0;
   double factorization_seconds = 0;
   double latency_p50 = 0, latency_p95 = 0, latency_max = 0;  ///< post → first frame taken
+  /// Post → first frame taken that the solver iterated toward it (or newer targets), previews
+  /// left out: what the preview saves.
+  double solved_latency_p50 = 0, solved_latency_p95 = 0;
   int latencies_measured = 0;            ///< generations whose first frame was observed
   double iterations_per_second = 0;      ///< wall-clock rate during the drag
   std::uint64_t drag_iterations = 0;

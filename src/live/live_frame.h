@@ -34,8 +34,9 @@ struct LiveFrame {
   /// so a plot is complete even though a renderer takes only some of the frames.
   std::vector<double> energy_history;
   bool converged = false;          ///< the solve for `generation` has finished
-  /// A drag's preview: the last global step plus its linear response to these targets
-  /// (solver/affine_drag_response.h), shown before the solver took them (iteration 0, energy NaN).
+  /// A drag's preview: the solver's newest iterate for older targets plus the global step's
+  /// linear response to these (solver/affine_drag_response.h), shown before the solver took
+  /// them (iteration 0, energy NaN, no energy history).
   bool preview = false;
   std::chrono::steady_clock::time_point published_at{};
 };

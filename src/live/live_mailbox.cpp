@@ -22,7 +22,7 @@ void LiveMailbox::post_targets(TargetUpdate update) {
                               std::to_string(*latest_constrained_count_) + " vertices");
     }
     ++counters_.target_posts;
-    update.sequence = counters_.target_posts;
+    update.post_sequence = counters_.target_posts;
     if (targets_) ++counters_.targets_superseded;
     targets_ = std::move(update);
     settled_ = false;
@@ -92,9 +92,9 @@ LiveMailbox::Mail LiveMailbox::take(Wait wait) {
   return mail;
 }
 
-std::optional<TargetUpdate> LiveMailbox::peek_targets() const {
+std::optional<TargetUpdate> LiveMailbox::peek_targets(std::uint64_t newer_than) const {
   std::lock_guard lock(mutex_);
-  if (stop_ || structure_ || !targets_) return std::nullopt;
+  if (stop_ || structure_ || !targets_ || targets_->post_sequence <= newer_than) return std::nullopt;
   return targets_;
 }
 

@@ -33,7 +33,7 @@ struct TargetUpdate {
                                       ///< StructuralChange::constrained
   std::uint64_t generation = 0;       ///< caller's counter, echoed in the frames that reflect it
   LiveClock::time_point posted_at{};  ///< set by the mailbox
-  std::uint64_t sequence = 0;         ///< set by the mailbox: 1, 2, 3… per target post
+  std::uint64_t post_sequence = 0;    ///< set by the mailbox: 1, 2, 3… per target post
 };
 
 /// Anything that needs a new factorization: a new mesh, a new constrained set, new settings.
@@ -97,9 +97,10 @@ class LiveMailbox {
   /// to `wait` while nothing is pending and no wake-up or stop came. Worker thread.
   Mail take(Wait wait);
 
-  /// A copy of the pending target update, if one is pending and no structural change or stop
-  /// is (which would make it stale): the worker previews it mid-solve, and takes it later.
-  [[nodiscard]] std::optional<TargetUpdate> peek_targets() const;
+  /// A copy of the pending target update if one is pending, was posted after post number
+  /// `newer_than`, and no structural change or stop is pending (which would make it stale):
+  /// the worker previews it mid-solve, and takes it later.
+  [[nodiscard]] std::optional<TargetUpdate> peek_targets(std::uint64_t newer_than) const;
 
   /// Blocks until the worker waits in take(Wait::settled) with nothing pending (it has
   /// converged, hit the iteration cap, or failed, for the newest mail), or until stop.

@@ -87,13 +87,13 @@ struct LiveSession::Worker {
 
   // Drag previews (AffineDragResponse): the response to the dragged rows' affine motion, the
   // rows the last update changed (a drag changes the same ones post after post), and the
-  // update on screen ahead of the solve (until the worker takes it, older poses stay off it).
+  // update previewed ahead of the solve (until the worker takes it, older poses stay off screen).
   AffineDragResponse drag;
   std::vector<int> last_changed_rows;
   double mesh_scale = 1.0;  // bounding-box diagonal: "unchanged" and "affine" are relative to it
   Eigen::MatrixX3d preview_pose;
-  std::uint64_t previewed_sequence = 0;
-  bool preview_ahead = false;
+  std::uint64_t previewed_post = 0;  // TargetUpdate::post_sequence of the newest preview
+  bool preview_on_screen = false;
 
   // iterations/s over a sliding window.
   LiveClock::time_point window_start{};
@@ -103,7 +103,12 @@ struct LiveSession::Worker {
 
   void begin_structure(StructuralChange change) {
     const bool superseding = awaited.has_value();
-    preview_ahead = false;  // the previewed targets were dropped with the old constrained set
+    if (preview_on_screen) {
+      // The previewed targets were dropped with the old constrained set: back to the pose
+      // solving continues from, so the screen does not keep targets nobody will solve.
+      preview_on_screen = false;
+      if (mesh && positions.rows() == mesh->V.rows()) publish(positions, last_iteration, last_energy, false);
+    }
     awaited_id = ++last_structure_id;
     held_targets.reset();
     needs_solve = false;
@@ -147,9 +152,9 @@ struct LiveSession::Worker {
       ++s.stats_.restarts;
     }
     prepare_drag_preview(update.targets);
-    const bool shown = update.sequence != 0 && update.sequence == previewed_sequence;
-    preview_ahead = false;
-    set_targets(std::move(update.targets), update.generation, update.posted_at, !shown);
+    const bool already_previewed = update.post_sequence != 0 && update.post_sequence == previewed_post;
+    preview_on_screen = false;
+    set_targets(std::move(update.targets), update.generation, update.posted_at, !already_previewed);
   }
 
   // The second update in a row that moves the same constrained rows starts a drag: from then on
@@ -163,17 +168,20 @@ struct LiveSession::Worker {
     last_changed_rows = std::move(changed);
   }
 
-  // At a check point of the solve, with `pose` its newest global step for `targets`: shows the
-  // waiting update's preview if it is a motion of the dragged rows. True if it did.
+  // At a check point of the solve, with `pose` its newest iterate for `targets` (after the first
+  // global step: that step's pose, so the preview is exactly the global step for the waiting
+  // targets with the same rotations; after an iteration: the iterate, Anderson's extrapolation
+  // included): shows the waiting update's preview if it is a motion of the dragged rows.
+  // True if it did.
   bool try_preview(const Eigen::MatrixX3d& pose) {
     if (!drag.built()) return false;
-    std::optional<TargetUpdate> pending = s.mailbox_.peek_targets();
-    if (!pending || pending->sequence == previewed_sequence) return false;
-    if (!drag.predict(pose, targets, pending->targets, preview_pose)) return false;
-    previewed_sequence = pending->sequence;
+    std::optional<TargetUpdate> pending = s.mailbox_.peek_targets(previewed_post);
+    if (!pending) return false;
+    if (!drag.predict(pose, targets, pending->targets, preview_pose) || !preview_pose.allFinite()) return false;
+    previewed_post = pending->post_sequence;
     publish_frame(preview_pose, pending->generation, 0, std::numeric_limits<double>::quiet_NaN(), false, true,
                   pending->posted_at);
-    preview_ahead = true;
+    preview_on_screen = true;
     return true;
   }
 
@@ -202,7 +210,7 @@ struct LiveSession::Worker {
     const Mesh& m = *change.mesh;
     drag.reset();
     last_changed_rows.clear();
-    preview_ahead = false;
+    preview_on_screen = false;
     mesh_scale = std::max((m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm(), 1e-300);
     // Continue from the current pose when the vertex set is the same; otherwise from rest.
     const bool same_vertex_set =
@@ -264,7 +272,7 @@ struct LiveSession::Worker {
 
   // Publishes an iterate for the current targets, unless a preview of newer ones is on screen.
   void publish(const Eigen::MatrixX3d& X, int iteration, double energy, bool converged) {
-    if (preview_ahead) return;
+    if (preview_on_screen) return;
     publish_frame(X, generation, iteration, energy, converged, false, targets_posted_at);
   }
 
@@ -283,7 +291,11 @@ struct LiveSession::Worker {
     f.sequence = ++frame_sequence;
     f.iteration = iteration;
     f.energy = energy;  // NaN for a first global step's pose (not evaluated yet)
-    f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
+    if (preview) {
+      f.energy_history.clear();  // nothing solved toward these targets yet
+    } else {
+      f.energy_history.assign(solve_energies.begin(), solve_energies.end());  // reuses the frame's storage
+    }
     f.converged = converged;
     f.preview = preview;
     const auto now = LiveClock::now();
@@ -379,6 +391,7 @@ struct LiveSession::Worker {
       s.stats_.status = "solving";
       s.stats_.converged = false;
     }
+    if (s.options_.solve_hook_for_testing) s.options_.solve_hook_for_testing(generation);
     SolveResult result;
     try {
       result = solver->solve(targets, &positions, options);

@@ -13,9 +13,10 @@
 //   restart), and its first global step is on screen before that iteration's local step runs.
 // - While a handle is dragged (the same constrained rows moved as one affine body, post after
 //   post), targets reach the screen sooner still: at the solve's next check point (after a
-//   global step, after an iteration) the worker shows the last global step plus its linear
-//   response to the waiting targets (AffineDragResponse, built on the drag's second post: two
-//   back-substitutions), then restarts for them as above.
+//   global step, after an iteration) the worker shows its newest iterate plus the global step's
+//   linear response to the waiting targets (AffineDragResponse, built on the drag's second
+//   post: two back-substitutions), then restarts for them as above. Until it has taken them,
+//   iterates for older targets stay off screen.
 // - A structural change (mesh, constrained set, settings) is factorized on a helper thread (a
 //   new constrained set on the same mesh and settings reuses the mesh's precompute);
 //   meanwhile the last frame stays visible and stats().status says "factorizing 173,000
@@ -101,6 +102,9 @@ struct LiveSessionOptions {
   int solver_thread_nice = 0;
   /// Test hook: runs on the worker after every iteration (may throw or block).
   std::function<void(int iteration)> iteration_hook_for_testing;
+  /// Test hook: runs on the worker as each solve starts, with its targets' generation (may
+  /// post, throw or block).
+  std::function<void(std::uint64_t generation)> solve_hook_for_testing;
   /// Test hook: runs on the worker with every frame just before it is published.
   std::function<void(const LiveFrame& frame)> publish_hook_for_testing;
   /// Test hook: runs on the factorizer's helper thread before each precompute (may throw or

@@ -147,10 +147,19 @@ TEST_CASE("live session: a drag's next targets are previewed from the linear res
       release->wait();
     }
   };
+  std::atomic<bool> restructure_on_preview{false};
+  LiveSession* session_ptr = nullptr;
   options.publish_hook_for_testing = [&](const LiveFrame& f) {
     seen.push_back({f.generation, f.preview, f.iteration, f.energy, f.positions});
+    // A new constrained set right after a preview: the mailbox drops the previewed targets.
+    if (f.preview && restructure_on_preview.exchange(false)) {
+      StructuralChange change = bar_structure(bar, {});
+      change.constrained.pop_back();
+      session_ptr->post_structure(std::move(change));
+    }
   };
   LiveSession session(options);
+  session_ptr = &session;
   // Posts `first` and holds the worker inside its solve; posts `waiting`; lets it go; returns
   // the index of the first frame published after the hold.
   auto post_while_held = [&](const Eigen::MatrixX3d& first, std::uint64_t g, const Eigen::MatrixX3d& waiting) {
@@ -204,6 +213,65 @@ TEST_CASE("live session: a drag's next targets are previewed from the linear res
   REQUIRE(seen.size() > after_bent);
   CHECK_FALSE(seen[after_bent].preview);
   CHECK(seen[after_bent].generation == 6);
+
+  // Previewed targets dropped by a structural change leave the screen: the next frame is the
+  // pose solving continues from, for the targets it had.
+  restructure_on_preview = true;
+  const Eigen::MatrixX3d t7 = bar_targets(bar, 55.0, 1.1);
+  const std::size_t after_drop = post_while_held(t7, 7, bar_targets(bar, 60.0, 1.2));
+  REQUIRE(seen.size() > after_drop + 1);
+  CHECK(seen[after_drop].preview);
+  CHECK(seen[after_drop].generation == 8);
+  CHECK_FALSE(seen[after_drop + 1].preview);
+  CHECK(seen[after_drop + 1].generation == 7);
+  for (std::size_t k = 0; k < bar.constrained.size(); ++k)
+    CHECK(seen[after_drop + 1].positions.row(bar.constrained[k]) == t7.row(static_cast<Eigen::Index>(k)));
+}
+
+TEST_CASE("live session: targets waiting at a solve's first global step are previewed instead of it") {
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  for (int history : {0, 5}) {
+    CAPTURE(history);
+    std::vector<LiveFrame> seen;  // written by the worker; read here once it has settled
+    std::atomic<bool> armed{false};
+    const Eigen::MatrixX3d t4 = bar_targets(bar, 40.0, 0.8);
+    LiveSession* session_ptr = nullptr;
+    LiveSessionOptions options;
+    // When the solve for generation 3 starts, generation 4 arrives: it waits through that
+    // solve's first global step.
+    options.solve_hook_for_testing = [&](std::uint64_t generation) {
+      if (generation == 3 && armed.exchange(false)) session_ptr->post_targets(t4, 4);
+    };
+    options.publish_hook_for_testing = [&](const LiveFrame& f) { seen.push_back(f); };
+    LiveSession session(options);
+    session_ptr = &session;
+    SolveOptions solve_options = tight_options();
+    solve_options.anderson_history = history;
+    session.post_structure(bar_structure(bar, {}, 0, solve_options));
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    session.post_targets(bar_targets(bar, 10.0, 0.2), 1);
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    session.post_targets(bar_targets(bar, 20.0, 0.4), 2);  // the drag's second update: the response
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    const std::size_t after = seen.size();
+    armed = true;
+    session.post_targets(bar_targets(bar, 30.0, 0.6), 3);
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    CHECK_FALSE(session.take_error());
+    REQUIRE(seen.size() > after + 1);
+    const LiveFrame& preview = seen[after];
+    CHECK(preview.preview);
+    CHECK(preview.generation == 4);
+    CHECK(preview.energy_history.empty());
+    for (std::size_t k = 0; k < bar.constrained.size(); ++k)
+      CHECK(preview.positions.row(bar.constrained[k]) == t4.row(static_cast<Eigen::Index>(k)));
+    for (std::size_t i = after; i < seen.size(); ++i) CHECK(seen[i].generation == 4);  // 3 never shown
+    CHECK(session.stats().previews == 1);
+    CHECK(session.stats().generation == 4);
+    // The solver's own first global step for generation 4 (one local step later) is close.
+    const Eigen::MatrixX3d& solved = seen[after + 1].positions;
+    CHECK(relative_difference(preview.positions, solved) < 0.2 * relative_difference(seen[after - 1].positions, solved));
+  }
 }
 
 TEST_CASE("live session: a burst of 100 target posts costs one restart; the last target wins") {
