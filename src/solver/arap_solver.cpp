@@ -476,6 +476,7 @@ Eigen::MatrixXd ArapSolver::constrained_response(const Eigen::MatrixXd& values) 
 
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, m);
   for (std::size_t k = 0; k < s.constrained.size(); ++k) G.row(s.constrained[k]) = values.row(static_cast<Eigen::Index>(k));
+  if (n_free == 0) return G;  // everything constrained or held: nothing responds
   Eigen::MatrixX3d B(n_free, 3);
   for (Eigen::Index c0 = 0; c0 < m; c0 += 3) {  // the solves take three columns at a time
     const Eigen::Index width = std::min<Eigen::Index>(3, m - c0);

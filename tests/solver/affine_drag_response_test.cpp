@@ -121,4 +121,12 @@ TEST_CASE("moves that are not one affine motion of the dragged rows are refused"
   REQUIRE(response.predict(pose, previous, nudged, out));
   CHECK((out - pose - solver.constrained_response(unit)).cwiseAbs().maxCoeff() < 1e-12);
   CHECK_THROWS_AS(response.build(solver, {static_cast<int>(previous.rows())}, previous, 10.0), InvalidInputError);
+
+  // Every vertex constrained: nothing responds but the constrained rows themselves.
+  std::vector<int> all(static_cast<std::size_t>(scene.bar.num_vertices()));
+  for (int v = 0; v < scene.bar.num_vertices(); ++v) all[static_cast<std::size_t>(v)] = v;
+  ArapSolver pinned(scene.bar);
+  pinned.set_constrained_vertices(all);
+  const Eigen::MatrixXd moved = Eigen::MatrixXd::Constant(scene.bar.num_vertices(), 4, 0.5);
+  CHECK(pinned.constrained_response(moved) == moved);
 }
