@@ -160,44 +160,37 @@ double ByteReader::get_f64() {
   return v;
 }
 std::string ByteReader::get_string() {
-  const auto n = static_cast<std::size_t>(get_i64());
-  if (n > bytes_.size() - offset_) throw std::runtime_error("bench: truncated message from a peer");
+  const std::size_t n = get_count(1);
   std::string s(bytes_.data() + offset_, n);
   offset_ += n;
   return s;
 }
-std::vector<double> ByteReader::get_doubles() {
-  const auto n = static_cast<std::size_t>(get_i64());
-  if (n > (bytes_.size() - offset_) / sizeof(double)) throw std::runtime_error("bench: truncated message from a peer");
-  std::vector<double> v(n);
-  get_raw(v.data(), n * sizeof(double));
+
+// An element count from the message, checked against the bytes left before any product of it
+// is formed (a bogus count must not wrap around).
+std::size_t ByteReader::get_count(std::size_t element_size) {
+  const std::int64_t n = get_i64();
+  if (n < 0 || static_cast<std::uint64_t>(n) > (bytes_.size() - offset_) / element_size)
+    throw std::runtime_error("bench: truncated message from a peer");
+  return static_cast<std::size_t>(n);
+}
+template <class T>
+std::vector<T> ByteReader::get_vector() {
+  std::vector<T> v(get_count(sizeof(T)));
+  get_raw(v.data(), v.size() * sizeof(T));
   return v;
 }
-std::vector<int> ByteReader::get_ints() {
-  const auto n = static_cast<std::size_t>(get_i64());
-  if (n > (bytes_.size() - offset_) / sizeof(int)) throw std::runtime_error("bench: truncated message from a peer");
-  std::vector<int> v(n);
-  get_raw(v.data(), n * sizeof(int));
-  return v;
-}
-Eigen::MatrixX3i ByteReader::get_int_matrix() {
-  const auto rows = static_cast<Eigen::Index>(get_i64());
-  if (rows < 0 || static_cast<std::size_t>(rows) > (bytes_.size() - offset_) / (3 * sizeof(int))) {
-    throw std::runtime_error("bench: truncated message from a peer");
-  }
-  Eigen::MatrixX3i m(rows, 3);
-  get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(int));
+template <class Matrix>
+Matrix ByteReader::get_rows3() {
+  using Scalar = typename Matrix::Scalar;
+  Matrix m(static_cast<Eigen::Index>(get_count(3 * sizeof(Scalar))), 3);
+  get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(Scalar));
   return m;
 }
-Eigen::MatrixX3d ByteReader::get_matrix() {
-  const auto rows = static_cast<Eigen::Index>(get_i64());
-  if (rows < 0 || static_cast<std::size_t>(rows) > (bytes_.size() - offset_) / (3 * sizeof(double))) {
-    throw std::runtime_error("bench: truncated message from a peer");
-  }
-  Eigen::MatrixX3d m(rows, 3);
-  get_raw(m.data(), static_cast<std::size_t>(m.size()) * sizeof(double));
-  return m;
-}
+std::vector<double> ByteReader::get_doubles() { return get_vector<double>(); }
+std::vector<int> ByteReader::get_ints() { return get_vector<int>(); }
+Eigen::MatrixX3i ByteReader::get_int_matrix() { return get_rows3<Eigen::MatrixX3i>(); }
+Eigen::MatrixX3d ByteReader::get_matrix() { return get_rows3<Eigen::MatrixX3d>(); }
 
 std::vector<char> ChildChannel::request(const std::vector<char>& header, const void* data,
                                         std::size_t size) {

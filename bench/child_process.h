@@ -52,6 +52,11 @@ class ByteReader {
 
  private:
   void get_raw(void* data, std::size_t size);
+  std::size_t get_count(std::size_t element_size);
+  template <class T>
+  std::vector<T> get_vector();
+  template <class Matrix>
+  Matrix get_rows3();
   const std::vector<char>& bytes_;
   std::size_t offset_ = 0;
 };
