@@ -310,17 +310,15 @@ struct LiveSession::Worker {
     if (preview) ++s.stats_.previews;
     if (std::isfinite(energy)) s.stats_.energy = energy;
     s.stats_.generation = frame_generation;
-    if (preview) {
+    if (preview || latency_pending) {  // the first frame showing these targets
       s.stats_.last_update_latency_seconds = Seconds(now - posted_at).count();
-    } else if (latency_pending) {
-      s.stats_.last_update_latency_seconds = Seconds(now - posted_at).count();
-      latency_pending = false;
+      latency_pending = false;  // a preview shows newer targets than the pending ones
     }
   }
 
   // New targets reach the screen after the first global step, before its local step: one
-  // local step sooner than after the whole iteration.
-  // Newer targets waiting already make this pose stale: their preview goes up instead.
+  // local step sooner than after the whole iteration. If newer targets are waiting already,
+  // this pose is stale: their preview goes up instead.
   void on_first_global_step(const Eigen::MatrixX3d& X) {
     if (try_preview(X)) {
       first_pose_shown = false;
@@ -347,7 +345,7 @@ struct LiveSession::Worker {
     // targets posted faster than a restart costs (setup + one iteration on a big mesh) still
     // make progress instead of restarting forever.
     const bool interrupted = s.mailbox_.interrupt_flag()->load(std::memory_order_acquire);
-    if (interrupted && drag.built()) try_preview(X.get());
+    if (interrupted && drag.built()) try_preview(X.get());  // built() first: X.get() converts the pose
     const auto now = LiveClock::now();
     if ((interrupted && dirty) || publish_next || (dirty && now - last_publish >= s.options_.publish_interval)) {
       publish(X.get(), report.iteration, report.energy, false);
