@@ -59,17 +59,13 @@ void jacobi_eigen_symmetric(Eigen::Matrix3d& A, Eigen::Matrix3d& V) {
 }
 
 double abs_lanes(double x) { return std::abs(x); }
-Row4 abs_lanes(Row4 x) {
-  for (int l = 0; l < 4; ++l) x[l] = std::abs(x[l]);
-  return x;
-}
+Row4 abs_lanes(Row4 x) { return x < 0.0 ? -x : x; }
 double all_above(double d0, double d1, double d2, double floor) {
   return d0 > floor && d1 > floor && d2 > floor ? 1.0 : 0.0;
 }
 Row4 all_above(Row4 d0, Row4 d1, Row4 d2, Row4 floor) {
-  Row4 ok;
-  for (int l = 0; l < 4; ++l) ok[l] = all_above(d0[l], d1[l], d2[l], floor[l]);
-  return ok;
+  const Row4 one = Row4{} + 1.0, zero{};
+  return (d0 > floor) & (d1 > floor) & (d2 > floor) ? one : zero;
 }
 
 // One Newton step of max f(R) = tr(Rᵀ A) on SO(3) (see fit_rotation_from), from B = Rᵀ A:
@@ -239,15 +235,11 @@ void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* 
     const Row4 nx = qx + qw * hx + qy * hz - qz * hy;
     const Row4 ny = qy + qw * hy + qz * hx - qx * hz;
     const Row4 nz = qz + qw * hz + qx * hy - qy * hx;
-    Row4 norm2 = nw * nw + nx * nx + ny * ny + nz * nz;
-    Row4 inv_norm;
-    for (int l = 0; l < 4; ++l) inv_norm[l] = 1.0 / std::sqrt(norm2[l]);
+    const Row4 inv_norm = 1.0 / sqrt_lanes(nw * nw + nx * nx + ny * ny + nz * nz);
     qw = nw * inv_norm, qx = nx * inv_norm, qy = ny * inv_norm, qz = nz * inv_norm;
     rotation_of_q();
     last_step = th0 * th0 + th1 * th1 + th2 * th2;
-    bool all_settled = true;
-    for (int l = 0; l < 4; ++l) all_settled = all_settled && (usable[l] == 0.0 || last_step[l] < kConverged);
-    if (all_settled) break;
+    if (all_lanes((usable == 0.0) | (last_step < kConverged))) break;
   }
   for (int l = 0; l < 4; ++l) {
     if (usable[l] != 0.0 && last_step[l] < kConverged) {
