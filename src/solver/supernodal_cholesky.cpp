@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <Eigen/Cholesky>
@@ -59,6 +60,55 @@ bool factor_block(double* Ls, int rows, int cols, const double* diagonal) {
   return true;
 }
 
+// AMD's ordering of the symmetric pattern whose strictly lower entries the compressed columns
+// give. amd_order would check the input and build A + Aᵀ in passes of its own; here the
+// adjacency (both directions, with elbow room for AMD's elements) is built in one pass and goes
+// to amd_2, SuiteSparse's documented direct entry, which checks nothing: the pattern is
+// checked on the way (rows within [0, n), increasing within a column: no duplicate edges).
+std::vector<int> amd_ordering(int n, const int* column_start, const int* row) {
+  const auto un = static_cast<std::size_t>(n);
+  std::vector<int> ordering(un);
+  if (n == 0) return ordering;
+  std::vector<int> length(un, 0);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
+      const int r = row[p];
+      if (r < 0 || r >= n || (p > column_start[c] && r <= row[p - 1]))
+        throw SolverError("analyze: column " + std::to_string(c) + " of the pattern has row " + std::to_string(r) +
+                          (r < 0 || r >= n ? " outside [0, " + std::to_string(n) + ")" : " out of increasing order"));
+      if (r > c) {
+        ++length[static_cast<std::size_t>(c)];
+        ++length[static_cast<std::size_t>(r)];
+      }
+    }
+  std::vector<int> start(un);
+  long long used = 0;
+  for (std::size_t v = 0; v < un; ++v) {
+    start[v] = static_cast<int>(used);
+    used += length[v];
+  }
+  // amd_2 needs n free slots past the input; 20% more spares it most of its compactions.
+  const long long capacity = used + used / 5 + n;
+  if (capacity > std::numeric_limits<int>::max())
+    throw SolverError("fill-reducing ordering: the " + std::to_string(n) + "-row system has too many entries (" +
+                      std::to_string(used) + ") for AMD's 32-bit indices");
+  std::vector<int> adjacency(static_cast<std::size_t>(capacity));
+  std::vector<int> cursor(start);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p)
+      if (const int r = row[p]; r > c) {
+        adjacency[static_cast<std::size_t>(cursor[static_cast<std::size_t>(c)]++)] = r;
+        adjacency[static_cast<std::size_t>(cursor[static_cast<std::size_t>(r)]++)] = c;
+      }
+  std::vector<int> supervariable_size(un), inverse(un), head(un), element_length(un), degree(un), work(un);
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  amd_2(n, start.data(), adjacency.data(), length.data(), static_cast<int>(capacity), static_cast<int>(used),
+        supervariable_size.data(), inverse.data(), ordering.data(), head.data(), element_length.data(),
+        degree.data(), work.data(), control, info);
+  return ordering;
+}
+
 }  // namespace
 
 void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
@@ -74,15 +124,7 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 
 void SupernodalCholesky::analyze(int n, const int* column_start, const int* row) {
   n_ = n;
-  std::vector<int> ordering(static_cast<std::size_t>(n));
-  if (n > 0) {
-    double control[AMD_CONTROL], info[AMD_INFO];
-    amd_defaults(control);
-    const int status = amd_order(n, column_start, row, ordering.data(), control, info);
-    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
-      throw SolverError("fill-reducing ordering of the " + std::to_string(n) + "-row system failed (AMD status " +
-                        std::to_string(status) + (status == AMD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
-  }
+  const std::vector<int> ordering = amd_ordering(n, column_start, row);
   SupernodalStructure structure = supernodal_symbolic(n, column_start, row, ordering.data());
   perm_ = std::move(structure.perm);
   super_ = std::move(structure.super);
@@ -120,24 +162,6 @@ SupernodalCholesky SupernodalCholesky::restricted(const std::vector<int>& index)
   r.super_.push_back(r.n_);
   r.finish_structure();
   return r;
-}
-
-void SupernodalCholesky::renumber_unknowns(const std::vector<int>& new_index) {
-  if (static_cast<int>(new_index.size()) != n_)
-    throw SolverError("renumber_unknowns: " + std::to_string(new_index.size()) + " indices for " +
-                      std::to_string(n_) + " unknowns");
-  std::vector<int> perm(perm_.size());  // checked whole before anything changes
-  std::vector<char> taken(static_cast<std::size_t>(n_), 0);
-  for (std::size_t k = 0; k < perm_.size(); ++k) {
-    const int to = new_index[static_cast<std::size_t>(perm_[k])];
-    if (to < 0 || to >= n_ || taken[static_cast<std::size_t>(to)])
-      throw SolverError("renumber_unknowns: not a permutation (index " + std::to_string(to) + ")");
-    taken[static_cast<std::size_t>(to)] = 1;
-    perm[k] = to;
-  }
-  perm_ = std::move(perm);
-  for (int k = 0; k < n_; ++k) inverse_perm_[static_cast<std::size_t>(perm_[static_cast<std::size_t>(k)])] = k;
-  values_.reset();  // a factor of the old numbering would no longer match
 }
 
 // The triangular solves follow the factorization's split: its subtrees on two threads.

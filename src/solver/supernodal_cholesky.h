@@ -30,8 +30,9 @@ class SupernodalCholesky {
   /// Computes the ordering and the supernodal structure of A (n×n, both triangles stored;
   /// only the pattern is read). \throw SolverError when the analysis fails (out of memory).
   void analyze(const Eigen::SparseMatrix<double>& A);
-  /// The same from a pattern in compressed columns (n + 1 column starts, sorted rows); only
-  /// its lower triangle is read.
+  /// The same from a pattern in compressed columns (n + 1 column starts, rows increasing
+  /// within a column); only its lower triangle is read. \throw SolverError naming the column
+  /// when a row is outside [0, n) or out of order.
   void analyze(int n, const int* column_start, const int* row);
 
   /// The structure for the principal submatrix of the unknowns k with index[k] ≥ 0, where
@@ -41,10 +42,6 @@ class SupernodalCholesky {
   /// result holds the submatrix's factor: the mesh is analyzed once and every constrained set
   /// costs only this pass and the numeric factorization.
   [[nodiscard]] SupernodalCholesky restricted(const std::vector<int>& index) const;
-  /// The same analysis for the system with its unknowns renumbered: unknown u becomes
-  /// new_index[u] (a permutation). Lets the analysis run before the renumbering is known.
-  /// \throw SolverError when new_index is not a permutation of the unknowns.
-  void renumber_unknowns(const std::vector<int>& new_index);
 
   /// Numeric factorization of A, whose pattern must lie within the one given to analyze()
   /// (\throw SolverError otherwise, or for another size). Returns

@@ -19,6 +19,24 @@ std::uint64_t spread_bits(std::uint64_t x) {
   return x;
 }
 
+// Sorts code << 32 | index keys whose indices increase in input order, by code and then index:
+// least-significant-digit radix passes over the code's bits, stable, so equal codes keep their
+// index order, as a comparison sort of the whole keys would give. Linear, where std::sort took
+// most of the renumbering's time (×4: ~10 of 16 ms), and the renumbering is on the precompute's
+// critical path.
+void sort_by_code(std::vector<std::uint64_t>& keyed) {
+  constexpr int kDigitBits = 10;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
+  std::vector<std::uint64_t> other(keyed.size());
+  for (int shift = 32; shift < 32 + 3 * kBitsPerAxis; shift += kDigitBits) {
+    std::vector<std::size_t> start(kBuckets + 1, 0);
+    for (const std::uint64_t k : keyed) ++start[((k >> shift) & (kBuckets - 1)) + 1];
+    for (std::size_t b = 0; b < kBuckets; ++b) start[b + 1] += start[b];
+    for (const std::uint64_t k : keyed) other[start[(k >> shift) & (kBuckets - 1)]++] = k;
+    keyed.swap(other);
+  }
+}
+
 }  // namespace
 
 VertexOrder morton_vertex_order(const Eigen::MatrixX3d& V) {
@@ -41,7 +59,7 @@ VertexOrder morton_vertex_order(const Eigen::MatrixX3d& V) {
         }
         keyed[v] = code << 32 | v;
       }
-      std::sort(keyed.begin(), keyed.end());
+      sort_by_code(keyed);
       for (std::size_t i = 0; i < n; ++i) order.external_of[i] = static_cast<int>(keyed[i] & 0xffffffffULL);
     }
   }

@@ -234,26 +234,17 @@ TEST_CASE("the mesh's analysis, restricted to a free set, factors that set's sys
   CHECK_THROWS_AS((void)whole.restricted(std::vector<int>(3, 0)), arapedit::SolverError);
 }
 
-TEST_CASE("an analysis renumbered afterwards factors the renumbered system") {
-  const arapedit::Mesh mesh = arapedit::test::make_box(8, 8, 8, 1, 1, 1);
-  const int n = mesh.num_vertices();
-  const SparseMatrix A = weighted_laplacian(mesh, 1e-3, 5);
-  // Unknown u becomes new_index[u]: a reversal, the worst case for a stale numbering.
-  std::vector<int> new_index(static_cast<std::size_t>(n));
-  for (int u = 0; u < n; ++u) new_index[static_cast<std::size_t>(u)] = n - 1 - u;
-  const SparseMatrix renumbered = relabelled(A, new_index, n);
-
+TEST_CASE("an analysis refuses a pattern with rows out of range or out of order, naming the column") {
+  // Column starts {0, 2, 3, 3}: column 0 holds rows 1 and 2, column 1 row 2.
+  const int column_start[] = {0, 2, 3, 3};
+  const int good[] = {1, 2, 2};
   arapedit::SupernodalCholesky chol;
-  chol.analyze(A);
-  const long long nonzeros = chol.nonzeros();
-  chol.renumber_unknowns(new_index);
-  CHECK(chol.nonzeros() == nonzeros);  // the same elimination, only relabelled
-  REQUIRE(chol.factorize(renumbered));  // throws if the pattern no longer matched
-  CHECK(relative_residual(chol, renumbered, 4) <= 1e-11);
-
-  arapedit::SupernodalCholesky other;
-  other.analyze(A);
-  std::vector<int> repeated(static_cast<std::size_t>(n), 0);
-  CHECK_THROWS_WITH_AS(other.renumber_unknowns(repeated), doctest::Contains("not a permutation"), arapedit::SolverError);
-  CHECK_THROWS_AS(other.renumber_unknowns(std::vector<int>(3, 0)), arapedit::SolverError);
+  chol.analyze(3, column_start, good);
+  CHECK(chol.size() == 3);
+  const int outside[] = {1, 3, 2};
+  CHECK_THROWS_WITH_AS(chol.analyze(3, column_start, outside), doctest::Contains("column 0 of the pattern has row 3 outside [0, 3)"),
+                       arapedit::SolverError);
+  const int repeated[] = {2, 2, 2};
+  CHECK_THROWS_WITH_AS(chol.analyze(3, column_start, repeated), doctest::Contains("column 0 of the pattern has row 2 out of increasing order"),
+                       arapedit::SolverError);
 }
