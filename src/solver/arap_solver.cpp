@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -265,7 +266,12 @@ struct ArapSolver::Impl {
     std::vector<Row4> relax_positions;
     std::vector<Row4>& P = warm ? padded_positions : relax_positions;
     P.resize(static_cast<std::size_t>(X.rows()));
-    for (Eigen::Index v = 0; v < X.rows(); ++v) P[static_cast<std::size_t>(v)] = Row4{X(v, 0), X(v, 1), X(v, 2), 0.0};
+    for_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        const auto row = static_cast<Eigen::Index>(v);
+        P[v] = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
+      }
+    });
     std::vector<double> partial(static_cast<std::size_t>(pool.threads()), 0.0);
     pool.run(static_cast<std::size_t>(num_cells), [&](std::size_t begin, std::size_t end, int chunk) {
       double sum = 0.0;
@@ -312,6 +318,15 @@ struct ArapSolver::Impl {
       partial[static_cast<std::size_t>(chunk)] += sum;
     });
     return std::accumulate(partial.begin(), partial.end(), 0.0);
+  }
+
+  // A pass over n rows on the pool's threads when n is big enough to repay waking them.
+  void for_rows(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+    constexpr std::size_t kParallelRows = 32768;
+    if (n >= kParallelRows)
+      pool.run(n, [&](std::size_t begin, std::size_t end, int) { body(begin, end); });
+    else
+      body(0, n);
   }
 
   // Right-hand side of the reduced global step: B = Σ R_c (w e) over each free vertex's incidences.
@@ -548,8 +563,10 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
   auto scatter = [&](const double* free_positions) {  // n_free×3, column-major
-    for (Eigen::Index r = 0; r < n_free; ++r)
-      for (int c = 0; c < 3; ++c) X(s.vertex_of_free[static_cast<std::size_t>(r)], c) = free_positions[c * n_free + r];
+    s.for_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end) {
+      for (auto r = static_cast<Eigen::Index>(begin); r < static_cast<Eigen::Index>(end); ++r)
+        for (int c = 0; c < 3; ++c) X(s.vertex_of_free[static_cast<std::size_t>(r)], c) = free_positions[c * n_free + r];
+    });
   };
   std::optional<AndersonAccelerator> anderson;
   Eigen::VectorXd x_free, g_free, accelerated;
@@ -586,7 +603,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     start = Clock::now();
     if (anderson) {
       g_free = Eigen::Map<const Eigen::VectorXd>(B.data(), 3 * n_free);
-      it.accelerated = anderson->step(x_free, g_free, accelerated);
+      it.accelerated = anderson->step(x_free, g_free, accelerated, &s.pool);
       scatter(accelerated.data());
       const bool keep_state = it.accelerated && s.stateful();
       if (keep_state) {

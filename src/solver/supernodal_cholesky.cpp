@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -20,6 +21,9 @@ constexpr double kSingularPivot = 1e-13;
 // Below these sizes Eigen's blocked kernels cost more in set-up than they save.
 constexpr long long kDenseProductWork = 16384;
 constexpr int kDenseBlockColumns = 32;
+// Below this many unknowns a solve's permutations stay on one thread: waking the second costs
+// more than it saves.
+constexpr int kParallelPermutationRows = 32768;
 
 using Stride = Eigen::OuterStride<>;
 
@@ -598,10 +602,22 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
                       std::to_string(n_));
   if (!values_) throw SolverError("solve called before a successful factorization");
   Row4* w = work_.data();
-  for (int k = 0; k < n_; ++k) {
-    const int r = perm_[static_cast<std::size_t>(k)];
-    w[k] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
-  }
+  // The permutations in and out read and write B at scattered rows, three columns apart: on
+  // big systems they are worth both threads (×4: ~1.5 ms of the 11 ms solve on one).
+  auto permuted_rows = [&](const std::function<void(int, int)>& body) {
+    if (pool && pool->threads() >= 2 && n_ >= kParallelPermutationRows)
+      pool->run(static_cast<std::size_t>(n_), [&](std::size_t begin, std::size_t end, int) {
+        body(static_cast<int>(begin), static_cast<int>(end));
+      });
+    else
+      body(0, n_);
+  };
+  permuted_rows([&](int begin, int end) {
+    for (int k = begin; k < end; ++k) {
+      const int r = perm_[static_cast<std::size_t>(k)];
+      w[k] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
+    }
+  });
   const int num_super = num_supernodes();
   if (pool && pool->threads() >= 2 && !owner_.empty()) {
     // Forward: the two threads' subtrees side by side, then the part above them, which also
@@ -630,10 +646,12 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
     for (int s = 0; s < num_super; ++s) forward_supernode(s, w, tmp_.data(), nullptr);
     for (int s = num_super - 1; s >= 0; --s) backward_supernode(s, w, tmp_.data());
   }
-  for (int k = 0; k < n_; ++k) {
-    const int r = perm_[static_cast<std::size_t>(k)];
-    for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];
-  }
+  permuted_rows([&](int begin, int end) {
+    for (int k = begin; k < end; ++k) {
+      const int r = perm_[static_cast<std::size_t>(k)];
+      for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];
+    }
+  });
 }
 
 }  // namespace arapedit
