@@ -28,6 +28,21 @@ inline Row4 sqrt_lanes(Row4 v) {
 #endif
 }
 
+/// The three columns of a column-major 3×3 matrix `m` as rows of four lanes (the fourth lane
+/// holds a neighbouring entry: lane-wise arithmetic on it is ignored). Reads only m's nine
+/// doubles: the last column is loaded one entry early and shifted down.
+inline void matrix3_columns(const double* m, Row4& c0, Row4& c1, Row4& c2) {
+  Row4 shifted;
+  __builtin_memcpy(&c0, m, sizeof(Row4));
+  __builtin_memcpy(&c1, m + 3, sizeof(Row4));
+  __builtin_memcpy(&shifted, m + 5, sizeof(Row4));
+#if defined(__clang__)
+  c2 = __builtin_shufflevector(shifted, shifted, 1, 2, 3, 3);
+#else
+  c2 = __builtin_shuffle(shifted, Mask4{1, 2, 3, 3});
+#endif
+}
+
 /// Whether the comparison held in every lane.
 inline bool all_lanes(Mask4 m) {
 #if defined(__AVX__)
