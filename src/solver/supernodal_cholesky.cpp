@@ -205,6 +205,7 @@ void SupernodalCholesky::finish_structure() {
     nonzeros_ += rows * cols - static_cast<long long>(cols) * (cols - 1) / 2;
   }
   values_.reset();
+  factored_on_two_threads_ = false;
   set_solve_split({});
   work_.clear();
   tmp_.clear();
@@ -384,7 +385,7 @@ bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
 // one thread. Greedy: expand the heaviest subtree into its children while that shortens the
 // estimated makespan (cost of a supernode ~ columns × rows², its own and its updates' flops).
 // Empty when one thread is as good.
-std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
+std::vector<signed char> SupernodalCholesky::split_for_two_threads(SplitCost kind) const {
   const int num_super = num_supernodes();
   std::vector<int> parent(static_cast<std::size_t>(num_super), -1);
   std::vector<double> cost(static_cast<std::size_t>(num_super)), subtree(static_cast<std::size_t>(num_super), 0.0);
@@ -394,7 +395,7 @@ std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
     const std::size_t us = static_cast<std::size_t>(s);
     const int cols = super_[us + 1] - super_[us];
     const double rows = static_cast<double>(row_start_[us + 1] - row_start_[us]);
-    cost[us] = cols * rows * rows;
+    cost[us] = kind == SplitCost::factorization ? cols * rows * rows : cols * rows;
     total += cost[us];
     subtree[us] += cost[us];
     if (rows > cols) {
@@ -439,8 +440,10 @@ std::vector<signed char> SupernodalCholesky::split_for_two_threads() const {
     for (int k = child_start[static_cast<std::size_t>(heaviest)]; k < child_start[static_cast<std::size_t>(heaviest) + 1]; ++k)
       candidates.push_back(children[static_cast<std::size_t>(k)]);
   }
-  // Not worth waking a second thread: too little work (~0.3 ms of flops) or too little gain.
-  if (total < 1e6 || best > 0.85 * total) return {};
+  // Not worth waking a second thread: too little work (~0.3 ms of flops; a solve of ~30k
+  // entries takes ~50 µs, a few wake-ups) or too little gain.
+  const double too_little = kind == SplitCost::factorization ? 1e6 : 3e4;
+  if (total < too_little || best > 0.85 * total) return {};
   std::vector<int> stack;
   for (const auto& [root, thread] : best_assignment) {
     stack.push_back(root);
@@ -461,10 +464,13 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
   next_.assign(static_cast<std::size_t>(num_super), -1);
   next_row_.assign(static_cast<std::size_t>(num_super), 0);
   Workspace first(n_, num_super, max_rows_);
+  // The factorization and the solves split the tree each by their own work: balanced by
+  // flops, the armadillo's solves had 40% and 60% of the entries on the two threads.
   std::vector<signed char> owner;
-  if (pool && pool->threads() >= 2) owner = split_for_two_threads();
+  if (pool && pool->threads() >= 2) owner = split_for_two_threads(SplitCost::factorization);
   const bool split = !owner.empty();
-  set_solve_split(owner);
+  factored_on_two_threads_ = split;
+  set_solve_split(pool && pool->threads() >= 2 ? split_for_two_threads(SplitCost::solve) : std::vector<signed char>{});
   if (!split) {
     for (int s = 0; s < num_super; ++s)
       if (!factor_supernode(s, first)) return false;

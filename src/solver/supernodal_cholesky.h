@@ -51,8 +51,9 @@ class SupernodalCholesky {
   /// two threads.
   [[nodiscard]] bool factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool = nullptr);
 
-  /// Solves A X = B for the n×3 right-hand side in place; with a pool of ≥ 2 threads, on the
-  /// factorization's two-thread split when it had one.
+  /// Solves A X = B for the n×3 right-hand side in place; with a pool of ≥ 2 threads, on a
+  /// two-thread split of the tree balanced by solve work (chosen when the factorization was
+  /// given a pool of ≥ 2 threads; see solve_threads()).
   void solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool = nullptr) const;
 
   [[nodiscard]] int size() const { return n_; }
@@ -63,7 +64,10 @@ class SupernodalCholesky {
   [[nodiscard]] long long factor_bytes() const;
   [[nodiscard]] int num_supernodes() const { return static_cast<int>(super_.size()) - 1; }
   /// Threads the last factorization ran on (2 when its tree split into balanced subtrees).
-  [[nodiscard]] int threads_used() const { return owner_.empty() ? 1 : 2; }
+  [[nodiscard]] int threads_used() const { return factored_on_two_threads_ ? 2 : 1; }
+  /// Threads solve_in_place runs its subtrees on with a pool of ≥ 2 (2 when the tree splits
+  /// into subtrees of balanced solve work).
+  [[nodiscard]] int solve_threads() const { return owner_.empty() ? 1 : 2; }
 
  private:
   void finish_structure();
@@ -72,7 +76,10 @@ class SupernodalCholesky {
   bool factorize_permuted(ParallelFor* pool);
   void release_permuted_copy();
   bool factor_supernode(int s, Workspace& w);
-  [[nodiscard]] std::vector<signed char> split_for_two_threads() const;
+  // What a supernode costs when the tree is split between two threads: the factorization's
+  // flops (columns × rows², near the root most of it) or the solves' entries (columns × rows).
+  enum class SplitCost { factorization, solve };
+  [[nodiscard]] std::vector<signed char> split_for_two_threads(SplitCost kind) const;
   void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
   void backward_supernode(int s, Row4* w, Row4* tmp) const;
   void set_solve_split(std::vector<signed char> owner);
@@ -98,7 +105,8 @@ class SupernodalCholesky {
   std::vector<double> diagonal_;  // A(perm, perm)'s diagonal, the scale of each pivot
 
   mutable std::vector<Row4> work_, tmp_;  // solve scratch
-  // The two-thread split of the last factorization (empty: none): each supernode's thread, or
+  bool factored_on_two_threads_ = false;
+  // The solves' two-thread split (empty: none): each supernode's thread, or
   // −1 above the split; the columns above it; per thread, the updates of those columns
   // gathered during the forward solve, and scratch.
   std::vector<signed char> owner_;

@@ -4,6 +4,8 @@
 // disconnected blocks; matrices that are not positive definite must be refused, not factored.
 #include <doctest/doctest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -74,7 +76,8 @@ double relative_residual(const arapedit::SupernodalCholesky& chol, const SparseM
   return (A * X - B).norm() / B.norm();
 }
 
-int check_solves(const SparseMatrix& A) {
+// Returns the threads the factorization and the solves ran their subtrees on.
+std::pair<int, int> check_solves(const SparseMatrix& A) {
   arapedit::SupernodalCholesky chol;
   chol.analyze(A);
   REQUIRE(chol.factorize(A));
@@ -108,7 +111,7 @@ int check_solves(const SparseMatrix& A) {
   Eigen::MatrixX3d X2 = B;
   chol.solve_in_place(X2);
   CHECK((X2 - 0.5 * X).norm() <= 1e-11 * X.norm());
-  return parallel.threads_used();
+  return {parallel.threads_used(), parallel.solve_threads()};
 }
 
 }  // namespace
@@ -116,7 +119,8 @@ int check_solves(const SparseMatrix& A) {
 TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconnected blocks") {
   SUBCASE("grid 300x3") { check_solves(weighted_laplacian(arapedit::test::make_grid(300, 3), 1e-3, 1)); }
   SUBCASE("box 14x14x14") {
-    CHECK(check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)) == 2);
+    CHECK(check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)) ==
+          std::pair{2, 2});
   }
   SUBCASE("dense 260") {
     const SparseMatrix A = dense_spd(260, 4);
@@ -135,7 +139,7 @@ TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconn
           t.emplace_back(it.row() + b * n, it.col() + b * n, it.value() * (b + 1));
     SparseMatrix A(4 * n, 4 * n);
     A.setFromTriplets(t.begin(), t.end());
-    CHECK(check_solves(A) == 2);  // a forest: four roots, two per thread
+    CHECK(check_solves(A) == std::pair{2, 2});  // a forest: four roots, two per thread
   }
 }
 
