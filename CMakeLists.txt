@@ -29,6 +29,10 @@ if(ARAPEDIT_NATIVE_ARCH)
   # AVX-512 stays off: GCC 12 reports false maybe-uninitialized errors inside its AVX-512
   # intrinsics as Eigen uses them, and our 4-lane rows fit AVX2 exactly.
   add_compile_options(-march=native -mno-avx512f)
+else()
+  # Without AVX, GCC notes that passing the 32-byte Row4 (solver/simd_row.h) by value has a
+  # different ABI than with it; the solver's inline helpers never cross such a boundary.
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 endif()
 
 find_package(Threads REQUIRED)

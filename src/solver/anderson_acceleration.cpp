@@ -1,9 +1,11 @@
 #include "solver/anderson_acceleration.h"
 
 #include <algorithm>
+#include <string>
 
 #include <Eigen/Cholesky>
 
+#include "geometry/errors.h"
 #include "solver/parallel_for.h"
 
 namespace arapedit {
@@ -58,6 +60,9 @@ void AndersonAccelerator::record_and_reduce(const Eigen::VectorXd& x, const Eige
 
 bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& next,
                                ParallelFor* pool) {
+  if (x.size() != dF_.rows() || g.size() != dF_.rows())
+    throw SolverError("Anderson step: vectors of " + std::to_string(x.size()) + " and " + std::to_string(g.size()) +
+                      " values for a history of " + std::to_string(dF_.rows()));
   if (has_previous_) {
     newest_ = (newest_ + 1) % history_;
     if (count_ < history_) ++count_;
@@ -67,7 +72,7 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   const auto stride = static_cast<std::size_t>(2 * count_);
   partial_sums_.assign(static_cast<std::size_t>(chunks) * stride, 0.0);
   if (pool)
-    pool->run(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int chunk) {
+    pool->run_rows(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int chunk) {
       record_and_reduce(x, g, static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end),
                         partial_sums_.data() + static_cast<std::size_t>(chunk) * stride);
     });
@@ -103,7 +108,7 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& 
         g.segment(begin, end - begin) - dG_.middleRows(begin, end - begin).leftCols(count_) * theta;
   };
   if (pool)
-    pool->run(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int) {
+    pool->run_rows(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int) {
       extrapolate(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end));
     });
   else

@@ -215,7 +215,7 @@ struct ArapSolver::Impl {
   // once per mesh, on the pool's second thread while this one computes weights and cells (with
   // one thread, after them). Each constrained set then restricts it. The analysis reads the
   // renumbered triangles: AMD takes 20% less time on a pattern in that spatial order than in a
-  // subdivision's (×4: 140 against 176 ms), more than the renumbering it waits for (16 ms).
+  // subdivision's (×4: 140 against 176 ms), more than the renumbering it waits for (~10 ms).
   std::shared_ptr<const SharedPrecompute> built(std::shared_ptr<const SharedPrecompute> ptr, SharedPrecompute& pre,
                                                 const Mesh& rest) {
     pre.report.num_vertices = rest.num_vertices();
@@ -266,7 +266,7 @@ struct ArapSolver::Impl {
     std::vector<Row4> relax_positions;
     std::vector<Row4>& P = warm ? padded_positions : relax_positions;
     P.resize(static_cast<std::size_t>(X.rows()));
-    for_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end) {
+    pool.run_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t v = begin; v < end; ++v) {
         const auto row = static_cast<Eigen::Index>(v);
         P[v] = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
@@ -320,15 +320,6 @@ struct ArapSolver::Impl {
     return std::accumulate(partial.begin(), partial.end(), 0.0);
   }
 
-  // A pass over n rows on the pool's threads when n is big enough to repay waking them.
-  void for_rows(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
-    constexpr std::size_t kParallelRows = 32768;
-    if (n >= kParallelRows)
-      pool.run(n, [&](std::size_t begin, std::size_t end, int) { body(begin, end); });
-    else
-      body(0, n);
-  }
-
   // Right-hand side of the reduced global step: B = Σ R_c (w e) over each free vertex's incidences.
   void assemble_rhs(const std::vector<Eigen::Matrix3d>& R, const Eigen::MatrixX3d& fixed_term, Eigen::MatrixX3d& B) {
     const auto n_free = static_cast<std::size_t>(vertex_of_free.size());
@@ -338,7 +329,7 @@ struct ArapSolver::Impl {
         const int v = vertex_of_free[r];
         const auto row = static_cast<Eigen::Index>(r);
         // R_c v as three lane-wise multiply-adds of R's columns (Eigen's fixed 3×3 product
-        // is nine scalar ones): the RHS pass 20% faster on ×4 (harness, 2 threads).
+        // is nine scalar ones): the RHS pass 10–15% faster on ×4.
         Row4 b{fixed_term(row, 0), fixed_term(row, 1), fixed_term(row, 2), 0.0};
         for (int k = cells.rhs_begin[static_cast<std::size_t>(v)]; k < cells.rhs_begin[static_cast<std::size_t>(v) + 1]; ++k) {
           const RhsIncidence& inc = cells.rhs[static_cast<std::size_t>(k)];
@@ -568,7 +559,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
   auto scatter = [&](const double* free_positions) {  // n_free×3, column-major
-    s.for_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end) {
+    s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
       for (auto r = static_cast<Eigen::Index>(begin); r < static_cast<Eigen::Index>(end); ++r)
         for (int c = 0; c < 3; ++c) X(s.vertex_of_free[static_cast<std::size_t>(r)], c) = free_positions[c * n_free + r];
     });

@@ -53,6 +53,14 @@ void ParallelFor::run(std::size_t n, const std::function<void(std::size_t, std::
   dispatch(n, body);
 }
 
+void ParallelFor::run_rows(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body) {
+  if (n < kParallelRows) {
+    if (n > 0) body(0, n, 0);
+    return;
+  }
+  run(n, body);
+}
+
 void ParallelFor::run_beside(const std::function<void()>& here, const std::function<void()>& beside) {
   if (workers_.empty()) {
     here();

@@ -24,6 +24,13 @@ class ParallelFor {
   /// are done. Exceptions from a chunk are rethrown here.
   void run(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
 
+  /// Below this many items a pass over rows stays on the calling thread: waking the others
+  /// costs more than they save.
+  static constexpr std::size_t kParallelRows = 32768;
+
+  /// run() for a pass over n rows when n ≥ kParallelRows; below, body(0, n, 0) here.
+  void run_rows(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
+
   /// Runs `here` on the calling thread while a worker runs `beside` (with one thread: one after
   /// the other); returns when both are done. An exception from either is rethrown here.
   void run_beside(const std::function<void()>& here, const std::function<void()>& beside);

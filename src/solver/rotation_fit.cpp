@@ -65,7 +65,7 @@ double all_above(double d0, double d1, double d2, double floor) {
 }
 Row4 all_above(Row4 d0, Row4 d1, Row4 d2, Row4 floor) {
   const Row4 one = Row4{} + 1.0, zero{};
-  return (d0 > floor) & (d1 > floor) & (d2 > floor) ? one : zero;
+  return ((d0 > floor) & (d1 > floor) & (d2 > floor)) ? one : zero;
 }
 
 // One Newton step of max f(R) = tr(Rᵀ A) on SO(3) (see fit_rotation_from), from B = Rᵀ A:

@@ -21,9 +21,6 @@ constexpr double kSingularPivot = 1e-13;
 // Below these sizes Eigen's blocked kernels cost more in set-up than they save.
 constexpr long long kDenseProductWork = 16384;
 constexpr int kDenseBlockColumns = 32;
-// Below this many unknowns a solve's permutations stay on one thread: waking the second costs
-// more than it saves.
-constexpr int kParallelPermutationRows = 32768;
 
 using Stride = Eigen::OuterStride<>;
 
@@ -65,10 +62,12 @@ bool factor_block(double* Ls, int rows, int cols, const double* diagonal) {
 }
 
 // AMD's ordering of the symmetric pattern whose strictly lower entries the compressed columns
-// give. amd_order would check the input and build A + Aᵀ in passes of its own; here the
-// adjacency (both directions, with elbow room for AMD's elements) is built in one pass and goes
-// to amd_2, SuiteSparse's documented direct entry, which checks nothing: the pattern is
-// checked on the way (rows within [0, n), increasing within a column: no duplicate edges).
+// give. amd_order would check the input and build A + Aᵀ in passes of its own; here a counting
+// pass (which also checks the pattern: rows within [0, n), increasing within a column) and a
+// fill pass build the adjacency for amd_2, the routine amd_order calls, which amd.h calls not
+// meant for users because it checks nothing. Its contract, met here: each row's neighbours at
+// Pe[i], Len[i] of them, no diagonal and no duplicates, iwlen ≥ pfree + n; the permutation
+// comes back in Last.
 std::vector<int> amd_ordering(int n, const int* column_start, const int* row) {
   const auto un = static_cast<std::size_t>(n);
   std::vector<int> ordering(un);
@@ -127,9 +126,10 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 }
 
 void SupernodalCholesky::analyze(int n, const int* column_start, const int* row) {
-  n_ = n;
+  // Nothing changes until the new analysis is complete: a refused pattern leaves the last one.
   const std::vector<int> ordering = amd_ordering(n, column_start, row);
   SupernodalStructure structure = supernodal_symbolic(n, column_start, row, ordering.data());
+  n_ = n;
   perm_ = std::move(structure.perm);
   super_ = std::move(structure.super);
   row_start_ = std::move(structure.row_start);
@@ -168,7 +168,8 @@ SupernodalCholesky SupernodalCholesky::restricted(const std::vector<int>& index)
   return r;
 }
 
-// The triangular solves follow the factorization's split: its subtrees on two threads.
+// The triangular solves' split (split_for_two_threads by solve work): its subtrees on two
+// threads, the columns above them gathered.
 void SupernodalCholesky::set_solve_split(std::vector<signed char> owner) {
   owner_ = std::move(owner);
   top_columns_.clear();
@@ -383,7 +384,8 @@ bool SupernodalCholesky::factor_supernode(int s, Workspace& w) {
 // Splits the supernodal elimination tree for two threads: disjoint subtrees, whose updates
 // stay inside them, go to thread 0 or 1; what remains above them (owner −1) runs afterwards on
 // one thread. Greedy: expand the heaviest subtree into its children while that shortens the
-// estimated makespan (cost of a supernode ~ columns × rows², its own and its updates' flops).
+// estimated makespan. A supernode costs, for the factorization, ~ columns × rows² (its own and
+// its updates' flops); for the solves, columns × rows (its entries).
 // Empty when one thread is as good.
 std::vector<signed char> SupernodalCholesky::split_for_two_threads(SplitCost kind) const {
   const int num_super = num_supernodes();
@@ -611,12 +613,11 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
   // The permutations in and out read and write B at scattered rows, three columns apart: on
   // big systems they are worth both threads (×4: ~1.5 ms of the 11 ms solve on one).
   auto permuted_rows = [&](const std::function<void(int, int)>& body) {
-    if (pool && pool->threads() >= 2 && n_ >= kParallelPermutationRows)
-      pool->run(static_cast<std::size_t>(n_), [&](std::size_t begin, std::size_t end, int) {
-        body(static_cast<int>(begin), static_cast<int>(end));
-      });
+    const auto rows = [&](std::size_t begin, std::size_t end, int) { body(static_cast<int>(begin), static_cast<int>(end)); };
+    if (pool)
+      pool->run_rows(static_cast<std::size_t>(n_), rows);
     else
-      body(0, n_);
+      rows(0, static_cast<std::size_t>(n_), 0);
   };
   permuted_rows([&](int begin, int end) {
     for (int k = begin; k < end; ++k) {

@@ -9,7 +9,7 @@ arapedit_add_test(solver_tests
           sparse_cholesky_test.cpp supernodal_cholesky_test.cpp supernodal_symbolic_test.cpp
           degenerate_topology_test.cpp vertex_locality_order_test.cpp affine_drag_response_test.cpp
           anderson_acceleration_test.cpp
-  LIBS arapedit_solver
+  LIBS arapedit_solver arapedit_amd
   LABELS solver
   ARGS ${solver_tests_args})
 

@@ -10,6 +10,7 @@
 #include "geometry/mesh_io.h"
 #include "solver/arap_solver.h"
 #include "solver/benchmark_scenario.h"
+#include "solver/parallel_for.h"
 #include "solver_test_helpers.h"
 #include "test_support.h"
 
@@ -358,4 +359,26 @@ TEST_CASE("bad arguments are rejected with clear messages") {
   Mesh broken = bar;
   broken.F(3, 1) = 10000;
   CHECK_THROWS_WITH_AS(ArapSolver{broken}, doctest::Contains("mesh.F(3, 1)"), InvalidInputError);
+}
+
+TEST_CASE("a solve big enough for the row passes on two threads matches the one-thread solve") {
+  // Above ParallelFor::kParallelRows free vertices the scatter into X, the local step's
+  // padding, the solve's permutations and Anderson's passes split between the threads.
+  const Mesh bar = make_bar({200, 50, 50, 8.0, 2.0, 2.0});
+  const Constraints c = make_benchmark_scenario(bar).constraints;
+  REQUIRE(bar.num_vertices() - static_cast<int>(c.indices.size()) >= static_cast<int>(ParallelFor::kParallelRows));
+  SolveOptions options;
+  options.max_iterations = 4;
+  options.relative_tolerance = 0.0;
+  options.anderson_history = 3;
+  SolverSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const SolveResult serial = deform(bar, c, one, options);
+  const SolveResult parallel = deform(bar, c, two, options);
+  REQUIRE(parallel.positions.allFinite());
+  const double diagonal = bounding_box(bar.V).diagonal();
+  CHECK((parallel.positions - serial.positions).rowwise().norm().maxCoeff() <= 1e-9 * diagonal);
+  CHECK(parallel.energy == doctest::Approx(serial.energy).epsilon(1e-9));
+  CHECK(parallel.energy < 0.5 * parallel.initial_energy);
 }

@@ -4,19 +4,20 @@
 // disconnected blocks; matrices that are not positive definite must be refused, not factored.
 #include <doctest/doctest.h>
 
-#include <utility>
-
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include <Eigen/SparseCholesky>
+#include <amd.h>
 
 #include "geometry/errors.h"
 #include "solver/cotan_weights.h"
 #include "solver/mesh_edge_pattern.h"
 #include "solver/parallel_for.h"
 #include "solver/supernodal_cholesky.h"
+#include "solver/supernodal_symbolic.h"
 #include "solver_test_helpers.h"
 #include "test_support.h"
 
@@ -242,13 +243,43 @@ TEST_CASE("an analysis refuses a pattern with rows out of range or out of order,
   // Column starts {0, 2, 3, 3}: column 0 holds rows 1 and 2, column 1 row 2.
   const int column_start[] = {0, 2, 3, 3};
   const int good[] = {1, 2, 2};
+  arapedit::SupernodalCholesky small;
+  small.analyze(3, column_start, good);
+  CHECK(small.size() == 3);
+  // A refused pattern leaves the last analysis as it was: it still factors its own matrix.
+  const SparseMatrix A = weighted_laplacian(arapedit::test::make_grid(8, 8), 1e-3, 3);
   arapedit::SupernodalCholesky chol;
-  chol.analyze(3, column_start, good);
-  CHECK(chol.size() == 3);
+  chol.analyze(A);
   const int outside[] = {1, 3, 2};
   CHECK_THROWS_WITH_AS(chol.analyze(3, column_start, outside), doctest::Contains("column 0 of the pattern has row 3 outside [0, 3)"),
                        arapedit::SolverError);
   const int repeated[] = {2, 2, 2};
   CHECK_THROWS_WITH_AS(chol.analyze(3, column_start, repeated), doctest::Contains("column 0 of the pattern has row 2 out of increasing order"),
                        arapedit::SolverError);
+  CHECK(chol.size() == A.rows());
+  REQUIRE(chol.factorize(A));
+  CHECK(relative_residual(chol, A, 1) <= 1e-11);
+}
+
+TEST_CASE("the analysis's AMD ordering fills as little as SuiteSparse's amd_order gives") {
+  // amd_2 takes the adjacency we build; a wrong input or the wrong output array would still
+  // give a valid permutation, only a much worse one.
+  const SparseMatrix A = weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2);
+  const int n = static_cast<int>(A.rows());
+  std::vector<int> ordering(static_cast<std::size_t>(n));
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  REQUIRE(amd_order(n, A.outerIndexPtr(), A.innerIndexPtr(), ordering.data(), control, info) == AMD_OK);
+  const arapedit::SupernodalStructure reference =
+      arapedit::supernodal_symbolic(n, A.outerIndexPtr(), A.innerIndexPtr(), ordering.data());
+  long long reference_entries = 0;
+  for (std::size_t s = 0; s + 1 < reference.super.size(); ++s) {
+    const long long cols = reference.super[s + 1] - reference.super[s];
+    const long long rows = reference.row_start[s + 1] - reference.row_start[s];
+    reference_entries += rows * cols - cols * (cols - 1) / 2;
+  }
+  arapedit::SupernodalCholesky chol;
+  chol.analyze(A);
+  MESSAGE("factor entries: ours " << chol.nonzeros() << ", amd_order's " << reference_entries);
+  CHECK(chol.nonzeros() <= reference_entries * 101 / 100);
 }

@@ -147,23 +147,27 @@ TEST_CASE("solver results come back in the caller's vertex order, whatever that 
 
 TEST_CASE("the Morton order sorts by the interleaved code, z's bit highest, and keeps the caller's order on ties") {
   // A cube's corners, each twice, in a scrambled order, inside a unit box held by two more
-  // points. The corners' grid coordinates (of 1023 per axis) are 100 and 612: they differ in
-  // the top bit alone, so the order rests on the code's top bits (z's above y's above x's),
-  // and the two copies of a corner (equal codes) must stay in the order the caller gave.
+  // points. The corners' grid coordinates (of 1023 per axis) differ in one bit alone, so the
+  // order rests on that bit's place in the code (z's above y's above x's), and the two copies
+  // of a corner (equal codes) must stay in the order the caller gave. One bit from each of the
+  // radix sort's three digits: bit 0 (code bits 0–2), bit 5 (15–17), bit 9 (27–29).
   const int corner_of[16] = {7, 2, 5, 0, 3, 6, 1, 4, 4, 1, 6, 3, 0, 5, 2, 7};
-  const double low = 100.5 / 1023.0, high = 612.5 / 1023.0;
-  Eigen::MatrixX3d V(18, 3);
-  for (int v = 0; v < 16; ++v) {
-    const int c = corner_of[v];
-    V.row(v) << ((c & 1) ? high : low), ((c & 2) ? high : low), ((c & 4) ? high : low);
+  for (const int bit : {0, 5, 9}) {
+    CAPTURE(bit);
+    const double low = 100.5 / 1023.0, high = (100.5 + (1 << bit)) / 1023.0;
+    Eigen::MatrixX3d V(18, 3);
+    for (int v = 0; v < 16; ++v) {
+      const int c = corner_of[v];
+      V.row(v) << ((c & 1) ? high : low), ((c & 2) ? high : low), ((c & 4) ? high : low);
+    }
+    V.row(16) << 1.0, 1.0, 1.0;
+    V.row(17) << 0.0, 0.0, 0.0;
+    const VertexOrder order = morton_vertex_order(V);
+    std::vector<int> expected{17};
+    for (int c = 0; c < 8; ++c)
+      for (int v = 0; v < 16; ++v)
+        if (corner_of[v] == c) expected.push_back(v);
+    expected.push_back(16);
+    CHECK(order.external_of == expected);
   }
-  V.row(16) << 1.0, 1.0, 1.0;
-  V.row(17) << 0.0, 0.0, 0.0;
-  const VertexOrder order = morton_vertex_order(V);
-  std::vector<int> expected{17};
-  for (int c = 0; c < 8; ++c)
-    for (int v = 0; v < 16; ++v)
-      if (corner_of[v] == c) expected.push_back(v);
-  expected.push_back(16);
-  CHECK(order.external_of == expected);
 }
