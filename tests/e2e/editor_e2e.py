@@ -11,7 +11,7 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   recovery: make an edit, wait for the autosave, kill -9 the editor, start it again, restore
             the recovery file, check the edit is back, quit without saving (recovery removed).
 
-Run under xvfb-run (CTest does): editor_e2e.py --arapedit BIN --out DIR [--only edit|recovery]
+Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only edit|recovery]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
 """
 import argparse
@@ -407,7 +407,7 @@ def main():
             print(f"skipped: {tool} is not installed")
             return 0
     if not os.environ.get("DISPLAY"):
-        print("error: no DISPLAY (run under xvfb-run)")
+        print("error: no DISPLAY (run it under tests/e2e/with_xvfb.py)")
         return 1
     os.makedirs(args.out, exist_ok=True)
     started = time.time()

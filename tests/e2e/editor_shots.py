@@ -25,7 +25,7 @@ editor_e2e.py (same Editor helper; no test-only code path in the editor).
            (waited for), a short X-axis drag, frame times, peak RSS (VmHWM) -> OUT/big.json.
            Minutes, not for CI.
 
-Run under xvfb-run -s "-screen 0 1600x1000x24":
+Run in an X server, e.g. tests/e2e/with_xvfb.py --screen 1600x1000x24 -- editor_shots.py ...:
   editor_shots.py --arapedit BIN --out DIR --only rotate|paint|ring|fps|big [--mesh M] [--seconds S]
 """
 import argparse

@@ -56,10 +56,19 @@ if(TARGET arapedit)
 endif()
 
 # The window path draws with the same renderer; this test compares it with OSMesa and skips
-# without a display (run it under xvfb-run).
+# without a display. CTest runs it a second time in a private Xvfb, where it cannot skip.
 if(TARGET arapedit_render_glfw)
   arapedit_add_test(arapedit_render_glfw_tests
     SOURCES glfw_context_test.cpp golden_image.cpp render_scenes.cpp
     LIBS arapedit_render_glfw arapedit_session arapedit_solver
     LABELS render)
+  find_program(ARAPEDIT_XVFB Xvfb)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(ARAPEDIT_XVFB AND Python3_Interpreter_FOUND)
+    add_test(NAME arapedit_render_glfw_tests_xvfb
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/with_xvfb.py --
+              $<TARGET_FILE:arapedit_render_glfw_tests>)
+    set_tests_properties(arapedit_render_glfw_tests_xvfb PROPERTIES LABELS render
+                         FAIL_REGULAR_EXPRESSION "skipped: no display")
+  endif()
 endif()

@@ -1,5 +1,5 @@
 // The window path: a GLFW context drives the very same Renderer, and its offscreen render
-// matches OSMesa's. Needs a display (run under xvfb-run); skips without one.
+// matches OSMesa's. Needs a display (CTest runs it in a private Xvfb too); skips without one.
 #include <doctest/doctest.h>
 
 #include <cstdlib>
@@ -17,7 +17,7 @@ using namespace arapedit;
 
 TEST_CASE("a GLFW window context renders the same image as OSMesa") {
   if (std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
-    MESSAGE("skipped: no display (run under xvfb-run to test the window path)");
+    MESSAGE("skipped: no display (run it under tests/e2e/with_xvfb.py to test the window path)");
     return;
   }
   const Mesh cactus = make_cactus();

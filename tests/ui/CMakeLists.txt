@@ -18,18 +18,19 @@ arapedit_add_test(test_ui
   LABELS ui)
 
 # End-to-end: the real editor in Xvfb, driven by X events from xdotool (tests/e2e).
-find_program(ARAPEDIT_XVFB_RUN xvfb-run)
+# with_xvfb.py gives it a private Xvfb on a display number Xvfb itself found free.
+find_program(ARAPEDIT_XVFB Xvfb)
 find_program(ARAPEDIT_XDOTOOL xdotool)
 find_program(ARAPEDIT_IMPORT import)
 find_package(Python3 COMPONENTS Interpreter)
-if(TARGET arapedit AND ARAPEDIT_XVFB_RUN AND ARAPEDIT_XDOTOOL AND ARAPEDIT_IMPORT AND Python3_Interpreter_FOUND)
+if(TARGET arapedit AND ARAPEDIT_XVFB AND ARAPEDIT_XDOTOOL AND ARAPEDIT_IMPORT AND Python3_Interpreter_FOUND)
   add_test(NAME editor_e2e
-    COMMAND ${ARAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/with_xvfb.py --screen 1600x1000x24 --
             ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/editor_e2e.py
             --arapedit $<TARGET_FILE:arapedit> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e)
   set_tests_properties(editor_e2e PROPERTIES LABELS "e2e;ui" TIMEOUT 240)
 else()
-  message(STATUS "arapedit: editor_e2e skipped (needs xvfb-run, xdotool, ImageMagick import, python3)")
+  message(STATUS "arapedit: editor_e2e skipped (needs Xvfb, xdotool, ImageMagick import, python3)")
 endif()
 
 # The editor's background open: its job and thread, without a window.

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Runs a command in a private Xvfb: with_xvfb.py [--screen WxHxD] -- COMMAND ARGS...
+
+Xvfb chooses a free display number itself (-displayfd) and reports it once it accepts
+connections. xvfb-run -a guesses the number from /tmp/.X*-lock files instead; on a shared host a
+server in another sandbox leaves no lock file in our /tmp but still owns the display's abstract
+socket, so the editor reached that server and was refused (CI: "X11: Failed to open display :99").
+Exits with the command's status; 1 with a message naming Xvfb if the server does not start.
+Python standard library only.
+"""
+import argparse
+import os
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+START_TIMEOUT_S = 30.0
+
+
+def start_xvfb(screen, log):
+    """Starts Xvfb; returns (process, display number). Raises RuntimeError if it does not start."""
+    read_end, write_end = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
+        pass_fds=(write_end,), stdout=log, stderr=log)
+    os.close(write_end)
+    reported = b""
+    deadline = time.monotonic() + START_TIMEOUT_S
+    try:
+        while not reported.endswith(b"\n"):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise RuntimeError(f"Xvfb did not report a display within {START_TIMEOUT_S:.0f} s")
+            ready, _, _ = select.select([read_end], [], [], left)
+            if not ready:
+                continue
+            chunk = os.read(read_end, 32)
+            if not chunk:  # Xvfb closed the pipe without a number: it exited
+                raise RuntimeError(f"Xvfb exited (code {server.wait()}) before it accepted connections")
+            reported += chunk
+    except BaseException:
+        stop_xvfb(server)
+        raise
+    finally:
+        os.close(read_end)
+    return server, int(reported.strip())
+
+
+def stop_xvfb(server):
+    if server.poll() is None:
+        server.terminate()
+        try:
+            server.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
+
+
+def main():
+    parser = argparse.ArgumentParser(usage="with_xvfb.py [--screen WxHxD] -- COMMAND [ARGS...]")
+    parser.add_argument("--screen", default="1600x1000x24", help="Xvfb screen 0 geometry (WxHxD)")
+    parser.add_argument("command", nargs=argparse.REMAINDER)
+    args = parser.parse_args()
+    command = args.command[1:] if args.command[:1] == ["--"] else args.command
+    if not command:
+        parser.error("no command given after --")
+    if shutil.which("Xvfb") is None:
+        print("with_xvfb.py: Xvfb is not installed (Debian package xvfb)", file=sys.stderr)
+        return 1
+    with tempfile.TemporaryFile(mode="w+") as log:
+        try:
+            server, display = start_xvfb(args.screen, log)
+        except RuntimeError as e:
+            log.seek(0)
+            print(f"with_xvfb.py: {e}; its output:\n{log.read()}", file=sys.stderr)
+            return 1
+        env = dict(os.environ, DISPLAY=f":{display}")
+        env.pop("XAUTHORITY", None)  # the private server has no cookie: local clients connect
+        child = subprocess.Popen(command, env=env)
+        # A CTest timeout sends SIGTERM: pass it on, so neither the command nor Xvfb outlives us.
+        signal.signal(signal.SIGTERM, lambda *_: child.terminate())
+        try:
+            status = child.wait()
+        finally:
+            if child.poll() is None:
+                child.kill()
+                child.wait()
+            stop_xvfb(server)
+    return status if status >= 0 else 128 - status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
