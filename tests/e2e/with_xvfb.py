@@ -13,12 +13,15 @@ import os
 import select
 import shutil
 import signal
+import socket
+import struct
 import subprocess
 import sys
 import tempfile
 import time
 
 START_TIMEOUT_S = 30.0
+START_ATTEMPTS = 3
 
 
 def start_xvfb(screen, log):
@@ -50,6 +53,25 @@ def start_xvfb(screen, log):
     return server, int(reported.strip())
 
 
+def accepts_clients(display):
+    """True if the server at :display completes an X11 connection setup without a cookie.
+
+    Xvfb reports its number when its sockets listen, and a server that then fails to start (or
+    another one answering on the socket) would leave the command without a display. Tries the
+    abstract socket first, as libxcb does, then the socket file."""
+    request = struct.pack("<cxHHHHxx", b"l", 11, 0, 0, 0)
+    for address in (f"\0/tmp/.X11-unix/X{display}", f"/tmp/.X11-unix/X{display}"):
+        try:
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as connection:
+                connection.settimeout(5.0)
+                connection.connect(address)
+                connection.sendall(request)
+                return connection.recv(1) == b"\x01"  # 0 failed, 1 success, 2 authenticate
+        except OSError:
+            continue
+    return False
+
+
 def stop_xvfb(server):
     if server.poll() is None:
         server.terminate()
@@ -72,11 +94,22 @@ def main():
         print("with_xvfb.py: Xvfb is not installed (Debian package xvfb)", file=sys.stderr)
         return 1
     with tempfile.TemporaryFile(mode="w+") as log:
-        try:
-            server, display = start_xvfb(args.screen, log)
-        except RuntimeError as e:
+        server = None
+        for attempt in range(1, START_ATTEMPTS + 1):
+            try:
+                server, display = start_xvfb(args.screen, log)
+            except RuntimeError as e:
+                problem = str(e)
+            else:
+                if accepts_clients(display):
+                    break
+                problem = f"Xvfb reported display :{display}, which then refused a connection"
+                stop_xvfb(server)
+                server = None
+            print(f"with_xvfb.py: attempt {attempt} of {START_ATTEMPTS}: {problem}", file=sys.stderr)
+        if server is None:
             log.seek(0)
-            print(f"with_xvfb.py: {e}; its output:\n{log.read()}", file=sys.stderr)
+            print(f"with_xvfb.py: no X server; Xvfb's output:\n{log.read()}", file=sys.stderr)
             return 1
         env = dict(os.environ, DISPLAY=f":{display}")
         env.pop("XAUTHORITY", None)  # the private server has no cookie: local clients connect
