@@ -2,7 +2,30 @@
 
 #include <algorithm>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace arapedit {
+
+namespace {
+
+// Spins until ready() or kSpin has passed; true if ready. The clock is read every 64 pauses.
+template <class Ready>
+bool spin_until(const Ready& ready) {
+  const auto deadline = std::chrono::steady_clock::now() + ParallelFor::kSpin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      _mm_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return ready();
+  }
+}
+
+}  // namespace
 
 ParallelFor::ParallelFor(int threads) {
   for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
@@ -11,7 +34,7 @@ ParallelFor::ParallelFor(int threads) {
 ParallelFor::~ParallelFor() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
+    stopping_.store(true);
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
@@ -20,28 +43,28 @@ ParallelFor::~ParallelFor() {
 void ParallelFor::worker_loop(int index) {
   unsigned long long seen = 0;
   for (;;) {
-    const std::function<void(std::size_t, std::size_t, int)>* body;
-    std::size_t n;
-    {
+    const auto dispatched = [&] { return generation_.load() != seen || stopping_.load(); };
+    if (!spin_until(dispatched)) {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
-      body = body_;
-      n = n_;
+      sleeping_workers_.fetch_add(1);
+      wake_.wait(lock, dispatched);
+      sleeping_workers_.fetch_sub(1);
     }
+    if (stopping_.load()) return;
+    seen = generation_.load();  // acquire: body_ and n_ of this dispatch are visible
     const std::size_t chunks = workers_.size() + 1;
-    const std::size_t begin = n * static_cast<std::size_t>(index) / chunks;
-    const std::size_t end = n * static_cast<std::size_t>(index + 1) / chunks;
-    std::exception_ptr error;
+    const std::size_t begin = n_ * static_cast<std::size_t>(index) / chunks;
+    const std::size_t end = n_ * static_cast<std::size_t>(index + 1) / chunks;
     try {
-      if (begin < end) (*body)(begin, end, index);
+      if (begin < end) (*body_)(begin, end, index);
     } catch (...) {
-      error = std::current_exception();
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_) error_ = std::current_exception();
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (error && !error_) error_ = error;
-    if (--pending_ == 0) done_.notify_one();
+    if (pending_.fetch_sub(1) == 1 && caller_sleeping_.load()) {
+      std::lock_guard<std::mutex> lock(mutex_);  // the caller is inside wait() or sees pending_ == 0
+      done_.notify_one();
+    }
   }
 }
 
@@ -75,15 +98,16 @@ void ParallelFor::run_beside(const std::function<void()>& here, const std::funct
 }
 
 void ParallelFor::dispatch(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    body_ = &body;
-    n_ = n;
-    pending_ = static_cast<int>(workers_.size());
-    error_ = nullptr;
-    ++generation_;
+  // The previous dispatch has fully ended (pending_ reached 0), so no worker reads these now.
+  body_ = &body;
+  n_ = n;
+  error_ = nullptr;
+  pending_.store(static_cast<int>(workers_.size()));
+  generation_.fetch_add(1);  // publishes body_ and n_
+  if (sleeping_workers_.load() > 0) {
+    std::lock_guard<std::mutex> lock(mutex_);  // a sleeper is inside wait() or sees the generation
+    wake_.notify_all();
   }
-  wake_.notify_all();
   const std::size_t chunks = workers_.size() + 1;
   std::exception_ptr error;
   try {
@@ -91,9 +115,17 @@ void ParallelFor::dispatch(std::size_t n, const std::function<void(std::size_t, 
   } catch (...) {
     error = std::current_exception();
   }
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return pending_ == 0; });
-  if (!error) error = error_;
+  const auto all_done = [&] { return pending_.load() == 0; };
+  if (!spin_until(all_done)) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    caller_sleeping_.store(true);
+    done_.wait(lock, all_done);
+    caller_sleeping_.store(false);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error) error = error_;
+  }
   if (error) std::rethrow_exception(error);
 }
 

@@ -2,9 +2,18 @@
 // A tiny fork-join pool for the solver's data-parallel loops (local step, right-hand side).
 // Threads are created once and joined in the destructor; run() splits [0, n) into one
 // contiguous chunk per thread, the calling thread taking the first.
-// Thread-safety: run() must be called from one thread at a time (the solver's).
+//
+// An iteration dispatches about a dozen short passes. Waking a sleeping thread through a
+// condition variable took ~30 µs on this project's 2-core VM, so after each pass the threads
+// spin for a short while (kSpin) on the next dispatch (workers) or the last chunk (caller)
+// before they sleep: back-to-back passes then start within a microsecond, and an idle pool
+// still sleeps.
+// Thread-safety: run() and run_beside() must be called from one thread at a time (the solver's).
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -37,19 +46,29 @@ class ParallelFor {
 
   [[nodiscard]] int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
+  /// How long a thread spins for the next dispatch or the last chunk before it sleeps: well
+  /// above the gaps between an iteration's passes, short enough that a pool between solves
+  /// costs no CPU.
+  static constexpr std::chrono::microseconds kSpin{200};
+
  private:
   void worker_loop(int index);
   void dispatch(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
 
   std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable wake_, done_;
+  // The dispatch, published by generation_'s increment (release) and read after it (acquire).
   const std::function<void(std::size_t, std::size_t, int)>* body_ = nullptr;
   std::size_t n_ = 0;
-  unsigned long long generation_ = 0;
-  int pending_ = 0;
-  bool stopping_ = false;
-  std::exception_ptr error_;
+  std::atomic<unsigned long long> generation_{0};
+  std::atomic<int> pending_{0};  // workers not yet done with the current dispatch
+  // Sleeping: a thread announces itself (under mutex_) before it waits, and the other side
+  // notifies only when someone announced; seq_cst on both sides rules out a lost wakeup.
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::atomic<int> sleeping_workers_{0};
+  std::atomic<bool> caller_sleeping_{false};
+  std::atomic<bool> stopping_{false};
+  std::exception_ptr error_;  // under mutex_
 };
 
 }  // namespace arapedit

@@ -8,7 +8,7 @@ arapedit_add_test(solver_tests
   SOURCES cotan_weights_test.cpp rotation_fit_test.cpp arap_solver_test.cpp weight_policy_test.cpp
           sparse_cholesky_test.cpp supernodal_cholesky_test.cpp supernodal_symbolic_test.cpp
           degenerate_topology_test.cpp vertex_locality_order_test.cpp affine_drag_response_test.cpp
-          anderson_acceleration_test.cpp
+          anderson_acceleration_test.cpp parallel_for_test.cpp
   LIBS arapedit_solver arapedit_amd
   LABELS solver
   ARGS ${solver_tests_args})
