@@ -500,6 +500,42 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
   return true;
 }
 
+// The solves read the factor's values in storage order (the backward solve in reverse), a few KB
+// per supernode between dependency chains, and the hardware prefetcher loses that stream. Asking
+// for the values 4 KB ahead took the ×4 solve from 9.8–11.0 to 7.3–8.6 ms and the ×16 one from
+// 53–65 to 37 ms on two threads (16–128 KB ahead did no better; the row indices' stream, 4 B a
+// row, gained nothing more). Each line is requested once per pass.
+namespace {
+constexpr std::int64_t kPrefetchAhead = 4096;  // bytes
+
+// GCC 12 deleted this loop written with __builtin_prefetch once it was inlined (seen in the
+// object code); the asm statement stays.
+inline void prefetch_line(const char* address) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetcht0 %0" : : "m"(*address));
+#else
+  __builtin_prefetch(address, 0, 3);
+#endif
+}
+
+// Prefetches supernode s's block of `array` (offsets `start`) shifted by `ahead` bytes, clamped
+// to the array.
+template <class T>
+void prefetch_block_ahead(const T* array, const std::vector<std::int64_t>& start, int s, std::int64_t ahead) {
+  const auto bytes = [&](std::size_t t) { return start[t] * static_cast<std::int64_t>(sizeof(T)); };
+  const std::int64_t total = bytes(start.size() - 1);
+  const std::int64_t begin = std::clamp<std::int64_t>(bytes(static_cast<std::size_t>(s)) + ahead, 0, total);
+  const std::int64_t end = std::clamp<std::int64_t>(bytes(static_cast<std::size_t>(s) + 1) + ahead, 0, total);
+  const char* base = reinterpret_cast<const char*>(array);
+  for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
+    prefetch_line(line);
+}
+}  // namespace
+
+void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
+  prefetch_block_ahead(values_.get(), value_start_, s, forward ? kPrefetchAhead : -kPrefetchAhead);
+}
+
 // Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
 // three right-hand sides this does the work of per-supernode BLAS calls in far fewer
 // instructions. With `top_delta`, updates of rows above the two-thread split are gathered
@@ -511,6 +547,7 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
   Row4* y = w + k1;
   const double* inverse_pivot = inverse_pivot_.data() + k1;
+  prefetch_values_ahead(s, true);
   // Diagonal block: dense forward substitution on consecutive rows.
   for (int j = 0; j < cols; ++j) {
     const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
@@ -564,6 +601,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
   Row4* x = w + k1;
   const int below = rows - cols;
+  prefetch_values_ahead(s, false);
   // x_block −= L_belowᵀ · x_below (gathered once).
   if (below > 0) {
     for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
