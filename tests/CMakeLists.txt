@@ -19,6 +19,9 @@ function(arapedit_add_test name)
   target_link_libraries(${name} PRIVATE arapedit_test_main ${ARG_LIBS})
   arapedit_strict_warnings(${name})
   add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
+  # A hang (e.g. a lost wakeup in the solver's pool) fails instead of holding CI: CTest's own
+  # default is 10^7 s. The longest suite takes ~2 min under the sanitizers.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   endif()

@@ -10,7 +10,11 @@ namespace arapedit {
 
 namespace {
 
-// Spins until ready() or kSpin has passed; true if ready. The clock is read every 64 pauses.
+// Spins until ready() or kSpin has passed; true if ready. Every 64 pauses it yields and reads
+// the clock: when the thread it waits for has no core of its own (the editor's UI and llvmpipe,
+// a factorization beside the live solver, more threads than cores), a spin that never yields
+// held the core for the whole 200 µs each time (a review measured 20–640 µs a dispatch instead of
+// 8–55 µs under load); with the yield, 7–14 µs, and ~3 µs idle.
 template <class Ready>
 bool spin_until(const Ready& ready) {
   const auto deadline = std::chrono::steady_clock::now() + ParallelFor::kSpin;
@@ -21,6 +25,7 @@ bool spin_until(const Ready& ready) {
       _mm_pause();
 #endif
     }
+    std::this_thread::yield();
     if (std::chrono::steady_clock::now() >= deadline) return ready();
   }
 }

@@ -93,38 +93,54 @@ def main():
     if shutil.which("Xvfb") is None:
         print("with_xvfb.py: Xvfb is not installed (Debian package xvfb)", file=sys.stderr)
         return 1
+    # SIGTERM (from anything but CTest, whose timeout kills the whole tree) ends the command's
+    # process group and the server through the finally clauses below.
+    def terminate(*_):
+        raise SystemExit(143)
+    signal.signal(signal.SIGTERM, terminate)
     with tempfile.TemporaryFile(mode="w+") as log:
         server = None
-        for attempt in range(1, START_ATTEMPTS + 1):
-            try:
-                server, display = start_xvfb(args.screen, log)
-            except RuntimeError as e:
-                problem = str(e)
-            else:
-                if accepts_clients(display):
-                    break
-                problem = f"Xvfb reported display :{display}, which then refused a connection"
-                stop_xvfb(server)
-                server = None
-            print(f"with_xvfb.py: attempt {attempt} of {START_ATTEMPTS}: {problem}", file=sys.stderr)
-        if server is None:
-            log.seek(0)
-            print(f"with_xvfb.py: no X server; Xvfb's output:\n{log.read()}", file=sys.stderr)
-            return 1
-        env = dict(os.environ, DISPLAY=f":{display}")
-        env.pop("XAUTHORITY", None)  # the private server has no cookie: local clients connect
-        child = subprocess.Popen(command, env=env)
-        # A CTest timeout sends SIGTERM: pass it on, so neither the command nor Xvfb outlives us.
-        signal.signal(signal.SIGTERM, lambda *_: child.terminate())
         try:
-            status = child.wait()
+            for attempt in range(1, START_ATTEMPTS + 1):
+                try:
+                    server, display = start_xvfb(args.screen, log)
+                except RuntimeError as e:
+                    problem = str(e)
+                else:
+                    if accepts_clients(display):
+                        break
+                    problem = f"Xvfb reported display :{display}, which then refused a connection"
+                    stop_xvfb(server)
+                    server = None
+                print(f"with_xvfb.py: attempt {attempt} of {START_ATTEMPTS}: {problem}", file=sys.stderr)
+            if server is None:
+                log.seek(0)
+                print(f"with_xvfb.py: no X server; Xvfb's output:\n{log.read()}", file=sys.stderr)
+                return 1
+            env = dict(os.environ, DISPLAY=f":{display}")
+            env.pop("XAUTHORITY", None)  # the private server has no cookie: local clients connect
+            env.pop("WAYLAND_DISPLAY", None)  # a Wayland-first GLFW would leave the Xvfb unused
+            try:
+                # Its own process group, so that the editor a test script starts goes with it.
+                child = subprocess.Popen(command, env=env, start_new_session=True)
+            except OSError as e:
+                print(f"with_xvfb.py: cannot run {command[0]}: {e}", file=sys.stderr)
+                return 127
+            try:
+                status = child.wait()
+            finally:
+                if child.poll() is None:
+                    os.killpg(child.pid, signal.SIGKILL)
+                    child.wait()
+            if status != 0:
+                log.seek(0)
+                output = log.read().strip()
+                if output:
+                    print(f"with_xvfb.py: the command failed; Xvfb's output:\n{output}", file=sys.stderr)
         finally:
-            if child.poll() is None:
-                child.kill()
-                child.wait()
-            stop_xvfb(server)
+            if server is not None:
+                stop_xvfb(server)
     return status if status >= 0 else 128 - status
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -75,7 +75,24 @@ TEST_CASE("parallel_for: an exception in any chunk reaches the caller, and the p
                          if (begin > 0) throw std::runtime_error("worker chunk failed");
                        }),
                        "worker chunk failed", std::runtime_error);
-  CHECK_THROWS_WITH_AS(pool.run_beside([] { throw std::runtime_error("caller side failed"); }, [] {}),
+  // The caller's own exception waits for the worker: the body must outlive every chunk.
+  std::atomic<bool> worker_finished{false};
+  CHECK_THROWS_WITH_AS(pool.run_beside([] { throw std::runtime_error("caller side failed"); },
+                                       [&] {
+                                         std::this_thread::sleep_for(ParallelFor::kSpin * 5);
+                                         worker_finished.store(true);
+                                       }),
                        "caller side failed", std::runtime_error);
+  CHECK(worker_finished.load());
+  // Both sides throw: the caller's exception wins.
+  CHECK_THROWS_WITH_AS(pool.run_beside([] { throw std::runtime_error("caller"); },
+                                       [] { throw std::runtime_error("worker"); }),
+                       "caller", std::runtime_error);
   CHECK(covers_once(pool, 1000));  // the failed dispatches left no stale error or count behind
+  ParallelFor three(3);
+  CHECK_THROWS_WITH_AS(three.run(300, [](std::size_t begin, std::size_t, int chunk) {
+                         if (chunk == 2 && begin > 0) throw std::runtime_error("third chunk failed");
+                       }),
+                       "third chunk failed", std::runtime_error);
+  CHECK(covers_once(three, 300));
 }
