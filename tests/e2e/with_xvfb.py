@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Runs a command in a private Xvfb: with_xvfb.py [--screen WxHxD] -- COMMAND ARGS...
 
-Xvfb chooses a free display number itself (-displayfd) and reports it once it accepts
-connections. xvfb-run -a guesses the number from /tmp/.X*-lock files instead; on a shared host a
-server in another sandbox leaves no lock file in our /tmp but still owns the display's abstract
-socket, so the editor reached that server and was refused (CI: "X11: Failed to open display :99").
+CI's editor_e2e failed twice with "X11: Failed to open display" although an Xvfb was running.
+An X server resets when its last client disconnects and refuses connections while it does: a
+test's next client (the editor started again, or the first one after an earlier X call) lost
+that race about once in fifty tries here, so the server runs with -noreset. And Xvfb chooses a
+free display number itself (-displayfd), where xvfb-run -a guesses from /tmp/.X*-lock files,
+which a server in another sandbox on a shared host does not leave in our /tmp.
 Exits with the command's status; 1 with a message naming Xvfb if the server does not start.
 Python standard library only.
 """
@@ -28,7 +30,8 @@ def start_xvfb(screen, log):
     """Starts Xvfb; returns (process, display number). Raises RuntimeError if it does not start."""
     read_end, write_end = os.pipe()
     server = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
+        # -noreset: see the module's comment (without it, 4 of 200 back-to-back probes failed).
+        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"],
         pass_fds=(write_end,), stdout=log, stderr=log)
     os.close(write_end)
     reported = b""
