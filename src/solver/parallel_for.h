@@ -6,7 +6,7 @@
 // An iteration dispatches about a dozen short passes. Waking a sleeping thread through a
 // condition variable took ~30 µs on this project's 2-core VM, so after each pass the threads
 // spin for a short while (kSpin) on the next dispatch (workers) or the last chunk (caller)
-// before they sleep: back-to-back passes then start within a microsecond, and an idle pool
+// before they sleep: back-to-back passes then start in about a microsecond, and an idle pool
 // still sleeps.
 // Thread-safety: run() and run_beside() must be called from one thread at a time (the solver's).
 #include <atomic>
@@ -68,7 +68,7 @@ class ParallelFor {
   std::atomic<int> sleeping_workers_{0};
   std::atomic<bool> caller_sleeping_{false};
   std::atomic<bool> stopping_{false};
-  std::exception_ptr error_;  // under mutex_
+  std::exception_ptr error_;  // set under mutex_ by a failing chunk; reset by dispatch() between dispatches
 };
 
 }  // namespace arapedit

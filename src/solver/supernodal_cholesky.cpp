@@ -502,7 +502,7 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 
 // The solves read the factor's values in storage order (the backward solve in reverse), a few KB
 // per supernode between dependency chains, and the hardware prefetcher loses that stream. Asking
-// for the values 4 KB ahead took the ×4 solve from 9.8–11.0 to 7.3–8.6 ms and the ×16 one from
+// for the values 4 KB ahead took the ×4 solve from 9.8–11.0 to 7.5–8.6 ms and the ×16 one from
 // 53–65 to 37 ms on two threads (16–128 KB ahead did no better; the row indices' stream, 4 B a
 // row, gained nothing more). Each line is requested once per pass.
 namespace {
@@ -517,23 +517,19 @@ inline void prefetch_line(const char* address) {
   __builtin_prefetch(address, 0, 3);
 #endif
 }
-
-// Prefetches supernode s's block of `array` (offsets `start`) shifted by `ahead` bytes, clamped
-// to the array.
-template <class T>
-void prefetch_block_ahead(const T* array, const std::vector<std::int64_t>& start, int s, std::int64_t ahead) {
-  const auto bytes = [&](std::size_t t) { return start[t] * static_cast<std::int64_t>(sizeof(T)); };
-  const std::int64_t total = bytes(start.size() - 1);
-  const std::int64_t begin = std::clamp<std::int64_t>(bytes(static_cast<std::size_t>(s)) + ahead, 0, total);
-  const std::int64_t end = std::clamp<std::int64_t>(bytes(static_cast<std::size_t>(s) + 1) + ahead, 0, total);
-  const char* base = reinterpret_cast<const char*>(array);
-  for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
-    prefetch_line(line);
-}
 }  // namespace
 
+// Supernode s's block of values shifted by kPrefetchAhead bytes in the solve's direction,
+// clamped to the factor.
 void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
-  prefetch_block_ahead(values_.get(), value_start_, s, forward ? kPrefetchAhead : -kPrefetchAhead);
+  const auto bytes = [&](int t) { return value_start_[static_cast<std::size_t>(t)] * static_cast<std::int64_t>(sizeof(double)); };
+  const std::int64_t total = bytes(num_supernodes());
+  const std::int64_t ahead = forward ? kPrefetchAhead : -kPrefetchAhead;
+  const std::int64_t begin = std::clamp<std::int64_t>(bytes(s) + ahead, 0, total);
+  const std::int64_t end = std::clamp<std::int64_t>(bytes(s + 1) + ahead, 0, total);
+  const char* base = reinterpret_cast<const char*>(values_.get());
+  for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
+    prefetch_line(line);
 }
 
 // Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
