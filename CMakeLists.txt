@@ -29,6 +29,13 @@ if(ARAPEDIT_NATIVE_ARCH)
   # AVX-512 stays off: GCC 12 reports false maybe-uninitialized errors inside its AVX-512
   # intrinsics as Eigen uses them, and our 4-lane rows fit AVX2 exactly.
   add_compile_options(-march=native -mno-avx512f)
+  # Where the CPU has AVX-512, the eight-lane rotation fit (solver/rotation_fit_x8.cpp, its
+  # own arithmetic on vector types) is compiled with it alone, Eigen's alignment kept at 32.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=native")
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512F\n#endif\nint main() { return 0; }"
+                            ARAPEDIT_NATIVE_HAS_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
 else()
   # Without AVX, GCC notes that passing the 32-byte Row4 (solver/simd_row.h) by value has a
   # different ABI than with it; the solver's inline helpers never cross such a boundary.

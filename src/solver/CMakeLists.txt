@@ -3,6 +3,7 @@ add_library(arapedit_solver
   solver_settings.cpp
   cotan_weights.cpp
   rotation_fit.cpp
+  rotation_fit_x8.cpp
   arap_cells.cpp
   parallel_for.cpp
   mesh_edge_pattern.cpp
@@ -27,3 +28,7 @@ add_library(arapedit_solver
 target_include_directories(arapedit_solver PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_solver PUBLIC arapedit_geometry Threads::Threads PRIVATE arapedit_amd)
 arapedit_strict_warnings(arapedit_solver)
+if(ARAPEDIT_NATIVE_HAS_AVX512)
+  set_source_files_properties(rotation_fit_x8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f"
+                              COMPILE_DEFINITIONS "EIGEN_MAX_ALIGN_BYTES=32")
+endif()

@@ -277,8 +277,8 @@ struct ArapSolver::Impl {
       double sum = 0.0;
       const Row4* p = P.data();
       const CellEdge* edge = cells.edges.data();
-      // Cells go four at a time: their covariances first, then the four fits side by side.
-      constexpr std::size_t kGroup = 4;
+      // Cells go eight at a time: their covariances first, then the eight fits side by side.
+      constexpr std::size_t kGroup = 8;
       Eigen::Matrix3d S[kGroup], Rg[kGroup];
       double deformed_sq[kGroup];
       for (std::size_t first = begin; first < end; first += kGroup) {
@@ -299,9 +299,9 @@ struct ArapSolver::Impl {
           deformed_sq[g] = lane_sum3(q);
         }
         if (warm && count == kGroup) {
-          Eigen::Quaterniond* orientation[kGroup] = {&(*warm)[first], &(*warm)[first + 1], &(*warm)[first + 2],
-                                                     &(*warm)[first + 3]};
-          fit_rotations_from_x4(S, orientation, Rg);
+          Eigen::Quaterniond* orientation[kGroup];
+          for (std::size_t g = 0; g < kGroup; ++g) orientation[g] = &(*warm)[first + g];
+          fit_rotations_from_x8(S, orientation, Rg);
         } else {
           for (std::size_t g = 0; g < count; ++g)
             Rg[g] = warm ? fit_rotation_from(S[g], (*warm)[first + g]) : fit_rotation(S[g]);

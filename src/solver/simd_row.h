@@ -52,4 +52,23 @@ inline bool all_lanes(Mask4 m) {
 #endif
 }
 
+#if defined(__AVX512F__)
+// Eight lanes, one AVX-512 register: only in translation units built with AVX-512 (passing
+// them by value elsewhere would change the ABI), today the 8-cell rotation fit.
+typedef double Row8 __attribute__((vector_size(64)));
+typedef long long Mask8 __attribute__((vector_size(64)));
+
+// The masked form with every lane selected: _mm512_sqrt_pd's undefined pass-through operand
+// trips GCC 12's maybe-uninitialized warning.
+inline Row8 sqrt_lanes(Row8 v) {
+  const __m512d x = reinterpret_cast<__m512d>(v);
+  return reinterpret_cast<Row8>(_mm512_mask_sqrt_pd(x, 0xff, x));
+}
+
+inline bool all_lanes(Mask8 m) {
+  const __m512i bits = reinterpret_cast<__m512i>(m);
+  return _mm512_test_epi64_mask(bits, bits) == 0xff;
+}
+#endif
+
 }  // namespace arapedit

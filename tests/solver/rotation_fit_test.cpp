@@ -135,17 +135,19 @@ TEST_CASE("warm-started Newton: one step suffices along a slowly changing sequen
   CHECK(std::abs(worst) < 1e-12);
 }
 
-TEST_CASE("four fits side by side equal the SVD optimum, whatever mix of lanes") {
-  // Groups mix near starts, random and half-turn starts, rank-1 and tiny covariances, so the
-  // vector path, its per-lane fallback and the whole-group fallback are all exercised.
-  std::mt19937 rng(13);
+// Groups mix near starts, random and half-turn starts, rank-1 and tiny covariances, so the
+// vector path, its per-lane fallback and the whole-group fallback are all exercised.
+template <int kLanes, class Fit>
+double worst_lane_fit_deficit(Fit fit, unsigned seed) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> g;
   double worst = 0.0;
   for (int trial = 0; trial < 5000; ++trial) {
-    Eigen::Matrix3d S[4], R[4];
-    Eigen::Quaterniond q[4];
-    Eigen::Quaterniond* orientation[4] = {&q[0], &q[1], &q[2], &q[3]};
-    for (int l = 0; l < 4; ++l) {
+    Eigen::Matrix3d S[kLanes], R[kLanes];
+    Eigen::Quaterniond q[kLanes];
+    Eigen::Quaterniond* orientation[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      orientation[l] = &q[l];
       for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
       const int kind = (trial + 3 * l) % 7;
       if (kind == 1) S[l] = S[l].col(0) * S[l].row(1);  // rank 1
@@ -160,13 +162,49 @@ TEST_CASE("four fits side by side equal the SVD optimum, whatever mix of lanes")
         q[l] = Eigen::Quaterniond(best) * Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * g(rng), axis));
       }
     }
-    fit_rotations_from_x4(S, orientation, R);
-    for (int l = 0; l < 4; ++l) {
+    fit(S, orientation, R);
+    for (int l = 0; l < kLanes; ++l) {
       REQUIRE(is_rotation(R[l]));
       CHECK((q[l].toRotationMatrix() - R[l]).norm() < 1e-12);
       const double deficit = ((fit_rotation_svd(S[l]) - R[l]) * S[l]).trace() / S[l].norm();
       worst = std::max(worst, deficit);
     }
   }
-  CHECK(worst < 1e-12);
+  return worst;
+}
+
+TEST_CASE("four fits side by side equal the SVD optimum, whatever mix of lanes") {
+  CHECK(worst_lane_fit_deficit<4>(fit_rotations_from_x4, 13) < 1e-12);
+}
+
+TEST_CASE("eight fits side by side equal the SVD optimum, whatever mix of lanes") {
+  // AVX-512 where the build has it (the solver's local step uses this one), else two fours.
+  CHECK(worst_lane_fit_deficit<8>(fit_rotations_from_x8, 17) < 1e-12);
+}
+
+TEST_CASE("eight fits side by side agree with the one-cell fit along a warm sequence") {
+  // The solver's use: each cell's covariance drifts a little between calls and each fit starts
+  // from the last. Every lane must track its own scalar twin, whatever its neighbours do.
+  std::mt19937 rng(21);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3d S[8], R[8];
+  Eigen::Quaterniond lanes[8], scalar[8];
+  Eigen::Quaterniond* orientation[8];
+  for (int l = 0; l < 8; ++l) {
+    for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
+    lanes[l] = scalar[l] = Eigen::Quaterniond::Identity();
+    orientation[l] = &lanes[l];
+  }
+  double worst = 0.0;
+  for (int step = 0; step < 500; ++step) {
+    for (int l = 0; l < 8; ++l)
+      for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) += (l + 1) * 0.004 * g(rng);  // lanes drift at different rates
+    fit_rotations_from_x8(S, orientation, R);
+    for (int l = 0; l < 8; ++l) {
+      const Eigen::Matrix3d one = fit_rotation_from(S[l], scalar[l]);
+      REQUIRE(is_rotation(R[l]));
+      worst = std::max(worst, (R[l] - one).norm());
+    }
+  }
+  CHECK(worst < 1e-9);
 }
