@@ -277,40 +277,41 @@ struct ArapSolver::Impl {
       double sum = 0.0;
       const Row4* p = P.data();
       const CellEdge* edge = cells.edges.data();
-      // Cells go eight at a time: their covariances first, then the eight fits side by side.
+      // Cells go eight at a time: their covariances first, straight into the lanes of the
+      // eight fits that follow side by side.
       constexpr std::size_t kGroup = 8;
-      Eigen::Matrix3d S[kGroup], Rg[kGroup];
-      double deformed_sq[kGroup];
+      CovarianceLanes8 S;
+      double deformed_sq[kGroup], trace_RS[kGroup];
       for (std::size_t first = begin; first < end; first += kGroup) {
         const std::size_t count = std::min(kGroup, end - first);
         for (std::size_t g = 0; g < count; ++g) {
           const std::size_t c = first + g;
           // S = Σ w e e'ᵀ: row r accumulates (w e)_r · e'; q accumulates w e'∘e'.
-          Row4 s0{}, s1{}, s2{}, q{};
+          Row4 s[3]{}, q{};
           for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
             const CellEdge& e = edge[k];
             const Row4 d = p[e.a] - p[e.b];
-            s0 += e.we[0] * d;
-            s1 += e.we[1] * d;
-            s2 += e.we[2] * d;
+            s[0] += e.we[0] * d;
+            s[1] += e.we[1] * d;
+            s[2] += e.we[2] * d;
             q += e.w * (d * d);
           }
-          S[g] << s0[0], s0[1], s0[2], s1[0], s1[1], s1[2], s2[0], s2[1], s2[2];
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) S.transposed[i][j][g] = s[j][i];
           deformed_sq[g] = lane_sum3(q);
         }
         if (warm && count == kGroup) {
-          Eigen::Quaterniond* orientation[kGroup];
-          for (std::size_t g = 0; g < kGroup; ++g) orientation[g] = &(*warm)[first + g];
-          fit_rotations_from_x8(S, orientation, Rg);
+          fit_rotations_from_x8(S, &(*warm)[first], &R[first], trace_RS);
         } else {
-          for (std::size_t g = 0; g < count; ++g)
-            Rg[g] = warm ? fit_rotation_from(S[g], (*warm)[first + g]) : fit_rotation(S[g]);
+          for (std::size_t g = 0; g < count; ++g) {
+            const Eigen::Matrix3d covariance = S.cell(static_cast<int>(g));
+            R[first + g] = warm ? fit_rotation_from(covariance, (*warm)[first + g]) : fit_rotation(covariance);
+            trace_RS[g] = (R[first + g] * covariance).trace();
+          }
         }
         for (std::size_t g = 0; g < count; ++g) {
           const std::size_t c = first + g;
-          R[c] = Rg[g];
-          const double e_c =
-              std::max(0.0, deformed_sq[g] + cells.rest_energy[c] - 2.0 * (Rg[g].cwiseProduct(S[g].transpose())).sum());
+          const double e_c = std::max(0.0, deformed_sq[g] + cells.rest_energy[c] - 2.0 * trace_RS[g]);
           if (per_cell) (*per_cell)[c] = e_c;
           sum += e_c;
         }

@@ -39,4 +39,18 @@ void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* 
 /// results as eight calls, to rounding.
 void fit_rotations_from_x8(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R);
 
+/// Eight cells' covariances in the layout the eight-lane fit works in: transposed[i][j][l] =
+/// S_l(j, i), so one entry of the eight cells is one vector load (gathering them from 3×3
+/// matrices cost the fit ~30% more).
+struct CovarianceLanes8 {
+  alignas(64) double transposed[3][3][8];
+  [[nodiscard]] Eigen::Matrix3d cell(int lane) const;
+};
+
+/// The same fit for eight consecutive cells whose covariances come in lane form: orientation[l]
+/// and R[l], l < 8, are the cells' warm starts and results, and trace_RS[l] receives tr(R_l S_l),
+/// the part of the cell's energy that depends on the fit.
+void fit_rotations_from_x8(const CovarianceLanes8& S, Eigen::Quaterniond* orientation, Eigen::Matrix3d* R,
+                           double* trace_RS);
+
 }  // namespace arapedit

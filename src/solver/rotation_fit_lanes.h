@@ -39,7 +39,7 @@ struct NewtonStep {
 };
 
 template <class T>
-NewtonStep<T> newton_step(const T (&b)[3][3]) {
+inline __attribute__((always_inline)) NewtonStep<T> newton_step(const T (&b)[3][3]) {
   const T g0 = b[2][1] - b[1][2], g1 = b[0][2] - b[2][0], g2 = b[1][0] - b[0][1];
   const T t = b[0][0] + b[1][1] + b[2][2];
   const T m00 = t - b[0][0], m11 = t - b[1][1], m22 = t - b[2][2];
@@ -62,33 +62,18 @@ NewtonStep<T> newton_step(const T (&b)[3][3]) {
   return {th0, th1, th2, all_above(d0, d1, d2, floor)};
 }
 
-/// `kLanes` cells' fit_rotation_from side by side, one per lane of V: the Newton steps run
-/// without branches, so their divisions and square roots overlap instead of queueing. Lanes
-/// that Newton cannot settle take the scalar robust fit. Same results as kLanes calls of
-/// fit_rotation_from, to rounding (a settled lane may take the group's extra steps).
+/// The Newton iteration of fit_rotation_from on a vector of cells, one per lane: A = Sᵀ per
+/// lane, the start quaternion q = (w, x, y, z) updated in place, R its rotation on return. The
+/// steps run without branches, so their divisions and square roots overlap instead of queueing.
+/// Returns 1 in the lanes that settled, 0 where Newton could not (those need the robust fit).
 template <class V>
-void fit_rotations_from_lanes(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
-  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
-  // Only covariances in the range where no rescaling is needed go through the vector path
-  // (all of them in practice); any other group is done lane by lane.
-  for (int l = 0; l < kLanes; ++l) {
-    const double scale = S[l].cwiseAbs().maxCoeff();
-    if (!(scale > 1e-100 && scale < 1e100)) {
-      for (int k = 0; k < kLanes; ++k) R[k] = fit_rotation_from(S[k], *orientation[k]);
-      return;
-    }
-  }
-  V a[3][3];  // A = Sᵀ per lane
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int l = 0; l < kLanes; ++l) a[i][j][l] = S[l](j, i);
-  V qw, qx, qy, qz;
-  for (int l = 0; l < kLanes; ++l) {
-    qw[l] = orientation[l]->w(), qx[l] = orientation[l]->x(), qy[l] = orientation[l]->y(), qz[l] = orientation[l]->z();
-  }
+inline __attribute__((always_inline)) V newton_lanes(const V (&a)[3][3], V (&q)[4], V (&r)[3][3]) {
   constexpr int kMaxSteps = 6;
   constexpr double kConverged = 1e-10;  // as fit_rotation_from
-  V r[3][3];
+  V& qw = q[0];
+  V& qx = q[1];
+  V& qy = q[2];
+  V& qz = q[3];
   auto rotation_of_q = [&] {
     const V xx = qx * qx, yy = qy * qy, zz = qz * qz, xy = qx * qy, xz = qx * qz, yz = qy * qz;
     const V wx = qw * qx, wy = qw * qy, wz = qw * qz;
@@ -120,9 +105,38 @@ void fit_rotations_from_lanes(const Eigen::Matrix3d* S, Eigen::Quaterniond* cons
     last_step = th0 * th0 + th1 * th1 + th2 * th2;
     if (all_lanes((usable == 0.0) | (last_step < kConverged))) break;
   }
+  const V one = V{} + 1.0, zero{};
+  return (usable != 0.0) & (last_step < kConverged) ? one : zero;
+}
+
+/// `kLanes` cells' fit_rotation_from side by side, one per lane of V (newton_lanes); lanes that
+/// Newton cannot settle take the scalar robust fit. Same results as kLanes calls of
+/// fit_rotation_from, to rounding (a settled lane may take the group's extra steps).
+template <class V>
+void fit_rotations_from_lanes(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
+  // Only covariances in the range where no rescaling is needed go through the vector path
+  // (all of them in practice); any other group is done lane by lane.
   for (int l = 0; l < kLanes; ++l) {
-    if (usable[l] != 0.0 && last_step[l] < kConverged) {
-      *orientation[l] = Eigen::Quaterniond(qw[l], qx[l], qy[l], qz[l]);
+    const double scale = S[l].cwiseAbs().maxCoeff();
+    if (!(scale > 1e-100 && scale < 1e100)) {
+      for (int k = 0; k < kLanes; ++k) R[k] = fit_rotation_from(S[k], *orientation[k]);
+      return;
+    }
+  }
+  V a[3][3];  // A = Sᵀ per lane
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int l = 0; l < kLanes; ++l) a[i][j][l] = S[l](j, i);
+  V q[4];
+  for (int l = 0; l < kLanes; ++l) {
+    q[0][l] = orientation[l]->w(), q[1][l] = orientation[l]->x(), q[2][l] = orientation[l]->y(), q[3][l] = orientation[l]->z();
+  }
+  V r[3][3];
+  const V settled = newton_lanes(a, q, r);
+  for (int l = 0; l < kLanes; ++l) {
+    if (settled[l] != 0.0) {
+      *orientation[l] = Eigen::Quaterniond(q[0][l], q[1][l], q[2][l], q[3][l]);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) R[l](i, j) = r[i][j][l];
     } else {

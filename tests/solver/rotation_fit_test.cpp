@@ -179,7 +179,34 @@ TEST_CASE("four fits side by side equal the SVD optimum, whatever mix of lanes")
 
 TEST_CASE("eight fits side by side equal the SVD optimum, whatever mix of lanes") {
   // AVX-512 where the build has it (the solver's local step uses this one), else two fours.
-  CHECK(worst_lane_fit_deficit<8>(fit_rotations_from_x8, 17) < 1e-12);
+  const auto pointer_form = [](const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
+    fit_rotations_from_x8(S, orientation, R);
+  };
+  CHECK(worst_lane_fit_deficit<8>(pointer_form, 17) < 1e-12);
+}
+
+TEST_CASE("eight fits from covariances in lane form: the same optimum, and tr(R S) with it") {
+  // The local step's form: covariances written straight into the lanes, consecutive cells'
+  // starts and results, and the fit's share of the energy returned beside the rotations.
+  double worst_trace_error = 0.0;
+  const auto lane_form = [&](const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
+    CovarianceLanes8 lanes;
+    Eigen::Quaterniond q[8];
+    double trace[8];
+    for (int l = 0; l < 8; ++l) {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) lanes.transposed[i][j][l] = S[l](j, i);
+      REQUIRE(lanes.cell(l) == S[l]);
+      q[l] = *orientation[l];
+    }
+    fit_rotations_from_x8(lanes, q, R, trace);
+    for (int l = 0; l < 8; ++l) {
+      *orientation[l] = q[l];
+      worst_trace_error = std::max(worst_trace_error, std::abs(trace[l] - (R[l] * S[l]).trace()) / S[l].norm());
+    }
+  };
+  CHECK(worst_lane_fit_deficit<8>(lane_form, 19) < 1e-12);
+  CHECK(worst_trace_error < 1e-14);
 }
 
 TEST_CASE("eight fits side by side agree with the one-cell fit along a warm sequence") {
