@@ -186,6 +186,10 @@ struct ArapSolver::Impl {
   std::vector<char> held;            // held at the initial guess (component without constraint)
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
   SparseCholesky cholesky;
+  // The global step works in the solve's row order: the RHS is written there and the solution
+  // read from there, so the solve needs no permutation of its own.
+  std::vector<int> vertex_of_solve_row;  // solve row → vertex
+  std::vector<Row4> solve_rows;          // RHS, then solution, in that order
 
   std::optional<SrArapLocalStep> sr_arap;  // this solver's copy of the shared one
   std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
@@ -321,10 +325,13 @@ struct ArapSolver::Impl {
     return std::accumulate(partial.begin(), partial.end(), 0.0);
   }
 
-  // Right-hand side of the reduced global step: B = Σ R_c (w e) over each free vertex's incidences.
-  void assemble_rhs(const std::vector<Eigen::Matrix3d>& R, const Eigen::MatrixX3d& fixed_term, Eigen::MatrixX3d& B) {
+  // Right-hand side of the reduced global step, b = Σ R_c (w e) over each free vertex's
+  // incidences, into solve_rows in the solve's order (rows taken in the free order, whose
+  // incidences and rotations are near one another in memory).
+  void assemble_rhs(const std::vector<Eigen::Matrix3d>& R, const Eigen::MatrixX3d& fixed_term) {
     const auto n_free = static_cast<std::size_t>(vertex_of_free.size());
-    B.resize(static_cast<Eigen::Index>(n_free), 3);
+    solve_rows.resize(n_free);
+    const std::vector<int>& position = cholesky.solve_position();
     pool.run(n_free, [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t r = begin; r < end; ++r) {
         const int v = vertex_of_free[r];
@@ -338,7 +345,7 @@ struct ArapSolver::Impl {
           matrix3_columns(R[static_cast<std::size_t>(inc.cell)].data(), c0, c1, c2);
           b += c0 * inc.v[0] + c1 * inc.v[1] + c2 * inc.v[2];
         }
-        for (int c = 0; c < 3; ++c) B(row, c) = b[c];
+        solve_rows[static_cast<std::size_t>(position[r])] = b;
       }
     });
   }
@@ -466,6 +473,11 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   s.report.factor_seconds = seconds_since(start);
   s.report.factor_nonzeros = s.cholesky.factor_nonzeros();
   s.report.factorization = s.cholesky.method();
+  const std::vector<int>& position = s.cholesky.solve_position();
+  s.vertex_of_solve_row.assign(static_cast<std::size_t>(n_free), -1);
+  for (int r = 0; r < n_free; ++r)
+    s.vertex_of_solve_row[static_cast<std::size_t>(position[static_cast<std::size_t>(r)])] =
+        s.vertex_of_free[static_cast<std::size_t>(r)];
   s.factorized = true;
 }
 
@@ -559,10 +571,18 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
 
   const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
-  auto scatter = [&](const double* free_positions) {  // n_free×3, column-major
+  // X's free rows from the global step's rows (solve order), or from Anderson's iterates,
+  // which keep the same order with x, y, z packed.
+  auto scatter_rows = [&](const Row4* rows) {
     s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
-      for (auto r = static_cast<Eigen::Index>(begin); r < static_cast<Eigen::Index>(end); ++r)
-        for (int c = 0; c < 3; ++c) X(s.vertex_of_free[static_cast<std::size_t>(r)], c) = free_positions[c * n_free + r];
+      for (std::size_t k = begin; k < end; ++k)
+        for (int c = 0; c < 3; ++c) X(s.vertex_of_solve_row[k], c) = rows[k][c];
+    });
+  };
+  auto scatter_packed = [&](const double* packed) {
+    s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t k = begin; k < end; ++k)
+        for (int c = 0; c < 3; ++c) X(s.vertex_of_solve_row[k], c) = packed[3 * k + static_cast<std::size_t>(c)];
     });
   };
   std::optional<AndersonAccelerator> anderson;
@@ -570,11 +590,11 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   if (options.anderson_history > 0) {
     anderson.emplace(options.anderson_history, 3 * n_free);
     x_free.resize(3 * n_free);
-    for (Eigen::Index r = 0; r < n_free; ++r)
-      for (int c = 0; c < 3; ++c) x_free[c * n_free + r] = X(s.vertex_of_free[static_cast<std::size_t>(r)], c);
+    g_free.resize(3 * n_free);
+    for (Eigen::Index k = 0; k < n_free; ++k)
+      for (int c = 0; c < 3; ++c) x_free[3 * k + c] = X(s.vertex_of_solve_row[static_cast<std::size_t>(k)], c);
   }
 
-  Eigen::MatrixX3d B;
   // Stateful variants: the state the plain step continues from if an Anderson step is rejected.
   std::vector<Eigen::Matrix3d> saved_rotations, saved_bases;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
@@ -585,23 +605,28 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     IterationReport it;
     it.iteration = iteration;
     start = Clock::now();
-    s.assemble_rhs(s.rotations, fixed_term, B);
+    s.assemble_rhs(s.rotations, fixed_term);
     it.rhs_seconds = seconds_since(start);
 
     start = Clock::now();
-    s.cholesky.solve_in_place(B, &s.pool);  // B = G(x): the plain local/global step's result
+    // solve_rows = G(x): the plain local/global step's result
+    s.cholesky.solve_in_solve_order(s.solve_rows.data(), &s.pool);
     it.solve_seconds = seconds_since(start);
+    const Row4* plain_step = s.solve_rows.data();
     if (iteration == 1 && options.on_first_global_step) {
-      scatter(B.data());  // harmless early: X's free rows are scattered again before any read
+      scatter_rows(plain_step);  // harmless early: X's free rows are scattered again before any read
       options.on_first_global_step(rows_to_external<Eigen::MatrixX3d>(X, s.order));
     }
 
     const double previous = energy;
     start = Clock::now();
     if (anderson) {
-      g_free = Eigen::Map<const Eigen::VectorXd>(B.data(), 3 * n_free);
+      s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t k = begin; k < end; ++k)
+          for (int c = 0; c < 3; ++c) g_free[static_cast<Eigen::Index>(3 * k) + c] = plain_step[k][c];
+      });
       it.accelerated = anderson->step(x_free, g_free, accelerated, &s.pool);
-      scatter(accelerated.data());
+      scatter_packed(accelerated.data());
       const bool keep_state = it.accelerated && s.stateful();
       if (keep_state) {
         saved_rotations = s.rotations;
@@ -614,7 +639,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
         it.accelerated = false;
         anderson->reset();
         accelerated = g_free;
-        scatter(accelerated.data());
+        scatter_packed(accelerated.data());
         if (keep_state) {  // the plain step's guarantee holds from the state it was built on
           s.rotations.swap(saved_rotations);
           s.bases.swap(saved_bases);
@@ -623,7 +648,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
       }
       x_free.swap(accelerated);
     } else {
-      scatter(B.data());
+      scatter_rows(plain_step);
       energy = s.local_step(X, s.rotations, s.bases, nullptr, Impl::Start::warm);
     }
     it.local_seconds = seconds_since(start);

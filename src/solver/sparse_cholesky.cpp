@@ -18,6 +18,7 @@ struct SparseCholesky::Impl {
   Eigen::Index size = 0;  // rows of the factored matrix
   long long nonzeros = 0;
   long long bytes = 0;
+  std::vector<int> identity_position;  // solve_position() of the LDLT fallback
 };
 
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
@@ -35,6 +36,7 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalC
   Impl& s = *impl_;
   s.supernodal.reset();
   s.ldlt.reset();
+  s.identity_position.clear();
   s.method = "none";
   s.size = A.rows();
   if (A.rows() == 0) {
@@ -70,6 +72,8 @@ void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A, SupernodalC
   s.bytes = s.nonzeros * 12;
   s.method = "Eigen SimplicialLDLT (matrix not positive definite)";
   s.ldlt = std::move(ldlt);
+  s.identity_position.resize(static_cast<std::size_t>(A.rows()));
+  for (Eigen::Index r = 0; r < A.rows(); ++r) s.identity_position[static_cast<std::size_t>(r)] = static_cast<int>(r);
 }
 
 void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) const {
@@ -82,6 +86,27 @@ void SparseCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) cons
     s.supernodal->solve_in_place(B, pool);
   } else if (s.ldlt) {
     B = s.ldlt->solve(B);
+  } else {
+    throw SolverError("solve called before a successful factorization");
+  }
+}
+
+const std::vector<int>& SparseCholesky::solve_position() const {
+  const Impl& s = *impl_;
+  return s.supernodal ? s.supernodal->inverse_permutation() : s.identity_position;
+}
+
+void SparseCholesky::solve_in_solve_order(Row4* rows, ParallelFor* pool) const {
+  const Impl& s = *impl_;
+  if (s.size == 0) return;
+  if (s.supernodal) {
+    s.supernodal->solve_in_factor_order(rows, pool);
+  } else if (s.ldlt) {
+    Eigen::MatrixX3d B(s.size, 3);
+    for (Eigen::Index r = 0; r < s.size; ++r)
+      for (int c = 0; c < 3; ++c) B(r, c) = rows[r][c];
+    B = s.ldlt->solve(B);
+    for (Eigen::Index r = 0; r < s.size; ++r) rows[r] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
   } else {
     throw SolverError("solve called before a successful factorization");
   }

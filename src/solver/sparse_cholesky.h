@@ -6,9 +6,12 @@
 // Thread-safety: not thread-safe; one instance per solver.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+
+#include "solver/simd_row.h"
 
 namespace arapedit {
 
@@ -33,6 +36,13 @@ class SparseCholesky {
   /// Solves A X = B for the n×3 right-hand side in place (one multi-RHS solve), on two of the
   /// pool's threads where the factorization split its tree.
   void solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool = nullptr) const;
+
+  /// Where each row of the system sits in the order the solve works in (the supernodal
+  /// factor's; the identity for the LDLᵀ fallback).
+  [[nodiscard]] const std::vector<int>& solve_position() const;
+  /// The solve on a right-hand side built in that order: rows[solve_position()[r]] holds row r
+  /// of B as (x, y, z, ·), and receives row r of X. Skips solve_in_place's two permutations.
+  void solve_in_solve_order(Row4* rows, ParallelFor* pool = nullptr) const;
 
   [[nodiscard]] long long factor_nonzeros() const;
   /// Bytes of factor values and indices one triangular solve streams.

@@ -659,6 +659,17 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
       w[k] = Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
     }
   });
+  solve_in_factor_order(w, pool);
+  permuted_rows([&](int begin, int end) {
+    for (int k = begin; k < end; ++k) {
+      const int r = perm_[static_cast<std::size_t>(k)];
+      for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];
+    }
+  });
+}
+
+void SupernodalCholesky::solve_in_factor_order(Row4* w, ParallelFor* pool) const {
+  if (!values_) throw SolverError("solve called before a successful factorization");
   const int num_super = num_supernodes();
   if (pool && pool->threads() >= 2 && !owner_.empty()) {
     // Forward: the two threads' subtrees side by side, then the part above them, which also
@@ -687,12 +698,6 @@ void SupernodalCholesky::solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool) 
     for (int s = 0; s < num_super; ++s) forward_supernode(s, w, tmp_.data(), nullptr);
     for (int s = num_super - 1; s >= 0; --s) backward_supernode(s, w, tmp_.data());
   }
-  permuted_rows([&](int begin, int end) {
-    for (int k = begin; k < end; ++k) {
-      const int r = perm_[static_cast<std::size_t>(k)];
-      for (int c = 0; c < 3; ++c) B(r, c) = w[k][c];
-    }
-  });
 }
 
 }  // namespace arapedit

@@ -56,6 +56,16 @@ class SupernodalCholesky {
   /// given a pool of ≥ 2 threads; see solve_threads()).
   void solve_in_place(Eigen::MatrixX3d& B, ParallelFor* pool = nullptr) const;
 
+  /// The same solve on a right-hand side already in the factor's order: row k of `rows` is
+  /// row permutation()[k] of B (x, y, z; the fourth lane is solved alongside and means
+  /// nothing), solved in place.
+  /// A caller that builds its right-hand side there skips solve_in_place's two scattered
+  /// passes (~12% of the solve on armadillo ×4).
+  void solve_in_factor_order(Row4* rows, ParallelFor* pool = nullptr) const;
+  /// Factor position → row of A (L Lᵀ = A(perm, perm)), and its inverse.
+  [[nodiscard]] const std::vector<int>& permutation() const { return perm_; }
+  [[nodiscard]] const std::vector<int>& inverse_permutation() const { return inverse_perm_; }
+
   [[nodiscard]] int size() const { return n_; }
   /// Non-zeros of L's supernodal blocks (lower triangles of the diagonal blocks and the rows
   /// below; relaxed supernodes count their explicit zeros).

@@ -3,13 +3,16 @@
 // Laplacian), narrow ones (a thin grid) and on the indefinite fallback path.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <random>
 
 #include <Eigen/SparseCholesky>
 
 #include "geometry/errors.h"
 #include "solver/cotan_weights.h"
+#include "solver/parallel_for.h"
 #include "solver/sparse_cholesky.h"
+#include "solver/supernodal_cholesky.h"
 #include "solver_test_helpers.h"
 #include "test_support.h"
 
@@ -37,7 +40,63 @@ double relative_residual(const Eigen::SparseMatrix<double>& A, const Eigen::Matr
   return (A * X - B).norm() / B.norm();
 }
 
+// solve_in_solve_order on B laid out by solve_position(), read back into the rows' order.
+Eigen::MatrixX3d solved_in_solve_order(const arapedit::SparseCholesky& chol, const Eigen::MatrixX3d& B,
+                                       arapedit::ParallelFor* pool) {
+  const std::vector<int>& position = chol.solve_position();
+  REQUIRE(position.size() == static_cast<std::size_t>(B.rows()));
+  std::vector<arapedit::Row4> rows(position.size());
+  for (Eigen::Index r = 0; r < B.rows(); ++r)
+    rows[static_cast<std::size_t>(position[static_cast<std::size_t>(r)])] = arapedit::Row4{B(r, 0), B(r, 1), B(r, 2), 0.0};
+  chol.solve_in_solve_order(rows.data(), pool);
+  Eigen::MatrixX3d X(B.rows(), 3);
+  for (Eigen::Index r = 0; r < B.rows(); ++r)
+    for (int c = 0; c < 3; ++c) X(r, c) = rows[static_cast<std::size_t>(position[static_cast<std::size_t>(r)])][c];
+  return X;
+}
+
 }  // namespace
+
+TEST_CASE("the solve in its own row order gives solve_in_place's answer, on one thread or two") {
+  const auto box = arapedit::test::make_box(16, 16, 16, 1, 1, 1);
+  const auto A = shifted_laplacian(box, 1e-3);
+  arapedit::ParallelFor pool(2);
+  arapedit::SparseCholesky chol;
+  chol.factorize(A, [&] {
+    arapedit::SupernodalCholesky structure;
+    structure.analyze(A);
+    return structure;
+  }(), &pool);
+  REQUIRE(chol.method() == "supernodal LLT (AMD)");
+  const std::vector<int>& position = chol.solve_position();
+  std::vector<int> seen(position.size(), 0);
+  for (int k : position) {
+    REQUIRE(k >= 0);
+    REQUIRE(k < static_cast<int>(position.size()));
+    ++seen[static_cast<std::size_t>(k)];
+  }
+  CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(seen.size()));  // a permutation
+  CHECK_FALSE(std::is_sorted(position.begin(), position.end()));  // and not the identity
+  const Eigen::MatrixX3d B = random_rhs(A.rows(), 11);
+  Eigen::MatrixX3d reference = B;
+  chol.solve_in_place(reference, &pool);
+  CHECK(relative_residual(A, reference, B) < 1e-10);
+  CHECK(solved_in_solve_order(chol, B, &pool) == reference);  // the same arithmetic, bit for bit
+  Eigen::MatrixX3d one_thread = B;  // the two-thread split sums the subtrees' updates apart
+  chol.solve_in_place(one_thread);
+  CHECK(solved_in_solve_order(chol, B, nullptr) == one_thread);
+
+  // The LDLT fallback's order is the identity; its answer is solve_in_place's.
+  Eigen::SparseMatrix<double> indefinite = A;
+  indefinite.coeffRef(0, 0) = -5.0;
+  arapedit::SparseCholesky fallback;
+  fallback.factorize(indefinite);
+  REQUIRE(fallback.method().find("LDLT") != std::string::npos);
+  CHECK(std::is_sorted(fallback.solve_position().begin(), fallback.solve_position().end()));
+  Eigen::MatrixX3d fallback_reference = B;
+  fallback.solve_in_place(fallback_reference);
+  CHECK((solved_in_solve_order(fallback, B, nullptr) - fallback_reference).norm() <= 1e-12 * fallback_reference.norm());
+}
 
 TEST_CASE("supernodal solve: A X = B to round-off on wide and narrow supernodes") {
   for (const auto& [name, mesh] : {std::pair{"box 12x12x12", arapedit::test::make_box(12, 12, 12, 1, 1, 1)},
