@@ -106,7 +106,7 @@ inline __attribute__((always_inline)) V newton_lanes(const V (&a)[3][3], V (&q)[
     if (all_lanes((usable == 0.0) | (last_step < kConverged))) break;
   }
   const V one = V{} + 1.0, zero{};
-  return (usable != 0.0) & (last_step < kConverged) ? one : zero;
+  return ((usable != 0.0) & (last_step < kConverged)) ? one : zero;
 }
 
 /// `kLanes` cells' fit_rotation_from side by side, one per lane of V (newton_lanes); lanes that

@@ -51,7 +51,7 @@ void fit_rotations_from_x8(const CovarianceLanes8& S, Eigen::Quaterniond* orient
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       const V x = rotation_fit_detail::abs_lanes(a[i][j]);
-      scale = (x > scale) | (x != x) ? x : scale;
+      scale = ((x > scale) | (x != x)) ? x : scale;
     }
   if (!all_lanes((scale > 1e-100) & (scale < 1e100))) return fit_lanes_one_by_one(S, orientation, R, trace_RS);
   V q[4];
