@@ -255,7 +255,7 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
     const LimitEstimate& L = *r.limit;
     std::fprintf(out,
                  "   limit: factor %s nonzeros = %s per triangular solve (%s); solve floor 2 x %s / "
-                 "%.1f GB/s = %s\n",
+                 "%.1f GB/s (2-thread copy, the faster of the run's start and beside this scenario) = %s\n",
                  count_text(L.factor_nonzeros).c_str(), bytes_text(L.factor_bytes).c_str(),
                  L.factor_bytes_source.c_str(), bytes_text(L.factor_bytes).c_str(), L.bandwidth / 1e9,
                  seconds_text(L.solve_floor_seconds).c_str());

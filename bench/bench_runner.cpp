@@ -91,6 +91,10 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
 
     result.load_before = load_average();
     result.arapedit = run_arapedit_peer(scenario, run_options);
+    // Memory bandwidth moves by a third between minutes on a shared machine: measured again
+    // beside each scenario's run, the limit takes the faster of the two (the stricter limit).
+    const Bandwidth beside = measure_bandwidth(array_bytes, std::max(1, facts.cores), repeats);
+    const double bandwidth = std::max(all.copy, beside.copy);
     // The common energy function, judging CGAL's iterates in this process. One thread: the
     // parent does nothing else meanwhile.
     SolverSettings judge_settings = run_options.settings;
@@ -99,7 +103,7 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
     if (options.run_peer) result.cgal = run_cgal_peer(scenario, run_options, judge);
 
     result.load_after = load_average();
-    score_scenario(result, scenario, judge, all.copy, options.threads, /*measure_floor=*/true);
+    score_scenario(result, scenario, judge, bandwidth, options.threads, /*measure_floor=*/true);
     print_scenario(out, result);
     all_ok = all_ok && result.arapedit.ok && (!result.cgal || result.cgal->ok);
     json["scenarios"].push_back(scenario_json(result));
