@@ -29,14 +29,17 @@ if(ARAPEDIT_NATIVE_ARCH)
   # AVX-512 stays off: GCC 12 reports false maybe-uninitialized errors inside its AVX-512
   # intrinsics as Eigen uses them, and our 4-lane rows fit AVX2 exactly.
   add_compile_options(-march=native -mno-avx512f)
-  # Where the CPU has AVX-512, the eight-lane rotation fit (solver/rotation_fit_x8.cpp, its
-  # own arithmetic on vector types) is compiled with it alone, Eigen's alignment kept at 32.
+  # Where the CPU has AVX-512, the eight-lane rotation fit's kernel (solver/rotation_fit_avx512.cpp:
+  # its own arithmetic on vector types, no Eigen) is compiled with it alone. Checked at every
+  # configure: a build tree may move to another machine.
   include(CheckCXXSourceCompiles)
+  unset(ARAPEDIT_NATIVE_HAS_AVX512 CACHE)
   set(CMAKE_REQUIRED_FLAGS "-march=native")
   check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512F\n#endif\nint main() { return 0; }"
                             ARAPEDIT_NATIVE_HAS_AVX512)
   unset(CMAKE_REQUIRED_FLAGS)
 else()
+  unset(ARAPEDIT_NATIVE_HAS_AVX512 CACHE)
   # Without AVX, GCC notes that passing the 32-byte Row4 (solver/simd_row.h) by value has a
   # different ABI than with it; the solver's inline helpers never cross such a boundary.
   add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)

@@ -255,10 +255,10 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
     const LimitEstimate& L = *r.limit;
     std::fprintf(out,
                  "   limit: factor %s nonzeros = %s per triangular solve (%s); solve floor 2 x %s / "
-                 "%.1f GB/s (2-thread copy, the faster of the run's start and beside this scenario) = %s\n",
+                 "%.1f GB/s (copy on all cores: %.1f at the run's start, %.1f beside this scenario) = %s\n",
                  count_text(L.factor_nonzeros).c_str(), bytes_text(L.factor_bytes).c_str(),
                  L.factor_bytes_source.c_str(), bytes_text(L.factor_bytes).c_str(), L.bandwidth / 1e9,
-                 seconds_text(L.solve_floor_seconds).c_str());
+                 L.bandwidth_at_start / 1e9, L.bandwidth_beside / 1e9, seconds_text(L.solve_floor_seconds).c_str());
     std::fprintf(out,
                  "          local floor: one read pass over %s (2 E x 28 B + V x 96 B) = %s; limit %s; "
                  "arapedit's %s per iteration = %.2fx the limit (target <= 2)\n",
@@ -331,6 +331,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
     const LimitEstimate& L = *r.limit;
     j["limit"] = {{"factor_nonzeros", L.factor_nonzeros}, {"factor_bytes", L.factor_bytes},
                   {"factor_bytes_source", L.factor_bytes_source}, {"bandwidth_bytes_per_second", L.bandwidth},
+                  {"bandwidth_at_start_bytes_per_second", L.bandwidth_at_start},
+                  {"bandwidth_beside_bytes_per_second", L.bandwidth_beside},
                   {"solve_floor_seconds", L.solve_floor_seconds}, {"local_bytes", L.local_bytes},
                   {"local_floor_seconds", L.local_floor_seconds}, {"limit_seconds", L.limit_seconds},
                   {"multiple", L.multiple}};

@@ -34,7 +34,9 @@ struct LimitEstimate {
   long long factor_nonzeros = 0;
   double factor_bytes = 0.0;          ///< one triangular solve's stream
   std::string factor_bytes_source;    ///< how factor_bytes was obtained
-  double bandwidth = 0.0;             ///< bytes/s used (STREAM copy, all cores)
+  double bandwidth = 0.0;             ///< bytes/s used: the faster of the two below
+  double bandwidth_at_start = 0.0;    ///< STREAM copy on all cores at the run's start
+  double bandwidth_beside = 0.0;      ///< the same, measured beside this scenario's run
   double solve_floor_seconds = 0.0;   ///< 2 × factor_bytes / bandwidth
   double local_bytes = 0.0;           ///< minimal local-step stream (see bench_report.cpp)
   double local_floor_seconds = 0.0;   ///< measured read pass over local_bytes

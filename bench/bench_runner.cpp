@@ -104,6 +104,10 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
 
     result.load_after = load_average();
     score_scenario(result, scenario, judge, bandwidth, options.threads, /*measure_floor=*/true);
+    if (result.limit) {
+      result.limit->bandwidth_at_start = all.copy;
+      result.limit->bandwidth_beside = beside.copy;
+    }
     print_scenario(out, result);
     all_ok = all_ok && result.arapedit.ok && (!result.cgal || result.cgal->ok);
     json["scenarios"].push_back(scenario_json(result));

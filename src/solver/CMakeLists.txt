@@ -28,7 +28,9 @@ add_library(arapedit_solver
 target_include_directories(arapedit_solver PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_solver PUBLIC arapedit_geometry Threads::Threads PRIVATE arapedit_amd)
 arapedit_strict_warnings(arapedit_solver)
-if(ARAPEDIT_NATIVE_HAS_AVX512)
-  set_source_files_properties(rotation_fit_x8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f"
-                              COMPILE_DEFINITIONS "EIGEN_MAX_ALIGN_BYTES=32")
+# The eight-cell fit's kernel on AVX-512 where the building CPU has it (see the top file).
+if(ARAPEDIT_NATIVE_ARCH AND ARAPEDIT_NATIVE_HAS_AVX512)
+  target_sources(arapedit_solver PRIVATE rotation_fit_avx512.cpp)
+  set_source_files_properties(rotation_fit_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(rotation_fit_x8.cpp PROPERTIES COMPILE_DEFINITIONS ARAPEDIT_AVX512_FIT)
 endif()

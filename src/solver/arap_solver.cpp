@@ -281,8 +281,9 @@ struct ArapSolver::Impl {
       double sum = 0.0;
       const Row4* p = P.data();
       const CellEdge* edge = cells.edges.data();
-      // Cells go eight at a time: their covariances first, straight into the lanes of the
-      // eight fits that follow side by side.
+      // Cells go eight at a time: their covariances first, written in the lanes of the eight
+      // fits that follow side by side (energy queries and a chunk's last few cells fit one by
+      // one from the same lanes).
       constexpr std::size_t kGroup = 8;
       CovarianceLanes8 S;
       double deformed_sq[kGroup], trace_RS[kGroup];

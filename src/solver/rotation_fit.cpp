@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
-#include "solver/rotation_fit_lanes.h"
+#include "solver/rotation_fit_newton.h"
 #include "solver/simd_row.h"
 
 namespace arapedit {
@@ -147,8 +147,51 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quat
   return R;
 }
 
+namespace {
+
+/// `kLanes` cells' fit_rotation_from side by side, one per lane of V (newton_lanes); lanes that
+/// Newton cannot settle take the scalar robust fit. Same results as kLanes calls of
+/// fit_rotation_from, to rounding (a settled lane may take the group's extra steps).
+template <class V>
+void fit_rotations_from_lanes(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(double));
+  // Only covariances in the range where no rescaling is needed go through the vector path
+  // (all of them in practice); any other group is done lane by lane.
+  for (int l = 0; l < kLanes; ++l) {
+    const double scale = S[l].cwiseAbs().maxCoeff();
+    if (!(scale > 1e-100 && scale < 1e100)) {
+      for (int k = 0; k < kLanes; ++k) R[k] = fit_rotation_from(S[k], *orientation[k]);
+      return;
+    }
+  }
+  V a[3][3];  // A = Sᵀ per lane
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int l = 0; l < kLanes; ++l) a[i][j][l] = S[l](j, i);
+  V q[4];
+  for (int l = 0; l < kLanes; ++l) {
+    q[0][l] = orientation[l]->w(), q[1][l] = orientation[l]->x(), q[2][l] = orientation[l]->y(), q[3][l] = orientation[l]->z();
+  }
+  V r[3][3];
+  const V settled = rotation_fit_detail::newton_lanes(a, q, r);
+  for (int l = 0; l < kLanes; ++l) {
+    if (settled[l] != 0.0) {
+      *orientation[l] = Eigen::Quaterniond(q[0][l], q[1][l], q[2][l], q[3][l]);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R[l](i, j) = r[i][j][l];
+    } else {
+      // Newton could not settle this lane from its start: the robust fit (as fit_rotation_from).
+      Eigen::Matrix3d basis = Eigen::Matrix3d::Identity();
+      R[l] = fit_rotation(S[l], basis);
+      *orientation[l] = Eigen::Quaterniond(R[l]);
+    }
+  }
+}
+
+}  // namespace
+
 void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R) {
-  rotation_fit_detail::fit_rotations_from_lanes<Row4>(S, orientation, R);
+  fit_rotations_from_lanes<Row4>(S, orientation, R);
 }
 
 Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& S) {

@@ -35,8 +35,8 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& S, Eigen::Quaterniond& 
 void fit_rotations_from_x4(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R);
 
 /// Eight cells' fit_rotation_from at once: one AVX-512 vector per quantity where the build
-/// targets it (1.5× the four-lane fit's throughput on Zen 5), else two four-lane fits. Same
-/// results as eight calls, to rounding.
+/// has it (rotation_fit_x8_uses_avx512; 1.6× the four-lane fit's throughput on Zen 5), else two
+/// four-lane fits. Same results as eight calls, to rounding.
 void fit_rotations_from_x8(const Eigen::Matrix3d* S, Eigen::Quaterniond* const* orientation, Eigen::Matrix3d* R);
 
 /// Eight cells' covariances in the layout the eight-lane fit works in: transposed[i][j][l] =
@@ -52,5 +52,8 @@ struct CovarianceLanes8 {
 /// the part of the cell's energy that depends on the fit.
 void fit_rotations_from_x8(const CovarianceLanes8& S, Eigen::Quaterniond* orientation, Eigen::Matrix3d* R,
                            double* trace_RS);
+
+/// Whether this build's eight-cell fits run on AVX-512 (CMake's check of the building CPU).
+bool rotation_fit_x8_uses_avx512();
 
 }  // namespace arapedit

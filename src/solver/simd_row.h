@@ -54,7 +54,7 @@ inline bool all_lanes(Mask4 m) {
 
 #if defined(__AVX512F__)
 // Eight lanes, one AVX-512 register: only in translation units built with AVX-512 (passing
-// them by value elsewhere would change the ABI), today the 8-cell rotation fit.
+// them by value elsewhere would change the ABI), today the 8-cell rotation fit's kernel.
 typedef double Row8 __attribute__((vector_size(64)));
 typedef long long Mask8 __attribute__((vector_size(64)));
 

@@ -13,6 +13,22 @@ arapedit_add_test(solver_tests
   LABELS solver
   ARGS ${solver_tests_args})
 
+# The eight-cell rotation fit: the library's (AVX-512 where the building CPU has it), and the
+# same tests on the fit's sources built without the AVX-512 kernel (the fallback every other
+# CPU gets, compiled and checked here too).
+if(ARAPEDIT_NATIVE_ARCH AND ARAPEDIT_NATIVE_HAS_AVX512)
+  target_compile_definitions(solver_tests PRIVATE ARAPEDIT_EXPECT_AVX512_FIT=1)
+else()
+  target_compile_definitions(solver_tests PRIVATE ARAPEDIT_EXPECT_AVX512_FIT=0)
+endif()
+arapedit_add_test(solver_rotation_fit_fallback_tests
+  SOURCES rotation_fit_test.cpp ${PROJECT_SOURCE_DIR}/src/solver/rotation_fit.cpp
+          ${PROJECT_SOURCE_DIR}/src/solver/rotation_fit_x8.cpp
+  LIBS Eigen3::Eigen
+  LABELS solver)
+target_include_directories(solver_rotation_fit_fallback_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(solver_rotation_fit_fallback_tests PRIVATE ARAPEDIT_EXPECT_AVX512_FIT=0)
+
 # Agreement with the CGAL peer (built with the benchmark).
 if(TARGET arapedit_peer_cgal)
   arapedit_add_test(solver_cgal_agreement_test

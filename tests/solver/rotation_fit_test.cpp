@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -207,6 +209,78 @@ TEST_CASE("eight fits from covariances in lane form: the same optimum, and tr(R 
   };
   CHECK(worst_lane_fit_deficit<8>(lane_form, 19) < 1e-12);
   CHECK(worst_trace_error < 1e-14);
+}
+
+TEST_CASE("this build's eight-cell fit runs where CMake said it would") {
+  // A silent fall back to two four-lane fits would pass every other test.
+  CHECK(rotation_fit_x8_uses_avx512() == (ARAPEDIT_EXPECT_AVX512_FIT != 0));
+}
+
+TEST_CASE("eight fits in lane form: cells outside Newton's range give the one-cell fit's answers") {
+  // A lane with a zero, subnormal, huge, infinite or NaN covariance sends its group lane by
+  // lane (Newton's products would underflow or overflow unscaled); the group's other lanes
+  // must still come out as their own one-cell fits, state included.
+  const double specials[] = {0.0, 1e-320, 1e120, std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()};
+  std::mt19937 rng(23);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double special = specials[trial % 5];
+    const int odd_lane = trial % 8;
+    CovarianceLanes8 lanes;
+    Eigen::Matrix3d S[8];
+    Eigen::Quaterniond q[8], q_one[8];
+    for (int l = 0; l < 8; ++l) {
+      for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
+      if (l == odd_lane) S[l] = std::isnan(special) ? Eigen::Matrix3d::Constant(special) : Eigen::Matrix3d(S[l] * special);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) lanes.transposed[i][j][l] = S[l](j, i);
+      q[l] = q_one[l] = Eigen::Quaterniond(random_rotation(rng));
+    }
+    Eigen::Matrix3d R[8];
+    double trace[8];
+    fit_rotations_from_x8(lanes, q, R, trace);
+    for (int l = 0; l < 8; ++l) {
+      CAPTURE(special);
+      CAPTURE(l);
+      const Eigen::Matrix3d one = fit_rotation_from(S[l], q_one[l]);
+      CHECK((R[l] - one).norm() < 1e-12);  // the four-lane fallback's other half is vector arithmetic
+      CHECK((q[l].coeffs() - q_one[l].coeffs()).norm() < 1e-12);
+      if (S[l].allFinite()) CHECK(trace[l] == doctest::Approx((one * S[l]).trace()));
+    }
+  }
+}
+
+TEST_CASE("eight fits in lane form track the one-cell fit along a warm sequence") {
+  // The local step's use, in the local step's form: consecutive cells' states, covariances in
+  // lanes, each drifting at its own rate.
+  std::mt19937 rng(29);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3d S[8], R[8];
+  Eigen::Quaterniond q[8], q_one[8];
+  for (int l = 0; l < 8; ++l) {
+    for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
+    q[l] = q_one[l] = Eigen::Quaterniond::Identity();
+  }
+  double worst = 0.0, worst_trace = 0.0;
+  for (int step = 0; step < 500; ++step) {
+    CovarianceLanes8 lanes;
+    for (int l = 0; l < 8; ++l) {
+      for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) += (l + 1) * 0.004 * g(rng);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) lanes.transposed[i][j][l] = S[l](j, i);
+    }
+    double trace[8];
+    fit_rotations_from_x8(lanes, q, R, trace);
+    for (int l = 0; l < 8; ++l) {
+      const Eigen::Matrix3d one = fit_rotation_from(S[l], q_one[l]);
+      REQUIRE(is_rotation(R[l]));
+      worst = std::max(worst, (R[l] - one).norm());
+      worst_trace = std::max(worst_trace, std::abs(trace[l] - (R[l] * S[l]).trace()) / S[l].norm());
+    }
+  }
+  CHECK(worst < 1e-9);
+  CHECK(worst_trace < 1e-14);
 }
 
 TEST_CASE("eight fits side by side agree with the one-cell fit along a warm sequence") {
