@@ -22,8 +22,8 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=a
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_GUI=OFF
 cmake --build build-asan -j"$jobs" --target geometry_mesh_io_test geometry_bad_input_test \
-  geometry_procedural_shapes_test solver_tests solver_energies_tests session_tests session_alloc_test \
-  arapedit_live_core_tests arapedit_live_tests
+  geometry_procedural_shapes_test solver_tests solver_rotation_fit_fallback_tests solver_energies_tests \
+  session_tests session_alloc_test arapedit_live_core_tests arapedit_live_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "geometry|solver|session|live" -LE "stress|peer" \
