@@ -3,12 +3,11 @@
 // vector each; elsewhere two four-lane fits do the work.
 #include "solver/rotation_fit.h"
 
+#include "solver/rotation_fit_avx512.h"
+
 namespace arapedit {
 
 #if defined(ARAPEDIT_AVX512_FIT)
-namespace rotation_fit_detail {
-int newton_fit_x8(const double (&transposed)[3][3][8], double* q, double* R, double* trace_RS);
-}  // namespace rotation_fit_detail
 // The kernel reads and writes the cells' states through their storage.
 static_assert(sizeof(Eigen::Quaterniond) == 4 * sizeof(double), "Quaterniond is x, y, z, w");
 static_assert(sizeof(Eigen::Matrix3d) == 9 * sizeof(double), "Matrix3d is nine column-major doubles");
