@@ -119,8 +119,9 @@ Eigen::Matrix3d fit_rotation_from(const Eigen::Matrix3d& covariance, Eigen::Quat
   // underflow or overflow.
   const double scale = covariance.cwiseAbs().maxCoeff();
   if (!(scale > 0.0) || !std::isfinite(scale)) return Eigen::Matrix3d::Identity();
-  const Eigen::Matrix3d A = scale > 1e-100 && scale < 1e100 ? Eigen::Matrix3d(covariance.transpose())
-                                                            : Eigen::Matrix3d(covariance.transpose() / scale);
+  const bool unscaled = scale > rotation_fit_detail::kUnscaledMin && scale < rotation_fit_detail::kUnscaledMax;
+  const Eigen::Matrix3d A = unscaled ? Eigen::Matrix3d(covariance.transpose())
+                                     : Eigen::Matrix3d(covariance.transpose() / scale);
   constexpr int kMaxSteps = 6;
   // Newton converges quadratically: after a step of |θ| < 1e-5 rad the rotation is within
   // ~1e-10 rad of the optimum, and the energy (second order in that error) within ~1e-20.
@@ -159,7 +160,7 @@ void fit_rotations_from_lanes(const Eigen::Matrix3d* S, Eigen::Quaterniond* cons
   // (all of them in practice); any other group is done lane by lane.
   for (int l = 0; l < kLanes; ++l) {
     const double scale = S[l].cwiseAbs().maxCoeff();
-    if (!(scale > 1e-100 && scale < 1e100)) {
+    if (!(scale > rotation_fit_detail::kUnscaledMin && scale < rotation_fit_detail::kUnscaledMax)) {
       for (int k = 0; k < kLanes; ++k) R[k] = fit_rotation_from(S[k], *orientation[k]);
       return;
     }

@@ -20,14 +20,16 @@ int newton_fit_x8(const double (&transposed)[3][3][8], double* q, double* R, dou
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) std::memcpy(&a[i][j], transposed[i][j], sizeof(V));
   // Only covariances in the range where Newton's products neither underflow nor overflow go
-  // through the vector path (all of them in practice); NaN sticks in the running maximum.
-  V scale{};
+  // through the vector path (all of them in practice): every entry below the upper bound (NaN
+  // is not) and one above the lower. Independent tests, where a running maximum is a chain.
+  Mask8 below_max = ~Mask8{}, above_min{};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       const V x = abs_lanes(a[i][j]);
-      scale = ((x > scale) | (x != x)) ? x : scale;
+      below_max &= x < kUnscaledMax;
+      above_min |= x > kUnscaledMin;
     }
-  if (!all_lanes((scale > 1e-100) & (scale < 1e100))) return -1;
+  if (!all_lanes(below_max & above_min)) return -1;
   V quaternion[4];  // w, x, y, z
   for (int l = 0; l < 8; ++l) {
     const double* c = q + 4 * l;  // x, y, z, w
