@@ -23,6 +23,7 @@
 #include "solver/energies/vertex_adjacency.h"
 #include "solver/mesh_edge_pattern.h"
 #include "solver/parallel_for.h"
+#include "solver/prefetch.h"
 #include "solver/rotation_fit.h"
 #include "solver/simd_row.h"
 #include "solver/sparse_cholesky.h"
@@ -328,7 +329,12 @@ struct ArapSolver::Impl {
 
   // Right-hand side of the reduced global step, b = Σ R_c (w e) over each free vertex's
   // incidences, into solve_rows in the solve's order (rows taken in the free order, whose
-  // incidences and rotations are near one another in memory).
+  // incidences and rotations are near one another in memory). The rotations come from memory
+  // on large meshes (the solve's stream evicts them), at addresses the incidences name: asking
+  // for them 64 incidences ahead took the ×4 pass from 2.7–2.9 to 1.75–1.97 ms (48–192 ahead
+  // did alike; computing the RHS in the local step instead, by scattering each cell's terms,
+  // cost the local step more than it saved).
+  static constexpr std::size_t kRotationPrefetchAhead = 64;
   void assemble_rhs(const std::vector<Eigen::Matrix3d>& R, const Eigen::MatrixX3d& fixed_term) {
     const auto n_free = static_cast<std::size_t>(vertex_of_free.size());
     solve_rows.resize(n_free);
@@ -342,6 +348,12 @@ struct ArapSolver::Impl {
         Row4 b{fixed_term(row, 0), fixed_term(row, 1), fixed_term(row, 2), 0.0};
         for (int k = cells.rhs_begin[static_cast<std::size_t>(v)]; k < cells.rhs_begin[static_cast<std::size_t>(v) + 1]; ++k) {
           const RhsIncidence& inc = cells.rhs[static_cast<std::size_t>(k)];
+          if (static_cast<std::size_t>(k) + kRotationPrefetchAhead < cells.rhs.size()) {
+            const auto* ahead = reinterpret_cast<const char*>(
+                R[static_cast<std::size_t>(cells.rhs[static_cast<std::size_t>(k) + kRotationPrefetchAhead].cell)].data());
+            prefetch_line(ahead);
+            prefetch_line(ahead + 64);  // a 72 B rotation spans two lines at most
+          }
           Row4 c0, c1, c2;
           matrix3_columns(R[static_cast<std::size_t>(inc.cell)].data(), c0, c1, c2);
           b += c0 * inc.v[0] + c1 * inc.v[1] + c2 * inc.v[2];

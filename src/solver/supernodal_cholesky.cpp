@@ -12,6 +12,7 @@
 
 #include "geometry/errors.h"
 #include "solver/parallel_for.h"
+#include "solver/prefetch.h"
 #include "solver/supernodal_symbolic.h"
 
 namespace arapedit {
@@ -507,16 +508,6 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 // row, gained nothing more). Each line is requested once per pass.
 namespace {
 constexpr std::int64_t kPrefetchAhead = 4096;  // bytes
-
-// GCC 12 deleted this loop written with __builtin_prefetch once it was inlined (seen in the
-// object code); the asm statement stays.
-inline void prefetch_line(const char* address) {
-#if defined(__x86_64__) || defined(__i386__)
-  asm volatile("prefetcht0 %0" : : "m"(*address));
-#else
-  __builtin_prefetch(address, 0, 3);
-#endif
-}
 }  // namespace
 
 // Supernode s's block of values shifted by kPrefetchAhead bytes in the solve's direction,
