@@ -286,6 +286,11 @@ struct ArapSolver::Impl {
       // fits that follow side by side (energy queries and a chunk's last few cells fit one by
       // one from the same lanes).
       constexpr std::size_t kGroup = 8;
+      // Positions are read at the edges' far ends, addresses the hardware prefetcher cannot
+      // guess: asking for them 64 edges ahead took the ×4 local step from 5.2–5.6 to 4.9–5.0 ms
+      // (32 ahead gained less, 160 as much).
+      constexpr int kPositionPrefetchAhead = 64;
+      const int last_edge = static_cast<int>(cells.edges.size()) - 1;
       CovarianceLanes8 S;
       double deformed_sq[kGroup], trace_RS[kGroup];
       for (std::size_t first = begin; first < end; first += kGroup) {
@@ -296,6 +301,7 @@ struct ArapSolver::Impl {
           Row4 s[3]{}, q{};
           for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
             const CellEdge& e = edge[k];
+            prefetch_line(&p[edge[std::min(k + kPositionPrefetchAhead, last_edge)].b]);
             const Row4 d = p[e.a] - p[e.b];
             s[0] += e.we[0] * d;
             s[1] += e.we[1] * d;
