@@ -535,8 +535,28 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   Row4* y = w + k1;
   const double* inverse_pivot = inverse_pivot_.data() + k1;
   prefetch_values_ahead(s, true);
-  // Diagonal block: dense forward substitution on consecutive rows.
-  for (int j = 0; j < cols; ++j) {
+  // Diagonal block: dense forward substitution on consecutive rows, four columns per pass over
+  // the rows below them (a quarter of the loads and stores; each row's updates in the same
+  // order as one column at a time).
+  int j = 0;
+  for (; j + 4 <= cols; j += 4) {
+    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
+    const Row4 y0 = y[j] * inverse_pivot[j];
+    const Row4 y1 = (y[j + 1] - c0[j + 1] * y0) * inverse_pivot[j + 1];
+    const Row4 y2 = ((y[j + 2] - c0[j + 2] * y0) - c1[j + 2] * y1) * inverse_pivot[j + 2];
+    const Row4 y3 = (((y[j + 3] - c0[j + 3] * y0) - c1[j + 3] * y1) - c2[j + 3] * y2) * inverse_pivot[j + 3];
+    y[j] = y0, y[j + 1] = y1, y[j + 2] = y2, y[j + 3] = y3;
+    for (int i = j + 4; i < cols; ++i) {
+      Row4 t = y[i];
+      t -= c0[i] * y0;
+      t -= c1[i] * y1;
+      t -= c2[i] * y2;
+      t -= c3[i] * y3;
+      y[i] = t;
+    }
+  }
+  for (; j < cols; ++j) {
     const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
     const Row4 yj = y[j] * inverse_pivot[j];
     y[j] = yj;
@@ -546,10 +566,8 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int below = rows - cols;
   if (below == 0) return;
   for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-  // Four columns per pass over tmp: a quarter of its loads and stores, the same sums in the
-  // same order as one column at a time.
-  int j = 0;
-  for (; j + 4 <= cols; j += 4) {
+  // Four columns per pass over tmp, as above.
+  for (j = 0; j + 4 <= cols; j += 4) {
     const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
     const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
     const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3];
@@ -621,11 +639,32 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // Diagonal block: dense backward substitution with its transpose, by rows of Lᵀ: once x[i]
   // is final it leaves every x[j < i] at once, so the updates are independent instead of one
   // dot product's chain per column.
+  // Four rows of Lᵀ per pass over the columns left of them, as in the forward solve (there the
+  // four entries of a column are adjacent in memory, where one row of Lᵀ at a time strides).
   const double* inverse_pivot = inverse_pivot_.data() + k1;
-  for (int i = cols - 1; i >= 0; --i) {
+  auto entry = [&](int row, int col) { return Ls[static_cast<std::ptrdiff_t>(col) * rows + row]; };  // L(row, col)
+  int i = cols - 1;
+  for (; i >= 3; i -= 4) {
+    const Row4 x0 = x[i] * inverse_pivot[i];
+    const Row4 x1 = (x[i - 1] - entry(i, i - 1) * x0) * inverse_pivot[i - 1];
+    const Row4 x2 = ((x[i - 2] - entry(i, i - 2) * x0) - entry(i - 1, i - 2) * x1) * inverse_pivot[i - 2];
+    const Row4 x3 =
+        (((x[i - 3] - entry(i, i - 3) * x0) - entry(i - 1, i - 3) * x1) - entry(i - 2, i - 3) * x2) * inverse_pivot[i - 3];
+    x[i] = x0, x[i - 1] = x1, x[i - 2] = x2, x[i - 3] = x3;
+    for (int j = 0; j < i - 3; ++j) {
+      const double* c = Ls + static_cast<std::ptrdiff_t>(j) * rows + (i - 3);  // L(i−3..i, j)
+      Row4 t = x[j];
+      t -= c[3] * x0;
+      t -= c[2] * x1;
+      t -= c[1] * x2;
+      t -= c[0] * x3;
+      x[j] = t;
+    }
+  }
+  for (; i >= 0; --i) {
     const Row4 xi = x[i] * inverse_pivot[i];
     x[i] = xi;
-    for (int j = 0; j < i; ++j) x[j] -= Ls[static_cast<std::ptrdiff_t>(j) * rows + i] * xi;
+    for (int j = 0; j < i; ++j) x[j] -= entry(i, j) * xi;
   }
 }
 
