@@ -11,7 +11,6 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
   cells.cell_begin.assign(static_cast<std::size_t>(num_cells) + 1, 0);
   cells.rest_energy.assign(static_cast<std::size_t>(num_cells), 0.0);
   cells.edges.reserve(lists.a.size());
-  std::vector<int> rhs_count(static_cast<std::size_t>(cells.num_vertices) + 1, 0);
   for (int c = 0; c < num_cells; ++c) {
     for (int k = lists.cell_begin[static_cast<std::size_t>(c)]; k < lists.cell_begin[static_cast<std::size_t>(c) + 1]; ++k) {
       const double w = lists.w[static_cast<std::size_t>(k)];
@@ -28,8 +27,6 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
       }
       cells.rest_energy[static_cast<std::size_t>(c)] += w * rest_sq;
       cells.edges.push_back(e);
-      ++rhs_count[static_cast<std::size_t>(e.a) + 1];
-      ++rhs_count[static_cast<std::size_t>(e.b) + 1];
     }
     cells.cell_begin[static_cast<std::size_t>(c) + 1] = static_cast<int>(cells.edges.size());
   }
@@ -37,18 +34,32 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
   // gathers R_c once per distinct cell, so same-cell incidences are merged on the way (for the
   // spokes energy this halves the RHS work: b_i = R_i Σ_j w e_ij + Σ_j R_j w e_ij). Cells are
   // visited in order, so a vertex's incidences of one cell arrive together: comparing with the
-  // vertex's last incidence is enough to merge them.
+  // vertex's last cell is enough to merge them. The merged ones are counted first and written
+  // in place: a buffer for the unmerged ones cost the ×4 precompute ~66 MB of first touches.
+  const auto n = static_cast<std::size_t>(cells.num_vertices);
+  std::vector<int> last_cell(n, -1), rhs_count(n + 1, 0);
+  auto count = [&](int v, int c) {
+    if (last_cell[static_cast<std::size_t>(v)] == c) return;
+    last_cell[static_cast<std::size_t>(v)] = c;
+    ++rhs_count[static_cast<std::size_t>(v) + 1];
+  };
+  for (int c = 0; c < num_cells; ++c)
+    for (int k = cells.cell_begin[static_cast<std::size_t>(c)]; k < cells.cell_begin[static_cast<std::size_t>(c) + 1]; ++k) {
+      count(cells.edges[static_cast<std::size_t>(k)].a, c);
+      count(cells.edges[static_cast<std::size_t>(k)].b, c);
+    }
   for (std::size_t v = 1; v < rhs_count.size(); ++v) rhs_count[v] += rhs_count[v - 1];
-  std::vector<RhsIncidence> grouped(cells.edges.size() * 2);
+  cells.rhs_begin = rhs_count;
+  cells.rhs.resize(static_cast<std::size_t>(rhs_count.back()));
   std::vector<int> cursor(rhs_count.begin(), rhs_count.end() - 1);
   auto add = [&](int v, int c, const double* we, double sign) {
-    const int begin = rhs_count[static_cast<std::size_t>(v)];
+    const int begin = cells.rhs_begin[static_cast<std::size_t>(v)];
     int& end = cursor[static_cast<std::size_t>(v)];
-    if (end > begin && grouped[static_cast<std::size_t>(end) - 1].cell == c) {
-      for (int d = 0; d < 3; ++d) grouped[static_cast<std::size_t>(end) - 1].v[d] += sign * we[d];
+    if (end > begin && cells.rhs[static_cast<std::size_t>(end) - 1].cell == c) {
+      for (int d = 0; d < 3; ++d) cells.rhs[static_cast<std::size_t>(end) - 1].v[d] += sign * we[d];
       return;
     }
-    RhsIncidence& inc = grouped[static_cast<std::size_t>(end++)];
+    RhsIncidence& inc = cells.rhs[static_cast<std::size_t>(end++)];
     inc.cell = c;
     for (int d = 0; d < 3; ++d) inc.v[d] = sign * we[d];
   };
@@ -58,13 +69,6 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
       add(e.a, c, e.we, 1.0);
       add(e.b, c, e.we, -1.0);
     }
-  cells.rhs_begin.assign(rhs_count.size(), 0);
-  cells.rhs.reserve(grouped.size());
-  for (int v = 0; v < cells.num_vertices; ++v) {
-    cells.rhs.insert(cells.rhs.end(), grouped.begin() + rhs_count[static_cast<std::size_t>(v)],
-                     grouped.begin() + cursor[static_cast<std::size_t>(v)]);
-    cells.rhs_begin[static_cast<std::size_t>(v) + 1] = static_cast<int>(cells.rhs.size());
-  }
   return cells;
 }
 
