@@ -83,40 +83,60 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, int num_cells,
 }
 
 Eigen::SparseMatrix<double> ArapCells::system_matrix() const {
-  // Assembled straight into compressed columns: count, place, then merge each column's
-  // duplicates and sort its rows (a one-ring's worth each), without a global triplet sort.
+  // Assembled straight into the matrix's own compressed arrays: each column's diagonal first,
+  // summed in place, then its off-diagonal terms (two per edge) placed, and each column sorted
+  // and merged leftwards. No separate buffer of terms: on ×4 that was 66 MB of first touches,
+  // which in a fresh process cost more than the assembly's arithmetic.
   const auto n = static_cast<std::size_t>(num_vertices);
   std::vector<int> begin(n + 1, 0);
+  for (std::size_t v = 0; v < n; ++v) begin[v + 1] = 1;  // the diagonal
   for (const CellEdge& e : edges) {
-    begin[static_cast<std::size_t>(e.a) + 1] += 2;
-    begin[static_cast<std::size_t>(e.b) + 1] += 2;
+    ++begin[static_cast<std::size_t>(e.a) + 1];
+    ++begin[static_cast<std::size_t>(e.b) + 1];
   }
   for (std::size_t v = 0; v < n; ++v) begin[v + 1] += begin[v];
-  std::vector<std::pair<int, double>> entries(static_cast<std::size_t>(begin[n]));
-  std::vector<int> cursor(begin.begin(), begin.end() - 1);
-  auto put = [&](int col, int row, double value) {
-    entries[static_cast<std::size_t>(cursor[static_cast<std::size_t>(col)]++)] = {row, value};
-  };
-  for (const CellEdge& e : edges) {
-    put(e.a, e.a, e.w);
-    put(e.a, e.b, -e.w);
-    put(e.b, e.b, e.w);
-    put(e.b, e.a, -e.w);
-  }
   Eigen::SparseMatrix<double> L(num_vertices, num_vertices);
-  L.reserve(static_cast<Eigen::Index>(entries.size()));
+  L.resizeNonZeros(static_cast<Eigen::Index>(begin[n]));
+  int* row = L.innerIndexPtr();
+  double* value = L.valuePtr();
+  std::vector<int> cursor(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    row[begin[v]] = static_cast<int>(v);
+    value[begin[v]] = 0.0;
+    cursor[v] = begin[v] + 1;
+  }
+  for (const CellEdge& e : edges) {
+    const auto a = static_cast<std::size_t>(e.a), b = static_cast<std::size_t>(e.b);
+    value[begin[a]] += e.w;
+    value[begin[b]] += e.w;
+    row[cursor[a]] = e.b, value[cursor[a]++] = -e.w;
+    row[cursor[b]] = e.a, value[cursor[b]++] = -e.w;
+  }
+  // Sort each column by row (a one-ring's worth: insertion sort), merge duplicates, and move
+  // it down to where the previous merged column ended.
+  int* outer = L.outerIndexPtr();
+  int out = 0;
   for (std::size_t col = 0; col < n; ++col) {
-    const auto first = entries.begin() + begin[col], last = entries.begin() + begin[col + 1];
-    std::sort(first, last, [](const auto& x, const auto& y) { return x.first < y.first; });
-    L.startVec(static_cast<Eigen::Index>(col));
-    for (auto it = first; it != last;) {
-      const int row = it->first;
-      double value = 0.0;
-      for (; it != last && it->first == row; ++it) value += it->second;
-      L.insertBack(row, static_cast<Eigen::Index>(col)) = value;
+    const int first = begin[col], last = begin[col + 1];
+    for (int i = first + 1; i < last; ++i) {
+      const int r = row[i];
+      const double x = value[i];
+      int k = i;
+      for (; k > first && row[k - 1] > r; --k) row[k] = row[k - 1], value[k] = value[k - 1];
+      row[k] = r, value[k] = x;
+    }
+    outer[col] = out;
+    for (int i = first; i < last;) {
+      const int r = row[i];
+      double sum = 0.0;
+      for (; i < last && row[i] == r; ++i) sum += value[i];
+      row[out] = r, value[out] = sum;
+      ++out;
     }
   }
-  L.finalize();
+  outer[n] = out;
+  L.resizeNonZeros(out);
+  L.data().squeeze();  // the merged half of the terms' room back (the matrix lives as long as the solver)
   return L;
 }
 
