@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -16,8 +17,9 @@ namespace {
 
 using CellEdgeList = std::vector<std::vector<std::pair<std::pair<int, int>, double>>>;
 
-// Cells whose edges repeat within and across cells, run in both directions, leave some vertices
-// untouched and include zero weights: everything the assembly's merging has to get right.
+// Cells whose edges repeat within and across cells, run in both directions, loop on one vertex
+// (a == b), leave some vertices untouched and include zero weights: everything the assembly's
+// merging has to get right.
 CellEdgeList random_cells(int num_vertices, int num_cells, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> vertex(0, num_vertices - 2);  // the last vertex stays unused
@@ -28,7 +30,7 @@ CellEdgeList random_cells(int num_vertices, int num_cells, unsigned seed) {
     const int centre = vertex(rng);
     for (int k = 0, n = length(rng); k < n; ++k) {
       int other = vertex(rng);
-      if (other == centre) other = (centre + 1) % (num_vertices - 1);
+      if (other == centre && k % 5 != 4) other = (centre + 1) % (num_vertices - 1);
       const double w = k % 7 == 3 ? 0.0 : weight(rng);
       if (k % 3 == 1)
         cell.push_back({{other, centre}, w});  // not from the centre
@@ -95,6 +97,14 @@ TEST_CASE("the merged RHS incidences give b_v = Σ ±R_c w e over the cells' edg
         expected.row(b) -= term.transpose();
       }
     REQUIRE(cells.rhs_begin.size() == static_cast<std::size_t>(n) + 1);
+    // One incidence per vertex and distinct cell with a non-zero-weight edge at the vertex.
+    std::vector<std::set<int>> touching(static_cast<std::size_t>(n));
+    for (int c = 0; c < num_cells; ++c)
+      for (const auto& [ab, w] : lists[static_cast<std::size_t>(c)])
+        if (w != 0.0) touching[static_cast<std::size_t>(ab.first)].insert(c), touching[static_cast<std::size_t>(ab.second)].insert(c);
+    for (int v = 0; v < n; ++v)
+      CHECK(cells.rhs_begin[static_cast<std::size_t>(v) + 1] - cells.rhs_begin[static_cast<std::size_t>(v)] ==
+            static_cast<int>(touching[static_cast<std::size_t>(v)].size()));
     Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(n, 3);
     for (int v = 0; v < n; ++v) {
       std::vector<int> seen;

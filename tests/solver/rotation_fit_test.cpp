@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -308,4 +309,41 @@ TEST_CASE("eight fits side by side agree with the one-cell fit along a warm sequ
     }
   }
   CHECK(worst < 1e-9);
+}
+
+TEST_CASE("lane fits reach the optimum at covariance scales either side of the unscaled range's bounds") {
+  // Newton's step takes S unscaled between 1e-70 and 1e70 (det M is cubic in S): just inside,
+  // every product of the step must stay finite and normal; just outside, the group goes through
+  // the rescaling path. Ill-conditioned cells (one tiny singular value, nearly rank 1) included.
+  const double scales[] = {0.9e70, 1.1e70, 1.1e-70, 0.9e-70, 1.0};
+  std::mt19937 rng(29);
+  std::normal_distribution<double> g;
+  for (const double scale : scales) {
+    double worst = 0.0;
+    for (int trial = 0; trial < 100; ++trial) {
+      CovarianceLanes8 lanes;
+      Eigen::Matrix3d S[8];
+      Eigen::Quaterniond q[8];
+      for (int l = 0; l < 8; ++l) {
+        const Eigen::Vector3d sigma(1.0, l % 3 == 0 ? 1e-6 : 0.5, l % 4 == 1 ? 1e-9 : 0.25);
+        S[l] = random_rotation(rng) * sigma.asDiagonal() * random_rotation(rng).transpose() * scale;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) lanes.transposed[i][j][l] = S[l](j, i);
+        q[l] = Eigen::Quaterniond(random_rotation(rng));
+      }
+      Eigen::Matrix3d R[8];
+      double trace[8];
+      fit_rotations_from_x8(lanes, q, R, trace);
+      for (int l = 0; l < 8; ++l) {
+        CAPTURE(scale);
+        REQUIRE(R[l].allFinite());
+        CHECK(is_rotation(R[l]));
+        CHECK(std::abs(q[l].norm() - 1.0) < 1e-12);
+        worst = std::max(worst, ((fit_rotation_svd(S[l]) - R[l]) * S[l]).trace() / S[l].norm());
+        CHECK(std::abs(trace[l] - (R[l] * S[l]).trace()) <= 1e-12 * S[l].norm());
+      }
+    }
+    CAPTURE(scale);
+    CHECK(worst < 1e-12);
+  }
 }
