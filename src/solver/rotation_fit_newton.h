@@ -11,7 +11,7 @@
 namespace arapedit::rotation_fit_detail {
 
 // The covariance scales (largest |S_ij|) Newton's step takes without rescaling S: det M is
-// cubic in S, its floor test quartic, so these bounds keep every product of the step normal.
+// cubic in S, as is its definiteness test, so these bounds keep every product of the step normal.
 inline constexpr double kUnscaledMin = 1e-70, kUnscaledMax = 1e70;
 
 inline double abs_lanes(double x) { return std::abs(x); }
