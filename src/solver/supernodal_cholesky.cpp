@@ -566,8 +566,29 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int below = rows - cols;
   if (below == 0) return;
   for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-  // Four columns per pass over tmp, as above.
-  for (j = 0; j + 4 <= cols; j += 4) {
+  // Eight columns per pass over tmp (then four, then one): each row's update is a chain of
+  // multiply-adds, the rows independent of one another.
+  j = 0;
+  for (; j + 8 <= cols; j += 8) {
+    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows, *c4 = c3 + rows, *c5 = c4 + rows,
+                 *c6 = c5 + rows, *c7 = c6 + rows;
+    const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3], y4 = y[j + 4], y5 = y[j + 5],
+               y6 = y[j + 6], y7 = y[j + 7];
+    for (int i = 0; i < below; ++i) {
+      Row4 t = tmp[i];
+      t += c0[i] * y0;
+      t += c1[i] * y1;
+      t += c2[i] * y2;
+      t += c3[i] * y3;
+      t += c4[i] * y4;
+      t += c5[i] * y5;
+      t += c6[i] * y6;
+      t += c7[i] * y7;
+      tmp[i] = t;
+    }
+  }
+  for (; j + 4 <= cols; j += 4) {
     const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
     const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
     const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3];
@@ -610,9 +631,36 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // x_block −= L_belowᵀ · x_below (gathered once).
   if (below > 0) {
     for (int i = 0; i < below; ++i) tmp[i] = w[ri[cols + i]];
-    // Four columns' dot products side by side: four independent multiply-add chains instead of
-    // one waiting on its own latency, each summed in the same order as alone.
+    // Eight columns' dot products side by side (then four): as many independent multiply-add
+    // chains as it takes to keep both FMA pipes busy past their latency (four chains left half
+    // of them idle). A column's dot product is summed in row order whatever the width; the last
+    // one to three columns split theirs over even and odd rows, for the same reason.
     int j = 0;
+    for (; j + 8 <= cols; j += 8) {
+      const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+      const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows, *c4 = c3 + rows, *c5 = c4 + rows,
+                   *c6 = c5 + rows, *c7 = c6 + rows;
+      Row4 a0{}, a1{}, a2{}, a3{}, a4{}, a5{}, a6{}, a7{};
+      for (int i = 0; i < below; ++i) {
+        const Row4 t = tmp[i];
+        a0 += c0[i] * t;
+        a1 += c1[i] * t;
+        a2 += c2[i] * t;
+        a3 += c3[i] * t;
+        a4 += c4[i] * t;
+        a5 += c5[i] * t;
+        a6 += c6[i] * t;
+        a7 += c7[i] * t;
+      }
+      x[j] -= a0;
+      x[j + 1] -= a1;
+      x[j + 2] -= a2;
+      x[j + 3] -= a3;
+      x[j + 4] -= a4;
+      x[j + 5] -= a5;
+      x[j + 6] -= a6;
+      x[j + 7] -= a7;
+    }
     for (; j + 4 <= cols; j += 4) {
       const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
       const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
@@ -631,9 +679,14 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
     }
     for (; j < cols; ++j) {
       const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
-      Row4 acc{};
-      for (int i = 0; i < below; ++i) acc += col[i] * tmp[i];
-      x[j] -= acc;
+      Row4 even{}, odd{};
+      int i = 0;
+      for (; i + 2 <= below; i += 2) {
+        even += col[i] * tmp[i];
+        odd += col[i + 1] * tmp[i + 1];
+      }
+      if (i < below) even += col[i] * tmp[i];
+      x[j] -= even + odd;
     }
   }
   // Diagonal block: dense backward substitution with its transpose, by rows of Lᵀ: once x[i]
