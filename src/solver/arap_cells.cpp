@@ -8,6 +8,7 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
   ArapCells cells;
   const int num_cells = static_cast<int>(lists.cell_begin.size()) - 1;
   cells.num_vertices = static_cast<int>(rest.rows());
+  cells.rest = rest;
   cells.cell_begin.assign(static_cast<std::size_t>(num_cells) + 1, 0);
   cells.rest_energy.assign(static_cast<std::size_t>(num_cells), 0.0);
   cells.edges.reserve(lists.a.size());
@@ -22,7 +23,6 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
       double rest_sq = 0.0;
       for (int d = 0; d < 3; ++d) {
         const double diff = rest(e.a, d) - rest(e.b, d);
-        e.we[d] = w * diff;
         rest_sq += diff * diff;
       }
       cells.rest_energy[static_cast<std::size_t>(c)] += w * rest_sq;
@@ -66,8 +66,9 @@ ArapCells make_cells(const Eigen::MatrixX3d& rest, const CellEdgeLists& lists) {
   for (int c = 0; c < num_cells; ++c)
     for (int k = cells.cell_begin[static_cast<std::size_t>(c)]; k < cells.cell_begin[static_cast<std::size_t>(c) + 1]; ++k) {
       const CellEdge& e = cells.edges[static_cast<std::size_t>(k)];
-      add(e.a, c, e.we, 1.0);
-      add(e.b, c, e.we, -1.0);
+      const Eigen::Vector3d we = cells.weighted_rest_edge(e);
+      add(e.a, c, we.data(), 1.0);
+      add(e.b, c, we.data(), -1.0);
     }
   return cells;
 }

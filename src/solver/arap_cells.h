@@ -11,11 +11,16 @@
 
 namespace arapedit {
 
+/// 16 bytes: the local step streams every cell's edges each iteration, and takes the rest
+/// edge from the rest positions (beside the deformed ones it reads anyway) rather than from
+/// here.
 struct CellEdge {
   int a = 0, b = 0;
-  double w = 0.0;      ///< weight, already scaled by the cell's stiffness
-  double we[3] = {};   ///< w · (rest_a − rest_b)
+  double w = 0.0;  ///< weight, already scaled by the cell's stiffness
 };
+
+/// Row-major #V×3 positions: the sweeps read p_a and p_b as three adjacent doubles.
+using RowPositions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 /// One term of the global step's right-hand side: b_v += R_cell · v.
 struct RhsIncidence {
@@ -25,6 +30,7 @@ struct RhsIncidence {
 
 struct ArapCells {
   int num_vertices = 0;
+  RowPositions rest;                 ///< the rest positions the cells were built on
   std::vector<int> cell_begin;       ///< #cells+1 offsets into edges
   std::vector<CellEdge> edges;
   std::vector<double> rest_energy;   ///< Σ w ‖rest edge‖² per cell
@@ -32,6 +38,10 @@ struct ArapCells {
   std::vector<RhsIncidence> rhs;
 
   [[nodiscard]] int num_cells() const { return static_cast<int>(cell_begin.size()) - 1; }
+  /// w · (rest_a − rest_b), the edge's weighted rest vector.
+  [[nodiscard]] Eigen::Vector3d weighted_rest_edge(const CellEdge& e) const {
+    return e.w * (rest.row(e.a) - rest.row(e.b)).transpose();
+  }
   /// The global step's matrix Σ w (δ_a − δ_b)(δ_a − δ_b)ᵀ (#V×#V, symmetric, both triangles).
   [[nodiscard]] Eigen::SparseMatrix<double> system_matrix() const;
 };

@@ -196,7 +196,12 @@ struct ArapSolver::Impl {
   std::vector<Eigen::Matrix3d> rotations;  // per cell: R_c (T_c for the material energy)
   std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
   std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
-  std::vector<Row4> padded_positions;            // local-step scratch (see local_step)
+  // Local-step scratch (see local_step): a vertex's deformed and rest positions in one cache
+  // line, so an edge's far end costs one line for both edges.
+  struct alignas(64) PositionPair {
+    Row4 deformed, rest;
+  };
+  std::vector<PositionPair> position_pairs;
 
   // Reads `pre` only, after building it from `rest` through `to_build` (the same object, or
   // null when it is built already).
@@ -267,20 +272,22 @@ struct ArapSolver::Impl {
     if (warm && (start == Start::fresh || warm->size() != static_cast<std::size_t>(num_cells)))
       warm->assign(static_cast<std::size_t>(num_cells), Eigen::Quaterniond::Identity());
     // Positions padded to four lanes: an edge's difference and its three covariance rows are
-    // then one vector operation each.
-    std::vector<Row4> relax_positions;
-    std::vector<Row4>& P = warm ? padded_positions : relax_positions;
-    P.resize(static_cast<std::size_t>(X.rows()));
+    // then one vector operation each. The rest halves are written once per solver.
+    std::vector<PositionPair> relax_positions;
+    std::vector<PositionPair>& P = warm ? position_pairs : relax_positions;
+    const bool rest_missing = P.size() != static_cast<std::size_t>(X.rows());
+    if (rest_missing) P.resize(static_cast<std::size_t>(X.rows()));
     pool.run_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end, int) {
       for (std::size_t v = begin; v < end; ++v) {
         const auto row = static_cast<Eigen::Index>(v);
-        P[v] = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
+        P[v].deformed = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
+        if (rest_missing) P[v].rest = Row4{cells.rest(row, 0), cells.rest(row, 1), cells.rest(row, 2), 0.0};
       }
     });
     std::vector<double> partial(static_cast<std::size_t>(pool.threads()), 0.0);
     pool.run(static_cast<std::size_t>(num_cells), [&](std::size_t begin, std::size_t end, int chunk) {
       double sum = 0.0;
-      const Row4* p = P.data();
+      const PositionPair* p = P.data();
       const CellEdge* edge = cells.edges.data();
       // Cells go eight at a time: their covariances first, written in the lanes of the eight
       // fits that follow side by side (energy queries and a chunk's last few cells fit one by
@@ -302,10 +309,11 @@ struct ArapSolver::Impl {
           for (int k = cells.cell_begin[c], k_end = cells.cell_begin[c + 1]; k < k_end; ++k) {
             const CellEdge& e = edge[k];
             prefetch_line(&p[edge[std::min(k + kPositionPrefetchAhead, last_edge)].b]);
-            const Row4 d = p[e.a] - p[e.b];
-            s[0] += e.we[0] * d;
-            s[1] += e.we[1] * d;
-            s[2] += e.we[2] * d;
+            const Row4 d = p[e.a].deformed - p[e.b].deformed;
+            const Row4 we = e.w * (p[e.a].rest - p[e.b].rest);
+            s[0] += we[0] * d;
+            s[1] += we[1] * d;
+            s[2] += we[2] * d;
             q += e.w * (d * d);
           }
           for (int i = 0; i < 3; ++i)

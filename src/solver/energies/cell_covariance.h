@@ -11,9 +11,6 @@
 
 namespace arapedit {
 
-/// Row-major #V×3 positions: the sweeps read p_a and p_b as three adjacent doubles.
-using RowPositions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
 /// Fills S for cell c of `cells` at the row-major positions `x` (#V×3 data) and returns
 /// Σ w ‖deformed edge‖².
 inline double cell_covariance(const ArapCells& cells, std::size_t c, const double* x, Eigen::Matrix3d& S) {
@@ -24,11 +21,12 @@ inline double cell_covariance(const ArapCells& cells, std::size_t c, const doubl
     const double* pa = x + 3 * static_cast<std::ptrdiff_t>(e.a);
     const double* pb = x + 3 * static_cast<std::ptrdiff_t>(e.b);
     const double d0 = pa[0] - pb[0], d1 = pa[1] - pb[1], d2 = pa[2] - pb[2];
+    const Eigen::Vector3d we = cells.weighted_rest_edge(e);
     deformed_sq += e.w * (d0 * d0 + d1 * d1 + d2 * d2);
     for (int r = 0; r < 3; ++r) {
-      S(r, 0) += e.we[r] * d0;
-      S(r, 1) += e.we[r] * d1;
-      S(r, 2) += e.we[r] * d2;
+      S(r, 0) += we[r] * d0;
+      S(r, 1) += we[r] * d1;
+      S(r, 2) += we[r] * d2;
     }
   }
   return deformed_sq;

@@ -98,7 +98,7 @@ MaterialLocalStep::MaterialLocalStep(const ArapCells& cells, double lambda) : la
     double magnitude = 0.0;
     for (int k = cells.cell_begin[c]; k < cells.cell_begin[c + 1]; ++k) {
       const CellEdge& e = cells.edges[static_cast<std::size_t>(k)];
-      const Eigen::Map<const Eigen::Vector3d> we(e.we);
+      const Eigen::Vector3d we = cells.weighted_rest_edge(e);
       // we = w·e, so w·e·eᵀ = we·weᵀ / w and |w|‖e‖² = ‖we‖² / |w| (zero weights were dropped).
       rest_covariance_[c].noalias() += we * we.transpose() / e.w;
       magnitude += we.squaredNorm() / std::abs(e.w);
