@@ -505,7 +505,10 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 // per supernode between dependency chains, and the hardware prefetcher loses that stream. Asking
 // for the values 4 KB ahead took the ×4 solve from 9.8–11.0 to 7.5–8.6 ms and the ×16 one from
 // 53–65 to 37 ms on two threads (16–128 KB ahead did no better; the row indices' stream, 4 B a
-// row, gained nothing more). Each line is requested once per pass.
+// row, gained nothing more). Each line is requested once per pass, and as non-temporal (the
+// values are not read again before the other pass, and in L2 they displaced the solve vector):
+// the solve alone on ×4 6.0 → 5.1–5.2 ms (harness), 5.58–5.63 → 5.41–5.57 ms in the benchmark's
+// iteration.
 namespace {
 constexpr std::int64_t kPrefetchAhead = 4096;  // bytes
 }  // namespace
@@ -520,7 +523,7 @@ void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
   const std::int64_t end = std::clamp<std::int64_t>(bytes(s + 1) + ahead, 0, total);
   const char* base = reinterpret_cast<const char*>(values_.get());
   for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
-    prefetch_line(line);
+    prefetch_line_once(line);
 }
 
 // Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
