@@ -252,6 +252,54 @@ void SupernodalCholesky::permute_lower(const Eigen::SparseMatrix<double>& A) {
 // Left-looking: supernode s gathers the updates of every earlier supernode d whose rows reach
 // its columns. Each d waits in a linked list keyed by the supernode that holds its next row
 // (CHOLMOD's and Ng & Peyton's scheme), so each d is visited only by the supernodes it updates.
+// The factorization builds each supernode's block column-major (rows × cols); the solves read
+// it in another order, so once factored each block is rewritten in place as
+//   its diagonal block, column-major (cols × cols), then the rows below in groups of eight
+//   columns (then one of four, then single columns), each group row by row: entry (i, j0 + k)
+//   of the group at columns j0.. of width W sits at W·i + k,
+// the order in which the passes read it (the backward pass from the end). Every row of a group
+// of eight is one cache line, read whole: the column-major block had the passes read eight
+// lines a row apart at a time, and the prefetchers followed neither pass's stream well.
+// ×4 solve in the benchmark 4.41–4.60 → 4.10–4.21 ms in interleaved pairs; the rewrite costs
+// the factorization ~5 ms of its ~55.
+void SupernodalCholesky::arrange_for_solves(ParallelFor* pool) {
+  const int num_super = num_supernodes();
+  std::vector<double> scratch[2];
+  auto arrange = [&](std::size_t begin, std::size_t end, int chunk) {
+    std::vector<double>& column_major = scratch[static_cast<std::size_t>(chunk)];
+    for (std::size_t s = begin; s < end; ++s) {
+      const int cols = super_[s + 1] - super_[s];
+      const int rows = static_cast<int>(row_start_[s + 1] - row_start_[s]);
+      const int below = rows - cols;
+      if (below == 0) continue;  // the diagonal block alone: already in place
+      double* Ls = values_.get() + value_start_[s];
+      column_major.assign(Ls, Ls + static_cast<std::ptrdiff_t>(rows) * cols);
+      for (int j = 0; j < cols; ++j)
+        for (int i = 0; i < cols; ++i)
+          Ls[static_cast<std::ptrdiff_t>(j) * cols + i] = column_major[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(i)];
+      double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
+      for (int j0 = 0; j0 < cols;) {
+        const int width = cols - j0 >= 8 ? 8 : cols - j0 >= 4 ? 4 : 1;
+        for (int i = 0; i < below; ++i)
+          for (int k = 0; k < width; ++k)
+            group[static_cast<std::ptrdiff_t>(i) * width + k] =
+                column_major[static_cast<std::size_t>(j0 + k) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(cols + i)];
+        group += static_cast<std::ptrdiff_t>(width) * below;
+        j0 += width;
+      }
+    }
+  };
+  if (pool && pool->threads() >= 2) {
+    // Halves of the values, not of the supernodes: the big ones are all near the end.
+    const auto middle = static_cast<std::size_t>(
+        std::lower_bound(value_start_.begin(), value_start_.end(), value_start_.back() / 2) - value_start_.begin());
+    const std::size_t split = std::min(middle, static_cast<std::size_t>(num_super));
+    pool->run_beside([&] { arrange(0, split, 0); }, [&] { arrange(split, static_cast<std::size_t>(num_super), 1); });
+  } else {
+    arrange(0, static_cast<std::size_t>(num_super), 0);
+  }
+}
+
 bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool) {
   if (A.rows() != n_ || A.cols() != n_)
     throw SolverError("factorize: the matrix has " + std::to_string(A.rows()) + " rows, the analysis " +
@@ -276,6 +324,7 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
     const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
     for (int j = 0; j < cols; ++j) inverse_pivot_[static_cast<std::size_t>(k1 + j)] = 1.0 / Ls[j * rows + j];
   }
+  arrange_for_solves(pool);
   work_.assign(static_cast<std::size_t>(n_), Row4{});
   tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
   return true;
@@ -538,13 +587,13 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   Row4* y = w + k1;
   const double* inverse_pivot = inverse_pivot_.data() + k1;
   prefetch_values_ahead(s, true);
-  // Diagonal block: dense forward substitution on consecutive rows, four columns per pass over
-  // the rows below them (a quarter of the loads and stores; each row's updates in the same
-  // order as one column at a time).
+  // Diagonal block (column-major, cols × cols): dense forward substitution on consecutive rows,
+  // four columns per pass over the rows below them (a quarter of the loads and stores; each
+  // row's updates in the same order as one column at a time).
   int j = 0;
   for (; j + 4 <= cols; j += 4) {
-    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows;
-    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
+    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * cols;
+    const double *c1 = c0 + cols, *c2 = c1 + cols, *c3 = c2 + cols;
     const Row4 y0 = y[j] * inverse_pivot[j];
     const Row4 y1 = (y[j + 1] - c0[j + 1] * y0) * inverse_pivot[j + 1];
     const Row4 y2 = ((y[j + 2] - c0[j + 2] * y0) - c1[j + 2] * y1) * inverse_pivot[j + 2];
@@ -560,7 +609,7 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
     }
   }
   for (; j < cols; ++j) {
-    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows;
+    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * cols;
     const Row4 yj = y[j] * inverse_pivot[j];
     y[j] = yj;
     for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
@@ -569,45 +618,43 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int below = rows - cols;
   if (below == 0) return;
   for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-  // Eight columns per pass over tmp (then four, then one): each row's update is a chain of
-  // multiply-adds, the rows independent of one another.
+  // Eight columns per pass over tmp (then four, then one), each group's entries row by row
+  // (see arrange_for_solves): each row's update is a chain of multiply-adds, the rows
+  // independent of one another.
+  const double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
   j = 0;
-  for (; j + 8 <= cols; j += 8) {
-    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
-    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows, *c4 = c3 + rows, *c5 = c4 + rows,
-                 *c6 = c5 + rows, *c7 = c6 + rows;
+  for (; j + 8 <= cols; j += 8, group += 8 * static_cast<std::ptrdiff_t>(below)) {
     const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3], y4 = y[j + 4], y5 = y[j + 5],
                y6 = y[j + 6], y7 = y[j + 7];
-    for (int i = 0; i < below; ++i) {
+    const double* g = group;
+    for (int i = 0; i < below; ++i, g += 8) {
       Row4 t = tmp[i];
-      t += c0[i] * y0;
-      t += c1[i] * y1;
-      t += c2[i] * y2;
-      t += c3[i] * y3;
-      t += c4[i] * y4;
-      t += c5[i] * y5;
-      t += c6[i] * y6;
-      t += c7[i] * y7;
+      t += g[0] * y0;
+      t += g[1] * y1;
+      t += g[2] * y2;
+      t += g[3] * y3;
+      t += g[4] * y4;
+      t += g[5] * y5;
+      t += g[6] * y6;
+      t += g[7] * y7;
       tmp[i] = t;
     }
   }
-  for (; j + 4 <= cols; j += 4) {
-    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
-    const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
+  for (; j + 4 <= cols; j += 4, group += 4 * static_cast<std::ptrdiff_t>(below)) {
     const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3];
-    for (int i = 0; i < below; ++i) {
+    const double* g = group;
+    for (int i = 0; i < below; ++i, g += 4) {
       Row4 t = tmp[i];
-      t += c0[i] * y0;
-      t += c1[i] * y1;
-      t += c2[i] * y2;
-      t += c3[i] * y3;
+      t += g[0] * y0;
+      t += g[1] * y1;
+      t += g[2] * y2;
+      t += g[3] * y3;
       tmp[i] = t;
     }
   }
-  for (; j < cols; ++j) {
-    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+  for (; j < cols; ++j, group += below) {
     const Row4 yj = y[j];
-    for (int i = 0; i < below; ++i) tmp[i] += col[i] * yj;
+    for (int i = 0; i < below; ++i) tmp[i] += group[i] * yj;
   }
   if (top_delta) {
     for (int i = 0; i < below; ++i) {
@@ -633,62 +680,20 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   prefetch_values_ahead(s, false);
   // x_block −= L_belowᵀ · x_below (gathered once).
   // The backward pass visits the supernodes in decreasing storage order, so each block is read
-  // from its end to its start too (columns right to left, rows bottom to top): one descending
+  // from its end to its start too (groups right to left, rows bottom to top): one descending
   // stream for the prefetchers instead of short ascending runs stepping backwards, whose lines
-  // fetched ahead belonged to the block just done. ×4 backward pass alone (harness) 4.97 → 4.53–4.62
-  // ms; the solve in the benchmark 5.51–5.61 → 5.22–5.39 ms.
+  // fetched ahead belonged to the block just done.
   if (below > 0) {
     for (int i = below - 1; i >= 0; --i) tmp[i] = w[ri[cols + i]];
-    // Eight columns' dot products side by side (then four): as many independent multiply-add
-    // chains as it takes to keep both FMA pipes busy past their latency (four chains left half
-    // of them idle). The first one to three columns split theirs over even and odd rows, for
-    // the same reason.
-    int j = cols;
-    for (; j >= 8; j -= 8) {
-      const double* c0 = Ls + static_cast<std::ptrdiff_t>(j - 8) * rows + cols;
-      const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows, *c4 = c3 + rows, *c5 = c4 + rows,
-                   *c6 = c5 + rows, *c7 = c6 + rows;
-      Row4 a0{}, a1{}, a2{}, a3{}, a4{}, a5{}, a6{}, a7{};
-      for (int i = below - 1; i >= 0; --i) {
-        const Row4 t = tmp[i];
-        a7 += c7[i] * t;
-        a6 += c6[i] * t;
-        a5 += c5[i] * t;
-        a4 += c4[i] * t;
-        a3 += c3[i] * t;
-        a2 += c2[i] * t;
-        a1 += c1[i] * t;
-        a0 += c0[i] * t;
-      }
-      Row4* xj = x + (j - 8);
-      xj[0] -= a0;
-      xj[1] -= a1;
-      xj[2] -= a2;
-      xj[3] -= a3;
-      xj[4] -= a4;
-      xj[5] -= a5;
-      xj[6] -= a6;
-      xj[7] -= a7;
-    }
-    for (; j >= 4; j -= 4) {
-      const double* c0 = Ls + static_cast<std::ptrdiff_t>(j - 4) * rows + cols;
-      const double *c1 = c0 + rows, *c2 = c1 + rows, *c3 = c2 + rows;
-      Row4 a0{}, a1{}, a2{}, a3{};
-      for (int i = below - 1; i >= 0; --i) {
-        const Row4 t = tmp[i];
-        a3 += c3[i] * t;
-        a2 += c2[i] * t;
-        a1 += c1[i] * t;
-        a0 += c0[i] * t;
-      }
-      Row4* xj = x + (j - 4);
-      xj[0] -= a0;
-      xj[1] -= a1;
-      xj[2] -= a2;
-      xj[3] -= a3;
-    }
-    for (--j; j >= 0; --j) {
-      const double* col = Ls + static_cast<std::ptrdiff_t>(j) * rows + cols;
+    // The forward pass's groups (eight columns, then four, then one), last first. Eight or
+    // four columns' dot products side by side: as many independent multiply-add chains as it
+    // takes to keep both FMA pipes busy past their latency (four chains left half of them
+    // idle); a single column splits its sum over even and odd rows, for the same reason.
+    const int in_eights = cols / 8 * 8;
+    const int in_fours = cols - in_eights >= 4 ? 4 : 0;
+    const double* B = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
+    for (int j = cols - 1; j >= in_eights + in_fours; --j) {
+      const double* col = B + static_cast<std::ptrdiff_t>(j) * below;
       Row4 even{}, odd{};
       int i = below - 1;
       for (; i >= 1; i -= 2) {
@@ -698,6 +703,46 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
       if (i == 0) even += col[0] * tmp[0];
       x[j] -= even + odd;
     }
+    if (in_fours) {
+      const double* g = B + static_cast<std::ptrdiff_t>(in_eights) * below + 4 * static_cast<std::ptrdiff_t>(below - 1);
+      Row4 a0{}, a1{}, a2{}, a3{};
+      for (int i = below - 1; i >= 0; --i, g -= 4) {
+        const Row4 t = tmp[i];
+        a3 += g[3] * t;
+        a2 += g[2] * t;
+        a1 += g[1] * t;
+        a0 += g[0] * t;
+      }
+      Row4* xj = x + in_eights;
+      xj[0] -= a0;
+      xj[1] -= a1;
+      xj[2] -= a2;
+      xj[3] -= a3;
+    }
+    for (int j = in_eights - 8; j >= 0; j -= 8) {
+      const double* g = B + static_cast<std::ptrdiff_t>(j) * below + 8 * static_cast<std::ptrdiff_t>(below - 1);
+      Row4 a0{}, a1{}, a2{}, a3{}, a4{}, a5{}, a6{}, a7{};
+      for (int i = below - 1; i >= 0; --i, g -= 8) {
+        const Row4 t = tmp[i];
+        a7 += g[7] * t;
+        a6 += g[6] * t;
+        a5 += g[5] * t;
+        a4 += g[4] * t;
+        a3 += g[3] * t;
+        a2 += g[2] * t;
+        a1 += g[1] * t;
+        a0 += g[0] * t;
+      }
+      Row4* xj = x + j;
+      xj[0] -= a0;
+      xj[1] -= a1;
+      xj[2] -= a2;
+      xj[3] -= a3;
+      xj[4] -= a4;
+      xj[5] -= a5;
+      xj[6] -= a6;
+      xj[7] -= a7;
+    }
   }
   // Diagonal block: dense backward substitution with its transpose, by rows of Lᵀ: once x[i]
   // is final it leaves every x[j < i] at once, so the updates are independent instead of one
@@ -705,7 +750,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // Four rows of Lᵀ per pass over the columns left of them, as in the forward solve (there the
   // four entries of a column are adjacent in memory, where one row of Lᵀ at a time strides).
   const double* inverse_pivot = inverse_pivot_.data() + k1;
-  auto entry = [&](int row, int col) { return Ls[static_cast<std::ptrdiff_t>(col) * rows + row]; };  // L(row, col)
+  auto entry = [&](int row, int col) { return Ls[static_cast<std::ptrdiff_t>(col) * cols + row]; };  // L(row, col)
   int i = cols - 1;
   for (; i >= 3; i -= 4) {
     const Row4 x0 = x[i] * inverse_pivot[i];
@@ -715,7 +760,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
         (((x[i - 3] - entry(i, i - 3) * x0) - entry(i - 1, i - 3) * x1) - entry(i - 2, i - 3) * x2) * inverse_pivot[i - 3];
     x[i] = x0, x[i - 1] = x1, x[i - 2] = x2, x[i - 3] = x3;
     for (int j = i - 4; j >= 0; --j) {  // right to left, as the rest of the pass reads memory
-      const double* c = Ls + static_cast<std::ptrdiff_t>(j) * rows + (i - 3);  // L(i−3..i, j)
+      const double* c = Ls + static_cast<std::ptrdiff_t>(j) * cols + (i - 3);  // L(i−3..i, j)
       Row4 t = x[j];
       t -= c[3] * x0;
       t -= c[2] * x1;

@@ -90,6 +90,8 @@ class SupernodalCholesky {
   // flops (columns × rows², near the root most of it) or the solves' entries (columns × rows).
   enum class SplitCost { factorization, solve };
   [[nodiscard]] std::vector<signed char> split_for_two_threads(SplitCost kind) const;
+  // Rewrites the factored blocks in the order the solves read them (see the .cpp).
+  void arrange_for_solves(ParallelFor* pool);
   void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
   void backward_supernode(int s, Row4* w, Row4* tmp) const;
   // Prefetches the factor's values kPrefetchAhead bytes past supernode s's block in the
@@ -107,7 +109,9 @@ class SupernodalCholesky {
   std::vector<std::int64_t> row_start_;    // offsets into row_index_ (num_supernodes + 1)
   std::vector<std::int64_t> value_start_;  // offsets into values_ (num_supernodes + 1)
   std::vector<int> row_index_;     // each supernode's rows: its own columns, then those below
-  std::unique_ptr<double[]> values_;  // each supernode's rows × columns block, column-major
+  // Each supernode's rows × columns block: column-major while it is factored, then in the
+  // solves' order (arrange_for_solves).
+  std::unique_ptr<double[]> values_;
   // 1 / L(k, k) per column: a multiply in the triangular solves' dependency chains instead of
   // a division several times as slow.
   std::vector<double> inverse_pivot_;
