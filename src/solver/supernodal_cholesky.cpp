@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -255,8 +256,8 @@ void SupernodalCholesky::permute_lower(const Eigen::SparseMatrix<double>& A) {
 // The factorization builds each supernode's block column-major (rows × cols); the solves read
 // it in another order, so once factored each block is rewritten in place as
 //   its diagonal block, column-major (cols × cols), then the rows below in groups of eight
-//   columns (then one of four, then single columns), each group row by row: entry (i, j0 + k)
-//   of the group at columns j0.. of width W sits at W·i + k,
+//   columns (the last one narrower), each group row by row: entry (i, j0 + k) of the group at
+//   columns j0.. of width W sits at W·i + k,
 // the order in which the passes read it (the backward pass from the end). Every row of a group
 // of eight is one cache line, read whole: the column-major block had the passes read eight
 // lines a row apart at a time, and the prefetchers followed neither pass's stream well.
@@ -279,7 +280,7 @@ void SupernodalCholesky::arrange_for_solves(ParallelFor* pool) {
           Ls[static_cast<std::ptrdiff_t>(j) * cols + i] = column_major[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(i)];
       double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
       for (int j0 = 0; j0 < cols;) {
-        const int width = cols - j0 >= 8 ? 8 : cols - j0 >= 4 ? 4 : 1;
+        const int width = std::min(8, cols - j0);
         for (int i = 0; i < below; ++i)
           for (int k = 0; k < width; ++k)
             group[static_cast<std::ptrdiff_t>(i) * width + k] =
@@ -575,6 +576,82 @@ void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
     prefetch_line_once(line);
 }
 
+namespace {
+// The parts below the diagonal blocks come in groups of up to eight columns, each group's
+// entries row by row (see arrange_for_solves); W is a group's width. Each row's sum is a chain
+// of W multiply-adds, the rows independent of one another.
+
+// tmp[i] += Σ_k g(i, k) y[k] (forward, supernodes of several groups).
+template <int W>
+void forward_group(const double* g, int below, const Row4* y, Row4* tmp) {
+  Row4 yk[W];
+  for (int k = 0; k < W; ++k) yk[k] = y[k];
+  for (int i = 0; i < below; ++i, g += W) {
+    Row4 t = tmp[i];
+    for (int k = 0; k < W; ++k) t += g[k] * yk[k];
+    tmp[i] = t;
+  }
+}
+
+// w[row i] −= Σ_k g(i, k) y[k] straight to the scattered rows (forward, a supernode of one
+// group: no buffer to clear, fill and read back); with `top_delta`, rows above the two-thread
+// split gather there instead.
+template <int W>
+void forward_single_group(const double* g, int below, const Row4* y, const int* rows_below, Row4* w, Row4* top_delta,
+                          const int* column_is_top) {
+  Row4 yk[W];
+  for (int k = 0; k < W; ++k) yk[k] = y[k];
+  for (int i = 0; i < below; ++i, g += W) {
+    Row4 t = g[0] * yk[0];
+    for (int k = 1; k < W; ++k) t += g[k] * yk[k];
+    const int r = rows_below[i];
+    const int slot = top_delta ? column_is_top[r] : -1;
+    if (slot >= 0)
+      top_delta[slot] += t;
+    else
+      w[r] -= t;
+  }
+}
+
+// x[k] −= Σ_i g(i, k) tmp[i] (backward), rows bottom to top. Groups narrower than four split
+// each sum over even and odd rows: at least four independent chains keep the FMA pipes busy
+// past their latency.
+template <int W>
+void backward_group(const double* g, int below, const Row4* tmp, Row4* x) {
+  Row4 a[W]{}, b[W]{};
+  int i = below - 1;
+  const double* gi = g + static_cast<std::ptrdiff_t>(W) * (below - 1);
+  if constexpr (W < 4) {
+    for (; i >= 1; i -= 2, gi -= 2 * W) {
+      const Row4 t1 = tmp[i], t0 = tmp[i - 1];
+      for (int k = W - 1; k >= 0; --k) {
+        b[k] += gi[k] * t1;
+        a[k] += gi[k - W] * t0;
+      }
+    }
+  }
+  for (; i >= 0; --i, gi -= W) {
+    const Row4 t = tmp[i];
+    for (int k = W - 1; k >= 0; --k) a[k] += gi[k] * t;
+  }
+  for (int k = 0; k < W; ++k) x[k] -= W < 4 ? a[k] + b[k] : a[k];
+}
+
+template <typename F>
+void with_group_width(int width, F&& f) {
+  switch (width) {
+    case 1: f(std::integral_constant<int, 1>{}); break;
+    case 2: f(std::integral_constant<int, 2>{}); break;
+    case 3: f(std::integral_constant<int, 3>{}); break;
+    case 4: f(std::integral_constant<int, 4>{}); break;
+    case 5: f(std::integral_constant<int, 5>{}); break;
+    case 6: f(std::integral_constant<int, 6>{}); break;
+    case 7: f(std::integral_constant<int, 7>{}); break;
+    default: f(std::integral_constant<int, 8>{}); break;
+  }
+}
+}  // namespace
+
 // Each factor entry costs one broadcast multiply-add on a whole padded row (simd_row.h): for
 // three right-hand sides this does the work of per-supernode BLAS calls in far fewer
 // instructions. With `top_delta`, updates of rows above the two-thread split are gathered
@@ -614,48 +691,20 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
     y[j] = yj;
     for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
   }
-  // Below the block: tmp = L_below · y_block, then subtract at the scattered rows.
+  // Below the block: L_below · y_block subtracted at the scattered rows, through tmp when the
+  // block has more than one group of columns.
   const int below = rows - cols;
   if (below == 0) return;
-  for (int i = 0; i < below; ++i) tmp[i] = Row4{};
-  // Eight columns per pass over tmp (then four, then one), each group's entries row by row
-  // (see arrange_for_solves): each row's update is a chain of multiply-adds, the rows
-  // independent of one another.
   const double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
-  j = 0;
-  for (; j + 8 <= cols; j += 8, group += 8 * static_cast<std::ptrdiff_t>(below)) {
-    const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3], y4 = y[j + 4], y5 = y[j + 5],
-               y6 = y[j + 6], y7 = y[j + 7];
-    const double* g = group;
-    for (int i = 0; i < below; ++i, g += 8) {
-      Row4 t = tmp[i];
-      t += g[0] * y0;
-      t += g[1] * y1;
-      t += g[2] * y2;
-      t += g[3] * y3;
-      t += g[4] * y4;
-      t += g[5] * y5;
-      t += g[6] * y6;
-      t += g[7] * y7;
-      tmp[i] = t;
-    }
+  if (cols <= 8) {  // most supernodes of a mesh's factor
+    with_group_width(cols, [&](auto W) {
+      forward_single_group<W>(group, below, y, ri + cols, w, top_delta, column_is_top_.data());
+    });
+    return;
   }
-  for (; j + 4 <= cols; j += 4, group += 4 * static_cast<std::ptrdiff_t>(below)) {
-    const Row4 y0 = y[j], y1 = y[j + 1], y2 = y[j + 2], y3 = y[j + 3];
-    const double* g = group;
-    for (int i = 0; i < below; ++i, g += 4) {
-      Row4 t = tmp[i];
-      t += g[0] * y0;
-      t += g[1] * y1;
-      t += g[2] * y2;
-      t += g[3] * y3;
-      tmp[i] = t;
-    }
-  }
-  for (; j < cols; ++j, group += below) {
-    const Row4 yj = y[j];
-    for (int i = 0; i < below; ++i) tmp[i] += group[i] * yj;
-  }
+  for (int i = 0; i < below; ++i) tmp[i] = Row4{};
+  for (j = 0; j < cols; j += 8, group += 8 * static_cast<std::ptrdiff_t>(below))
+    with_group_width(std::min(8, cols - j), [&](auto W) { forward_group<W>(group, below, y + j, tmp); });
   if (top_delta) {
     for (int i = 0; i < below; ++i) {
       const int r = ri[cols + i];
@@ -685,64 +734,12 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // fetched ahead belonged to the block just done.
   if (below > 0) {
     for (int i = below - 1; i >= 0; --i) tmp[i] = w[ri[cols + i]];
-    // The forward pass's groups (eight columns, then four, then one), last first. Eight or
-    // four columns' dot products side by side: as many independent multiply-add chains as it
-    // takes to keep both FMA pipes busy past their latency (four chains left half of them
-    // idle); a single column splits its sum over even and odd rows, for the same reason.
-    const int in_eights = cols / 8 * 8;
-    const int in_fours = cols - in_eights >= 4 ? 4 : 0;
+    // The forward pass's groups, last first.
     const double* B = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
-    for (int j = cols - 1; j >= in_eights + in_fours; --j) {
-      const double* col = B + static_cast<std::ptrdiff_t>(j) * below;
-      Row4 even{}, odd{};
-      int i = below - 1;
-      for (; i >= 1; i -= 2) {
-        odd += col[i] * tmp[i];
-        even += col[i - 1] * tmp[i - 1];
-      }
-      if (i == 0) even += col[0] * tmp[0];
-      x[j] -= even + odd;
-    }
-    if (in_fours) {
-      const double* g = B + static_cast<std::ptrdiff_t>(in_eights) * below + 4 * static_cast<std::ptrdiff_t>(below - 1);
-      Row4 a0{}, a1{}, a2{}, a3{};
-      for (int i = below - 1; i >= 0; --i, g -= 4) {
-        const Row4 t = tmp[i];
-        a3 += g[3] * t;
-        a2 += g[2] * t;
-        a1 += g[1] * t;
-        a0 += g[0] * t;
-      }
-      Row4* xj = x + in_eights;
-      xj[0] -= a0;
-      xj[1] -= a1;
-      xj[2] -= a2;
-      xj[3] -= a3;
-    }
-    for (int j = in_eights - 8; j >= 0; j -= 8) {
-      const double* g = B + static_cast<std::ptrdiff_t>(j) * below + 8 * static_cast<std::ptrdiff_t>(below - 1);
-      Row4 a0{}, a1{}, a2{}, a3{}, a4{}, a5{}, a6{}, a7{};
-      for (int i = below - 1; i >= 0; --i, g -= 8) {
-        const Row4 t = tmp[i];
-        a7 += g[7] * t;
-        a6 += g[6] * t;
-        a5 += g[5] * t;
-        a4 += g[4] * t;
-        a3 += g[3] * t;
-        a2 += g[2] * t;
-        a1 += g[1] * t;
-        a0 += g[0] * t;
-      }
-      Row4* xj = x + j;
-      xj[0] -= a0;
-      xj[1] -= a1;
-      xj[2] -= a2;
-      xj[3] -= a3;
-      xj[4] -= a4;
-      xj[5] -= a5;
-      xj[6] -= a6;
-      xj[7] -= a7;
-    }
+    for (int j = (cols - 1) / 8 * 8; j >= 0; j -= 8)
+      with_group_width(std::min(8, cols - j), [&](auto W) {
+        backward_group<W>(B + static_cast<std::ptrdiff_t>(j) * below, below, tmp, x + j);
+      });
   }
   // Diagonal block: dense backward substitution with its transpose, by rows of Lᵀ: once x[i]
   // is final it leaves every x[j < i] at once, so the updates are independent instead of one
