@@ -11,9 +11,9 @@
 
 namespace arapedit {
 
-/// 16 bytes: the local step streams every cell's edges each iteration, and takes the rest
-/// edge from the rest positions (beside the deformed ones it reads anyway) rather than from
-/// here.
+/// 16 bytes: the local step streams every cell's edges each iteration and takes the rest edge
+/// from the rest positions rather than from here (the plain variants' step keeps them beside
+/// the deformed ones it reads anyway, one cache line per vertex).
 struct CellEdge {
   int a = 0, b = 0;
   double w = 0.0;  ///< weight, already scaled by the cell's stiffness

@@ -197,7 +197,7 @@ struct ArapSolver::Impl {
   std::vector<Eigen::Matrix3d> bases;      // per-cell warm start of SR-ARAP's and the material energy's fits
   std::vector<Eigen::Quaterniond> orientations;  // per-cell warm start of the plain variants' fit
   // Local-step scratch (see local_step): a vertex's deformed and rest positions in one cache
-  // line, so an edge's far end costs one line for both edges.
+  // line, so an edge's far end costs one line for both positions.
   struct alignas(64) PositionPair {
     Row4 deformed, rest;
   };
@@ -272,7 +272,8 @@ struct ArapSolver::Impl {
     if (warm && (start == Start::fresh || warm->size() != static_cast<std::size_t>(num_cells)))
       warm->assign(static_cast<std::size_t>(num_cells), Eigen::Quaterniond::Identity());
     // Positions padded to four lanes: an edge's difference and its three covariance rows are
-    // then one vector operation each. The rest halves are written once per solver.
+    // then one vector operation each. The solver's iterations keep theirs and write the rest
+    // halves once; energy queries fill a fresh copy.
     std::vector<PositionPair> relax_positions;
     std::vector<PositionPair>& P = warm ? position_pairs : relax_positions;
     const bool rest_missing = P.size() != static_cast<std::size_t>(X.rows());

@@ -16,7 +16,7 @@ inline void prefetch_line(const void* address) {
 }
 
 /// The same for data read once and not again soon (a streamed array): the line comes into
-/// L1 without displacing what L2 and L3 hold.
+/// L1 displacing as little as the CPU allows of what L2 and L3 hold.
 inline void prefetch_line_once(const void* address) {
 #if defined(__x86_64__) || defined(__i386__)
   asm volatile("prefetchnta %0" : : "m"(*static_cast<const char*>(address)));

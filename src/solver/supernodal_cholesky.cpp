@@ -290,8 +290,10 @@ void SupernodalCholesky::arrange_for_solves(ParallelFor* pool) {
       }
     }
   };
-  if (pool && pool->threads() >= 2) {
-    // Halves of the values, not of the supernodes: the big ones are all near the end.
+  // Both threads above ~0.5 MB of values (a few tens of µs of copying), halves of the values,
+  // not of the supernodes: the big ones are all near the end.
+  constexpr std::int64_t kValuesWorthTwoThreads = 1 << 16;
+  if (pool && pool->threads() >= 2 && value_start_.back() >= kValuesWorthTwoThreads) {
     const auto middle = static_cast<std::size_t>(
         std::lower_bound(value_start_.begin(), value_start_.end(), value_start_.back() / 2) - value_start_.begin());
     const std::size_t split = std::min(middle, static_cast<std::size_t>(num_super));
@@ -311,6 +313,7 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
     factored = factorize_permuted(pool);
   } catch (...) {
     release_permuted_copy();
+    values_.reset();  // partly factored: no solve may read it
     throw;
   }
   release_permuted_copy();
@@ -325,7 +328,12 @@ bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, Paralle
     const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
     for (int j = 0; j < cols; ++j) inverse_pivot_[static_cast<std::size_t>(k1 + j)] = 1.0 / Ls[j * rows + j];
   }
-  arrange_for_solves(pool);
+  try {
+    arrange_for_solves(pool);
+  } catch (...) {
+    values_.reset();  // half rewritten: no solve may read it
+    throw;
+  }
   work_.assign(static_cast<std::size_t>(n_), Row4{});
   tmp_.assign(static_cast<std::size_t>(max_rows_), Row4{});
   return true;
@@ -614,8 +622,8 @@ void forward_single_group(const double* g, int below, const Row4* y, const int* 
 }
 
 // x[k] −= Σ_i g(i, k) tmp[i] (backward), rows bottom to top. Groups narrower than four split
-// each sum over even and odd rows: at least four independent chains keep the FMA pipes busy
-// past their latency.
+// each sum over even and odd rows: twice the independent chains (2–6), where one chain per
+// column would leave the FMA pipes waiting on their latency.
 template <int W>
 void backward_group(const double* g, int below, const Row4* tmp, Row4* x) {
   Row4 a[W]{}, b[W]{};

@@ -10,9 +10,9 @@
 // arithmetic 5x faster (Eigen's blocked kernels take the few big blocks near the root), the
 // tree's independent subtrees run on two threads, and the factor lives in our own arrays,
 // visible to ThreadSanitizer.
-// Thread-safety: not thread-safe; one instance per solver. The const members other than
-// solve_in_place (which uses scratch) only read, so an analysis shared between solvers may be
-// restricted() from several threads at once.
+// Thread-safety: not thread-safe; one instance per solver. The const members other than the
+// solves (solve_in_place, solve_in_factor_order: they use scratch) only read, so an analysis
+// shared between solvers may be restricted() from several threads at once.
 #include <cstdint>
 #include <memory>
 #include <vector>

@@ -144,6 +144,50 @@ TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconn
   }
 }
 
+// Cliques of 1..20 unknowns, each coupled to a shared separator (all of it, or about half):
+// each clique is a supernode of its own width with the separator's rows below, so the solves'
+// blocks come in every layout they know (one group of 1..8 columns, several groups with a
+// narrower last one), on both threads' subtrees and updating rows above their split.
+SparseMatrix cliques_on_a_separator(int copies, int separator, double coupling, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0), draw(0.0, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  int n = 0;
+  for (int copy = 0; copy < copies; ++copy)
+    for (int size = 1; size <= 20; ++size) n += size;
+  const int first_separator = n;
+  n += separator;
+  std::vector<double> diagonal(static_cast<std::size_t>(n), 1.0);
+  auto couple = [&](int a, int b) {
+    const double v = value(rng);
+    t.emplace_back(a, b, v);
+    t.emplace_back(b, a, v);
+    diagonal[static_cast<std::size_t>(a)] += std::abs(v);
+    diagonal[static_cast<std::size_t>(b)] += std::abs(v);
+  };
+  int first = 0;
+  for (int copy = 0; copy < copies; ++copy)
+    for (int size = 1; size <= 20; ++size) {
+      for (int i = 0; i < size; ++i)
+        for (int j = i + 1; j < size; ++j) couple(first + i, first + j);
+      for (int i = 0; i < size; ++i)
+        for (int k = 0; k < separator; ++k)
+          if (draw(rng) < coupling) couple(first + i, first_separator + k);
+      first += size;
+    }
+  for (int i = 0; i < separator; ++i)
+    for (int j = i + 1; j < separator; ++j) couple(first_separator + i, first_separator + j);
+  for (int v = 0; v < n; ++v) t.emplace_back(v, v, diagonal[static_cast<std::size_t>(v)]);  // diagonally dominant
+  SparseMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+TEST_CASE("supernodal solves: supernodes of every width from 1 to 20 with rows below them") {
+  SUBCASE("fully coupled") { CHECK(check_solves(cliques_on_a_separator(6, 24, 1.0, 7)).second == 2); }
+  SUBCASE("half coupled") { CHECK(check_solves(cliques_on_a_separator(6, 24, 0.5, 8)).second == 2); }
+}
+
 TEST_CASE("supernodal factorization refuses matrices that are not positive definite") {
   const SparseMatrix base = weighted_laplacian(arapedit::test::make_grid(12, 12), 1e-3, 6);
   SUBCASE("a negative pivot") {
