@@ -9,7 +9,9 @@
 // armadillo it ran at 0.6 GFLOP/s. Plain loops over the same column-major blocks do the same
 // arithmetic 5x faster (Eigen's blocked kernels take the few big blocks near the root), the
 // tree's independent subtrees run on two threads, and the factor lives in our own arrays,
-// visible to ThreadSanitizer.
+// visible to ThreadSanitizer. Once factored, each block is rewritten in the order the
+// triangular solves read it (arrange_for_solves in the .cpp): the solves stream the factor
+// twice per ARAP iteration, the factorization builds it once per handle set.
 // Thread-safety: not thread-safe; one instance per solver. The const members other than the
 // solves (solve_in_place, solve_in_factor_order: they use scratch) only read, so an analysis
 // shared between solvers may be restricted() from several threads at once.
