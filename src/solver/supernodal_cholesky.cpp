@@ -208,15 +208,17 @@ void SupernodalCholesky::finish_structure() {
     nonzeros_ += rows * cols - static_cast<long long>(cols) * (cols - 1) / 2;
   }
   values_.reset();
+  solve_start_.clear();
   factored_on_two_threads_ = false;
   set_solve_split({});
   work_.clear();
   tmp_.clear();
 }
 
+// The packed blocks hold the strict lower triangles: with the inverse pivots, one double per
+// non-zero.
 long long SupernodalCholesky::factor_bytes() const {
-  return static_cast<long long>(value_start_.empty() ? 0 : value_start_.back()) * 8 +
-         static_cast<long long>(row_index_.size()) * 4;
+  return nonzeros_ * 8 + static_cast<long long>(row_index_.size()) * 4;
 }
 
 // Column j' = inverse_perm(j) of the permuted matrix takes the entries of A's column j whose
@@ -254,17 +256,54 @@ void SupernodalCholesky::permute_lower(const Eigen::SparseMatrix<double>& A) {
 // its columns. Each d waits in a linked list keyed by the supernode that holds its next row
 // (CHOLMOD's and Ng & Peyton's scheme), so each d is visited only by the supernodes it updates.
 // The factorization builds each supernode's block column-major (rows × cols); the solves read
-// it in another order, so once factored each block is rewritten in place as
-//   its diagonal block, column-major (cols × cols), then the rows below in groups of eight
-//   columns (the last one narrower), each group row by row: entry (i, j0 + k) of the group at
-//   columns j0.. of width W sits at W·i + k,
+// it in another order, so once factored each block is rewritten as
+//   the strict lower triangle of its diagonal block, packed by columns (column j holds rows
+//   j+1 .. cols−1: the diagonal lives on as inverse_pivot_, the upper triangle is zeros), then
+//   the rows below in groups of eight columns (the last one narrower), each group row by row:
+//   entry (i, j0 + k) of the group at columns j0.. of width W sits at W·i + k,
 // the order in which the passes read it (the backward pass from the end). Every row of a group
 // of eight is one cache line, read whole: the column-major block had the passes read eight
 // lines a row apart at a time, and the prefetchers followed neither pass's stream well.
 // ×4 solve in the benchmark 4.41–4.60 → 4.10–4.21 ms in interleaved pairs; the rewrite costs
 // the factorization ~5 ms of its ~55.
+// The packed blocks move down to solve_start_, each of the two halves rewritten in ascending
+// order (a block's new place never reaches past its old end, and it is copied out first): the
+// passes then stream only the entries they use. The full diagonal blocks had been a quarter of
+// the values on a mesh's factor (×4: 2.4 of 9.6 M), all fetched by the prefetches.
+namespace {
+std::int64_t packed_diagonal_entries(std::int64_t cols) { return cols * (cols - 1) / 2; }
+// Offset of column j's entries (rows j+1 ..) in a packed strict lower triangle of `cols` columns.
+std::ptrdiff_t packed_column(int j, int cols) {
+  return static_cast<std::ptrdiff_t>(j) * (2 * cols - j - 1) / 2;
+}
+}  // namespace
+
+std::int64_t SupernodalCholesky::solve_block_entries(std::size_t s) const {
+  const std::int64_t cols = super_[s + 1] - super_[s];
+  const std::int64_t rows = row_start_[s + 1] - row_start_[s];
+  return packed_diagonal_entries(cols) + cols * (rows - cols);
+}
+
 void SupernodalCholesky::arrange_for_solves(ParallelFor* pool) {
   const int num_super = num_supernodes();
+  // Both threads above ~0.5 MB of values (a few tens of µs of copying), halves of the values,
+  // not of the supernodes: the big ones are all near the end.
+  constexpr std::int64_t kValuesWorthTwoThreads = 1 << 16;
+  const bool two_threads = pool && pool->threads() >= 2 && value_start_.back() >= kValuesWorthTwoThreads;
+  std::size_t split = static_cast<std::size_t>(num_super);
+  if (two_threads) {
+    const auto middle = static_cast<std::size_t>(
+        std::lower_bound(value_start_.begin(), value_start_.end(), value_start_.back() / 2) - value_start_.begin());
+    split = std::min(middle, static_cast<std::size_t>(num_super));
+  }
+  solve_start_.assign(static_cast<std::size_t>(num_super), 0);
+  for (const auto& [begin, end] : {std::pair<std::size_t, std::size_t>{0, split}, {split, static_cast<std::size_t>(num_super)}}) {
+    std::int64_t at = begin < static_cast<std::size_t>(num_super) ? value_start_[begin] : 0;
+    for (std::size_t s = begin; s < end; ++s) {
+      solve_start_[s] = at;
+      at += solve_block_entries(s);
+    }
+  }
   std::vector<double> scratch[2];
   auto arrange = [&](std::size_t begin, std::size_t end, int chunk) {
     std::vector<double>& column_major = scratch[static_cast<std::size_t>(chunk)];
@@ -272,35 +311,28 @@ void SupernodalCholesky::arrange_for_solves(ParallelFor* pool) {
       const int cols = super_[s + 1] - super_[s];
       const int rows = static_cast<int>(row_start_[s + 1] - row_start_[s]);
       const int below = rows - cols;
-      if (below == 0) continue;  // the diagonal block alone: already in place
-      double* Ls = values_.get() + value_start_[s];
-      column_major.assign(Ls, Ls + static_cast<std::ptrdiff_t>(rows) * cols);
+      const double* old_block = values_.get() + value_start_[s];
+      column_major.assign(old_block, old_block + static_cast<std::ptrdiff_t>(rows) * cols);
+      auto old_entry = [&](int i, int j) {
+        return column_major[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(i)];
+      };
+      double* Ls = values_.get() + solve_start_[s];
       for (int j = 0; j < cols; ++j)
-        for (int i = 0; i < cols; ++i)
-          Ls[static_cast<std::ptrdiff_t>(j) * cols + i] = column_major[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(i)];
-      double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
+        for (int i = j + 1; i < cols; ++i) Ls[packed_column(j, cols) + (i - j - 1)] = old_entry(i, j);
+      double* group = Ls + packed_diagonal_entries(cols);
       for (int j0 = 0; j0 < cols;) {
         const int width = std::min(8, cols - j0);
         for (int i = 0; i < below; ++i)
-          for (int k = 0; k < width; ++k)
-            group[static_cast<std::ptrdiff_t>(i) * width + k] =
-                column_major[static_cast<std::size_t>(j0 + k) * static_cast<std::size_t>(rows) + static_cast<std::size_t>(cols + i)];
+          for (int k = 0; k < width; ++k) group[static_cast<std::ptrdiff_t>(i) * width + k] = old_entry(cols + i, j0 + k);
         group += static_cast<std::ptrdiff_t>(width) * below;
         j0 += width;
       }
     }
   };
-  // Both threads above ~0.5 MB of values (a few tens of µs of copying), halves of the values,
-  // not of the supernodes: the big ones are all near the end.
-  constexpr std::int64_t kValuesWorthTwoThreads = 1 << 16;
-  if (pool && pool->threads() >= 2 && value_start_.back() >= kValuesWorthTwoThreads) {
-    const auto middle = static_cast<std::size_t>(
-        std::lower_bound(value_start_.begin(), value_start_.end(), value_start_.back() / 2) - value_start_.begin());
-    const std::size_t split = std::min(middle, static_cast<std::size_t>(num_super));
+  if (two_threads)
     pool->run_beside([&] { arrange(0, split, 0); }, [&] { arrange(split, static_cast<std::size_t>(num_super), 1); });
-  } else {
+  else
     arrange(0, static_cast<std::size_t>(num_super), 0);
-  }
 }
 
 bool SupernodalCholesky::factorize(const Eigen::SparseMatrix<double>& A, ParallelFor* pool) {
@@ -563,28 +595,42 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 // per supernode between dependency chains, and the hardware prefetcher loses that stream. Asking
 // for the values 4 KB ahead took the ×4 solve from 9.8–11.0 to 7.5–8.6 ms and the ×16 one from
 // 53–65 to 37 ms on two threads (16–128 KB ahead did no better; the row indices' stream, 4 B a
-// row, gained nothing more). Each line is requested once per pass, and as non-temporal (the
-// values are not read again before the other pass, and in L2 they displaced the solve vector):
-// the solve alone on ×4 6.0 → 5.1–5.2 ms (harness), 5.58–5.63 → 5.41–5.57 ms in the benchmark's
-// iteration.
+// row, gained nothing more). The lines are requested as non-temporal (the values are not read
+// again before the other pass, and in L2 they displaced the solve vector): the solve alone on
+// ×4 6.0 → 5.1–5.2 ms (harness).
+// The rows below the diagonal blocks, most of the values, ask for theirs as they are read, one
+// prefetch per row, 4 KB ahead: requests for a whole block at once had left them waiting on
+// memory, the requests queued behind one another (×4 harness, two threads: 4.07–4.12 →
+// 3.59–3.69 ms; one thread 7.1–7.2 → 5.5–5.8; 2 and 12 KB ahead no better, one request per
+// line instead of per row slower). The diagonal blocks keep the requests per block.
 namespace {
 constexpr std::int64_t kPrefetchAhead = 4096;  // bytes
 }  // namespace
 
-// Supernode s's block of values shifted by kPrefetchAhead bytes in the solve's direction,
+// Supernode s's diagonal block shifted by kPrefetchAhead bytes in the solve's direction,
 // clamped to the factor.
 void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
-  const auto bytes = [&](int t) { return value_start_[static_cast<std::size_t>(t)] * static_cast<std::int64_t>(sizeof(double)); };
-  const std::int64_t total = bytes(num_supernodes());
+  constexpr auto kDouble = static_cast<std::int64_t>(sizeof(double));
+  const auto block = static_cast<std::size_t>(s);
+  const std::int64_t total = value_start_.back() * kDouble;
   const std::int64_t ahead = forward ? kPrefetchAhead : -kPrefetchAhead;
-  const std::int64_t begin = std::clamp<std::int64_t>(bytes(s) + ahead, 0, total);
-  const std::int64_t end = std::clamp<std::int64_t>(bytes(s + 1) + ahead, 0, total);
+  const std::int64_t begin = std::clamp<std::int64_t>(solve_start_[block] * kDouble + ahead, 0, total);
+  const std::int64_t cols = super_[block + 1] - super_[block];
+  const std::int64_t end =
+      std::clamp<std::int64_t>((solve_start_[block] + packed_diagonal_entries(cols)) * kDouble + ahead, 0, total);
   const char* base = reinterpret_cast<const char*>(values_.get());
   for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
     prefetch_line_once(line);
 }
 
 namespace {
+// The line kPrefetchAhead bytes past p in the pass's direction. Integer arithmetic: the
+// address may lie outside the factor, which a prefetch never faults on.
+template <bool Forward>
+inline void prefetch_ahead_of(const double* p) {
+  const auto at = reinterpret_cast<std::uintptr_t>(p) + static_cast<std::uintptr_t>(Forward ? kPrefetchAhead : -kPrefetchAhead);
+  prefetch_line_once(reinterpret_cast<const void*>(at));
+}
 // The parts below the diagonal blocks come in groups of up to eight columns, each group's
 // entries row by row (see arrange_for_solves); W is a group's width. Each row's sum is a chain
 // of W multiply-adds, the rows independent of one another.
@@ -595,6 +641,7 @@ void forward_group(const double* g, int below, const Row4* y, Row4* tmp) {
   Row4 yk[W];
   for (int k = 0; k < W; ++k) yk[k] = y[k];
   for (int i = 0; i < below; ++i, g += W) {
+    prefetch_ahead_of<true>(g);
     Row4 t = tmp[i];
     for (int k = 0; k < W; ++k) t += g[k] * yk[k];
     tmp[i] = t;
@@ -610,6 +657,7 @@ void forward_single_group(const double* g, int below, const Row4* y, const int* 
   Row4 yk[W];
   for (int k = 0; k < W; ++k) yk[k] = y[k];
   for (int i = 0; i < below; ++i, g += W) {
+    prefetch_ahead_of<true>(g);
     Row4 t = g[0] * yk[0];
     for (int k = 1; k < W; ++k) t += g[k] * yk[k];
     const int r = rows_below[i];
@@ -621,28 +669,32 @@ void forward_single_group(const double* g, int below, const Row4* y, const int* 
   }
 }
 
-// x[k] −= Σ_i g(i, k) tmp[i] (backward), rows bottom to top. Groups narrower than four split
-// each sum over even and odd rows: twice the independent chains (2–6), where one chain per
-// column would leave the FMA pipes waiting on their latency.
+// x[k] −= Σ_i g(i, k) tmp[i] (backward), rows bottom to top. Groups narrower than five split
+// each sum over R interleaved sets of rows, so that about eight chains of multiply-adds run
+// side by side (W·R: 8, 8, 9, 8 for W = 1..4), where one chain per column would leave the FMA
+// pipes waiting on their latency.
 template <int W>
 void backward_group(const double* g, int below, const Row4* tmp, Row4* x) {
-  Row4 a[W]{}, b[W]{};
+  constexpr int R = W == 1 ? 8 : W == 2 ? 4 : W == 3 ? 3 : W == 4 ? 2 : 1;
+  Row4 a[R][W]{};
   int i = below - 1;
   const double* gi = g + static_cast<std::ptrdiff_t>(W) * (below - 1);
-  if constexpr (W < 4) {
-    for (; i >= 1; i -= 2, gi -= 2 * W) {
-      const Row4 t1 = tmp[i], t0 = tmp[i - 1];
-      for (int k = W - 1; k >= 0; --k) {
-        b[k] += gi[k] * t1;
-        a[k] += gi[k - W] * t0;
-      }
+  for (; i >= R - 1; i -= R, gi -= R * W)
+    for (int r = 0; r < R; ++r) {
+      if (r * W % 8 == 0) prefetch_ahead_of<false>(gi - r * W);  // about one per 64 bytes read
+      const Row4 t = tmp[i - r];
+      for (int k = W - 1; k >= 0; --k) a[r][k] += gi[k - r * W] * t;
     }
-  }
   for (; i >= 0; --i, gi -= W) {
+    prefetch_ahead_of<false>(gi);
     const Row4 t = tmp[i];
-    for (int k = W - 1; k >= 0; --k) a[k] += gi[k] * t;
+    for (int k = W - 1; k >= 0; --k) a[0][k] += gi[k] * t;
   }
-  for (int k = 0; k < W; ++k) x[k] -= W < 4 ? a[k] + b[k] : a[k];
+  for (int k = 0; k < W; ++k) {
+    Row4 sum = a[0][k];
+    for (int r = 1; r < R; ++r) sum += a[r][k];
+    x[k] -= sum;
+  }
 }
 
 template <typename F>
@@ -668,42 +720,43 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
   const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
   const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-  const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+  const double* Ls = values_.get() + solve_start_[static_cast<std::size_t>(s)];
   Row4* y = w + k1;
   const double* inverse_pivot = inverse_pivot_.data() + k1;
   prefetch_values_ahead(s, true);
-  // Diagonal block (column-major, cols × cols): dense forward substitution on consecutive rows,
-  // four columns per pass over the rows below them (a quarter of the loads and stores; each
-  // row's updates in the same order as one column at a time).
+  // Diagonal block (its strict lower triangle packed by columns: column(j)[d] = L(j+1+d, j)):
+  // dense forward substitution on consecutive rows, four columns per pass over the rows below
+  // them (a quarter of the loads and stores; each row's updates in the same order as one
+  // column at a time).
+  auto column = [&](int j) { return Ls + packed_column(j, cols); };
   int j = 0;
   for (; j + 4 <= cols; j += 4) {
-    const double* c0 = Ls + static_cast<std::ptrdiff_t>(j) * cols;
-    const double *c1 = c0 + cols, *c2 = c1 + cols, *c3 = c2 + cols;
+    const double *c0 = column(j), *c1 = column(j + 1), *c2 = column(j + 2), *c3 = column(j + 3);
     const Row4 y0 = y[j] * inverse_pivot[j];
-    const Row4 y1 = (y[j + 1] - c0[j + 1] * y0) * inverse_pivot[j + 1];
-    const Row4 y2 = ((y[j + 2] - c0[j + 2] * y0) - c1[j + 2] * y1) * inverse_pivot[j + 2];
-    const Row4 y3 = (((y[j + 3] - c0[j + 3] * y0) - c1[j + 3] * y1) - c2[j + 3] * y2) * inverse_pivot[j + 3];
+    const Row4 y1 = (y[j + 1] - c0[0] * y0) * inverse_pivot[j + 1];
+    const Row4 y2 = ((y[j + 2] - c0[1] * y0) - c1[0] * y1) * inverse_pivot[j + 2];
+    const Row4 y3 = (((y[j + 3] - c0[2] * y0) - c1[1] * y1) - c2[0] * y2) * inverse_pivot[j + 3];
     y[j] = y0, y[j + 1] = y1, y[j + 2] = y2, y[j + 3] = y3;
-    for (int i = j + 4; i < cols; ++i) {
+    for (int i = j + 4, d = 3; i < cols; ++i, ++d) {  // d: row i's place in column j
       Row4 t = y[i];
-      t -= c0[i] * y0;
-      t -= c1[i] * y1;
-      t -= c2[i] * y2;
-      t -= c3[i] * y3;
+      t -= c0[d] * y0;
+      t -= c1[d - 1] * y1;
+      t -= c2[d - 2] * y2;
+      t -= c3[d - 3] * y3;
       y[i] = t;
     }
   }
   for (; j < cols; ++j) {
-    const double* col = Ls + static_cast<std::ptrdiff_t>(j) * cols;
+    const double* col = column(j);
     const Row4 yj = y[j] * inverse_pivot[j];
     y[j] = yj;
-    for (int i = j + 1; i < cols; ++i) y[i] -= col[i] * yj;
+    for (int i = j + 1; i < cols; ++i) y[i] -= col[i - j - 1] * yj;
   }
   // Below the block: L_below · y_block subtracted at the scattered rows, through tmp when the
   // block has more than one group of columns.
   const int below = rows - cols;
   if (below == 0) return;
-  const double* group = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
+  const double* group = Ls + packed_diagonal_entries(cols);
   if (cols <= 8) {  // most supernodes of a mesh's factor
     with_group_width(cols, [&](auto W) {
       forward_single_group<W>(group, below, y, ri + cols, w, top_delta, column_is_top_.data());
@@ -731,7 +784,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   const int k1 = super_[static_cast<std::size_t>(s)], cols = super_[static_cast<std::size_t>(s) + 1] - k1;
   const int rows = static_cast<int>(row_start_[static_cast<std::size_t>(s) + 1] - row_start_[static_cast<std::size_t>(s)]);
   const int* ri = row_index_.data() + row_start_[static_cast<std::size_t>(s)];
-  const double* Ls = values_.get() + value_start_[static_cast<std::size_t>(s)];
+  const double* Ls = values_.get() + solve_start_[static_cast<std::size_t>(s)];
   Row4* x = w + k1;
   const int below = rows - cols;
   prefetch_values_ahead(s, false);
@@ -743,7 +796,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   if (below > 0) {
     for (int i = below - 1; i >= 0; --i) tmp[i] = w[ri[cols + i]];
     // The forward pass's groups, last first.
-    const double* B = Ls + static_cast<std::ptrdiff_t>(cols) * cols;
+    const double* B = Ls + packed_diagonal_entries(cols);
     for (int j = (cols - 1) / 8 * 8; j >= 0; j -= 8)
       with_group_width(std::min(8, cols - j), [&](auto W) {
         backward_group<W>(B + static_cast<std::ptrdiff_t>(j) * below, below, tmp, x + j);
@@ -755,7 +808,8 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   // Four rows of Lᵀ per pass over the columns left of them, as in the forward solve (there the
   // four entries of a column are adjacent in memory, where one row of Lᵀ at a time strides).
   const double* inverse_pivot = inverse_pivot_.data() + k1;
-  auto entry = [&](int row, int col) { return Ls[static_cast<std::ptrdiff_t>(col) * cols + row]; };  // L(row, col)
+  // L(row, col), row > col, in the packed triangle
+  auto entry = [&](int row, int col) -> const double& { return Ls[packed_column(col, cols) + (row - col - 1)]; };
   int i = cols - 1;
   for (; i >= 3; i -= 4) {
     const Row4 x0 = x[i] * inverse_pivot[i];
@@ -765,7 +819,7 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
         (((x[i - 3] - entry(i, i - 3) * x0) - entry(i - 1, i - 3) * x1) - entry(i - 2, i - 3) * x2) * inverse_pivot[i - 3];
     x[i] = x0, x[i - 1] = x1, x[i - 2] = x2, x[i - 3] = x3;
     for (int j = i - 4; j >= 0; --j) {  // right to left, as the rest of the pass reads memory
-      const double* c = Ls + static_cast<std::ptrdiff_t>(j) * cols + (i - 3);  // L(i−3..i, j)
+      const double* c = &entry(i - 3, j);  // L(i−3..i, j), adjacent
       Row4 t = x[j];
       t -= c[3] * x0;
       t -= c[2] * x1;

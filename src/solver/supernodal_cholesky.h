@@ -72,7 +72,8 @@ class SupernodalCholesky {
   /// Non-zeros of L's supernodal blocks (lower triangles of the diagonal blocks and the rows
   /// below; relaxed supernodes count their explicit zeros).
   [[nodiscard]] long long nonzeros() const { return nonzeros_; }
-  /// Bytes one triangular solve streams: the blocks' values plus one row index per block row.
+  /// Bytes one triangular solve streams: the blocks' non-zeros (the diagonals as inverse pivots)
+  /// plus one row index per block row.
   [[nodiscard]] long long factor_bytes() const;
   [[nodiscard]] int num_supernodes() const { return static_cast<int>(super_.size()) - 1; }
   /// Threads the last factorization ran on (2 when its tree split into balanced subtrees).
@@ -94,10 +95,12 @@ class SupernodalCholesky {
   [[nodiscard]] std::vector<signed char> split_for_two_threads(SplitCost kind) const;
   // Rewrites the factored blocks in the order the solves read them (see the .cpp).
   void arrange_for_solves(ParallelFor* pool);
+  // Entries of supernode s's block as the solves store it (arrange_for_solves).
+  [[nodiscard]] std::int64_t solve_block_entries(std::size_t s) const;
   void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
   void backward_supernode(int s, Row4* w, Row4* tmp) const;
-  // Prefetches the factor's values kPrefetchAhead bytes past supernode s's block in the
-  // direction the solve walks them (forward: up, backward: down).
+  // Prefetches the factor's values kPrefetchAhead bytes past supernode s's diagonal block in
+  // the direction the solve walks them (forward: up, backward: down).
   void prefetch_values_ahead(int s, bool forward) const;
   void set_solve_split(std::vector<signed char> owner);
 
@@ -111,9 +114,10 @@ class SupernodalCholesky {
   std::vector<std::int64_t> row_start_;    // offsets into row_index_ (num_supernodes + 1)
   std::vector<std::int64_t> value_start_;  // offsets into values_ (num_supernodes + 1)
   std::vector<int> row_index_;     // each supernode's rows: its own columns, then those below
-  // Each supernode's rows × columns block: column-major while it is factored, then in the
-  // solves' order (arrange_for_solves).
+  // Each supernode's rows × columns block: column-major at value_start_ while it is factored,
+  // then packed in the solves' order at solve_start_ (arrange_for_solves).
   std::unique_ptr<double[]> values_;
+  std::vector<std::int64_t> solve_start_;  // offsets into values_ once arranged (num_supernodes)
   // 1 / L(k, k) per column: a multiply in the triangular solves' dependency chains instead of
   // a division several times as slow.
   std::vector<double> inverse_pivot_;

@@ -123,6 +123,14 @@ TEST_CASE("supernodal factorization: thin grid, 3D box, one dense block, disconn
     CHECK(check_solves(weighted_laplacian(arapedit::test::make_box(14, 14, 14, 1, 1, 1), 1e-3, 2)) ==
           std::pair{2, 2});
   }
+  SUBCASE("box 20x20x20: factor values enough for the blocks' rewrite on two threads") {
+    const SparseMatrix A = weighted_laplacian(arapedit::test::make_box(20, 20, 20, 1, 1, 1), 1e-3, 9);
+    arapedit::SupernodalCholesky chol;
+    chol.analyze(A);
+    REQUIRE(chol.factorize(A));
+    REQUIRE(chol.nonzeros() > (1 << 16));  // above the rewrite's threshold for two threads
+    CHECK(check_solves(A) == std::pair{2, 2});
+  }
   SUBCASE("dense 260") {
     const SparseMatrix A = dense_spd(260, 4);
     arapedit::SupernodalCholesky chol;
