@@ -263,7 +263,7 @@ TEST_CASE("eight fits in lane form track the one-cell fit along a warm sequence"
     for (int i = 0; i < 9; ++i) S[l](i / 3, i % 3) = g(rng);
     q[l] = q_one[l] = Eigen::Quaterniond::Identity();
   }
-  double worst = 0.0, worst_trace = 0.0;
+  double worst = 0.0, worst_trace = 0.0, worst_state = 0.0;
   for (int step = 0; step < 500; ++step) {
     CovarianceLanes8 lanes;
     for (int l = 0; l < 8; ++l) {
@@ -278,10 +278,13 @@ TEST_CASE("eight fits in lane form track the one-cell fit along a warm sequence"
       REQUIRE(is_rotation(R[l]));
       worst = std::max(worst, (R[l] - one).norm());
       worst_trace = std::max(worst_trace, std::abs(trace[l] - (R[l] * S[l]).trace()) / S[l].norm());
+      // The state the next call starts from: the unit quaternion of this call's rotation.
+      worst_state = std::max({worst_state, std::abs(q[l].norm() - 1.0), (q[l].toRotationMatrix() - R[l]).norm()});
     }
   }
   CHECK(worst < 1e-9);
   CHECK(worst_trace < 1e-14);
+  CHECK(worst_state < 1e-12);
 }
 
 TEST_CASE("eight fits side by side agree with the one-cell fit along a warm sequence") {
