@@ -598,30 +598,16 @@ bool SupernodalCholesky::factorize_permuted(ParallelFor* pool) {
 // row, gained nothing more). The lines are requested as non-temporal (the values are not read
 // again before the other pass, and in L2 they displaced the solve vector): the solve alone on
 // ×4 6.0 → 5.1–5.2 ms (harness).
-// The rows below the diagonal blocks, most of the values, ask for theirs as they are read, one
-// prefetch per row, 4 KB ahead: requests for a whole block at once had left them waiting on
-// memory, the requests queued behind one another (×4 harness, two threads: 4.07–4.12 →
-// 3.59–3.69 ms; one thread 7.1–7.2 → 5.5–5.8; 2 and 12 KB ahead no better, one request per
-// line instead of per row slower). The diagonal blocks keep the requests per block.
+// The requests go out as the rows below the diagonal blocks (most of the values) are read, one
+// per row, 4 KB ahead of it, which also covers the diagonal blocks that follow in storage.
+// Requests for a whole block at once, at the start of each supernode, had left the demand
+// loads queued behind them (×4 harness, two threads: 4.07–4.12 → 3.59–3.69 ms with the rows'
+// requests instead; 3.39–3.49 → 3.19–3.22 ms without the diagonal blocks' bursts too; one
+// thread 7.1–7.2 → 5.0 ms; 2 and 12 KB ahead no better, one request per line instead of per
+// row slower).
 namespace {
 constexpr std::int64_t kPrefetchAhead = 4096;  // bytes
 }  // namespace
-
-// Supernode s's diagonal block shifted by kPrefetchAhead bytes in the solve's direction,
-// clamped to the factor.
-void SupernodalCholesky::prefetch_values_ahead(int s, bool forward) const {
-  constexpr auto kDouble = static_cast<std::int64_t>(sizeof(double));
-  const auto block = static_cast<std::size_t>(s);
-  const std::int64_t total = value_start_.back() * kDouble;
-  const std::int64_t ahead = forward ? kPrefetchAhead : -kPrefetchAhead;
-  const std::int64_t begin = std::clamp<std::int64_t>(solve_start_[block] * kDouble + ahead, 0, total);
-  const std::int64_t cols = super_[block + 1] - super_[block];
-  const std::int64_t end =
-      std::clamp<std::int64_t>((solve_start_[block] + packed_diagonal_entries(cols)) * kDouble + ahead, 0, total);
-  const char* base = reinterpret_cast<const char*>(values_.get());
-  for (const char *line = base + (begin & ~std::int64_t{63}), *stop = base + end; line < stop; line += 64)
-    prefetch_line_once(line);
-}
 
 namespace {
 // The line kPrefetchAhead bytes past p in the pass's direction. Integer arithmetic: the
@@ -723,7 +709,6 @@ void SupernodalCholesky::forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_
   const double* Ls = values_.get() + solve_start_[static_cast<std::size_t>(s)];
   Row4* y = w + k1;
   const double* inverse_pivot = inverse_pivot_.data() + k1;
-  prefetch_values_ahead(s, true);
   // Diagonal block (its strict lower triangle packed by columns: column(j)[d] = L(j+1+d, j)):
   // dense forward substitution on consecutive rows, four columns per pass over the rows below
   // them (a quarter of the loads and stores; each row's updates in the same order as one
@@ -787,7 +772,6 @@ void SupernodalCholesky::backward_supernode(int s, Row4* w, Row4* tmp) const {
   const double* Ls = values_.get() + solve_start_[static_cast<std::size_t>(s)];
   Row4* x = w + k1;
   const int below = rows - cols;
-  prefetch_values_ahead(s, false);
   // x_block −= L_belowᵀ · x_below (gathered once).
   // The backward pass visits the supernodes in decreasing storage order, so each block is read
   // from its end to its start too (groups right to left, rows bottom to top): one descending

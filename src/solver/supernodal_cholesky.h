@@ -99,9 +99,6 @@ class SupernodalCholesky {
   [[nodiscard]] std::int64_t solve_block_entries(std::size_t s) const;
   void forward_supernode(int s, Row4* w, Row4* tmp, Row4* top_delta) const;
   void backward_supernode(int s, Row4* w, Row4* tmp) const;
-  // Prefetches the factor's values kPrefetchAhead bytes past supernode s's diagonal block in
-  // the direction the solve walks them (forward: up, backward: down).
-  void prefetch_values_ahead(int s, bool forward) const;
   void set_solve_split(std::vector<signed char> owner);
 
   int n_ = 0;
