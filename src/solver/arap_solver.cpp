@@ -202,6 +202,9 @@ struct ArapSolver::Impl {
     Row4 deformed, rest;
   };
   std::vector<PositionPair> position_pairs;
+  // Set by solve() while position_pairs' deformed halves are its iterate (the plain variants
+  // write the iterates there, not in X): the local step then skips loading them from X.
+  bool positions_loaded = false;
 
   // Reads `pre` only, after building it from `rest` through `to_build` (the same object, or
   // null when it is built already).
@@ -276,15 +279,7 @@ struct ArapSolver::Impl {
     // halves once; energy queries fill a fresh copy.
     std::vector<PositionPair> relax_positions;
     std::vector<PositionPair>& P = warm ? position_pairs : relax_positions;
-    const bool rest_missing = P.size() != static_cast<std::size_t>(X.rows());
-    if (rest_missing) P.resize(static_cast<std::size_t>(X.rows()));
-    pool.run_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t v = begin; v < end; ++v) {
-        const auto row = static_cast<Eigen::Index>(v);
-        P[v].deformed = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
-        if (rest_missing) P[v].rest = Row4{cells.rest(row, 0), cells.rest(row, 1), cells.rest(row, 2), 0.0};
-      }
-    });
+    if (!(warm && positions_loaded)) load_positions(X, P);
     std::vector<double> partial(static_cast<std::size_t>(pool.threads()), 0.0);
     pool.run(static_cast<std::size_t>(num_cells), [&](std::size_t begin, std::size_t end, int chunk) {
       double sum = 0.0;
@@ -340,6 +335,19 @@ struct ArapSolver::Impl {
       partial[static_cast<std::size_t>(chunk)] += sum;
     });
     return std::accumulate(partial.begin(), partial.end(), 0.0);
+  }
+
+  // X into the deformed halves of P (and the rest halves where P is new).
+  void load_positions(const RowPositions& X, std::vector<PositionPair>& P) {
+    const bool rest_missing = P.size() != static_cast<std::size_t>(X.rows());
+    if (rest_missing) P.resize(static_cast<std::size_t>(X.rows()));
+    pool.run_rows(static_cast<std::size_t>(X.rows()), [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t v = begin; v < end; ++v) {
+        const auto row = static_cast<Eigen::Index>(v);
+        P[v].deformed = Row4{X(row, 0), X(row, 1), X(row, 2), 0.0};
+        if (rest_missing) P[v].rest = Row4{cells.rest(row, 0), cells.rest(row, 1), cells.rest(row, 2), 0.0};
+      }
+    });
   }
 
   // Right-hand side of the reduced global step, b = Σ R_c (w e) over each free vertex's
@@ -563,8 +571,27 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
     X.row(s.constrained_internal[k]) = targets.row(static_cast<Eigen::Index>(k));
 
+  // The plain variants' iterates go straight into the local step's position pairs, not into
+  // X (one pass over the positions fewer per iteration); X's free rows are then brought up to
+  // date only where X is read.
+  const bool iterates_in_pairs = !s.stateful();
+  bool x_behind_pairs = false;
+  s.positions_loaded = false;
+  auto bring_x_up_to_date = [&] {
+    if (!x_behind_pairs) return;
+    s.pool.run_rows(s.vertex_of_solve_row.size(), [&](std::size_t begin, std::size_t end, int) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const int v = s.vertex_of_solve_row[k];
+        const Row4& p = s.position_pairs[static_cast<std::size_t>(v)].deformed;
+        for (int c = 0; c < 3; ++c) X(v, c) = p[c];
+      }
+    });
+    x_behind_pairs = false;
+  };
   SolveResult result;
   auto publish = [&](SolveStatus status, double energy) {
+    bring_x_up_to_date();
+    s.positions_loaded = false;
     result.status = status;
     result.energy = energy;
     result.positions = rows_to_external<Eigen::MatrixX3d>(X, s.order);
@@ -599,19 +626,27 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
 
   const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
-  // X's free rows from the global step's rows (solve order), or from Anderson's iterates,
-  // which keep the same order with x, y, z packed.
-  auto scatter_rows = [&](const Row4* rows) {
+  if (iterates_in_pairs) {  // the pairs hold the whole of X from here on
+    if (rotations_from_last_solve) s.load_positions(X, s.position_pairs);  // else the local step above did
+    s.positions_loaded = true;
+  }
+  // The iterate's free rows from the global step's rows (solve order), or from Anderson's
+  // iterates, which keep the same order with x, y, z packed: into the position pairs or X.
+  auto scatter = [&](auto value) {
     s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t k = begin; k < end; ++k)
-        for (int c = 0; c < 3; ++c) X(s.vertex_of_solve_row[k], c) = rows[k][c];
+      for (std::size_t k = begin; k < end; ++k) {
+        const int v = s.vertex_of_solve_row[k];
+        if (iterates_in_pairs)
+          s.position_pairs[static_cast<std::size_t>(v)].deformed = Row4{value(k, 0), value(k, 1), value(k, 2), 0.0};
+        else
+          for (int c = 0; c < 3; ++c) X(v, c) = value(k, c);
+      }
     });
+    x_behind_pairs = iterates_in_pairs;
   };
+  auto scatter_rows = [&](const Row4* rows) { scatter([rows](std::size_t k, int c) { return rows[k][c]; }); };
   auto scatter_packed = [&](const double* packed) {
-    s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
-      for (std::size_t k = begin; k < end; ++k)
-        for (int c = 0; c < 3; ++c) X(s.vertex_of_solve_row[k], c) = packed[3 * k + static_cast<std::size_t>(c)];
-    });
+    scatter([packed](std::size_t k, int c) { return packed[3 * k + static_cast<std::size_t>(c)]; });
   };
   std::optional<AndersonAccelerator> anderson;
   Eigen::VectorXd x_free, g_free, accelerated;
@@ -642,7 +677,8 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     it.solve_seconds = seconds_since(start);
     const Row4* plain_step = s.solve_rows.data();
     if (iteration == 1 && options.on_first_global_step) {
-      scatter_rows(plain_step);  // harmless early: X's free rows are scattered again before any read
+      scatter_rows(plain_step);  // harmless early: the free rows are scattered again before any read
+      bring_x_up_to_date();
       options.on_first_global_step(rows_to_external<Eigen::MatrixX3d>(X, s.order));
     }
 
@@ -688,7 +724,10 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     result.solve_seconds += it.solve_seconds;
     result.history.push_back(it);
     if (options.on_iteration) {
-      const IteratePositions current([&] { return rows_to_external<Eigen::MatrixX3d>(X, s.order); });
+      const IteratePositions current([&] {
+        bring_x_up_to_date();
+        return rows_to_external<Eigen::MatrixX3d>(X, s.order);
+      });
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
     if (previous - energy <= options.relative_tolerance * previous) {  // false while `previous` is NaN

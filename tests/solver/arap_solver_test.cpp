@@ -114,6 +114,41 @@ TEST_CASE("the factorization is reused across solves with new targets") {
     CHECK(warm.positions.row(c.indices[k]) == c.targets.row(static_cast<Eigen::Index>(k)));
 }
 
+TEST_CASE("each iteration's callback sees that iteration's pose, and the result is the last one") {
+  // The plain variants keep their iterates beside the local step's rest positions and bring
+  // the pose up to date only where it is read: every read must see the newest iterate.
+  const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});
+  const Constraints c = bend_bar(bar);
+  for (EnergyVariant variant : all_variants()) {
+    CAPTURE(to_string(variant));
+    for (int history : {0, 5}) {
+      CAPTURE(history);
+      ArapSolver solver(bar, settings_for(variant));
+      solver.set_constrained_vertices(c.indices);
+      SolveOptions options;
+      options.anderson_history = history;
+      options.max_iterations = 12;
+      options.relative_tolerance = 0.0;
+      std::vector<Eigen::MatrixX3d> seen;
+      std::vector<double> reported;
+      options.on_iteration = [&](const IterationReport& it, const IteratePositions& X) {
+        seen.push_back(X.get());
+        reported.push_back(it.energy);
+        return true;
+      };
+      const SolveResult result = solver.solve(c.targets, nullptr, options);
+      REQUIRE(seen.size() == 12);
+      for (std::size_t k = 1; k < seen.size(); ++k) {
+        CAPTURE(k);
+        CHECK((seen[k] - seen[k - 1]).norm() > 0.0);  // a new pose every iteration
+        if (variant == EnergyVariant::spokes || variant == EnergyVariant::spokes_rims || variant == EnergyVariant::r_ring)
+          CHECK(solver.energy(seen[k]) == doctest::Approx(reported[k]).epsilon(1e-9));
+      }
+      CHECK(result.positions == seen.back());
+    }
+  }
+}
+
 TEST_CASE("continuing from the last solve's rotations skips one local step and reaches the same pose") {
   const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});
   const Constraints c = bend_bar(bar);
