@@ -122,13 +122,14 @@ void score_scenario(ScenarioResult& result, const BenchScenario& scenario, const
   if (result.arapedit.ok && result.arapedit.factor_nonzeros > 0 && bandwidth > 0.0) {
     LimitEstimate L;
     L.factor_nonzeros = result.arapedit.factor_nonzeros;
-    // The solver's own figure when its PrecomputeReport has one; else a simplicial factor's
-    // stream, nnz × (8 B value + 4 B row index).
-    L.factor_bytes = static_cast<double>(L.factor_nonzeros) * 12.0;
+    // The solver's own storage (supernodal: one double per value, one index per block row);
+    // a simplicial factor's nnz × (8 B value + 4 B row index) only if it reports none.
+    const double simplicial_bytes = static_cast<double>(L.factor_nonzeros) * 12.0;
+    L.factor_bytes = simplicial_bytes;
     L.factor_bytes_source = "nnz × 12 B (8 B value + 4 B index)";
     if (result.arapedit.factor_bytes > 0) {
       L.factor_bytes = static_cast<double>(result.arapedit.factor_bytes);
-      L.factor_bytes_source = "solver-reported factor storage";
+      L.factor_bytes_source = "the solver's storage: 8 B per value + 4 B per block row";
     }
     L.bandwidth = bandwidth;
     L.solve_floor_seconds = 2.0 * L.factor_bytes / bandwidth;
@@ -137,6 +138,8 @@ void score_scenario(ScenarioResult& result, const BenchScenario& scenario, const
                                           : L.local_bytes / bandwidth;
     L.limit_seconds = L.solve_floor_seconds + L.local_floor_seconds;
     L.multiple = result.arapedit_score.per_iteration_seconds / L.limit_seconds;
+    L.simplicial_multiple =
+        result.arapedit_score.per_iteration_seconds / (2.0 * simplicial_bytes / bandwidth + L.local_floor_seconds);
     result.limit = L;
   }
 }
@@ -261,10 +264,11 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
                  L.bandwidth_at_start / 1e9, L.bandwidth_beside / 1e9, seconds_text(L.solve_floor_seconds).c_str());
     std::fprintf(out,
                  "          local floor: one read pass over %s (2 E x 28 B + V x 96 B) = %s; limit %s; "
-                 "arapedit's %s per iteration = %.2fx the limit (target <= 2)\n",
+                 "arapedit's %s per iteration = %.2fx the limit (target <= 2; %.2fx with a simplicial "
+                 "factor's nnz x 12 B)\n",
                  bytes_text(L.local_bytes).c_str(), seconds_text(L.local_floor_seconds).c_str(),
                  seconds_text(L.limit_seconds).c_str(), seconds_text(sa.per_iteration_seconds).c_str(),
-                 L.multiple);
+                 L.multiple, L.simplicial_multiple);
   }
   std::fflush(out);
 }
@@ -335,7 +339,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                   {"bandwidth_beside_bytes_per_second", L.bandwidth_beside},
                   {"solve_floor_seconds", L.solve_floor_seconds}, {"local_bytes", L.local_bytes},
                   {"local_floor_seconds", L.local_floor_seconds}, {"limit_seconds", L.limit_seconds},
-                  {"multiple", L.multiple}};
+                  {"multiple", L.multiple}, {"simplicial_multiple", L.simplicial_multiple}};
   }
   return j;
 }

@@ -42,6 +42,9 @@ struct LimitEstimate {
   double local_floor_seconds = 0.0;   ///< measured read pass over local_bytes
   double limit_seconds = 0.0;
   double multiple = 0.0;              ///< arapedit per-iteration / limit
+  /// The same multiple with a simplicial factor's stream (nnz × 12 B) in place of the solver's
+  /// storage: the figure benchmark runs before 2026-12-24 printed as the multiple.
+  double simplicial_multiple = 0.0;
 };
 
 struct ScenarioResult {

@@ -34,17 +34,6 @@ void take_memory(const ChildOutcome& outcome, PeerRun& run) {
   run.peak_reset = outcome.peak_reset;
 }
 
-/// The bytes of factor one triangular solve streams, if this version of PrecomputeReport has
-/// the field (the benchmark then uses the solver's real supernodal storage); else 0.
-template <class Report>
-long long factor_bytes_of(const Report& report) {
-  if constexpr (requires { report.factor_bytes; }) {
-    return static_cast<long long>(report.factor_bytes);
-  } else {
-    return 0;
-  }
-}
-
 // The program that runs a peer: this one, through the hidden `bench peer-process ROLE`.
 std::vector<std::string> peer_process_argv(const std::string& role) {
   return {"/proc/self/exe", "bench", "peer-process", role};
@@ -150,7 +139,7 @@ std::vector<char> arapedit_measured_run(const BenchScenario& scenario, const Pee
   w.put_f64(report.factor_seconds);
   w.put_f64(report.analysis_seconds);
   w.put_i64(report.factor_nonzeros);
-  w.put_i64(factor_bytes_of(report));
+  w.put_i64(report.factor_bytes);
   w.put_string(report.factorization);
   w.put_i64(report.num_edges);
   w.put_i64(report.clamped_weights);

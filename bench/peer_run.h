@@ -50,7 +50,7 @@ struct PeerRun {
 
   // arapedit's precompute report.
   long long factor_nonzeros = 0;
-  long long factor_bytes = 0;    ///< PrecomputeReport::factor_bytes once the solver reports it
+  long long factor_bytes = 0;    ///< PrecomputeReport::factor_bytes: what one triangular solve streams
   std::string factorization;
   int num_edges = 0, clamped_weights = 0, free_vertices = 0, threads = 1, anderson_history = 0;
 

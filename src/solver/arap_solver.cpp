@@ -508,6 +508,7 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   s.cholesky.factorize(L_ff, s.mesh_analysis.restricted(s.free_of_vertex), &s.pool);
   s.report.factor_seconds = seconds_since(start);
   s.report.factor_nonzeros = s.cholesky.factor_nonzeros();
+  s.report.factor_bytes = s.cholesky.factor_bytes();
   s.report.factorization = s.cholesky.method();
   const std::vector<int>& position = s.cholesky.solve_position();
   s.vertex_of_solve_row.assign(static_cast<std::size_t>(n_free), -1);

@@ -51,6 +51,7 @@ struct PrecomputeReport {
   int held_vertices = 0;            ///< vertices held in place for the two reasons above
   int free_vertices = 0;            ///< size of the factorized system
   long long factor_nonzeros = 0;
+  long long factor_bytes = 0;       ///< what one triangular solve streams (values + row indices)
   double weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;
   /// Renumbering the vertices for locality (before the weights; see vertex_locality_order.h).
   double reorder_seconds = 0.0;

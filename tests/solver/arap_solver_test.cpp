@@ -104,6 +104,10 @@ TEST_CASE("the factorization is reused across solves with new targets") {
   ArapSolver solver(bar);
   solver.set_constrained_vertices(c.indices);
   const double factor_time = solver.report().factor_seconds;
+  // The benchmark's limit streams what the report says: the supernodal values (8 B each) and
+  // their row indices, less than a simplicial factor's 12 B per non-zero.
+  CHECK(solver.report().factor_bytes >= 8 * solver.report().factor_nonzeros);
+  CHECK(solver.report().factor_bytes < 12 * solver.report().factor_nonzeros);
   SolveOptions options;
   options.max_iterations = 30;
   const SolveResult first = solver.solve(c.targets, nullptr, options);
