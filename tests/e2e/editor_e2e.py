@@ -294,6 +294,28 @@ def test_edit(exe, out):
         if ed.status()["drawing_simplified"]:
             raise Failure("the simplified surface is still drawn after the drag ended")
 
+        # Mid-drag, Delete leaves the dragged group alone (it once freed the group the drag was
+        # writing to: a heap corruption), and Esc puts it back where the drag found it.
+        s = ed.settled()
+        groups_before = len(s["groups"])
+        posed = next(g for g in s["groups"] if g["name"] == name)["translation"]
+
+        def delete_then_cancel():
+            ed.key("Delete")
+            ed.key("Escape")
+
+        axis = s["gizmo"]["X axis"]
+        a, b = axis["from"], axis["to"]
+        ed.drag((a[0] + 0.6 * (b[0] - a[0]), a[1] + 0.6 * (b[1] - a[1])),
+                (a[0] + 1.2 * (b[0] - a[0]), a[1] + 1.2 * (b[1] - a[1])), during=delete_then_cancel)
+        s = ed.settled()
+        if len(s["groups"]) != groups_before:
+            raise Failure(f"Delete during a gizmo drag changed the groups: {groups_before} -> {len(s['groups'])}")
+        after = next(g for g in s["groups"] if g["name"] == name)["translation"]
+        if any(abs(after[k] - posed[k]) > 1e-12 for k in range(3)):
+            raise Failure(f"Esc during the drag left the group at {after}, not where the drag found it: {posed}")
+        log(f"Delete and Esc mid-drag: {len(s['groups'])} groups, translation back at {after}")
+
         ed.key("ctrl+s")
         ed.wait("the save dialog", lambda s: s["modal"] == "Save session as")
         ed.key("Return")

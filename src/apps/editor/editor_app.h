@@ -159,6 +159,8 @@ class EditorApp {
   void update_hover();
   void start_modal(ui::ModalKind kind);
   void finish_modal(bool confirm);
+  // Puts the dragged group back where the gizmo drag found it and ends the drag (Esc, right click).
+  void cancel_gizmo_drag();
   void draw_overlays();
   void draw_gizmo(const ui::GizmoLayout& layout);
   void draw_ghost_outline();

@@ -217,6 +217,14 @@ void EditorApp::finish_modal(bool confirm) {
   }
 }
 
+void EditorApp::cancel_gizmo_drag() {
+  if (drag_ != Drag::gizmo) return;
+  doc_.session.groups[static_cast<std::size_t>(drag_group_)] = drag_start_group_;
+  gizmo_drag_.reset();
+  drag_ = Drag::none;
+  touch();
+}
+
 void EditorApp::handle_shortcuts() {
   ImGuiIO& io = ImGui::GetIO();
   if (options_.trace_input) {
@@ -239,6 +247,12 @@ void EditorApp::handle_shortcuts() {
     if (key_pressed(GLFW_KEY_Z)) modal_->toggle_axis(2);
     if (key_pressed(GLFW_KEY_ESCAPE)) finish_modal(false);
     if (key_pressed(GLFW_KEY_ENTER) || key_pressed(GLFW_KEY_KP_ENTER)) finish_modal(true);
+    return;
+  }
+  if (drag_ != Drag::none) {
+    // While a button is held the document stays as the drag found it: the gizmo drag writes to
+    // its group by index, which a Delete or a new group would move under it.
+    if (drag_ == Drag::gizmo && key_pressed(GLFW_KEY_ESCAPE)) cancel_gizmo_drag();
     return;
   }
   if (ctrl) {
@@ -392,6 +406,10 @@ void EditorApp::handle_viewport_input() {
       if (delta.squaredNorm() > 0.0) camera_.pan(delta.x(), delta.y(), window_w_, window_h_);
       break;
     case Drag::gizmo: {
+      if (ImGui::IsMouseClicked(1)) {
+        cancel_gizmo_drag();
+        return;
+      }
       const ui::GizmoDelta d = gizmo_drag_->update(m, snap);
       doc_.session.groups[static_cast<std::size_t>(drag_group_)] = ui::apply_delta(drag_start_group_, d);
       touch();
