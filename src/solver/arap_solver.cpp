@@ -406,8 +406,9 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
       throw InvalidInputError("vertex_ring_radius has " + std::to_string(settings.vertex_ring_radius.size()) +
                               " values for " + std::to_string(rest.num_vertices()) + " vertices");
     for (std::size_t v = 0; v < settings.vertex_ring_radius.size(); ++v)
-      if (settings.vertex_ring_radius[v] < 1)
-        throw InvalidInputError("vertex_ring_radius[" + std::to_string(v) + "] must be >= 1, got " +
+      if (settings.vertex_ring_radius[v] < 1 || settings.vertex_ring_radius[v] > kMaxRingRadius)
+        throw InvalidInputError("vertex_ring_radius[" + std::to_string(v) + "] must be in [1, " +
+                                std::to_string(kMaxRingRadius) + "], got " +
                                 std::to_string(settings.vertex_ring_radius[v]));
   }
   if (settings.energy == EnergyVariant::sr_arap && (!(settings.sr_alpha >= 0.0) || !std::isfinite(settings.sr_alpha)))
@@ -566,7 +567,11 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   if (initial_guess && (initial_guess->rows() != n || !initial_guess->allFinite()))
     throw InvalidInputError("initial guess must be a finite " + std::to_string(n) + "×3 matrix");
   if (options.max_iterations < 0) throw InvalidInputError("max_iterations must be >= 0");
-  if (!(options.relative_tolerance >= 0.0)) throw InvalidInputError("relative_tolerance must be >= 0");
+  if (!(options.relative_tolerance >= 0.0) || !std::isfinite(options.relative_tolerance))
+    throw InvalidInputError("relative_tolerance must be a finite number >= 0");
+  if (options.anderson_history < 0 || options.anderson_history > kMaxAndersonHistory)
+    throw InvalidInputError("anderson_history must be in [0, " + std::to_string(kMaxAndersonHistory) + "], got " +
+                            std::to_string(options.anderson_history));
 
   RowPositions X = initial_guess ? rows_to_internal<RowPositions>(*initial_guess, s.order) : RowPositions(s.mesh.V);
   for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
@@ -624,6 +629,9 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   }
   result.initial_energy = energy;
   if (s.vertex_of_free.empty()) return publish(SolveStatus::no_free_vertices, energy);
+  if (!rotations_from_last_solve && !std::isfinite(energy))
+    throw SolverError("the starting pose's energy is not finite: the targets are too far from the mesh to square "
+                      "their distances in double precision");
 
   const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
@@ -731,7 +739,12 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
       });
       if (!options.on_iteration(it, current)) return publish(SolveStatus::cancelled, energy);
     }
-    if (previous - energy <= options.relative_tolerance * previous) {  // false while `previous` is NaN
+    if (!std::isfinite(energy))  // targets so far away that the squared edge lengths overflow
+      throw SolverError("the solve's energy is no longer finite after iteration " + std::to_string(iteration) +
+                        ": the targets are too far from the mesh to square their distances in double precision");
+    // |ΔE|: with the raw weights the plain step can raise the energy, and a rise is not
+    // convergence (with the clamped ones the energy only falls, up to rounding).
+    if (std::abs(previous - energy) <= options.relative_tolerance * previous) {  // false while `previous` is NaN
       if (!it.accelerated) return publish(SolveStatus::converged, energy);
       // An accelerated step that barely lowers E can be the extrapolation stalling far from
       // the minimum, not convergence: only a plain step's small decrease (the paper's test)

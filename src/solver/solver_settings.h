@@ -33,6 +33,13 @@ EnergyVariant energy_variant_from_string(const std::string& name);
 std::string to_string(WeightPolicy policy);
 WeightPolicy weight_policy_from_string(const std::string& name);
 
+/// Largest r-ring radius (ring_radius, vertex_ring_radius, the estimate's maximum): a cell
+/// grows with r², and beyond this a mistyped radius would make every cell most of the mesh.
+inline constexpr int kMaxRingRadius = 32;
+/// Largest Anderson history: each entry keeps two vectors of 3 × #free doubles, and past a
+/// few dozen the least-squares fit only adds noise.
+inline constexpr int kMaxAndersonHistory = 50;
+
 /// Settings that determine the system matrix: changing any of them needs a new factorization.
 struct SolverSettings {
   EnergyVariant energy = EnergyVariant::spokes;
@@ -42,9 +49,9 @@ struct SolverSettings {
   double sr_alpha = 0.02;
   /// r-ring cell radius r ≥ 1 (r_ring variant) where no per-vertex r: cell i holds the spokes
   /// of every vertex within r − 1 rings of i, so r = 1 is the spokes energy
-  /// (energies/r_ring_cells.h).
+  /// (energies/r_ring_cells.h). At most kMaxRingRadius, as every vertex_ring_radius.
   int ring_radius = 2;
-  std::vector<int> vertex_ring_radius;  ///< optional per-vertex r ≥ 1 (empty = ring_radius)
+  std::vector<int> vertex_ring_radius;  ///< optional per-vertex r in [1, kMaxRingRadius] (empty = ring_radius)
   /// Material variant penalty λ > 0 on ‖TᵀT − I‖², relative to each cell's rest energy
   /// (energies/material_local_step.h): large = ARAP, small = stretchy.
   double material_lambda = 10.0;
@@ -85,10 +92,11 @@ class IteratePositions {
 /// Options that change per solve and never need a new factorization.
 struct SolveOptions {
   int max_iterations = 200;
-  /// Stop when (E_prev − E) ≤ relative_tolerance × E_prev (or E is ~0 against the mesh scale).
+  /// Stop when |E_prev − E| ≤ relative_tolerance × E_prev (or E is ~0 against the mesh scale).
   double relative_tolerance = 1e-4;
   /// Anderson acceleration of the local/global fixed point with an energy safeguard
-  /// (history size; 0 = plain local/global iterations exactly as in the paper).
+  /// (history size, at most kMaxAndersonHistory; 0 = plain local/global iterations exactly as
+  /// in the paper).
   int anderson_history = 0;
   /// Checked between iterations; when it becomes true the solve returns status cancelled.
   const std::atomic<bool>* cancel = nullptr;

@@ -74,6 +74,44 @@ TEST_CASE("the energy never increases on the shared meshes") {
   }
 }
 
+TEST_CASE("with the raw weights a rise of the energy is not taken for convergence") {
+  // The paper's weights make the plain step non-monotone on obtuse triangles: the bunny's
+  // scenario rises within its first iterations, which the stopping test once read as a
+  // decrease below the tolerance ("converged after 2 iterations").
+  auto path = test::shared_mesh("bunny.off");
+  if (!path) return;
+  const Mesh mesh = read_mesh(*path);
+  const BenchmarkScenario s = make_benchmark_scenario(mesh);
+  SolverSettings settings;
+  settings.weights = WeightPolicy::raw;
+  SolveOptions options;
+  options.max_iterations = 300;
+  const SolveResult result = deform(mesh, s.constraints, settings, options);
+  REQUIRE(result.positions.allFinite());
+  bool rose = false;
+  double previous = result.initial_energy;
+  for (const IterationReport& it : result.history) {
+    rose = rose || it.energy > previous * (1.0 + options.relative_tolerance);
+    previous = it.energy;
+  }
+  CHECK(rose);  // else this mesh no longer exercises the rule
+  if (result.status == SolveStatus::converged && result.history.size() >= 2) {
+    const double before = result.history[result.history.size() - 2].energy;
+    CHECK(std::abs(before - result.energy) <= options.relative_tolerance * before);
+  }
+}
+
+TEST_CASE("targets too far away to square their distances fail with a clear error, not NaN positions") {
+  const Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
+  ArapSolver solver(bar);
+  solver.set_constrained_vertices({0, 1});
+  Eigen::MatrixX3d targets = bar.V.topRows(2);
+  targets(1, 0) = 1e200;
+  CHECK_THROWS_WITH_AS(solver.solve(targets, nullptr), doctest::Contains("too far from the mesh"), SolverError);
+  targets(1, 0) = 1e155;  // its square is finite, a sum of them is not
+  CHECK_THROWS_WITH_AS(solver.solve(targets, nullptr), doctest::Contains("too far from the mesh"), SolverError);
+}
+
 TEST_CASE("with Anderson acceleration a solve ends on a plain step, not on a stalled extrapolation" *
           doctest::test_suite("long_single_solve")) {
   // On the armadillo's benchmark scenario a history of 3 once met the 1e-4 test after 25

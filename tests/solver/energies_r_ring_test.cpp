@@ -148,17 +148,23 @@ TEST_CASE("r-ring: a larger r bends the bar more evenly (lower peak curvature), 
 TEST_CASE("r-ring rejects bad radii by field") {
   const Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
   SolverSettings settings = ring(0);
-  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("ring_radius must be >= 1"), InvalidInputError);
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("ring_radius must be in [1, 32], got 0"), InvalidInputError);
   settings = ring(2);
   settings.vertex_ring_radius.assign(3, 2);
   CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("vertex_ring_radius has 3 values"), InvalidInputError);
   settings.vertex_ring_radius.assign(static_cast<std::size_t>(bar.num_vertices()), 2);
   settings.vertex_ring_radius[7] = -1;
   CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("vertex_ring_radius[7]"), InvalidInputError);
+  settings.vertex_ring_radius[7] = kMaxRingRadius + 1;
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("vertex_ring_radius[7] must be in [1, 32], got 33"),
+                       InvalidInputError);
+  settings.vertex_ring_radius.clear();
+  settings.ring_radius = 1000000;  // a mistyped radius: refused before any cell is built
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("ring_radius must be in [1, 32], got 1000000"),
+                       InvalidInputError);
   // A radius covering the whole mesh is fine on a small mesh: each cell = every edge of
   // non-zero weight (the bar's diagonals have none: right angles).
-  settings.vertex_ring_radius.clear();
-  settings.ring_radius = 50;
+  settings.ring_radius = kMaxRingRadius;
   const ArapSolver big(bar, settings);
   const EdgeWeights w = cotan_edge_weights(bar.V, bar.F, WeightPolicy::clamped);
   const auto weighted = std::count_if(w.w.begin(), w.w.end(), [](double x) { return x != 0.0; });

@@ -5,6 +5,7 @@
 
 #include "geometry/errors.h"
 #include "solver/energies/ring_walker.h"
+#include "solver/solver_settings.h"
 #include "solver/energies/vertex_adjacency.h"
 
 namespace arapedit {
@@ -12,15 +13,17 @@ namespace arapedit {
 ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int radius,
                              const std::vector<int>& vertex_radius, const std::vector<double>& stiffness) {
   const int n = mesh.num_vertices();
-  if (radius < 1) throw InvalidInputError("ring_radius must be >= 1, got " + std::to_string(radius));
+  if (radius < 1 || radius > kMaxRingRadius)
+    throw InvalidInputError("ring_radius must be in [1, " + std::to_string(kMaxRingRadius) + "], got " +
+                            std::to_string(radius));
   if (!vertex_radius.empty()) {
     if (static_cast<int>(vertex_radius.size()) != n)
       throw InvalidInputError("vertex_ring_radius has " + std::to_string(vertex_radius.size()) + " values for " +
                               std::to_string(n) + " vertices");
     for (std::size_t v = 0; v < vertex_radius.size(); ++v)
-      if (vertex_radius[v] < 1)
-        throw InvalidInputError("vertex_ring_radius[" + std::to_string(v) + "] must be >= 1, got " +
-                                std::to_string(vertex_radius[v]));
+      if (vertex_radius[v] < 1 || vertex_radius[v] > kMaxRingRadius)
+        throw InvalidInputError("vertex_ring_radius[" + std::to_string(v) + "] must be in [1, " +
+                                std::to_string(kMaxRingRadius) + "], got " + std::to_string(vertex_radius[v]));
   }
   const VertexAdjacency adj = vertex_adjacency(n, weights);
 

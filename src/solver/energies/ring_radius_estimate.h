@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "geometry/mesh.h"
+#include "solver/solver_settings.h"
 
 namespace arapedit {
 
-/// Largest max_radius accepted: r-ring cells grow with r², and the solver caps their total.
-inline constexpr int kMaxEstimatedRingRadius = 32;
+/// Largest max_radius accepted: the solver's own bound on a radius.
+inline constexpr int kMaxEstimatedRingRadius = kMaxRingRadius;
 
 struct RingRadiusEstimate {
   std::vector<int> radius;     ///< #V values in [1, max_radius], for SolverSettings::vertex_ring_radius
