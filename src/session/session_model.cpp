@@ -77,11 +77,15 @@ void validate_solver(const Session& s) {
   const int n = s.fingerprint.vertex_count;
   if (s.max_iterations < 1) fail("solver.max_iterations", "must be >= 1, got " + std::to_string(s.max_iterations));
   if (!std::isfinite(s.tolerance) || s.tolerance < 0.0) fail("solver.tolerance", "must be a finite number >= 0");
-  if (s.anderson_history < 0) fail("solver.anderson_history", "must be >= 0, got " + std::to_string(s.anderson_history));
+  if (s.anderson_history < 0 || s.anderson_history > kMaxAndersonHistory)
+    fail("solver.anderson_history",
+         "must be in [0, " + std::to_string(kMaxAndersonHistory) + "], got " + std::to_string(s.anderson_history));
   if (!std::isfinite(st.sr_alpha) || st.sr_alpha < 0.0) fail("solver.sr_alpha", "must be a finite number >= 0");
-  if (st.ring_radius < 1) fail("solver.ring_radius", "must be >= 1, got " + std::to_string(st.ring_radius));
-  if (!std::isfinite(st.material_lambda) || st.material_lambda < 0.0)
-    fail("solver.material_lambda", "must be a finite number >= 0");
+  if (st.ring_radius < 1 || st.ring_radius > kMaxRingRadius)
+    fail("solver.ring_radius",
+         "must be in [1, " + std::to_string(kMaxRingRadius) + "], got " + std::to_string(st.ring_radius));
+  if (!std::isfinite(st.material_lambda) || st.material_lambda <= 0.0)
+    fail("solver.material_lambda", "must be a finite number > 0");
   if (!st.vertex_stiffness.empty()) {
     if (st.vertex_stiffness.size() != static_cast<std::size_t>(n))
       fail("solver.vertex_stiffness", "has " + std::to_string(st.vertex_stiffness.size()) +
@@ -95,7 +99,9 @@ void validate_solver(const Session& s) {
       fail("solver.vertex_ring_radius", "has " + std::to_string(st.vertex_ring_radius.size()) +
                                             " entries but the mesh has " + std::to_string(n) + " vertices");
     for (std::size_t i = 0; i < st.vertex_ring_radius.size(); ++i)
-      if (st.vertex_ring_radius[i] < 1) fail("solver.vertex_ring_radius[" + std::to_string(i) + "]", "must be >= 1");
+      if (st.vertex_ring_radius[i] < 1 || st.vertex_ring_radius[i] > kMaxRingRadius)
+        fail("solver.vertex_ring_radius[" + std::to_string(i) + "]",
+             "must be in [1, " + std::to_string(kMaxRingRadius) + "], got " + std::to_string(st.vertex_ring_radius[i]));
   }
 }
 

@@ -97,7 +97,10 @@ TEST_CASE("validate_session: names the field and the problem") {
 
   s = small_session();
   s.solver.vertex_ring_radius.assign(10, 0);
-  check_refused(s, "solver.vertex_ring_radius[0]: must be >= 1");
+  check_refused(s, "solver.vertex_ring_radius[0]: must be in [1, 32], got 0");
+  s.solver.vertex_ring_radius.assign(10, 2);
+  s.solver.vertex_ring_radius[3] = 33;  // a cell would be most of a mesh: refused by name
+  check_refused(s, "solver.vertex_ring_radius[3]: must be in [1, 32], got 33");
 
   s = small_session();
   s.camera = SessionCamera{};

@@ -2,6 +2,7 @@
 // (bench/bench_runner.h). Builds without the benchmark (ARAPEDIT_BUILD_BENCH=OFF) register a
 // command that says so.
 #include "apps/cli/commands.h"
+#include "apps/cli/option_checks.h"
 
 #include <cstdio>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "bench/bench_runner.h"
 #include "bench/peer_run.h"
 #include "live/live_benchmark.h"
+#include "solver/solver_settings.h"
 #endif
 
 namespace arapedit::cli {
@@ -34,16 +36,21 @@ CLI::App* add_bench_live_command(CLI::App& bench) {
   cmd->add_option("--meshes", *meshes, "folder with armadillo.obj (default: " + meshes->string() + ")");
   cmd->add_option("--levels", options->subdivision_levels,
                   "also drag the mesh subdivided 1..N times (default 1: the ≈173k-vertex armadillo)")
-      ->check(CLI::Range(0, 3));
-  cmd->add_option("--updates", options->updates, "target updates in the drag (default 300)")->check(CLI::PositiveNumber);
-  cmd->add_option("--rate", options->rate_hz, "update rate in Hz (default 60)")->check(CLI::PositiveNumber);
+      ->check(integer_in(0, 3));
+  cmd->add_option("--updates", options->updates, "target updates in the drag (default 300)")->check(integer_in(1));
+  cmd->add_option("--rate", options->rate_hz, "update rate in Hz (default 60)")
+      ->check(finite_number_above(0.0, true));
   cmd->add_option("--iterations", options->max_iterations, "iteration cap per solve (default 1000)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--tolerance", options->relative_tolerance, "relative energy change to stop at (default 1e-4)");
-  cmd->add_option("--anderson", options->anderson_history, "Anderson history (default 0)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", options->settings.threads, "solver threads (default 2)")->check(CLI::PositiveNumber);
-  cmd->add_flag("!--no-stop", options->measure_stop, "skip the stop-mid-factorization measurement");
-  cmd->callback([options, meshes] {
+      ->check(integer_in(1));
+  cmd->add_option("--tolerance", options->relative_tolerance, "relative energy change to stop at (default 1e-4)")
+      ->check(finite_number_above(0.0, false));
+  cmd->add_option("--anderson", options->anderson_history, "Anderson history (default 0)")
+      ->check(integer_in(0, kMaxAndersonHistory));
+  cmd->add_option("--threads", options->settings.threads, "solver threads (default 2)")->check(integer_in(1, 64));
+  auto no_stop = std::make_shared<bool>(false);
+  cmd->add_flag("--no-stop", *no_stop, "skip the stop-mid-factorization measurement");
+  cmd->callback([options, meshes, no_stop] {
+    if (*no_stop) options->measure_stop = false;
     if (options->mesh.empty()) options->mesh = *meshes / "armadillo.obj";
     const int code = run_live_benchmark(*options);
     if (code != 0) throw SolverError("bench live: the benchmark failed (see above)");
@@ -92,12 +99,14 @@ void add_bench_command(CLI::App& app) {
                   "CGAL's iteration cap (default: 600 up to 100k vertices, 200 up to 400k, else 50; "
                   "never above --iterations)");
   cmd->add_option("--tolerance", options->tolerance,
-                  "convergence: relative energy change |E_prev - E| / E_prev (default 1e-4)");
+                  "convergence: relative energy change |E_prev - E| / E_prev (default 1e-4)")
+      ->check(finite_number_above(0.0, false));
   cmd->add_option("--energy", *energy, "spokes (CGAL ORIGINAL_ARAP), spokes-rims (SPOKES_AND_RIMS), "
                                        "sr-arap (SRE_ARAP)");
-  cmd->add_option("--threads", options->threads, "arapedit's solver threads");
+  cmd->add_option("--threads", options->threads, "arapedit's solver threads")->check(integer_in(1, 64));
   cmd->add_option("--anderson", options->anderson_history,
-                  "arapedit's Anderson history (default: the solver's default)");
+                  "arapedit's Anderson history (default: the solver's default)")
+      ->check(integer_in(0, kMaxAndersonHistory));
   cmd->add_flag("--no-peer", *no_peer, "run arapedit only");
   cmd->add_flag("--smoke", options->smoke,
                 "CI mode: the generated bar, 10 iterations, small bandwidth arrays (seconds)");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/cli/commands.h"
+#include "apps/cli/option_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
@@ -139,23 +140,26 @@ void add_deform_command(CLI::App& app) {
                   "Constraints file: K, then K lines 'vertex_index x y z' (0-based)");
   cmd->add_option("--session,-s", args->session, "Session file (handle groups and settings)");
   cmd->add_option("--output,-o", args->output, "Output mesh (.obj, .off, .ply)")->required();
-  cmd->add_option("--iterations,-n", args->iterations, "Maximum iterations")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--tolerance,-t", args->tolerance, "Relative energy change to stop at")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--iterations,-n", args->iterations, "Maximum iterations (default 200)")->check(integer_in(0));
+  cmd->add_option("--tolerance,-t", args->tolerance, "Relative energy change to stop at (default 1e-4)")
+      ->check(finite_number_above(0.0, false));
   cmd->add_option("--energy", args->energy, "Energy: spokes, spokes-rims, sr-arap, r-ring, material");
   cmd->add_option("--weights", args->weights, "Cotan weight policy: clamped (default) or raw");
-  cmd->add_option("--anderson", args->anderson, "Anderson acceleration history (0 = off)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--anderson", args->anderson, "Anderson acceleration history (default 0 = off)")
+      ->check(integer_in(0, kMaxAndersonHistory));
   cmd->add_option("--sr-alpha", args->sr_alpha, "SR-ARAP rotation smoothness alpha >= 0 (x area / valence; default 0.02)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--ring-radius", args->ring_radius, "r-ring cell radius r >= 1 (default 2; 1 = spokes)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number_above(0.0, false));
+  cmd->add_option("--ring-radius", args->ring_radius, "r-ring cell radius r in [1, 32] (default 2; 1 = spokes)")
+      ->check(integer_in(1, kMaxRingRadius));
   cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
                   "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the bounding-box "
-                  "diagonal (selects --energy r-ring)");
+                  "diagonal (selects --energy r-ring)")
+      ->check(finite_number_above(0.0, true));
   cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
-      ->check(CLI::Range(1, kMaxEstimatedRingRadius));
+      ->check(integer_in(1, kMaxEstimatedRingRadius));
   cmd->add_option("--lambda", args->lambda, "Material penalty lambda > 0, relative to each cell's rest energy (default 10)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", args->threads, "Solver threads")->check(CLI::PositiveNumber);
+      ->check(finite_number_above(0.0, true));
+  cmd->add_option("--threads", args->threads, "Solver threads (default 2)")->check(integer_in(1, 64));
   cmd->add_flag("--quiet,-q", args->quiet, "Do not print per-iteration lines");
   cmd->callback([args, cmd] {
     args->given_iterations = cmd->count("--iterations") > 0;

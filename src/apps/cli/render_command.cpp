@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/cli/commands.h"
+#include "apps/cli/option_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "render/camera.h"
@@ -254,7 +255,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--color-range", args->color_range,
                   "Distortion value shown as the last colour (default 0 = the 98th percentile of the mesh)");
   cmd->add_option("--samples", args->samples, "MSAA samples (default 8; clamped to what OSMesa offers; 0 = off)")
-      ->check(CLI::Range(0, 64));
+      ->check(integer_in(0, 64));
   cmd->callback([args] { run_render(*args); });
 }
 
