@@ -333,6 +333,22 @@ def test_edit(exe, out):
         if not os.path.exists(os.path.join(work, "cactus.mesh.obj")):
             raise Failure("the demo mesh was not saved beside the session")
 
+        # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
+        # same Enter once closed it in the frame it appeared, leaving the failure unseen).
+        ed.key("ctrl+shift+s")
+        ed.wait("the save-as dialog", lambda s: s["modal"] == "Save session as")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", os.path.join(work, "no-such-folder", "x.session.json"))
+        ed.frames(3)
+        ed.key("Return")
+        s = ed.wait("the save error", lambda s: s["modal"] == "error" and len(s["errors"]) == 1)
+        ed.frames(6)
+        if ed.status()["modal"] != "error":
+            raise Failure("the error of a failed Save as closed by itself")
+        log(f"failed Save as shows: {s['errors'][0]}")
+        ed.key("Return")
+        ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
+
         # Deselect (click empty space) so no gizmo covers the arm, then compare with the rest.
         empty = (400, 120)
         ed.move(empty)

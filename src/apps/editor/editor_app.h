@@ -374,6 +374,9 @@ class EditorApp {
   ui::FileBrowser browser_;
   ui::RecentFiles recent_;
   std::deque<std::string> errors_;
+  // The frame the shown error appeared in: Enter and Esc dismiss it only when pressed later (the
+  // Enter that confirmed a failing Save as would otherwise close its error in the same frame).
+  int error_shown_frame_ = -1;
   enum class Pending { none, quit, open };
   Pending pending_ = Pending::none;
   std::filesystem::path pending_path_;

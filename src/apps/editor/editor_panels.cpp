@@ -919,7 +919,10 @@ void EditorApp::draw_modals() {
   }
 
   if (!errors_.empty()) {
-    if (!ImGui::IsPopupOpen("Error")) ImGui::OpenPopup("Error");
+    if (!ImGui::IsPopupOpen("Error")) {
+      ImGui::OpenPopup("Error");
+      error_shown_frame_ = ImGui::GetFrameCount();
+    }
     ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(760, 600));
     if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -928,9 +931,13 @@ void EditorApp::draw_modals() {
       ImGui::TextUnformatted(errors_.front().c_str());
       ImGui::PopTextWrapPos();
       if (errors_.size() > 1) ImGui::TextDisabled("(%zu more)", errors_.size() - 1);
-      if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER) ||
-          ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+      const bool key_after_shown = ImGui::GetFrameCount() > error_shown_frame_ &&
+                                   (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) ||
+                                    ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false) ||
+                                    ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false));
+      if (ImGui::Button("OK", ImVec2(120, 0)) || key_after_shown) {
         errors_.pop_front();
+        error_shown_frame_ = ImGui::GetFrameCount();  // the next error waits for its own key press
         ImGui::CloseCurrentPopup();
       }
       note_widget("error.ok");
