@@ -4,6 +4,7 @@ add_library(arapedit_geometry
   atomic_file.cpp
   mesh_io.cpp
   mesh_io_common.cpp
+  mesh_normals.cpp
   mesh_simplification.cpp
   mesh_topology.cpp
   mesh_validation.cpp

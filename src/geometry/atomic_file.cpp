@@ -92,7 +92,7 @@ void write_file_atomically(const std::filesystem::path& requested,
   if (dir.empty()) dir = ".";
 
   // Keep the permissions of the file we replace (new files get 0666 & ~umask).
-  mode_t mode = 0666;
+  mode_t mode = 0;
   struct stat old_st {};
   bool had_old = ::stat(path.c_str(), &old_st) == 0;
   if (had_old) {
@@ -106,7 +106,9 @@ void write_file_atomically(const std::filesystem::path& requested,
     std::string name = ".";  // built by append: GCC 12 warns falsely (-Wrestrict) on operator+
     name.append(path.filename().string()).append(".tmp-").append(unique_suffix());
     temp = dir / name;
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    // A new file is created 0666 and the kernel applies the umask (fchmod would not); a
+    // replaced one starts private and takes the old file's mode below.
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, had_old ? 0600 : 0666);
     if (fd < 0 && errno != EEXIST) fail(requested, "cannot create a temporary file in " + dir.string(), errno);
   }
   if (fd < 0) fail(requested, "cannot create a temporary file in " + dir.string(), EEXIST);
@@ -144,7 +146,7 @@ void write_file_atomically(const std::filesystem::path& requested,
   }
   std::fclose(f);  // the cookie stream does not own fd
   f = nullptr;
-  if (::fchmod(fd, mode) != 0 || ::fsync(fd) != 0) {
+  if ((had_old && ::fchmod(fd, mode) != 0) || ::fsync(fd) != 0) {
     int err = errno;
     discard();
     fail(requested, "cannot sync the temporary file", err);

@@ -114,6 +114,20 @@ TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   CHECK(slurp(p) == "3");
 }
 
+TEST_CASE("a new file gets 0666 less the umask, as any program's output") {
+  auto dir = arapedit::test::scratch_dir("atomic_umask");
+  const mode_t before = ::umask(077);  // tests run one at a time: the process-wide mask is ours
+  arapedit::write_file_atomically(dir / "private.txt", "1");
+  ::umask(022);
+  arapedit::write_file_atomically(dir / "shared.txt", "1");
+  ::umask(before);
+  struct stat st {};
+  REQUIRE(::stat((dir / "private.txt").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0600);
+  REQUIRE(::stat((dir / "shared.txt").c_str(), &st) == 0);
+  CHECK((st.st_mode & 0777) == 0644);
+}
+
 TEST_CASE("atomic write errors name the path and the OS error") {
   auto dir = arapedit::test::scratch_dir("atomic_errors");
   std::string msg;

@@ -11,6 +11,7 @@
 #include "apps/cli/option_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
+#include "geometry/mesh_normals.h"
 #include "session/constraints_file.h"
 #include "session/session.h"
 #include "solver/arap_solver.h"
@@ -126,6 +127,7 @@ void run_deform(const DeformArguments& args) {
 
   Mesh out = mesh;
   out.V = result.positions;
+  recompute_normals(out);  // the file's describe the rest shape
   write_mesh(args.output, out);
   std::printf("wrote %s\n", args.output.c_str());
 }

@@ -13,6 +13,7 @@
 
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
+#include "geometry/mesh_normals.h"
 #include "geometry/procedural_shapes.h"
 #include "live/live_session.h"
 #include "render/png_io.h"
@@ -388,9 +389,9 @@ void EditorApp::export_mesh(const std::filesystem::path& path) {
   try {
     Mesh out = *doc_.rest;
     out.V = positions_;
-    // File normals describe the rest shape; UVs and colours carry over unchanged.
-    out.N.resize(0, 3);
-    out.F_normal.resize(0, 3);
+    // File normals describe the rest shape: recomputed for the pose, in the file's structure;
+    // UVs and colours carry over unchanged.
+    recompute_normals(out);
     write_mesh(path, out);
     notice_ = "Exported the deformed mesh to " + path.string();
     notice_time_ = std::chrono::steady_clock::now();
