@@ -32,6 +32,15 @@ Format format_of(const std::filesystem::path& path) {
 
 }  // namespace
 
+void check_mesh_output_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
+  (void)format_of(path);
+  const std::filesystem::path folder = path.parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+    throw IOError(path.string() + ": the folder " + folder.string() + " does not exist");
+}
+
 const std::vector<std::string>& supported_mesh_extensions() {
   static const std::vector<std::string> extensions = {".obj", ".off", ".ply"};
   return extensions;

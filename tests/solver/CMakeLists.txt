@@ -68,4 +68,21 @@ if(TARGET arapedit)
             --energy spokes -o ${solver_cli_out}/never.obj)
   set_tests_properties(solver_cli_ring_radius_auto_needs_r_ring PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "needs --energy r-ring")
+  # Option mistakes are named before any work: the option and what it takes; an output the
+  # writer would refuse is refused before the solve (no "converged" line).
+  function(solver_cli_refuses name expect)
+    add_test(NAME solver_cli_refuses_${name}
+      COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj
+              --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt ${ARGN})
+    set_tests_properties(solver_cli_refuses_${name} PROPERTIES LABELS solver WILL_FAIL FALSE
+      PASS_REGULAR_EXPRESSION "${expect}" FAIL_REGULAR_EXPRESSION "converged|iteration cap")
+  endfunction()
+  solver_cli_refuses(threads_zero "--threads: must be an integer in \\[1, 64\\], got '0'"
+                     --threads 0 -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(tolerance_nan "--tolerance: must be a finite number >= 0, got 'nan'"
+                     --tolerance nan -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(iterations_text "--iterations: must be an integer >= 0, got 'abc'"
+                     --iterations abc -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(output_format "never.stl: unknown mesh format '.stl'" -o ${solver_cli_out}/never.stl)
+  solver_cli_refuses(output_folder "does not exist" -o ${solver_cli_out}/no-such-folder/never.obj)
 endif()

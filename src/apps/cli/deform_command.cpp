@@ -59,6 +59,7 @@ void print_precompute(const PrecomputeReport& r) {
 void run_deform(const DeformArguments& args) {
   if (args.session.empty() == args.mesh.empty())
     throw InvalidInputError("deform: give either MESH with --constraints FILE, or --session S.json");
+  check_mesh_output_path(args.output);  // before the solve it would waste
 
   Mesh mesh;
   Constraints constraints;

@@ -3,8 +3,10 @@
 //                  [--color distortion|stiffness [--color-map M] [--color-range MAX]] ...`
 // Renders headlessly through OSMesa (no display needed) with the editor's renderer and writes
 // the PNG atomically.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -32,6 +34,7 @@ struct RenderArguments {
   std::string size = "1280x800";
   std::string camera;
   double fov = 30.0;
+  bool fov_given = false;  ///< --fov overrides a session camera's field of view
   std::string up = "y";
   bool wireframe = false;
   bool flat = false;
@@ -97,7 +100,7 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
       camera.yaw_degrees = session_camera->yaw_degrees;
       camera.pitch_degrees = session_camera->pitch_degrees;
       camera.distance = session_camera->distance;
-      camera.fov_y_degrees = session_camera->fov_degrees;
+      if (!args.fov_given) camera.fov_y_degrees = session_camera->fov_degrees;
     }
     return camera;
   }
@@ -122,7 +125,13 @@ void run_render(const RenderArguments& args) {
     throw InvalidInputError("render: give either MESH or --session S.json (not both)");
   if (args.session.empty() && (args.show_handles || args.deformed))
     throw InvalidInputError("render: --show-handles and --deformed need --session S.json");
-  if (args.fov <= 0.0 || args.fov >= 180.0) throw InvalidInputError("--fov must be within (0, 180) degrees");
+  if (!(args.fov > 0.0 && args.fov < 180.0)) throw InvalidInputError("--fov must be within (0, 180) degrees");
+  {  // the output's mistakes before the mesh loads and the picture is drawn
+    std::string ext = std::filesystem::path(args.output).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::filesystem::is_directory(args.output)) throw IOError(args.output + ": is a directory");
+    if (ext != ".png") throw InvalidInputError(args.output + ": render writes PNG: name the output *.png");
+  }
   if (args.up != "y" && args.up != "z") throw InvalidInputError("--up '" + args.up + "': expected y or z");
   if (args.color != "none" && args.color != "distortion" && args.color != "stiffness")
     throw InvalidInputError("--color '" + args.color + "': expected none, distortion or stiffness");
@@ -154,7 +163,10 @@ void run_render(const RenderArguments& args) {
   if (args.deformed) {
     const Constraints constraints = session_constraints(*session, mesh.V);
     if (constraints.indices.empty())
-      throw InvalidInputError(args.session + ": --deformed needs at least one handle group");
+      throw InvalidInputError(args.session + ": --deformed needs a handle group with vertices" +
+                              (session->groups.empty() ? std::string(" (the session has no groups)")
+                                                       : " (its " + std::to_string(session->groups.size()) +
+                                                             " groups are empty)"));
     const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session));
     std::printf("solve: %s after %d iterations, energy %.6g\n", to_string(result.status), result.iterations,
                 result.energy);
@@ -209,18 +221,28 @@ void run_render(const RenderArguments& args) {
   style.pixel_ratio = static_cast<float>(std::max(1.0, std::min(width, height) / 800.0));
 
   // With --deformed, frame rest and pose together: the same camera then suits both shots.
-  Eigen::MatrixX3d frame_points = shown;
-  if (args.deformed) {
-    frame_points.resize(2 * mesh.V.rows(), 3);
-    frame_points << mesh.V, shown;
+  // Only vertices a triangle uses count: a stray unreferenced one is not drawn, and framing it
+  // could shrink the mesh to a speck.
+  std::vector<char> drawn(static_cast<std::size_t>(mesh.num_vertices()), 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) drawn[static_cast<std::size_t>(mesh.F(f, c))] = 1;
+  std::vector<Eigen::Index> framed;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (drawn[static_cast<std::size_t>(v)]) framed.push_back(v);
+  Eigen::MatrixX3d frame_points(static_cast<Eigen::Index>(framed.size()) * (args.deformed ? 2 : 1), 3);
+  for (std::size_t k = 0; k < framed.size(); ++k) {
+    frame_points.row(static_cast<Eigen::Index>(k)) = shown.row(framed[k]);
+    if (args.deformed)
+      frame_points.row(static_cast<Eigen::Index>(framed.size() + k)) = mesh.V.row(framed[k]);
   }
   const OrbitCamera camera = make_camera(args, frame_points, static_cast<double>(width) / height, up,
                                          session ? session->camera : std::nullopt);
   const Image image = headless.render(camera, width, height, style);
   write_png(args.output, image);
-  std::printf("wrote %s (%dx%d, %d vertices, camera %.1f,%.1f,%.4g,%.4g,%.4g,%.4g, %dx MSAA)\n", args.output.c_str(),
-              width, height, mesh.num_vertices(), camera.yaw_degrees, camera.pitch_degrees, camera.distance,
-              camera.target.x(), camera.target.y(), camera.target.z(), std::max(headless.samples(), 1));
+  std::printf("wrote %s (%dx%d, %d vertices, --camera %.1f,%.1f,%.6g,%.6g,%.6g,%.6g --fov %.6g, %dx MSAA)\n",
+              args.output.c_str(), width, height, mesh.num_vertices(), camera.yaw_degrees, camera.pitch_degrees,
+              camera.distance, camera.target.x(), camera.target.y(), camera.target.z(), camera.fov_y_degrees,
+              std::max(headless.samples(), 1));
 }
 
 }  // namespace
@@ -238,7 +260,7 @@ void add_render_command(CLI::App& app) {
                   "view from +Z for y-up; pitch = elevation), distance and target in mesh units. Omitted parts "
                   "frame the mesh; default: the session's camera, else a 3/4 view (35,20). The command prints "
                   "the camera it used, to reuse for a matching shot");
-  cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30)");
+  cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30, or the session camera's)");
   cmd->add_option("--up", args->up, "World up axis: y (default) or z");
   cmd->add_flag("--wireframe", args->wireframe, "Overlay the triangle edges");
   cmd->add_flag("--flat", args->flat, "Flat shading (one normal per face)");
@@ -256,7 +278,10 @@ void add_render_command(CLI::App& app) {
                   "Distortion value shown as the last colour (default 0 = the 98th percentile of the mesh)");
   cmd->add_option("--samples", args->samples, "MSAA samples (default 8; clamped to what OSMesa offers; 0 = off)")
       ->check(integer_in(0, 64));
-  cmd->callback([args] { run_render(*args); });
+  cmd->callback([args, cmd] {
+    args->fov_given = cmd->count("--fov") > 0;
+    run_render(*args);
+  });
 }
 
 }  // namespace arapedit::cli
