@@ -28,6 +28,18 @@ if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
             --dmat ${ARAPEDIT_SHARED_MESHES}/decimated-knight-selection.dmat -o ${cli_out}/knight.session.json)
   set_tests_properties(session_cli_import_dmat PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "3 groups")
+  # Outputs that would destroy an input, or pass for a mesh, are refused (a copy of the mesh
+  # stands in for the input, so a broken check overwrites nothing the project keeps).
+  file(COPY ${ARAPEDIT_SHARED_MESHES}/cactus.off DESTINATION ${cli_out}/victim)
+  add_test(NAME session_cli_import_refuses_its_input
+    COMMAND arapedit session import --mesh ${cli_out}/victim/cactus.off --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel
+            -o ${cli_out}/victim/cactus.off)
+  set_tests_properties(session_cli_import_refuses_its_input PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "is the input .*cactus.off; name another file")
+  add_test(NAME session_cli_export_refuses_mesh_extension
+    COMMAND arapedit session export-constraints ${cli_out}/cactus.session.json -o ${cli_out}/constraints.obj)
+  set_tests_properties(session_cli_export_refuses_mesh_extension PROPERTIES LABELS session
+    FIXTURES_REQUIRED session_cli PASS_REGULAR_EXPRESSION "has a mesh's extension")
   add_test(NAME session_cli_refuses_sel_with_dmat
     COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
             --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel --dmat ${ARAPEDIT_SHARED_MESHES}/decimated-knight-selection.dmat

@@ -43,13 +43,18 @@ struct DeformArguments {
        given_ring_radius_auto = false;
 };
 
+// "1 iteration", "2 iterations"; "1 vertex", "3 vertices".
+std::string count_of(long long n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 void print_precompute(const PrecomputeReport& r) {
   std::printf("mesh: %d vertices, %d edges; %d negative cotan weights clamped, %d degenerate triangles\n",
               r.num_vertices, r.num_edges, r.clamped_weights, r.degenerate_triangles);
   if (r.unreferenced_vertices > 0 || r.unconstrained_components > 0)
-    std::printf("note: %d unreferenced vertices; %d components without a constrained vertex held rigid at rest "
-                "(%d vertices held)\n",
-                r.unreferenced_vertices, r.unconstrained_components, r.held_vertices);
+    std::printf("note: %s; %s without a constrained vertex held rigid at rest (%s held)\n",
+                count_of(r.unreferenced_vertices, "unreferenced vertex", "unreferenced vertices").c_str(),
+                count_of(r.unconstrained_components, "component", "components").c_str(), count_of(r.held_vertices, "vertex", "vertices").c_str());
   std::printf("precompute: reorder %.3f s, weights %.3f s, matrix %.3f s, analysis %.3f s (beside the weights),"
               " factorization %.3f s (%s, %lld non-zeros, %d free vertices)\n",
               r.reorder_seconds, r.weights_seconds, r.matrix_seconds, r.analysis_seconds, r.factor_seconds,
@@ -68,7 +73,7 @@ void run_deform(const DeformArguments& args) {
   if (!args.session.empty()) {
     if (!args.constraints.empty()) throw InvalidInputError("deform: --constraints and --session exclude each other");
     LoadedSession loaded = open_session_with_mesh(args.session);
-    for (const auto& w : loaded.warnings) std::printf("warning: %s\n", w.c_str());
+    for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
     constraints = session_constraints(loaded.session, mesh.V);
     settings = loaded.session.solver;
@@ -77,7 +82,7 @@ void run_deform(const DeformArguments& args) {
     if (args.constraints.empty()) throw InvalidInputError("deform: --constraints FILE is required with MESH");
     MeshReadReport read_report;
     mesh = read_mesh(args.mesh, &read_report);
-    for (const auto& w : read_report.warnings) std::printf("warning: %s: %s\n", args.mesh.c_str(), w.c_str());
+    for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
     constraints = read_constraints_file(args.constraints, mesh.num_vertices());
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
@@ -122,8 +127,9 @@ void run_deform(const DeformArguments& args) {
   report = solver.report();
   print_precompute(report);
   const SolveResult result = solver.solve(constraints.targets, nullptr, options);
-  std::printf("%s after %d iterations: energy %.9e (initial %.9e); local %.3f s, rhs %.3f s, solve %.3f s\n",
-              to_string(result.status), result.iterations, result.energy, result.initial_energy,
+  std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, rhs %.3f s, solve %.3f s\n",
+              to_string(result.status), count_of(result.iterations, "iteration", "iterations").c_str(), result.energy,
+              result.initial_energy,
               result.local_seconds, result.rhs_seconds, result.solve_seconds);
 
   Mesh out = mesh;

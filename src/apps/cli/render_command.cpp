@@ -151,10 +151,10 @@ void run_render(const RenderArguments& args) {
   if (!args.mesh.empty()) {
     MeshReadReport report;
     mesh = read_mesh(args.mesh, &report);
-    for (const auto& w : report.warnings) std::printf("warning: %s: %s\n", args.mesh.c_str(), w.c_str());
+    for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
   } else {
     LoadedSession loaded = open_session_with_mesh(args.session);
-    for (const auto& w : loaded.warnings) std::printf("warning: %s\n", w.c_str());
+    for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
     session = std::move(loaded.session);
   }

@@ -2,6 +2,7 @@
 // `arapedit session import --mesh M --dmat F.dmat -o S.json`
 // `arapedit session export-constraints S.json -o C.txt`
 // `arapedit session info S.json`
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -28,6 +29,21 @@ void print_warnings(const std::vector<std::string>& warnings) {
   for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
+// A session or constraints output must not land on one of the command's inputs (a mesh replaced
+// by JSON is lost), nor carry a mesh's extension (a mistyped -o, which would make it look like one).
+void check_text_output(const std::string& command, const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const auto& input : inputs)
+    if (!input.empty() && std::filesystem::equivalent(output, input, ec))
+      throw InvalidInputError(command + ": -o " + output + " is the input " + input + "; name another file");
+  std::string ext = std::filesystem::path(output).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const auto& mesh_ext : supported_mesh_extensions())
+    if (ext == mesh_ext)
+      throw InvalidInputError(command + ": -o " + output + " has a mesh's extension; this writes " +
+                              (command == "session import" ? "a session (.json)" : "a constraints file (.txt)"));
+}
+
 void print_groups(const Session& s) {
   for (const auto& g : s.groups)
     std::printf("  %-12s %-7s %6zu vertices\n", g.name.c_str(), to_string(g.role), g.vertices.size());
@@ -37,6 +53,7 @@ void run_import(const SessionArguments& args) {
   if (args.sel.empty() == args.dmat.empty())
     throw InvalidInputError("session import: give exactly one of --sel F.sel (with optional --def F.def) or --dmat F.dmat");
   if (!args.def.empty() && args.sel.empty()) throw InvalidInputError("session import: --def needs --sel");
+  check_text_output("session import", args.output, {args.mesh, args.sel, args.def, args.dmat});
   MeshReadReport read_report;
   const Mesh mesh = read_mesh(args.mesh, &read_report);
   std::vector<std::string> warnings;
@@ -56,6 +73,7 @@ void run_import(const SessionArguments& args) {
 void run_export_constraints(const SessionArguments& args) {
   const LoadedSession loaded = open_session_with_mesh(args.session);
   print_warnings(loaded.warnings);
+  check_text_output("session export-constraints", args.output, {args.session, loaded.session.mesh_path.string()});
   const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V);
   write_constraints_file(args.output, constraints);
   std::printf("wrote %s: %zu constraints from %zu groups\n", args.output.c_str(), constraints.indices.size(),
