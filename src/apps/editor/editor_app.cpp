@@ -314,14 +314,14 @@ std::string EditorApp::recovery_key() const {
   return "demo";
 }
 
-std::string EditorApp::document_title() const {
-  std::string name = document_path_ ? document_path_->filename().string()
-                     : is_demo_    ? std::string("cactus demo (untitled)")
-                     : !mesh_file_.empty() ? mesh_file_.filename().string() + " (no session yet)"
-                                           : std::string("untitled");
-  if (modified()) name += " *";
-  return name;
+std::string EditorApp::document_name() const {
+  return document_path_ ? document_path_->filename().string()
+         : is_demo_    ? std::string("cactus demo (untitled)")
+         : !mesh_file_.empty() ? mesh_file_.filename().string() + " (no session yet)"
+                               : std::string("untitled");
 }
+
+std::string EditorApp::document_title() const { return document_name() + (modified() ? " *" : ""); }
 
 // ---------------------------------------------------------------------------------------------
 // Saving and exporting

@@ -55,6 +55,7 @@ struct GLFWwindow;
 namespace arapedit {
 class GlFunctions;
 class LiveSession;
+struct LiveStats;
 }  // namespace arapedit
 
 namespace arapedit::editor {
@@ -118,7 +119,8 @@ class EditorApp {
   void restore_recovery();  // reads the recovery session in the background
   void finish_restore(OpenedFile& file);
   void discard_recovery();
-  [[nodiscard]] std::string document_title() const;
+  [[nodiscard]] std::string document_title() const;  // the name, then " *" while modified
+  [[nodiscard]] std::string document_name() const;   // for sentences ("Save the changes to …?")
   [[nodiscard]] std::string recovery_key() const;
   [[nodiscard]] std::filesystem::path state_dir() const;
 
@@ -161,6 +163,8 @@ class EditorApp {
   void finish_modal(bool confirm);
   // Puts the dragged group back where the gizmo drag found it and ends the drag (Esc, right click).
   void cancel_gizmo_drag();
+  // The solver's state for the HUD and the Solver panel.
+  [[nodiscard]] std::string solver_status_text(const LiveStats& stats) const;
   void draw_overlays();
   void draw_gizmo(const ui::GizmoLayout& layout);
   void draw_ghost_outline();

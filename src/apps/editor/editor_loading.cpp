@@ -113,7 +113,7 @@ void EditorApp::draw_loading_modal() {
     ImGui::TextDisabled("step %d of %d: %s", step, steps, phase.c_str());
     busy_bar(ImGui::GetContentRegionAvail().x, elapsed);
     if (doc_.rest) {
-      ImGui::TextDisabled("%s stays open until the new file is ready.", document_title().c_str());
+      ImGui::TextDisabled("%s stays open until the new file is ready.", document_name().c_str());
     }
     const bool cancel = ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
     note_widget("opening.cancel");

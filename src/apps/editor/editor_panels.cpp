@@ -576,7 +576,13 @@ void EditorApp::draw_groups_section() {
       ImGui::TableNextColumn();
       ImGui::Text("%zu", g.vertices.size());
       ImGui::TableNextColumn();
-      if (ImGui::SmallButton(g.visible ? "hide" : "show")) {
+      // One width for both labels ("show" is the wider): the column, sized to its content,
+      // would otherwise push the delete buttons out of the panel when a group is hidden.
+      const float toggle_width = ImGui::CalcTextSize("show").x + 2.0f * ImGui::GetStyle().FramePadding.x;
+      ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(ImGui::GetStyle().FramePadding.x, 0.0f));
+      const bool toggled = ImGui::Button(g.visible ? "hide" : "show", ImVec2(toggle_width, 0.0f));
+      ImGui::PopStyleVar();
+      if (toggled) {
         g.visible = !g.visible;
         commit((g.visible ? "Show " : "Hide ") + g.name);
       }
@@ -763,7 +769,7 @@ void EditorApp::draw_solver_section() {
                    ImVec2(ImGui::GetContentRegionAvail().x, 80));
   note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
-  ImGui::Text("%s", stats.status.empty() ? to_string(stats.phase) : stats.status.c_str());
+  ImGui::Text("%s", solver_status_text(stats).c_str());
   ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
               1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (reused)" : "");
   if (stats.last_precompute_reused && ImGui::IsItemHovered())
@@ -899,7 +905,7 @@ void EditorApp::draw_modals() {
     ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
     if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       open_modal_ = "recovery";
-      ImGui::Text("arapedit found unsaved work on %s,", document_title().c_str());
+      ImGui::Text("arapedit found unsaved work on %s,", document_name().c_str());
       ImGui::Text("autosaved at %s before the editor was closed abnormally.", recovery_offer_->modified_at.c_str());
       ImGui::TextDisabled("%s", recovery_offer_->files.session.string().c_str());
       if (ImGui::Button("Restore", ImVec2(120, 0))) {
@@ -951,7 +957,7 @@ void EditorApp::draw_modals() {
     ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
     if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       open_modal_ = "unsaved";
-      ImGui::Text("Save the changes to %s before %s?", document_title().c_str(),
+      ImGui::Text("Save the changes to %s before %s?", document_name().c_str(),
                   pending_ == Pending::quit ? "quitting" : "opening another file");
       if (ImGui::Button("Save", ImVec2(120, 0))) {
         ImGui::CloseCurrentPopup();

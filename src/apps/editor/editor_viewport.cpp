@@ -492,17 +492,27 @@ void EditorApp::handle_viewport_input() {
   drag_ = Drag::none;
 }
 
+std::string EditorApp::solver_status_text(const LiveStats& stats) const {
+  // The solver has nothing until the first handle group: say what to do, not "no mesh".
+  if (stats.phase == LivePhase::empty && doc_.rest) return "no handles yet";
+  return stats.status.empty() ? to_string(stats.phase) : stats.status;
+}
+
 void EditorApp::refresh_markers() {
   markers_dirty_ = false;
   std::vector<Marker> markers;
   for (const auto& g : doc_.session.groups) {
     if (!g.visible) continue;
     const MarkerKind kind = g.role == HandleRole::anchor ? MarkerKind::anchor : MarkerKind::movable;
-    for (int v : g.vertices) markers.push_back({v, kind});
+    // The group's swatch colour, as `render --show-handles` draws it: the panel's swatch then
+    // finds the group on the mesh.
+    const std::array<float, 3> color = {static_cast<float>(g.color.x()), static_cast<float>(g.color.y()),
+                                        static_cast<float>(g.color.z())};
+    for (int v : g.vertices) markers.push_back({v, kind, color});
   }
   const auto& flags = doc_.selection.flags();
   for (std::size_t v = 0; v < flags.size(); ++v) {
-    if (flags[v] != 0) markers.push_back({static_cast<int>(v), MarkerKind::selected});
+    if (flags[v] != 0) markers.push_back({static_cast<int>(v), MarkerKind::selected, std::nullopt});
   }
   try {
     scene_->set_markers(markers);
@@ -605,7 +615,8 @@ void EditorApp::draw_overlays() {
   }
   if (const auto layout = gizmo_layout()) draw_gizmo(*layout);
 
-  if (tool_ == Tool::brush && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan) {
+  if (tool_ == Tool::brush && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan && !box_armed_ &&
+      drag_ != Drag::box) {  // B arms a box select: the brush is not what the next drag does
     const ImU32 color = io.KeyCtrl ? rgba(1.0f, 0.45f, 0.40f, 0.95f) : rgba(1, 1, 1, 0.9f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_), color, 48, 1.5f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_) + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
@@ -671,7 +682,8 @@ void EditorApp::draw_overlays() {
     } else {
       std::snprintf(rate, sizeof rate, "idle");
     }
-    std::snprintf(text, sizeof text, "%s   %d vertices   %s", rate, doc_.rest->num_vertices(), stats.status.c_str());
+    std::snprintf(text, sizeof text, "%s   %d vertices   %s", rate, doc_.rest->num_vertices(),
+                  solver_status_text(stats).c_str());
     const float x = show_left_ ? 318.0f : 12.0f;
     dl->AddText(ImVec2(x + 1, 31), rgba(0, 0, 0, 0.6f), text);
     dl->AddText(ImVec2(x, 30), rgba(1, 1, 1, 0.95f), text);

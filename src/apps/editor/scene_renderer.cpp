@@ -62,6 +62,7 @@ void SceneRenderer::set_markers(const std::vector<Marker>& markers) {
       case MarkerKind::selected: h.role = MarkerRole::selected; break;
       case MarkerKind::hovered: h.role = MarkerRole::hovered; break;
     }
+    if (m.color) h.color = Rgb{(*m.color)[0], (*m.color)[1], (*m.color)[2]};
     out.push_back(h);
   }
   impl_->renderer.set_handles(out);

@@ -26,6 +26,8 @@ enum class MarkerKind { anchor, movable, selected, hovered };
 struct Marker {
   int vertex = 0;
   MarkerKind kind = MarkerKind::selected;
+  /// A group's own colour (its swatch in the Groups panel); none: the kind's colour.
+  std::optional<std::array<float, 3>> color;
 };
 
 /// What the View panel controls.
