@@ -509,6 +509,19 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
 
 void EditorApp::make_group(HandleRole role) {
   try {
+    if (role == HandleRole::anchor && doc_.rest && positions_.rows() == doc_.rest->V.rows()) {
+      // Vertices the pose has moved go back to rest once anchored: tell the user why they jump.
+      const double tolerance = 1e-9 * std::max(bounding_box(doc_.rest->V).diagonal(), 1e-300);
+      const auto& flags = doc_.selection.flags();
+      for (std::size_t v = 0; v < flags.size(); ++v)
+        if (flags[v] != 0 &&
+            (positions_.row(static_cast<Eigen::Index>(v)) - doc_.rest->V.row(static_cast<Eigen::Index>(v))).norm() >
+                tolerance) {
+          notice_ = "Anchors hold their vertices at rest: the posed ones just anchored went back (Ctrl+Z undoes)";
+          notice_time_ = std::chrono::steady_clock::now();
+          break;
+        }
+    }
     ui::add_group_from_selection(doc_, role, "", positions_);
     doc_.selection.clear();  // the group's colour shows instead of the selection's
     commit(role == HandleRole::anchor ? "New anchor group" : "New movable group");

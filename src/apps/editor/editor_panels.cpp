@@ -618,7 +618,17 @@ void EditorApp::draw_groups_section() {
   }
   int role = g.role == HandleRole::anchor ? 0 : 1;
   if (ImGui::RadioButton("Anchor", role == 0) && role != 0) {
+    const bool posed = g.translation != Eigen::Vector3d::Zero() ||
+                       g.rotation.coeffs() != Eigen::Quaterniond::Identity().coeffs();
     ui::set_group_role(doc_, a, HandleRole::anchor);
+    if (posed) {
+      // An anchor holds its vertices at rest: say so where the group visibly jumps back, and
+      // drop the transform it would otherwise keep unused.
+      g.translation = Eigen::Vector3d::Zero();
+      g.rotation = Eigen::Quaterniond::Identity();
+      notice_ = "Anchors hold their vertices at rest: " + g.name + " went back to rest (Ctrl+Z undoes)";
+      notice_time_ = std::chrono::steady_clock::now();
+    }
     commit("Make " + g.name + " an anchor");
   }
   ImGui::SameLine();
