@@ -116,6 +116,7 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
   const int base = 3 + (h.normal ? 3 : 0) + (h.st ? 2 : 0);
   double values[16];
   double max_color = 0;
+  std::int64_t lines_with_extra_values = 0;  // 3-4 values past what the header declares
   for (std::int64_t i = 0; i < nv; ++i) {
     if (!next_significant(cursor, line))
       fail(file, cursor.line_number(),
@@ -133,6 +134,20 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
         fail(file, cursor.line_number(),
              "vertex " + std::to_string(i) + ": coordinate '" + printable(t) + "' is not finite (NaN or Inf)");
       ++n;
+    }
+    // Values past the declared ones: 3 or 4 are colours without the C prefix (common, and
+    // ignored with a warning); any other count means this is not a vertex line, typically a
+    // face line read as one because the header's vertex count is too large.
+    int extra = 0;
+    for (std::string_view more; vt.next(more);) ++extra;
+    if (extra == 3 || extra == 4) {
+      ++lines_with_extra_values;
+    } else if (extra != 0) {
+      fail(file, cursor.line_number(),
+           "vertex " + std::to_string(i) + ": " + std::to_string(n + extra) + " values where the header declares " +
+               std::to_string(h.color ? base + 3 : base) + (h.color ? "-" + std::to_string(wanted) : std::string()) +
+               ": a face line (is the vertex count, " + std::to_string(nv) +
+               ", too large?) or values the header does not declare");
     }
     const int ncolor = h.color ? n - base : 0;
     if (n < base || (h.color && ncolor != 3 && ncolor != 4))
@@ -153,6 +168,9 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
     }
     if (h.st) b.uvs.insert(b.uvs.end(), values + at, values + at + 2);
   }
+  if (lines_with_extra_values > 0)
+    b.warnings.push_back("ignored 3-4 values past the declared ones on " + std::to_string(lines_with_extra_values) +
+                         " vertex lines (colours without a COFF header?)");
   if (h.color) {
     // Geomview allows 0..255 integers or 0..1 floats; any component above 1 means 0..255.
     // Divide (not multiply by 1/255) so k/255 reads back exactly what the writer rounds from.
