@@ -51,6 +51,7 @@ double parse_coordinate(const std::string& token, const std::filesystem::path& p
 }  // namespace
 
 Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   std::ifstream in(path);
   if (!in) throw IOError(path.string() + ": cannot open constraints file");
 
@@ -61,6 +62,8 @@ Constraints read_constraints_file(const std::filesystem::path& path, int num_ver
   std::unordered_set<int> seen;
   while (std::getline(in, line)) {
     ++line_number;
+    // A UTF-8 byte-order mark (Windows editors add one) is not part of the count.
+    if (line_number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     std::vector<std::string> tokens = tokens_of(line);
     if (tokens.empty()) continue;
     if (count < 0) {

@@ -88,6 +88,7 @@ std::size_t checked_count(const std::string& path, long long cols, long long row
 }  // namespace
 
 DmatMatrix read_dmat_file(const std::filesystem::path& path) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IOError(path.string() + ": cannot open dmat file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

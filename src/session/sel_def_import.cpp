@@ -20,12 +20,16 @@ namespace {
 
 // The whole file; text mode, as the line-by-line parse always read it.
 std::string read_text(const std::filesystem::path& path, const char* what) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   std::ifstream in(path);
   if (!in) throw IOError(path.string() + ": cannot open " + what);
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw IOError(path.string() + ": read error");
-  return text.str();
+  std::string content = text.str();
+  // A UTF-8 byte-order mark (Windows editors add one) is not part of the first value.
+  if (content.compare(0, 3, "\xEF\xBB\xBF") == 0) content.erase(0, 3);
+  return content;
 }
 
 std::string without_comment(const std::string& line) { return line.substr(0, line.find('#')); }

@@ -288,12 +288,13 @@ HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index) {
   const double y = r.number(r.require(q, "y", at + ".rotation"), at + ".rotation.y");
   const double z = r.number(r.require(q, "z", at + ".rotation"), at + ".rotation.z");
   g.rotation = Eigen::Quaterniond(w, x, y, z);
-  const double norm = g.rotation.norm();
+  // stableNorm: a hand-scaled quaternion (w = 1e200) is a valid rotation whose plain norm overflows.
+  const double norm = g.rotation.coeffs().stableNorm();
   if (norm < 1e-6) r.fail(at + ".rotation", "quaternion has zero length");
   // Exactly-saved unit quaternions are within a few ulps of 1 and must stay bit-identical
   // (round trip); anything further off was hand-edited or written by another tool.
   if (std::abs(norm - 1.0) > 1e-9) {
-    g.rotation.normalize();
+    g.rotation.coeffs() /= norm;
     r.warn(at + ".rotation: quaternion has length " + number(norm) + "; normalised");
   }
 
@@ -482,6 +483,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
 }
 
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IOError(path.string() + ": cannot open session file");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -32,7 +32,7 @@ void validate_group_vectors(const HandleGroup& g, const std::string& at) {
   require_finite(g.pivot, at + ".pivot");
   const Eigen::Vector4d q = g.rotation.coeffs();
   if (!q.allFinite()) fail(at + ".rotation", "is not finite (NaN or Inf)");
-  if (q.norm() < 1e-6) fail(at + ".rotation", "quaternion has zero length");
+  if (q.stableNorm() < 1e-6) fail(at + ".rotation", "quaternion has zero length");
   require_finite(g.color, at + ".color");
   for (int c = 0; c < 3; ++c)
     if (g.color[c] < 0.0 || g.color[c] > 1.0)

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
 #include "session/sel_def_import.h"
@@ -102,4 +103,15 @@ TEST_CASE("demo sessions in assets/ open on their meshes and pose them") {
     const double size = bounding_box(loaded.mesh.V).diagonal();
     CHECK((r.positions - loaded.mesh.V).rowwise().norm().maxCoeff() > 0.1 * size);  // clearly visible
   }
+}
+
+TEST_CASE("constraints files: a byte-order mark is skipped, a directory is named as one") {
+  const auto dir = scratch_dir("constraints_bom");
+  write_bytes(dir / "c.txt", "\xEF\xBB\xBF" "2\n0 1 2 3\n5 0.5 0 0\n");
+  const Constraints c = read_constraints_file(dir / "c.txt", 8);
+  CHECK(c.indices == std::vector<int>{0, 5});
+  CHECK(c.targets(1, 0) == 0.5);
+  std::filesystem::create_directories(dir / "folder.txt");
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "folder.txt", 8), doctest::Contains("folder.txt: is a directory"),
+                       IOError);
 }

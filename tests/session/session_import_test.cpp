@@ -136,6 +136,11 @@ TEST_CASE("import .sel: broken files are refused by file and line") {
   write_bytes(sel, "");
   CHECK_THROWS_WITH_AS(read_sel_file(sel, 8), doctest::Contains("truncated: 0 statuses"), InvalidInputError);
   CHECK_THROWS_AS(read_sel_file(dir / "missing.sel", 8), IOError);
+  // Saved by a Windows editor: the byte-order mark is not part of the first status.
+  write_bytes(sel, "\xEF\xBB\xBF" "0\n0\n1\n1\n1\n1\n2\n2\n");
+  CHECK(read_sel_file(sel, 8) == std::vector<int>{0, 0, 1, 1, 1, 1, 2, 2});
+  std::filesystem::create_directories(dir / "folder.sel");
+  CHECK_THROWS_WITH_AS(read_sel_file(dir / "folder.sel", 8), doctest::Contains("folder.sel: is a directory"), IOError);
 }
 
 TEST_CASE("import .def: only rigid 4x4 transforms") {

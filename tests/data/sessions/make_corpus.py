@@ -171,6 +171,7 @@ mutate("group_rotation_array.json", setv(["groups", 1, "rotation"], [1, 0, 0, 0]
 mutate("group_rotation_missing_w.json", delete(["groups", 1, "rotation", "w"]), "error", "groups[1].rotation.w: missing (required field)")
 mutate("group_rotation_string.json", setv(["groups", 1, "rotation", "x"], "0"), "error", "groups[1].rotation.x: expected a number, got a string")
 mutate("group_rotation_zero.json", setv(["groups", 1, "rotation"], {"w": 0, "x": 0, "y": 0, "z": 0}), "error", "groups[1].rotation: quaternion has zero length")
+mutate("group_rotation_huge.json", setv(["groups", 1, "rotation"], {"w": 1e200, "x": 0, "y": 0, "z": 0}), "ok", "groups[1].rotation: quaternion has length 1e+200; normalised")
 mutate("group_missing_pivot.json", delete(["groups", 1, "pivot"]), "error", "groups[1].pivot: missing (required field)")
 mutate("group_color_out_of_range.json", setv(["groups", 0, "color"], [0.2, 1.5, 0.9]), "error", "groups[0].color[1]: must be in [0, 1]")
 mutate("group_color_string.json", setv(["groups", 0, "color"], "#ff8800"), "error", "groups[0].color: expected an array of 3 numbers, got a string")
