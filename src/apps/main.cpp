@@ -1,5 +1,6 @@
 // arapedit: with a subcommand (deform, render, session, bench) it runs headless; with no
 // arguments or a file path it opens the editor.
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -20,6 +21,18 @@ namespace {
 bool is_subcommand(const std::string& word) {
   static const std::set<std::string> commands = {"deform", "render", "session", "bench"};
   return commands.count(word) > 0;
+}
+
+// A first word that is neither a subcommand nor something the editor could open: most likely a
+// mistyped subcommand ("deforn"), better said so than answered by the editor (or, headless, by
+// "cannot initialise GLFW").
+bool looks_like_a_mistyped_subcommand(const std::string& word) {
+  if (word.empty() || word[0] == '-') return false;
+  std::error_code ec;
+  if (std::filesystem::exists(word, ec)) return false;
+  std::string ext = std::filesystem::path(word).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".json";
 }
 
 int run_cli(int argc, char** argv) {
@@ -45,6 +58,13 @@ int main(int argc, char** argv) {
     if (argc >= 2 && (is_subcommand(argv[1]) || std::string(argv[1]) == "--help" ||
                       std::string(argv[1]) == "-h")) {
       return run_cli(argc, argv);
+    }
+    if (argc >= 2 && looks_like_a_mistyped_subcommand(argv[1])) {
+      std::fprintf(stderr,
+                   "arapedit: error: unknown subcommand '%s' (deform, render, session, bench), and no such file "
+                   "to open in the editor (.obj, .off, .ply or a session .json)\n",
+                   argv[1]);
+      return 2;
     }
 #ifdef ARAPEDIT_HAS_EDITOR
     std::optional<std::filesystem::path> file;

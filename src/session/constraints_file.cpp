@@ -90,7 +90,8 @@ Constraints read_constraints_file(const std::filesystem::path& path, int num_ver
     for (int c = 0; c < 3; ++c) result.targets(row, c) = parse_coordinate(tokens[1 + c], path, line_number);
     result.indices.push_back(static_cast<int>(index));
   }
-  if (count < 0) fail(path, line_number, "empty constraints file (expected the count K first)");
+  if (count < 0)  // no line to name
+    throw InvalidInputError(path.string() + ": empty constraints file (expected the count K first)");
   if (static_cast<long long>(result.indices.size()) != count)
     fail(path, line_number, "truncated: declared " + std::to_string(count) + " constraints, found " +
                                 std::to_string(result.indices.size()));

@@ -70,6 +70,9 @@ std::vector<int> parse_sel(std::string_view text, const std::string& path, int n
       status.push_back(token[0] - '0');
     }
   }
+  if (status.empty())  // no line to name
+    throw InvalidInputError(path + ": truncated: 0 statuses for a mesh of " + std::to_string(num_vertices) +
+                            " vertices (one per vertex expected)");
   if (static_cast<long long>(status.size()) != num_vertices)
     fail(path, line_number, "truncated: " + std::to_string(status.size()) + " statuses for a mesh of " +
                                 std::to_string(num_vertices) + " vertices (one per vertex expected)");

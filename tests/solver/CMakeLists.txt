@@ -85,4 +85,12 @@ if(TARGET arapedit)
                      --iterations abc -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(output_format "never.stl: unknown mesh format '.stl'" -o ${solver_cli_out}/never.stl)
   solver_cli_refuses(output_folder "does not exist" -o ${solver_cli_out}/no-such-folder/never.obj)
+  solver_cli_refuses(ring_radius_both "--ring-radius and --ring-radius-auto exclude each other"
+                     --ring-radius 3 --ring-radius-auto 0.05 -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(ring_radius_max_alone "--ring-radius-max bounds --ring-radius-auto"
+                     --ring-radius-max 4 -o ${solver_cli_out}/never.obj)
+  # A mistyped subcommand is named as one, not handed to the editor as a file to open.
+  add_test(NAME cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
+  set_tests_properties(cli_unknown_subcommand PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "unknown subcommand 'deforn' \\(deform, render, session, bench\\)")
 endif()

@@ -40,7 +40,7 @@ struct DeformArguments {
   // Which options the user gave explicitly: they override a session's settings.
   bool given_iterations = false, given_tolerance = false, given_energy = false, given_weights = false,
        given_anderson = false, given_sr_alpha = false, given_ring_radius = false, given_lambda = false,
-       given_ring_radius_auto = false;
+       given_ring_radius_auto = false, given_ring_radius_max = false;
 };
 
 // "1 iteration", "2 iterations"; "1 vertex", "3 vertices".
@@ -87,6 +87,11 @@ void run_deform(const DeformArguments& args) {
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
   }
+  if (args.given_ring_radius && args.given_ring_radius_auto)
+    throw InvalidInputError("deform: --ring-radius and --ring-radius-auto exclude each other (one r for every "
+                            "vertex, or an estimate per vertex)");
+  if (args.given_ring_radius_max && !args.given_ring_radius_auto)
+    throw InvalidInputError("deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
   if (args.given_energy || args.session.empty()) settings.energy = energy_variant_from_string(args.energy);
   if (args.given_ring_radius_auto) {
     // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
@@ -180,6 +185,7 @@ void add_deform_command(CLI::App& app) {
     args->given_ring_radius = cmd->count("--ring-radius") > 0;
     args->given_lambda = cmd->count("--lambda") > 0;
     args->given_ring_radius_auto = cmd->count("--ring-radius-auto") > 0;
+    args->given_ring_radius_max = cmd->count("--ring-radius-max") > 0;
     run_deform(*args);
   });
 }
