@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -390,6 +391,17 @@ struct ArapSolver::Impl {
 ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
   validate_mesh(rest, "mesh");
   if (rest.V.rows() == 0) throw InvalidInputError("mesh has no vertices");
+  {
+    // The weights multiply up to four coordinates: beyond these scales their products leave
+    // double's range and whole regions lose their weights (they would stay at rest, torn off).
+    const double diagonal = bounding_box(rest.V).diagonal();
+    if (rest.num_vertices() > 1 && (!(diagonal >= 1e-60) || !(diagonal <= 1e60))) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", diagonal);
+      throw InvalidInputError(std::string("mesh: its bounding box's diagonal ") + text +
+                              " is outside [1e-60, 1e60], the scales the solver computes in; rescale the mesh");
+    }
+  }
   if (settings.threads < 1) throw InvalidInputError("solver threads must be >= 1");
   if (!settings.vertex_stiffness.empty()) {
     if (static_cast<int>(settings.vertex_stiffness.size()) != rest.num_vertices())

@@ -101,6 +101,24 @@ TEST_CASE("with the raw weights a rise of the energy is not taken for convergenc
   }
 }
 
+TEST_CASE("a mesh at a scale whose weights leave double's range is refused, one within it deforms as at 1") {
+  Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
+  Mesh huge = bar, tiny = bar, large = bar;
+  huge.V *= 1e78;   // all regions once lost their weights and stayed at rest, torn off the handles
+  tiny.V *= 1e-85;
+  large.V *= 1e50;
+  CHECK_THROWS_WITH_AS(ArapSolver{huge}, doctest::Contains("outside [1e-60, 1e60]"), InvalidInputError);
+  CHECK_THROWS_WITH_AS(ArapSolver{tiny}, doctest::Contains("rescale the mesh"), InvalidInputError);
+  Constraints c = bend_bar(bar);
+  Constraints scaled = c;
+  scaled.targets *= 1e50;
+  SolveOptions options;
+  options.max_iterations = 20;
+  const SolveResult at_one = deform(bar, c, {}, options);
+  const SolveResult at_scale = deform(large, scaled, {}, options);
+  CHECK((at_scale.positions / 1e50 - at_one.positions).cwiseAbs().maxCoeff() < 1e-9);
+}
+
 TEST_CASE("targets too far away to square their distances fail with a clear error, not NaN positions") {
   const Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
   ArapSolver solver(bar);
