@@ -259,6 +259,15 @@ Mesh read_obj(const std::string& file, std::string& data, MeshReadReport* report
     b.normals.clear();
   }
   if (!all_colored) b.colors.clear();
+  {  // as OFF and PLY do: colours are 0..1, anything outside is clamped and said so
+    std::size_t clamped = 0;
+    for (double& c : b.colors) {
+      if (c < 0.0 || c > 1.0) ++clamped;
+      c = std::clamp(c, 0.0, 1.0);
+    }
+    if (clamped > 0)
+      b.warnings.push_back("clamped " + std::to_string(clamped) + " vertex colour components outside 0..1");
+  }
   if (ignored_elements > 0)
     b.warnings.push_back("ignored " + std::to_string(ignored_elements) + " line/point elements ('l', 'p')");
   if (unknown > 0)

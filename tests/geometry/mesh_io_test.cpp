@@ -114,6 +114,15 @@ TEST_CASE("OBJ round trip keeps vertex colours (v x y z r g b)") {
   CHECK(back.vertex_colors == m.vertex_colors);
 }
 
+TEST_CASE("OBJ vertex colours outside 0..1 are clamped with a warning, as OFF's and PLY's are") {
+  MeshReadReport report;
+  const Mesh m = read_mesh_from_buffer("v 0 0 0 1.5 0.5 -0.25\nv 1 0 0 0 0 0\nv 0 1 0 1 1 1\nf 1 2 3\n", "c.obj", &report);
+  CHECK(m.vertex_colors.row(0) == Eigen::RowVector3d(1.0, 0.5, 0.0));
+  bool warned = false;
+  for (const auto& w : report.warnings) warned = warned || w.find("clamped 2 vertex colour components") != std::string::npos;
+  CHECK(warned);
+}
+
 TEST_CASE("OFF round trip is bit-exact; COFF when colours are present") {
   auto dir = arapedit::test::scratch_dir("off_round_trip");
   Mesh m = random_mesh(40, 70, false, 4);
