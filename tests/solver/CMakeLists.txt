@@ -89,8 +89,9 @@ if(TARGET arapedit)
                      --ring-radius 3 --ring-radius-auto 0.05 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(ring_radius_max_alone "--ring-radius-max bounds --ring-radius-auto"
                      --ring-radius-max 4 -o ${solver_cli_out}/never.obj)
-  # A mistyped subcommand is named as one, not handed to the editor as a file to open.
-  add_test(NAME cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
-  set_tests_properties(cli_unknown_subcommand PROPERTIES LABELS solver
+  # A mistyped subcommand is named as one, not handed to the editor as a file to open (named
+  # _cli_ as every test of the command line: the sanitizer stages, which build no CLI, skip them).
+  add_test(NAME solver_cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
+  set_tests_properties(solver_cli_unknown_subcommand PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "unknown subcommand 'deforn' \\(deform, render, session, bench\\)")
 endif()
