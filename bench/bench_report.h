@@ -43,7 +43,7 @@ struct LimitEstimate {
   double limit_seconds = 0.0;
   double multiple = 0.0;              ///< arapedit per-iteration / limit
   /// The same multiple with a simplicial factor's stream (nnz × 12 B) in place of the solver's
-  /// storage: the figure benchmark runs before 2026-12-24 printed as the multiple.
+  /// storage: the figure benchmark runs before 2026-12-23 22:29 UTC printed as the multiple.
   double simplicial_multiple = 0.0;
 };
 

@@ -37,8 +37,11 @@ void check_mesh_output_path(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   (void)format_of(path);
   const std::filesystem::path folder = path.parent_path();
-  if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
-    throw IOError(path.string() + ": the folder " + folder.string() + " does not exist");
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+    const bool missing = !ec || ec == std::errc::no_such_file_or_directory;
+    throw IOError(path.string() + ": the folder " + folder.string() +
+                  (missing ? std::string(" does not exist") : " cannot be read (" + ec.message() + ")"));
+  }
 }
 
 const std::vector<std::string>& supported_mesh_extensions() {

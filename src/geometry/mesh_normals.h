@@ -6,11 +6,12 @@
 
 namespace arapedit {
 
-/// Recomputes mesh.N for mesh.V, keeping the file's shading structure: normal n becomes the
-/// area-weighted sum of the face normals of the triangles whose corners use n (F_normal), so a
-/// per-face normal stays its face's, a normal shared around a vertex becomes a smooth vertex
-/// normal and normals split at a crease stay split. A normal no corner uses, or one whose
-/// triangles have no area, keeps its old value. Does nothing when the mesh has no normals.
+/// Recomputes the normals for mesh.V, keeping the file's shading structure: a face whose three
+/// corners share one normal (flat shading) gets its own face normal; every other corner gets the
+/// area-weighted normal of the faces around its vertex that use the same file normal there, so a
+/// smooth vertex stays smooth and normals split at a crease stay split. N and F_normal are
+/// rewritten (an index shared by faces far apart is no longer shared). Triangles without area
+/// keep the file's normal. Does nothing when the mesh has no per-corner normals.
 void recompute_normals(Mesh& mesh);
 
 }  // namespace arapedit

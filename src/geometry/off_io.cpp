@@ -135,19 +135,27 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
              "vertex " + std::to_string(i) + ": coordinate '" + printable(t) + "' is not finite (NaN or Inf)");
       ++n;
     }
-    // Values past the declared ones: 3 or 4 are colours without the C prefix (common, and
-    // ignored with a warning); any other count means this is not a vertex line, typically a
-    // face line read as one because the header's vertex count is too large.
+    // Values past the declared ones (colours or texture coordinates the header does not
+    // announce) are ignored with a warning, unless the line reads as a face line: "k i1 .. ik",
+    // integers, the first one counting the rest. That is a header whose vertex count is too
+    // large, which would otherwise swallow faces silently.
     int extra = 0;
     for (std::string_view more; vt.next(more);) ++extra;
-    if (extra == 3 || extra == 4) {
+    if (extra > 0) {
+      Tokens all(line);
+      std::vector<double> v;
+      bool integers = true;
+      for (std::string_view tok; all.next(tok);) {
+        double x = 0.0;
+        integers = integers && parse_double(tok, x) == NumberStatus::ok && x == std::floor(x);
+        v.push_back(x);
+      }
+      const bool face_like = integers && v[0] >= 3 && v[0] == static_cast<double>(v.size() - 1);
+      if (face_like)
+        fail(file, cursor.line_number(),
+             "vertex " + std::to_string(i) + ": this line reads as a face of " + std::to_string(v.size() - 1) +
+                 " vertices: is the header's vertex count (" + std::to_string(nv) + ") too large?");
       ++lines_with_extra_values;
-    } else if (extra != 0) {
-      fail(file, cursor.line_number(),
-           "vertex " + std::to_string(i) + ": " + std::to_string(n + extra) + " values where the header declares " +
-               std::to_string(h.color ? base + 3 : base) + (h.color ? "-" + std::to_string(wanted) : std::string()) +
-               ": a face line (is the vertex count, " + std::to_string(nv) +
-               ", too large?) or values the header does not declare");
     }
     const int ncolor = h.color ? n - base : 0;
     if (n < base || (h.color && ncolor != 3 && ncolor != 4))
@@ -169,8 +177,8 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
     if (h.st) b.uvs.insert(b.uvs.end(), values + at, values + at + 2);
   }
   if (lines_with_extra_values > 0)
-    b.warnings.push_back("ignored 3-4 values past the declared ones on " + std::to_string(lines_with_extra_values) +
-                         " vertex lines (colours without a COFF header?)");
+    b.warnings.push_back("ignored values past the ones the header declares on " +
+                         std::to_string(lines_with_extra_values) + " vertex lines");
   if (h.color) {
     // Geomview allows 0..255 integers or 0..1 floats; any component above 1 means 0..255.
     // Divide (not multiply by 1/255) so k/255 reads back exactly what the writer rounds from.

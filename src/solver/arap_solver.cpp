@@ -394,8 +394,16 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
   {
     // The weights multiply up to four coordinates: beyond these scales their products leave
     // double's range and whole regions lose their weights (they would stay at rest, torn off).
-    const double diagonal = bounding_box(rest.V).diagonal();
-    if (rest.num_vertices() > 1 && (!(diagonal >= 1e-60) || !(diagonal <= 1e60))) {
+    // Over the vertices a triangle uses (the others only stay where they are); a mesh of
+    // coincident vertices is degenerate, not out of scale, and goes on to be held rigid.
+    Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), high = -low;
+    for (Eigen::Index f = 0; f < rest.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        low = low.cwiseMin(rest.V.row(rest.F(f, c)).transpose());
+        high = high.cwiseMax(rest.V.row(rest.F(f, c)).transpose());
+      }
+    const double diagonal = rest.F.rows() > 0 ? (high - low).norm() : 0.0;
+    if (diagonal > 0.0 && (!(diagonal >= 1e-60) || !(diagonal <= 1e60))) {
       char text[32];
       std::snprintf(text, sizeof text, "%g", diagonal);
       throw InvalidInputError(std::string("mesh: its bounding box's diagonal ") + text +

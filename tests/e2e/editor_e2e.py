@@ -301,6 +301,9 @@ def test_edit(exe, out):
         posed = next(g for g in s["groups"] if g["name"] == name)["translation"]
 
         def delete_then_cancel():
+            moved = next(g for g in ed.status()["groups"] if g["name"] == name)["translation"]
+            if moved == posed:
+                raise Failure("the second drag did not take the gizmo (the group has not moved mid-drag)")
             ed.key("Delete")
             ed.key("Escape")
 

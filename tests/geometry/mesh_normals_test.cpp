@@ -41,7 +41,25 @@ TEST_CASE("posed normals keep the file's structure: per-face normals stay per fa
   CHECK((smooth.N.row(3) - Eigen::RowVector3d(1, 0, 0)).norm() < 1e-15);
 }
 
-TEST_CASE("a mesh without normals, or normals no triangle uses, is left as it was") {
+TEST_CASE("a normal index shared by faces far apart (written once by the exporter) is not averaged across them") {
+  // A strip of four triangles along x, all using one "vn 0 0 1"; its far end is lifted.
+  Mesh strip;
+  strip.V.resize(6, 3);
+  strip.V << 0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 2, 0, 1, 2, 1, 1;
+  strip.F.resize(4, 3);
+  strip.F << 0, 2, 1, 1, 2, 3, 2, 4, 3, 3, 4, 5;
+  strip.N = Eigen::MatrixX3d(1, 3);
+  strip.N << 0, 0, 1;
+  strip.F_normal = Eigen::MatrixX3i::Zero(4, 3);
+  recompute_normals(strip);
+  REQUIRE(strip.F_normal.rows() == 4);
+  // Each face keeps its own normal: the flat half up, the lifted half tilted by 45°.
+  CHECK((strip.N.row(strip.F_normal(0, 0)) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-15);
+  CHECK((strip.N.row(strip.F_normal(3, 0)) - Eigen::RowVector3d(-1, 0, 1) / std::sqrt(2.0)).norm() < 1e-15);
+  CHECK(strip.F_normal(0, 0) != strip.F_normal(3, 0));
+}
+
+TEST_CASE("a mesh without normals is left as it was; normals no triangle uses are dropped") {
   Mesh none = folded_pair();
   recompute_normals(none);
   CHECK(none.N.rows() == 0);
@@ -52,5 +70,6 @@ TEST_CASE("a mesh without normals, or normals no triangle uses, is left as it wa
   unused.F_normal.resize(2, 3);
   unused.F_normal << 0, 0, 0, 1, 1, 1;
   recompute_normals(unused);
-  CHECK(unused.N.row(2) == Eigen::RowVector3d(0.6, 0.8, 0));
+  CHECK(unused.N.rows() == 2);
+  CHECK((unused.N.row(unused.F_normal(1, 0)) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-15);  // still flat at rest
 }

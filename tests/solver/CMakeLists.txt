@@ -77,7 +77,7 @@ if(TARGET arapedit)
     set_tests_properties(solver_cli_refuses_${name} PROPERTIES LABELS solver WILL_FAIL FALSE
       PASS_REGULAR_EXPRESSION "${expect}" FAIL_REGULAR_EXPRESSION "converged|iteration cap")
   endfunction()
-  solver_cli_refuses(threads_zero "--threads: must be an integer in \\[1, 64\\], got '0'"
+  solver_cli_refuses(threads_zero "--threads: must be an integer in \\[1, 1024\\], got '0'"
                      --threads 0 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(tolerance_nan "--tolerance: must be a finite number >= 0, got 'nan'"
                      --tolerance nan -o ${solver_cli_out}/never.obj)

@@ -109,6 +109,10 @@ TEST_CASE("a mesh at a scale whose weights leave double's range is refused, one 
   large.V *= 1e50;
   CHECK_THROWS_WITH_AS(ArapSolver{huge}, doctest::Contains("outside [1e-60, 1e60]"), InvalidInputError);
   CHECK_THROWS_WITH_AS(ArapSolver{tiny}, doctest::Contains("rescale the mesh"), InvalidInputError);
+  Mesh stray = bar;  // an unreferenced vertex far away is no weight's business
+  stray.V.conservativeResize(bar.V.rows() + 1, 3);
+  stray.V.row(bar.V.rows()) << 1e61, 0, 0;
+  CHECK_NOTHROW(ArapSolver{stray});
   Constraints c = bend_bar(bar);
   Constraints scaled = c;
   scaled.targets *= 1e50;

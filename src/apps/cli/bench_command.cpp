@@ -46,7 +46,7 @@ CLI::App* add_bench_live_command(CLI::App& bench) {
       ->check(finite_number_above(0.0, false));
   cmd->add_option("--anderson", options->anderson_history, "Anderson history (default 0)")
       ->check(integer_in(0, kMaxAndersonHistory));
-  cmd->add_option("--threads", options->settings.threads, "solver threads (default 2)")->check(integer_in(1, 64));
+  cmd->add_option("--threads", options->settings.threads, "solver threads (default 2)")->check(integer_in(1, 1024));
   auto no_stop = std::make_shared<bool>(false);
   cmd->add_flag("--no-stop", *no_stop, "skip the stop-mid-factorization measurement");
   cmd->callback([options, meshes, no_stop] {
@@ -103,7 +103,7 @@ void add_bench_command(CLI::App& app) {
       ->check(finite_number_above(0.0, false));
   cmd->add_option("--energy", *energy, "spokes (CGAL ORIGINAL_ARAP), spokes-rims (SPOKES_AND_RIMS), "
                                        "sr-arap (SRE_ARAP)");
-  cmd->add_option("--threads", options->threads, "arapedit's solver threads")->check(integer_in(1, 64));
+  cmd->add_option("--threads", options->threads, "arapedit's solver threads")->check(integer_in(1, 1024));
   cmd->add_option("--anderson", options->anderson_history,
                   "arapedit's Anderson history (default: the solver's default)")
       ->check(integer_in(0, kMaxAndersonHistory));

@@ -3,9 +3,10 @@
 // ranges print their open end as 1.797...e308 in full and let NaN through to the solver.
 // CLI11 runs a check on the option's text before converting it and prefixes the message with
 // the option's name ("--threads: must be an integer in [1, 64], got 0").
-#include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -20,10 +21,11 @@ inline CLI::Validator integer_in(int low, int high = std::numeric_limits<int>::m
                                                                              std::to_string(high) + "]";
   return CLI::Validator(
       [low, high, range](std::string& text) -> std::string {
-        int value = 0;
-        const char* end = text.data() + text.size();
-        const auto [stop, error] = std::from_chars(text.data(), end, value);
-        if (error != std::errc{} || stop != end || value < low || value > high)
+        // As CLI11's own conversion: leading blanks and a sign are fine, trailing text is not.
+        char* end = nullptr;
+        errno = 0;
+        const long long value = std::strtoll(text.c_str(), &end, 10);
+        if (end == text.c_str() || *end != '\0' || errno == ERANGE || value < low || value > high)
           return "must be an integer " + range + ", got '" + text + "'";
         return {};
       },
@@ -37,14 +39,9 @@ inline CLI::Validator finite_number_above(double low, bool strictly) {
   const std::string bound = (strictly ? "> " : ">= ") + std::string(low_text);
   return CLI::Validator(
       [low, strictly, bound](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double value = std::numeric_limits<double>::quiet_NaN();
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || !std::isfinite(value) || (strictly ? value <= low : value < low))
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);  // subnormals too, unlike std::stod
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || (strictly ? value <= low : value < low))
           return "must be a finite number " + bound + ", got '" + text + "'";
         return {};
       },

@@ -129,7 +129,8 @@ void run_render(const RenderArguments& args) {
   {  // the output's mistakes before the mesh loads and the picture is drawn
     std::string ext = std::filesystem::path(args.output).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (std::filesystem::is_directory(args.output)) throw IOError(args.output + ": is a directory");
+    std::error_code ec;
+    if (std::filesystem::is_directory(args.output, ec)) throw IOError(args.output + ": is a directory");
     if (ext != ".png") throw InvalidInputError(args.output + ": render writes PNG: name the output *.png");
   }
   if (args.up != "y" && args.up != "z") throw InvalidInputError("--up '" + args.up + "': expected y or z");
@@ -168,8 +169,8 @@ void run_render(const RenderArguments& args) {
                                                        : " (its " + std::to_string(session->groups.size()) +
                                                              " groups are empty)"));
     const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session));
-    std::printf("solve: %s after %d iterations, energy %.6g\n", to_string(result.status), result.iterations,
-                result.energy);
+    std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
+                result.iterations == 1 ? "" : "s", result.energy);
     shown = result.positions;
   }
 
@@ -239,10 +240,11 @@ void run_render(const RenderArguments& args) {
                                          session ? session->camera : std::nullopt);
   const Image image = headless.render(camera, width, height, style);
   write_png(args.output, image);
-  std::printf("wrote %s (%dx%d, %d vertices, --camera %.1f,%.1f,%.6g,%.6g,%.6g,%.6g --fov %.6g, %dx MSAA)\n",
+  // Full precision: the printed options reproduce the picture exactly.
+  std::printf("wrote %s (%dx%d, %d vertices, --camera %.17g,%.17g,%.17g,%.17g,%.17g,%.17g --fov %.17g%s, %dx MSAA)\n",
               args.output.c_str(), width, height, mesh.num_vertices(), camera.yaw_degrees, camera.pitch_degrees,
               camera.distance, camera.target.x(), camera.target.y(), camera.target.z(), camera.fov_y_degrees,
-              std::max(headless.samples(), 1));
+              up == UpAxis::z ? " --up z" : "", std::max(headless.samples(), 1));
 }
 
 }  // namespace
