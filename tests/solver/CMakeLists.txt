@@ -89,6 +89,20 @@ if(TARGET arapedit)
                      --ring-radius 3 --ring-radius-auto 0.05 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(ring_radius_max_alone "--ring-radius-max bounds --ring-radius-auto"
                      --ring-radius-max 4 -o ${solver_cli_out}/never.obj)
+  # deform never replaces its own input (a copy stands in, so a broken check overwrites nothing
+  # the project keeps); a signed integer reads as CLI11 read it.
+  file(COPY ${PROJECT_SOURCE_DIR}/assets/bar.obj DESTINATION ${solver_cli_out}/victim)
+  add_test(NAME solver_cli_refuses_own_input
+    COMMAND arapedit deform ${solver_cli_out}/victim/bar.obj
+            --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt -o ${solver_cli_out}/victim/bar.obj)
+  set_tests_properties(solver_cli_refuses_own_input PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "is the input .*bar.obj; name another file" FAIL_REGULAR_EXPRESSION "converged|iteration cap")
+  add_test(NAME solver_cli_signed_integer
+    COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj
+            --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt --threads +2 --iterations " 2"
+            -o ${solver_cli_out}/signed.obj)
+  set_tests_properties(solver_cli_signed_integer PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "after 2 iterations")
   # A mistyped subcommand is named as one, not handed to the editor as a file to open (named
   # _cli_ as every test of the command line: the sanitizer stages, which build no CLI, skip them).
   add_test(NAME solver_cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
