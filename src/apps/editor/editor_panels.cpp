@@ -544,13 +544,17 @@ void EditorApp::draw_groups_section() {
     return;
   }
   std::optional<int> remove;
+  // One width for the visibility toggle's two labels ("show" is the wider), and the last column
+  // as wide as the toggle and the delete button: a fixed guess had cut the delete buttons off.
+  const float toggle_width = ImGui::CalcTextSize("show").x + 2.0f * ImGui::GetStyle().FramePadding.x;
+  const float delete_width = ImGui::CalcTextSize("x").x + 2.0f * ImGui::GetStyle().FramePadding.x;
   if (ImGui::BeginTable("groups", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH |
                                          ImGuiTableFlags_SizingFixedFit)) {
     ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 18);
     ImGui::TableSetupColumn("Name", ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableSetupColumn("Role", ImGuiTableColumnFlags_WidthFixed, 58);
     ImGui::TableSetupColumn("Verts", ImGuiTableColumnFlags_WidthFixed, 40);
-    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 58);
+    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, toggle_width + 2.0f + delete_width);
     for (std::size_t i = 0; i < doc_.session.groups.size(); ++i) {
       auto& g = doc_.session.groups[i];
       const int gi = static_cast<int>(i);
@@ -576,9 +580,6 @@ void EditorApp::draw_groups_section() {
       ImGui::TableNextColumn();
       ImGui::Text("%zu", g.vertices.size());
       ImGui::TableNextColumn();
-      // One width for both labels ("show" is the wider): the column, sized to its content,
-      // would otherwise push the delete buttons out of the panel when a group is hidden.
-      const float toggle_width = ImGui::CalcTextSize("show").x + 2.0f * ImGui::GetStyle().FramePadding.x;
       ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(ImGui::GetStyle().FramePadding.x, 0.0f));
       const bool toggled = ImGui::Button(g.visible ? "hide" : "show", ImVec2(toggle_width, 0.0f));
       ImGui::PopStyleVar();
