@@ -1,6 +1,5 @@
 // arapedit: with a subcommand (deform, render, session, bench) it runs headless; with no
 // arguments or a file path it opens the editor.
-#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/cli/commands.h"
+#include "apps/cli/output_checks.h"
 #include "apps/huge_pages.h"
 #ifdef ARAPEDIT_HAS_EDITOR
 #include "apps/editor/run_editor.h"
@@ -30,8 +30,7 @@ bool looks_like_a_mistyped_subcommand(const std::string& word) {
   if (word.empty() || word[0] == '-') return false;
   std::error_code ec;
   if (std::filesystem::exists(word, ec)) return false;
-  std::string ext = std::filesystem::path(word).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = arapedit::cli::lower_case_extension(word);
   return ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".json";
 }
 

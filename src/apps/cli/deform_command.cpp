@@ -10,6 +10,7 @@
 
 #include "apps/cli/commands.h"
 #include "apps/cli/option_checks.h"
+#include "apps/cli/output_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "geometry/mesh_normals.h"
@@ -49,15 +50,6 @@ std::string count_of(long long n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-// The deformed mesh must not replace an input: a session's mesh replaced by its pose no longer
-// matches the session's fingerprint, and the rest shape is gone.
-void refuse_overwriting(const std::string& output, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  for (const auto& input : inputs)
-    if (!input.empty() && std::filesystem::equivalent(output, input, ec))
-      throw InvalidInputError("deform: -o " + output + " is the input " + input + "; name another file");
-}
-
 void print_precompute(const PrecomputeReport& r) {
   std::printf("mesh: %d vertices, %d edges; %d negative cotan weights clamped, %d degenerate triangles\n",
               r.num_vertices, r.num_edges, r.clamped_weights, r.degenerate_triangles);
@@ -85,13 +77,13 @@ void run_deform(const DeformArguments& args) {
     LoadedSession loaded = open_session_with_mesh(args.session);
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
-    refuse_overwriting(args.output, {args.session, loaded.session.mesh_path.string()});
+    refuse_overwriting_inputs("deform", args.output, {args.session, loaded.session.mesh_path.string()});
     constraints = session_constraints(loaded.session, mesh.V);
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
   } else {
     if (args.constraints.empty()) throw InvalidInputError("deform: --constraints FILE is required with MESH");
-    refuse_overwriting(args.output, {args.mesh, args.constraints});
+    refuse_overwriting_inputs("deform", args.output, {args.mesh, args.constraints});
     MeshReadReport read_report;
     mesh = read_mesh(args.mesh, &read_report);
     for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());

@@ -3,7 +3,6 @@
 //                  [--color distortion|stiffness [--color-map M] [--color-range MAX]] ...`
 // Renders headlessly through OSMesa (no display needed) with the editor's renderer and writes
 // the PNG atomically.
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +14,7 @@
 
 #include "apps/cli/commands.h"
 #include "apps/cli/option_checks.h"
+#include "apps/cli/output_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "render/camera.h"
@@ -127,8 +127,7 @@ void run_render(const RenderArguments& args) {
     throw InvalidInputError("render: --show-handles and --deformed need --session S.json");
   if (!(args.fov > 0.0 && args.fov < 180.0)) throw InvalidInputError("--fov must be within (0, 180) degrees");
   {  // the output's mistakes before the mesh loads and the picture is drawn
-    std::string ext = std::filesystem::path(args.output).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lower_case_extension(args.output);
     std::error_code ec;
     if (std::filesystem::is_directory(args.output, ec)) throw IOError(args.output + ": is a directory");
     if (ext != ".png") throw InvalidInputError(args.output + ": render writes PNG: name the output *.png");

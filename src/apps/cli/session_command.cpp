@@ -2,7 +2,6 @@
 // `arapedit session import --mesh M --dmat F.dmat -o S.json`
 // `arapedit session export-constraints S.json -o C.txt`
 // `arapedit session info S.json`
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "apps/cli/commands.h"
+#include "apps/cli/output_checks.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
@@ -32,12 +32,8 @@ void print_warnings(const std::vector<std::string>& warnings) {
 // A session or constraints output must not land on one of the command's inputs (a mesh replaced
 // by JSON is lost), nor carry a mesh's extension (a mistyped -o, which would make it look like one).
 void check_text_output(const std::string& command, const std::string& output, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  for (const auto& input : inputs)
-    if (!input.empty() && std::filesystem::equivalent(output, input, ec))
-      throw InvalidInputError(command + ": -o " + output + " is the input " + input + "; name another file");
-  std::string ext = std::filesystem::path(output).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  refuse_overwriting_inputs(command, output, inputs);
+  const std::string ext = lower_case_extension(output);
   for (const auto& mesh_ext : supported_mesh_extensions())
     if (ext == mesh_ext)
       throw InvalidInputError(command + ": -o " + output + " has a mesh's extension; this writes " +
