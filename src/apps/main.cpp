@@ -30,7 +30,7 @@ bool looks_like_a_mistyped_subcommand(const std::string& word) {
   if (word.empty() || word[0] == '-') return false;
   std::error_code ec;
   if (std::filesystem::exists(word, ec)) return false;
-  const std::string ext = arapedit::cli::lower_case_extension(word);
+  const std::string ext = arapedit::lower_case_extension(word);
   return ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".json";
 }
 

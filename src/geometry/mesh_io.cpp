@@ -1,10 +1,9 @@
 #include "geometry/mesh_io.h"
 
-#include <algorithm>
-#include <cctype>
 
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/file_names.h"
 #include "geometry/mesh_io_common.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/obj_io.h"
@@ -17,9 +16,7 @@ namespace {
 enum class Format { obj, off, ply };
 
 Format format_of(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lower_case_extension(path);
   if (ext == ".obj") return Format::obj;
   if (ext == ".off") return Format::off;
   if (ext == ".ply") return Format::ply;

@@ -5,6 +5,21 @@
 #include <unordered_map>
 
 namespace arapedit {
+namespace {
+
+/// Twice the triangle's area, along its normal: summed over faces it weights each by its area.
+Eigen::RowVector3d area_normal(const Mesh& mesh, Eigen::Index f) {
+  const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+  return (b - a).cross(c - a);
+}
+
+/// The direction of `sum`, or `fallback` (the file's normal) where the faces have no area.
+Eigen::RowVector3d unit_or(const Eigen::RowVector3d& sum, const Eigen::RowVector3d& fallback) {
+  const double length = sum.norm();
+  return length > 0.0 && std::isfinite(length) ? Eigen::RowVector3d(sum / length) : fallback;
+}
+
+}  // namespace
 
 void recompute_normals(Mesh& mesh) {
   if (mesh.N.rows() == 0 || mesh.F_normal.rows() != mesh.F.rows()) return;
@@ -12,14 +27,10 @@ void recompute_normals(Mesh& mesh) {
     // Per-vertex normals (PLY, smooth OBJ): the same layout, each vertex's from its faces.
     Eigen::MatrixX3d sum = Eigen::MatrixX3d::Zero(mesh.V.rows(), 3);
     for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-      const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-      const Eigen::RowVector3d area_normal = (b - a).cross(c - a);
-      for (int k = 0; k < 3; ++k) sum.row(mesh.F(f, k)) += area_normal;
+      const Eigen::RowVector3d face = area_normal(mesh, f);
+      for (int k = 0; k < 3; ++k) sum.row(mesh.F(f, k)) += face;
     }
-    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
-      const double length = sum.row(v).norm();
-      if (length > 0.0 && std::isfinite(length)) mesh.N.row(v) = sum.row(v) / length;
-    }
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) mesh.N.row(v) = unit_or(sum.row(v), mesh.N.row(v));
     return;
   }
   // One new normal per face whose corners share one index (flat shading), else one per (vertex,
@@ -29,12 +40,11 @@ void recompute_normals(Mesh& mesh) {
   std::vector<Eigen::RowVector3d> sum, fallback;
   Eigen::MatrixX3i corner_slot(mesh.F.rows(), 3);
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    const Eigen::RowVector3d area_normal = (b - a).cross(c - a);  // twice the area, along the normal
+    const Eigen::RowVector3d face = area_normal(mesh, f);
     const int n0 = mesh.F_normal(f, 0);
     if (n0 == mesh.F_normal(f, 1) && n0 == mesh.F_normal(f, 2)) {
       const int slot = static_cast<int>(sum.size());
-      sum.push_back(area_normal);
+      sum.push_back(face);
       fallback.push_back(mesh.N.row(n0));
       corner_slot.row(f).setConstant(slot);
       continue;
@@ -47,17 +57,12 @@ void recompute_normals(Mesh& mesh) {
         sum.push_back(Eigen::RowVector3d::Zero());
         fallback.push_back(mesh.N.row(mesh.F_normal(f, k)));
       }
-      sum[static_cast<std::size_t>(it->second)] += area_normal;
+      sum[static_cast<std::size_t>(it->second)] += face;
       corner_slot(f, k) = it->second;
     }
   }
   Eigen::MatrixX3d normals(static_cast<Eigen::Index>(sum.size()), 3);
-  for (std::size_t s = 0; s < sum.size(); ++s) {
-    const double length = sum[s].norm();
-    // Triangles without area keep the file's normal.
-    normals.row(static_cast<Eigen::Index>(s)) = length > 0.0 && std::isfinite(length) ? Eigen::RowVector3d(sum[s] / length)
-                                                                                      : fallback[s];
-  }
+  for (std::size_t s = 0; s < sum.size(); ++s) normals.row(static_cast<Eigen::Index>(s)) = unit_or(sum[s], fallback[s]);
   mesh.N = std::move(normals);
   mesh.F_normal = std::move(corner_slot);
 }

@@ -1,20 +1,11 @@
 #include "ui/file_browser.h"
 
 #include <algorithm>
-#include <cctype>
 #include <system_error>
 
+#include "geometry/file_names.h"
+
 namespace arapedit::ui {
-
-namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-}  // namespace
 
 FileBrowser::FileBrowser(std::filesystem::path directory, std::vector<std::string> extensions)
     : extensions_(std::move(extensions)) {
@@ -25,7 +16,7 @@ FileBrowser::FileBrowser(std::filesystem::path directory, std::vector<std::strin
 
 bool FileBrowser::matches(const std::string& name) const {
   if (extensions_.empty()) return true;
-  const std::string n = lower(name);
+  const std::string n = ascii_lower(name);
   return std::any_of(extensions_.begin(), extensions_.end(), [&](const std::string& ext) {
     return n.size() >= ext.size() && n.compare(n.size() - ext.size(), ext.size(), ext) == 0;
   });
@@ -81,7 +72,7 @@ void FileBrowser::refresh() {
   }
   std::sort(entries_.begin(), entries_.end(), [](const DirectoryEntry& a, const DirectoryEntry& b) {
     if (a.is_directory != b.is_directory) return a.is_directory;
-    return lower(a.name) < lower(b.name);
+    return ascii_lower(a.name) < ascii_lower(b.name);
   });
 }
 

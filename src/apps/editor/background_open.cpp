@@ -1,14 +1,13 @@
 #include "apps/editor/background_open.h"
 
-#include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <mutex>
 #include <new>
 #include <stop_token>
 #include <thread>
 #include <utility>
 
+#include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
 #include "geometry/procedural_shapes.h"
 #include "live/thread_priority.h"
@@ -37,10 +36,7 @@ ui::EditorDocument session_document(std::shared_ptr<const Mesh> mesh, const Sess
 }  // namespace
 
 bool is_session_path(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".json";
+  return lower_case_extension(path) == ".json";
 }
 
 const char* phase_name(OpenPhase phase) {

@@ -4,7 +4,6 @@
 #include "apps/editor/editor_app.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -12,6 +11,7 @@
 #include <imgui.h>
 
 #include "geometry/errors.h"
+#include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
 #include "geometry/mesh_normals.h"
 #include "geometry/procedural_shapes.h"
@@ -23,18 +23,12 @@ namespace arapedit::editor {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 /// "arm.session.json" → "arm"; "pose.json" → "pose".
 std::string session_stem(const std::filesystem::path& p) {
   std::string name = p.filename().string();
   for (const char* suffix : {".session.json", ".json"}) {
     const std::string s(suffix);
-    if (name.size() > s.size() && lower(name.substr(name.size() - s.size())) == s) {
+    if (name.size() > s.size() && ascii_lower(name.substr(name.size() - s.size())) == s) {
       return name.substr(0, name.size() - s.size());
     }
   }
