@@ -38,6 +38,7 @@ EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
   EditorDocument doc;
   doc.session.mesh_path = mesh_path;
   doc.session.fingerprint = fingerprint_of(*mesh);
+  doc.session.anderson_history = kNewDocumentAndersonHistory;
   doc.selection = Selection(mesh->num_vertices());
   doc.rest = std::move(mesh);
   return doc;

@@ -27,8 +27,15 @@ struct EditorDocument {
   int active_group = -1;             ///< index into session.groups, −1 for none
 };
 
+/// Anderson history of a document the editor starts (a mesh opened without a session). Drags
+/// settle about three times sooner than with the paper's plain iterations (armadillo ×4: 2.96 s
+/// and 109 iterations against 9.08 s and 436, `bench live`), and a long drag no longer ends at the
+/// iteration cap. Sessions keep the history they were saved with.
+inline constexpr int kNewDocumentAndersonHistory = 5;
+
 /// A document for `mesh`: no groups, nothing selected, the session's mesh path and fingerprint
-/// set. \throw InvalidInputError for a null mesh.
+/// set, Anderson acceleration on (kNewDocumentAndersonHistory). \throw InvalidInputError for a
+/// null mesh.
 EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
                              const std::filesystem::path& mesh_path);
 

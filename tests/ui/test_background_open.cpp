@@ -52,6 +52,8 @@ TEST_CASE("read_for_editor: a mesh, subdivided, with every phase reported in ord
   CHECK(file->doc.rest->num_vertices() > rest_vertices);  // subdivided once
   CHECK(file->mesh_file == std::filesystem::absolute(request.path));
   CHECK_FALSE(file->session_file);
+  // A new document solves with Anderson acceleration; a session keeps its own history (below).
+  CHECK(file->doc.session.anderson_history == arapedit::ui::kNewDocumentAndersonHistory);
   CHECK(callbacks.phases == std::vector<OpenPhase>{OpenPhase::reading, OpenPhase::subdividing,
                                                     OpenPhase::fingerprinting, OpenPhase::finished});
 }
@@ -65,6 +67,19 @@ TEST_CASE("read_for_editor: a session brings its groups, camera and file") {
   CHECK(file->session_file == std::filesystem::absolute(request.path));
   CHECK(file->doc.session.groups.size() >= 2);
   CHECK(file->doc.rest->num_vertices() == 2556);
+  CHECK(file->doc.session.anderson_history == 0);  // what assets/cactus.session.json saved
+}
+
+TEST_CASE("read_for_editor: the demo is a new document, with Anderson acceleration and no file") {
+  RecordingCallbacks callbacks;
+  OpenRequest request;
+  request.path = kAssets / "cactus.session.json";
+  request.demo = true;
+  const auto file = read_for_editor(request, callbacks);
+  REQUIRE(file);
+  CHECK_FALSE(file->session_file);
+  CHECK(file->doc.session.groups.size() >= 2);
+  CHECK(file->doc.session.anderson_history == arapedit::ui::kNewDocumentAndersonHistory);
 }
 
 TEST_CASE("read_for_editor: a stop request between phases gives nothing; a missing file names itself") {

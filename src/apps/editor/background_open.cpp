@@ -88,6 +88,8 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     }
     out.camera = loaded.session.camera;
     out.doc = session_document(mesh, loaded.session);
+    // The demo starts like any new document (the asset keeps the paper's iterations for the CLI).
+    if (request.demo) out.doc.session.anderson_history = ui::kNewDocumentAndersonHistory;
   } else {
     MeshReadReport report;
     Mesh m = read_mesh(request.path, &report);
