@@ -3,16 +3,13 @@
 // allocates much more than the file's size on the way. Plus every-prefix truncation and
 // deterministic byte-corruption sweeps over valid files of each format.
 //
-// This binary replaces the global operator new to measure the peak of live heap bytes during
-// each read (Eigen allocates with malloc and is not counted, but it only ever allocates the
-// final, actual-size mesh). Under ASan the replacement is left out and the bound unchecked.
+// This binary links allocation_counter.cpp, which replaces the global operator new, to measure
+// the peak of live heap bytes during each read (Eigen allocates with malloc and is not counted,
+// but it only ever allocates the final, actual-size mesh). Under sanitizers the bound is unchecked.
 #include <doctest/doctest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <fstream>
 #include <map>
-#include <new>
 #include <random>
 #include <set>
 #include <sstream>
@@ -21,47 +18,8 @@
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "geometry/mesh_validation.h"
+#include "allocation_counter.h"
 #include "test_support.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define ARAPEDIT_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
-#define ARAPEDIT_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef ARAPEDIT_COUNT_ALLOCATIONS
-#define ARAPEDIT_COUNT_ALLOCATIONS 1
-#endif
-
-namespace {
-std::atomic<std::size_t> g_live{0};
-std::atomic<std::size_t> g_peak{0};
-}  // namespace
-
-#if ARAPEDIT_COUNT_ALLOCATIONS
-// A 16-byte header keeps the size (and max_align_t alignment) so delete can subtract it.
-void* operator new(std::size_t n) {
-  void* p = std::malloc(n + 16);
-  if (!p) throw std::bad_alloc();
-  *static_cast<std::size_t*>(p) = n;
-  std::size_t live = g_live.fetch_add(n) + n;
-  std::size_t peak = g_peak.load();
-  while (live > peak && !g_peak.compare_exchange_weak(peak, live)) {
-  }
-  return static_cast<char*>(p) + 16;
-}
-void operator delete(void* p) noexcept {
-  if (!p) return;
-  char* base = static_cast<char*>(p) - 16;
-  g_live.fetch_sub(*reinterpret_cast<std::size_t*>(base));
-  std::free(base);
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
-#endif
 
 namespace {
 
@@ -93,8 +51,7 @@ struct Outcome {
 
 Outcome read(const std::filesystem::path& p) {
   Outcome o;
-  const std::size_t base = g_live.load();
-  g_peak.store(base);
+  const arapedit::test::AllocationPeak peak;
   try {
     arapedit::MeshReadReport report;
     o.mesh = arapedit::read_mesh(p, &report);
@@ -109,7 +66,7 @@ Outcome read(const std::filesystem::path& p) {
     o.kind = std::string("unexpected std::exception");
     o.message = e.what();
   }
-  o.peak_bytes = g_peak.load() - base;
+  o.peak_bytes = peak.bytes();
   return o;
 }
 
@@ -173,7 +130,7 @@ TEST_CASE("bad-input corpus: each file gives its expected error or mesh") {
     }
     // Memory: at most 64x the file size plus 256 KiB of fixed overhead (streams, tinyobj).
     const std::size_t size = std::filesystem::file_size(path);
-    if (ARAPEDIT_COUNT_ALLOCATIONS) CHECK(got.peak_bytes <= 64 * size + 256 * 1024);
+    if (arapedit::test::kCountsAllocations) CHECK(got.peak_bytes <= 64 * size + 256 * 1024);
     if (got.peak_bytes > max_peak) {
       max_peak = got.peak_bytes;
       max_peak_name = name;

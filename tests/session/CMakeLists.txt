@@ -6,8 +6,8 @@ arapedit_add_test(session_tests
           session_import_test.cpp session_deform_test.cpp
   LIBS arapedit_session
   LABELS session)
-# Own binary: it replaces operator new to bound what the readers allocate on hostile input.
-arapedit_add_test(session_alloc_test SOURCES session_alloc_test.cpp LIBS arapedit_session LABELS session)
+# Own binary: allocation_counter.cpp replaces operator new to bound what the readers allocate on hostile input.
+arapedit_add_test(session_alloc_test SOURCES session_alloc_test.cpp ../allocation_counter.cpp LIBS arapedit_session LABELS session)
 
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).
 if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)

@@ -1,61 +1,19 @@
 // Issue 9's allocation bound for the session reader and the selection importers: loading any
 // corpus file, or a large valid one, never holds more heap than a small multiple of the file
-// size. This binary replaces the global operator new to measure the peak of live heap bytes
-// (Eigen uses malloc and is not counted). Under sanitizers the replacement is left out and the
-// bound is not checked.
+// size. This binary links allocation_counter.cpp, which replaces the global operator new, to
+// measure the peak of live heap bytes (Eigen uses malloc and is not counted). Under sanitizers
+// the bound is not checked.
 #include <doctest/doctest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <fstream>
-#include <new>
 #include <sstream>
 #include <string>
 
 #include "geometry/errors.h"
 #include "session/dmat_import.h"
 #include "session/session.h"
+#include "allocation_counter.h"
 #include "test_support.h"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define ARAPEDIT_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
-#define ARAPEDIT_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef ARAPEDIT_COUNT_ALLOCATIONS
-#define ARAPEDIT_COUNT_ALLOCATIONS 1
-#endif
-
-namespace {
-std::atomic<std::size_t> g_live{0};
-std::atomic<std::size_t> g_peak{0};
-}  // namespace
-
-#if ARAPEDIT_COUNT_ALLOCATIONS
-// A 16-byte header keeps the size (and max_align_t alignment) so delete can subtract it.
-void* operator new(std::size_t n) {
-  void* p = std::malloc(n + 16);
-  if (!p) throw std::bad_alloc();
-  *static_cast<std::size_t*>(p) = n;
-  const std::size_t live = g_live.fetch_add(n) + n;
-  std::size_t peak = g_peak.load();
-  while (live > peak && !g_peak.compare_exchange_weak(peak, live)) {
-  }
-  return static_cast<char*>(p) + 16;
-}
-void operator delete(void* p) noexcept {
-  if (!p) return;
-  char* base = static_cast<char*>(p) - 16;
-  g_live.fetch_sub(*reinterpret_cast<std::size_t*>(base));
-  std::free(base);
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
-#endif
 
 namespace {
 
@@ -66,14 +24,13 @@ constexpr std::size_t kSlack = 256 * 1024;
 
 template <typename F>
 std::size_t peak_of(F&& f) {
-  const std::size_t base = g_live.load();
-  g_peak.store(base);
+  const arapedit::test::AllocationPeak peak;
   try {
     f();
   } catch (const InvalidInputError&) {
   } catch (const IOError&) {
   }
-  return g_peak.load() - base;
+  return peak.bytes();
 }
 
 }  // namespace
@@ -89,7 +46,7 @@ TEST_CASE("session reader: heap peak is bounded by the file size on every corpus
     const std::size_t size = std::filesystem::file_size(path);
     const std::size_t peak = peak_of([&] { load_session(path); });
     CAPTURE(name);
-    if (ARAPEDIT_COUNT_ALLOCATIONS) CHECK(peak <= kFactor * size + kSlack);
+    if (arapedit::test::kCountsAllocations) CHECK(peak <= kFactor * size + kSlack);
     if (peak > worst) {
       worst = peak;
       worst_name = name;
@@ -117,7 +74,7 @@ TEST_CASE("session reader: a large valid session and a hostile index list stay w
   const auto large = write_session("large.json", 200000, many);
   std::size_t peak = peak_of([&] { CHECK(load_session(large).groups[0].vertices.size() == 200000); });
   MESSAGE("200k-vertex group: file " << std::filesystem::file_size(large) << " bytes, heap peak " << peak);
-  if (ARAPEDIT_COUNT_ALLOCATIONS) CHECK(peak <= kFactor * std::filesystem::file_size(large) + kSlack);
+  if (arapedit::test::kCountsAllocations) CHECK(peak <= kFactor * std::filesystem::file_size(large) + kSlack);
 
   // Densest possible index list ("0,0,0,...": 2 bytes per element), refused as duplicates.
   std::string zeros;
@@ -125,12 +82,12 @@ TEST_CASE("session reader: a large valid session and a hostile index list stay w
   const auto dense = write_session("dense.json", 10, zeros);
   peak = peak_of([&] { CHECK_THROWS_AS(load_session(dense), InvalidInputError); });
   MESSAGE("500k zeros: file " << std::filesystem::file_size(dense) << " bytes, heap peak " << peak);
-  if (ARAPEDIT_COUNT_ALLOCATIONS) CHECK(peak <= kFactor * std::filesystem::file_size(dense) + kSlack);
+  if (arapedit::test::kCountsAllocations) CHECK(peak <= kFactor * std::filesystem::file_size(dense) + kSlack);
 }
 
 TEST_CASE("dmat reader: a declared 10^9 x 10^9 matrix allocates nothing of that size") {
   const auto dir = test::scratch_dir("session_alloc_dmat");
   std::ofstream(dir / "huge.dmat") << "1000000000 1000000000\n1 2 3\n";
   const std::size_t peak = peak_of([&] { read_dmat_file(dir / "huge.dmat"); });
-  if (ARAPEDIT_COUNT_ALLOCATIONS) CHECK(peak <= kSlack);
+  if (arapedit::test::kCountsAllocations) CHECK(peak <= kSlack);
 }
