@@ -90,37 +90,6 @@ bool is_blank(std::string_view line) {
   return true;
 }
 
-NumberStatus parse_double(std::string_view token, double& out) {
-  const char* b = token.data();
-  const char* e = b + token.size();
-  if (b != e && *b == '+') ++b;
-  if (b == e || *b == '+' || (b != token.data() && *b == '-')) return NumberStatus::not_a_number;
-  auto r = std::from_chars(b, e, out);
-  if (r.ec == std::errc::result_out_of_range) {
-    // from_chars reports both overflow and underflow here; underflow is a legitimate tiny value.
-    double probe = 0;
-    std::string copy(b, e);
-    probe = std::strtod(copy.c_str(), nullptr);
-    if (std::isfinite(probe) && r.ptr == e) {
-      out = probe;
-      return NumberStatus::ok;
-    }
-    return r.ptr == e ? NumberStatus::not_finite : NumberStatus::not_a_number;
-  }
-  if (r.ec != std::errc() || r.ptr != e) return NumberStatus::not_a_number;
-  if (!std::isfinite(out)) return NumberStatus::not_finite;
-  return NumberStatus::ok;
-}
-
-bool parse_int(std::string_view token, std::int64_t& out) {
-  const char* b = token.data();
-  const char* e = b + token.size();
-  if (b != e && *b == '+') ++b;
-  if (b == e || *b == '+' || (b != token.data() && *b == '-')) return false;
-  auto r = std::from_chars(b, e, out);
-  return r.ec == std::errc() && r.ptr == e;
-}
-
 void MeshBuilder::add_polygon(const int* v, const int* uv, const int* n, std::size_t count) {
   if (count > 3) ++polygons_triangulated;
   for (std::size_t k = 1; k + 1 < count; ++k) {

@@ -1,6 +1,6 @@
 #pragma once
 // Internal helpers shared by the OBJ, OFF and PLY readers and writers (not installed API):
-// whole-file reading, a line cursor, exact number parsing with std::from_chars, error
+// whole-file reading, a line cursor, error
 // formatting "<file>:<line>: <what>", and MeshBuilder, which turns parsed polygons into a
 // Mesh (fan triangulation, degenerate-face dropping, warnings).
 // Thread-safety: everything here is reentrant; no shared state.
@@ -15,6 +15,7 @@
 
 #include "geometry/mesh.h"
 #include "geometry/mesh_io.h"
+#include "geometry/number_parsing.h"
 
 namespace arapedit::mesh_io_detail {
 
@@ -75,15 +76,6 @@ inline std::string_view strip_comment(std::string_view line) {
 
 /// True when the text has nothing but whitespace (newlines included).
 bool is_blank(std::string_view line);
-
-enum class NumberStatus { ok, not_a_number, not_finite };
-
-/// Parses the whole token as a double (correctly rounded, so a %.17g / shortest write reads
-/// back bit-exact). A leading '+' is accepted. NaN, Inf and overflow give not_finite.
-NumberStatus parse_double(std::string_view token, double& out);
-
-/// Parses the whole token as a decimal integer (leading '+' accepted).
-bool parse_int(std::string_view token, std::int64_t& out);
 
 /// Collects vertices and polygons, then builds the Mesh. Faces are fan-triangulated
 /// (v0, vi, vi+1), which is deterministic and exact for the convex quads of real files.

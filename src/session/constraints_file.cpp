@@ -11,6 +11,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/number_parsing.h"
 
 namespace arapedit {
 namespace {
@@ -39,13 +40,13 @@ long long parse_integer(const std::string& token, const std::filesystem::path& p
 }
 
 double parse_coordinate(const std::string& token, const std::filesystem::path& path, int line) {
-  errno = 0;
-  char* end = nullptr;
-  double value = std::strtod(token.c_str(), &end);
-  if (end == token.c_str() || *end != '\0')
-    fail(path, line, "coordinate '" + token + "' is not a number");
-  if (!std::isfinite(value)) fail(path, line, "coordinate '" + token + "' is not finite");
-  return value;
+  double value = 0;
+  switch (parse_double(token, value)) {
+    case NumberStatus::ok: return value;
+    case NumberStatus::not_finite: fail(path, line, "coordinate '" + token + "' is not finite");
+    case NumberStatus::not_a_number: break;
+  }
+  fail(path, line, "coordinate '" + token + "' is not a number");
 }
 
 }  // namespace

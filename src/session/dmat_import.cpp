@@ -12,6 +12,7 @@
 #include <string>
 
 #include "geometry/errors.h"
+#include "geometry/number_parsing.h"
 
 namespace arapedit {
 namespace {
@@ -130,10 +131,10 @@ DmatMatrix parse_dmat(std::string_view text, const std::string& path) {
     const std::string token = c.token();
     if (m.values.size() == n)
       fail(path, std::to_string(line), "more values than the declared " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0') fail(path, std::to_string(line), "'" + token + "' is not a number");
-    if (!std::isfinite(v)) fail(path, std::to_string(line), "'" + token + "' is not finite");
+    double v = 0;
+    const NumberStatus status = parse_double(token, v);
+    if (status == NumberStatus::not_a_number) fail(path, std::to_string(line), "'" + token + "' is not a number");
+    if (status == NumberStatus::not_finite) fail(path, std::to_string(line), "'" + token + "' is not finite");
     m.values.push_back(v);
   }
   if (m.values.size() != n)

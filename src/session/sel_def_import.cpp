@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 
 #include "geometry/errors.h"
+#include "geometry/number_parsing.h"
 
 namespace arapedit {
 namespace {
@@ -94,11 +95,10 @@ Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {
     std::istringstream tokens(without_comment(line));
     for (std::string token; tokens >> token;) {
       if (count == 16) fail(path, line_number, "more than 16 numbers (expected one 4x4 matrix)");
-      errno = 0;
-      char* end = nullptr;
-      const double v = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0') fail(path, line_number, "'" + token + "' is not a number");
-      if (!std::isfinite(v)) fail(path, line_number, "'" + token + "' is not finite");
+      double v = 0;
+      const NumberStatus status = parse_double(token, v);
+      if (status == NumberStatus::not_a_number) fail(path, line_number, "'" + token + "' is not a number");
+      if (status == NumberStatus::not_finite) fail(path, line_number, "'" + token + "' is not finite");
       m(count / 4, count % 4) = v;
       ++count;
     }

@@ -115,3 +115,18 @@ TEST_CASE("constraints files: a byte-order mark is skipped, a directory is named
   CHECK_THROWS_WITH_AS(read_constraints_file(dir / "folder.txt", 8), doctest::Contains("folder.txt: is a directory"),
                        IOError);
 }
+
+TEST_CASE("constraints files read numbers as the mesh readers do: decimal, whole token, finite") {
+  const auto dir = scratch_dir("constraints_numbers");
+  write_bytes(dir / "c.txt", "1\n0 +1 4.9e-324 0.1\n");
+  const Constraints c = read_constraints_file(dir / "c.txt", 8);
+  CHECK(c.targets(0, 0) == 1.0);
+  CHECK(c.targets(0, 1) > 0.0);  // the smallest subnormal, not refused as out of range
+  CHECK(c.targets(0, 2) == 0.1);  // correctly rounded
+  write_bytes(dir / "c.txt", "1\n0 0x1p3 0 0\n");  // strtod would have read 8
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains(":2: coordinate '0x1p3' is not a number"),
+                       InvalidInputError);
+  write_bytes(dir / "c.txt", "1\n0 1e999 0 0\n");
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains(":2: coordinate '1e999' is not finite"),
+                       InvalidInputError);
+}

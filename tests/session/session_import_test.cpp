@@ -162,6 +162,8 @@ TEST_CASE("import .def: only rigid 4x4 transforms") {
   CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains(":2: 'one' is not a number"), InvalidInputError);
   write_bytes(def, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 nan\n");
   CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains(":4: 'nan' is not finite"), InvalidInputError);
+  write_bytes(def, "1 0 0 0x10\n");  // decimal only, as in every mesh format
+  CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains(":1: '0x10' is not a number"), InvalidInputError);
 
   Eigen::Matrix4d scaled = Eigen::Matrix4d::Identity();
   scaled(1, 1) = 1.5;
@@ -244,6 +246,8 @@ TEST_CASE("import .dmat: broken files are refused without allocating what they d
   CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains(":2: 'x' is not a number"), InvalidInputError);
   write_bytes(f, "1 2\n1 inf\n");
   CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains(":2: 'inf' is not finite"), InvalidInputError);
+  write_bytes(f, "1 2\n1 0x1\n");
+  CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains(":2: '0x1' is not a number"), InvalidInputError);
   // 10^9 × 10^9 declared with 3 values present: refused from the size alone.
   write_bytes(f, "1000000000 1000000000\n1 2 3\n");
   CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains("declares 1000000000x1000000000 values but the file holds at most"),

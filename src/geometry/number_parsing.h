@@ -1,0 +1,20 @@
+#pragma once
+// Numbers in text files, read one way by every reader: the whole token, decimal only (no hex
+// floats, no leading blanks), correctly rounded with std::from_chars, so a %.17g or shortest
+// write reads back bit-exact and a value means the same in a mesh, a constraints or a .def file.
+// Thread-safety: reentrant.
+#include <cstdint>
+#include <string_view>
+
+namespace arapedit {
+
+enum class NumberStatus { ok, not_a_number, not_finite };
+
+/// Parses the whole token as a double. A leading '+' is accepted; a value too small for a
+/// double reads as the nearest one (down to zero). NaN, Inf and overflow give not_finite.
+NumberStatus parse_double(std::string_view token, double& out);
+
+/// Parses the whole token as a decimal integer (leading '+' accepted).
+bool parse_int(std::string_view token, std::int64_t& out);
+
+}  // namespace arapedit
