@@ -40,21 +40,18 @@ void BackgroundFactorizer::request_stop() {
   cv_.notify_all();
 }
 
-bool BackgroundFactorizer::busy() const {
-  std::lock_guard lock(mutex_);
-  return running_ || queued_.has_value();
-}
-
 void BackgroundFactorizer::run(std::stop_token stop) {
   lower_this_thread_priority(thread_nice_);
   for (;;) {
     Job job;
     {
       std::unique_lock lock(mutex_);
-      if (!cv_.wait(lock, stop, [this] { return queued_.has_value(); })) return;  // stopped
+      // wait() returns the predicate even when woken by the stop, so a queued job would
+      // still start: a stop must be checked on its own.
+      cv_.wait(lock, stop, [this] { return queued_.has_value(); });
+      if (stop.stop_requested()) return;
       job = std::move(*queued_);
       queued_.reset();
-      running_ = true;
     }
     Result result;
     result.id = job.id;
@@ -84,7 +81,6 @@ void BackgroundFactorizer::run(std::stop_token stop) {
     bool publish = false;
     {
       std::lock_guard lock(mutex_);
-      running_ = false;
       if (!stop.stop_requested() && result.id == latest_id_) {
         result_ = std::move(result);
         publish = true;

@@ -14,7 +14,7 @@
 // fast structural changes arrive. The destructor joins the helper, so it can wait for one
 // factorization in flight.
 //
-// Thread-safety: submit(), take_result(), request_stop(), busy() may be called from any thread;
+// Thread-safety: submit(), take_result() and request_stop() may be called from any thread;
 // `on_result` runs on the helper thread.
 #include <chrono>
 #include <condition_variable>
@@ -62,20 +62,18 @@ class BackgroundFactorizer {
   void submit(Job job);
   /// The newest finished result, if any (results of superseded jobs are never returned).
   std::optional<Result> take_result();
-  /// No further jobs start; a running factorization finishes and its result is discarded.
+  /// No further jobs start (a queued one is dropped); a running factorization finishes and its
+  /// result is discarded.
   void request_stop();
-  /// True while a job is queued or running.
-  [[nodiscard]] bool busy() const;
 
  private:
   void run(std::stop_token stop);
 
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable_any cv_;
   std::optional<Job> queued_;
   std::optional<Result> result_;
   std::uint64_t latest_id_ = 0;
-  bool running_ = false;
   std::function<void()> on_result_;
   std::function<void(std::uint64_t)> before_job_;
   int thread_nice_ = 0;
