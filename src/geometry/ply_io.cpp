@@ -339,11 +339,14 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
         for (std::uint64_t j = 0; j < count; ++j) {
           const double x = r.read(p.type, indices);
           if (!indices) continue;
-          if (x != static_cast<double>(static_cast<std::int64_t>(x)))
-            r.fail_here("vertex index " + std::to_string(x) + " is not an integer");
+          // Checked as a double: casting 1e30 (or NaN) to an integer would be undefined.
+          if (x != std::floor(x)) r.fail_here("vertex index " + std::to_string(x) + " is not an integer");
+          if (x < 0.0 || x >= static_cast<double>(nvi)) {
+            std::string shown;
+            append_double(shown, x);
+            r.fail_here("face index " + shown + " out of range [0, " + std::to_string(nvi) + ")");
+          }
           const auto idx = static_cast<std::int64_t>(x);
-          if (idx < 0 || idx >= nvi)
-            r.fail_here("face index " + std::to_string(idx) + " out of range [0, " + std::to_string(nvi) + ")");
           poly.push_back(static_cast<int>(idx));
         }
         if (indices) b.add_polygon(poly.data(), nullptr, nullptr, poly.size());
@@ -389,8 +392,9 @@ void write_ply(std::FILE* f, const Mesh& mesh, const std::string& file) {
   const Eigen::Index nv = mesh.V.rows();
   const bool colors = mesh.vertex_colors.rows() == nv && nv > 0;
   // Per-vertex attributes only: PLY has no separate UV/normal indexing.
-  const bool normals = mesh.N.rows() == nv && mesh.F_normal == mesh.F;
-  const bool uvs = mesh.UV.rows() == nv && mesh.F_uv == mesh.F;
+  // (Eigen's == on matrices of different sizes is undefined: compare the row counts first.)
+  const bool normals = mesh.N.rows() == nv && mesh.F_normal.rows() == mesh.F.rows() && mesh.F_normal == mesh.F;
+  const bool uvs = mesh.UV.rows() == nv && mesh.F_uv.rows() == mesh.F.rows() && mesh.F_uv == mesh.F;
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by arapedit\nelement vertex ";
   append_int(out, nv);
   out += "\nproperty double x\nproperty double y\nproperty double z\n";

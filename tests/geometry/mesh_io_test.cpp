@@ -175,6 +175,20 @@ TEST_CASE("PLY round trip keeps per-vertex normals and UVs; OBJ-style seams are 
   CHECK(sb.UV.rows() == 0);
 }
 
+TEST_CASE("PLY writer: normals and UVs without corner indices are left out, not compared out of bounds") {
+  auto dir = arapedit::test::scratch_dir("ply_unindexed");
+  Mesh m = random_mesh(20, 25, false, 12);
+  m.N = Eigen::MatrixX3d::Random(20, 3);  // one per vertex, but F_normal empty: validate_mesh takes it
+  m.UV = Eigen::MatrixX2d::Random(20, 2);
+  m.F_normal.resize(0, 3);
+  m.F_uv.resize(0, 3);
+  write_mesh(dir / "m.ply", m);
+  const Mesh back = read_mesh(dir / "m.ply");
+  CHECK(back.V == m.V);
+  CHECK(back.N.rows() == 0);
+  CHECK(back.UV.rows() == 0);
+}
+
 TEST_CASE("the extension is case-insensitive") {
   auto dir = arapedit::test::scratch_dir("ext_case");
   Mesh m = random_mesh(5, 3, false, 8);
@@ -413,12 +427,19 @@ TEST_CASE("PLY error messages") {
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string float_head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar double vertex_indices\nend_header\n";
   struct Case {
     std::string content;
     const char* expected;
   };
   const Case cases[] = {
       {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", ":13: face 0: face index 3 out of range [0, 3)"},
+      // Float indices are checked as doubles: casting 1e30 to an integer is undefined.
+      {float_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 1e30\n", ":13: face 0: face index 1e+30 out of range [0, 3)"},
+      {float_head + "0 0 0\n1 0 0\n0 1 0\n3 0 -2 1\n", ":13: face 0: face index -2 out of range [0, 3)"},
+      {float_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n", ":13: face 0: vertex index 1.500000 is not an integer"},
       {head + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ":13: face 0: face has 2 vertices"},
       {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11: vertex 1: non-numeric token 'zero'"},
       {head + "0 0 0\n1 0 0\n0 1 -inf\n3 0 1 2\n", ":12: vertex 2: value '-inf' is not finite"},
