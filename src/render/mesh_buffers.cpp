@@ -60,10 +60,17 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, handle_ebo_);
   gl_.BindVertexArray(0);
   gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
-  ARAPEDIT_GL_CHECK_ALWAYS(gl_, "MeshBuffers: creating vertex arrays and buffers");
+  try {
+    ARAPEDIT_GL_CHECK_ALWAYS(gl_, "MeshBuffers: creating vertex arrays and buffers");
+  } catch (...) {
+    delete_objects();  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
-MeshBuffers::~MeshBuffers() {
+MeshBuffers::~MeshBuffers() { delete_objects(); }
+
+void MeshBuffers::delete_objects() {
   const GLuint buffers[8] = {position_vbo_, normal_vbo_, scalar_vbo_, handle_color_vbo_,
                              handle_radius_vbo_, triangle_ebo_, handle_ebo_, simplified_ebo_};
   gl_.DeleteBuffers(8, buffers);

@@ -59,10 +59,10 @@ class MeshBuffers {
   [[nodiscard]] int num_triangles() const { return num_triangles_; }
   [[nodiscard]] int num_simplified_triangles() const { return num_simplified_triangles_; }
   [[nodiscard]] int num_handles() const { return num_handles_; }
-  [[nodiscard]] bool has_scalars() const { return scalars_enabled_; }
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
  private:
+  void delete_objects();
   void allocate(GLenum target, GLuint buffer, std::size_t bytes, const void* data);
   void sub_upload(GLenum target, GLuint buffer, std::size_t offset, std::size_t bytes, const void* data);
 

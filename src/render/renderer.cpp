@@ -62,7 +62,12 @@ void plane_axes(UpAxis up, Eigen::Vector3d& u, Eigen::Vector3d& v) {
 Renderer::Renderer(const GlFunctions& gl)
     : gl_(gl), programs_(std::make_unique<Programs>(gl)), buffers_(gl), backdrop_(gl) {
   gl_.GenVertexArrays(1, &empty_vao_);
-  ARAPEDIT_GL_CHECK_ALWAYS(gl_, "Renderer: creating the empty vertex array");
+  try {
+    ARAPEDIT_GL_CHECK_ALWAYS(gl_, "Renderer: creating the empty vertex array");
+  } catch (...) {
+    gl_.DeleteVertexArrays(1, &empty_vao_);  // members are destroyed, but not by ~Renderer
+    throw;
+  }
 }
 
 Renderer::~Renderer() { gl_.DeleteVertexArrays(1, &empty_vao_); }

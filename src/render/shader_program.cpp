@@ -55,7 +55,12 @@ ShaderProgram::ShaderProgram(const GlFunctions& gl, const std::string& vertex, c
     gl_.DeleteProgram(program_);
     throw GLError("linking " + label_ + " failed:\n" + log);
   }
-  ARAPEDIT_GL_CHECK_ALWAYS(gl_, ("building shader program " + label_).c_str());
+  try {
+    ARAPEDIT_GL_CHECK_ALWAYS(gl_, ("building shader program " + label_).c_str());
+  } catch (...) {
+    gl_.DeleteProgram(program_);  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
 ShaderProgram::~ShaderProgram() { gl_.DeleteProgram(program_); }

@@ -6,8 +6,10 @@
 // step (src/solver/energies/: spokes, spokes-and-rims, r-ring cells; SR-ARAP's coupled
 // rotations; the material energy's per-cell linear maps); the global step is shared.
 //
-// Thread-safety: an ArapSolver is not thread-safe; use one instance per thread. Distinct
-// instances share at most their read-only precompute (see SharedPrecompute).
+// Thread-safety: an ArapSolver is not thread-safe; use one instance per thread. That holds for
+// its const queries too (energy, cell_energies, vertex_distortion): they run on the solver's
+// pool and SR-ARAP's scratch. Distinct instances share at most their read-only precompute (see
+// SharedPrecompute).
 #include <memory>
 #include <vector>
 

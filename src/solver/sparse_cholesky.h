@@ -1,6 +1,6 @@
 #pragma once
 // Factorization of the reduced ARAP system (symmetric positive definite for the clamped
-// policy): supernodal LLᵀ on CHOLMOD's fill-reducing analysis (supernodal_cholesky.h),
+// policy): the project's supernodal LLᵀ on SuiteSparse AMD's ordering (supernodal_cholesky.h),
 // falling back to Eigen's SimplicialLDLT when LLᵀ fails (raw weights can make the matrix
 // indefinite).
 // Thread-safety: not thread-safe; one instance per solver.

@@ -1,5 +1,6 @@
-# The editor's logic without GL: picking (BVH), selection, gizmo math, modal transforms, undo,
-# the editor document and state. The app (src/apps/editor) draws it and feeds it input.
+# The editor's logic without GL calls: picking (BVH), selection, gizmo math, modal transforms,
+# undo, the editor document and state. The app (src/apps/editor) draws it and feeds it input.
+# It links arapedit_render for OrbitCamera (render/camera.h, plain math) only.
 add_library(arapedit_ui
   screen_view.cpp
   triangle_bvh.cpp

@@ -61,9 +61,6 @@ struct GizmoDelta {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   double angle = 0.0;  ///< signed rotation angle in radians (about the rotation's axis)
-  [[nodiscard]] bool is_identity() const {
-    return translation.isZero(0.0) && angle == 0.0;
-  }
 };
 
 class GizmoLayout {

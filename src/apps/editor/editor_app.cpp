@@ -36,12 +36,8 @@ std::string session_stem(const std::filesystem::path& p) {
 }
 
 bool same_solver_settings(const Session& a, const Session& b) {
-  const SolverSettings &x = a.solver, &y = b.solver;
-  return x.energy == y.energy && x.weights == y.weights && x.sr_alpha == y.sr_alpha &&
-         x.ring_radius == y.ring_radius && x.vertex_ring_radius == y.vertex_ring_radius &&
-         x.material_lambda == y.material_lambda && x.vertex_stiffness == y.vertex_stiffness &&
-         x.threads == y.threads && a.max_iterations == b.max_iterations &&
-         a.tolerance == b.tolerance && a.anderson_history == b.anderson_history;
+  return a.solver == b.solver && a.max_iterations == b.max_iterations && a.tolerance == b.tolerance &&
+         a.anderson_history == b.anderson_history;
 }
 
 bool same_groups(const std::vector<HandleGroup>& a, const std::vector<HandleGroup>& b) {

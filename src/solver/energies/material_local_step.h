@@ -34,15 +34,14 @@
 
 namespace arapedit {
 
-/// Minimises f(T) = deformed_sq + tr(T A Tᵀ) − 2 tr(T S) + mu ‖TᵀT − I‖²_F from T (updated in
-/// place) and returns f at the final T (clamped at 0 against rounding). A: 3×3 symmetric;
-/// mu ≥ 0. A T with det > 0 keeps det > 0. Never returns NaN: a non-finite step leaves T as
-/// it was.
-/// f itself: deformed_sq + tr(T A Tᵀ) − 2 tr(T S) + mu ‖TᵀT − I‖²_F.
+/// f(T) = deformed_sq + tr(T A Tᵀ) − 2 tr(T S) + mu ‖TᵀT − I‖²_F.
 double material_objective(const Eigen::Matrix3d& A, const Eigen::Matrix3d& S, double deformed_sq, double mu,
                           const Eigen::Matrix3d& T);
 
-/// `steps` (optional) receives the number of Newton steps taken.
+/// Minimises material_objective from T (updated in place) and returns f at the final T (clamped
+/// at 0 against rounding). A: 3×3 symmetric; mu ≥ 0. A T with det > 0 keeps det > 0. Never
+/// returns NaN: a non-finite step leaves T as it was. `steps` (optional) receives the number of
+/// Newton steps taken.
 double minimise_material_cell(const Eigen::Matrix3d& A, const Eigen::Matrix3d& S, double deformed_sq, double mu,
                               Eigen::Matrix3d& T, int* steps = nullptr);
 

@@ -24,13 +24,13 @@ SrArapLocalStep::SrArapLocalStep(const Mesh& mesh, VertexAdjacency adjacency, do
     : adjacency_(std::move(adjacency)) {
   if (!(alpha >= 0.0) || !std::isfinite(alpha))
     throw InvalidInputError("sr_alpha must be a finite value >= 0, got " + std::to_string(alpha));
-  area_ = total_surface_area(mesh);
+  const double area = total_surface_area(mesh);
   const int n = mesh.num_vertices();
   std::vector<double> beta(static_cast<std::size_t>(n), 0.0);
   for (int v = 0; v < n; ++v) {
     const int valence = adjacency_.valence(v);
     const double k = stiffness.empty() ? 1.0 : stiffness[static_cast<std::size_t>(v)];
-    if (valence > 0) beta[static_cast<std::size_t>(v)] = alpha * area_ * k / valence;
+    if (valence > 0) beta[static_cast<std::size_t>(v)] = alpha * area * k / valence;
   }
   gamma_.resize(adjacency_.neighbor.size());
   for (int v = 0; v < n; ++v)
@@ -101,11 +101,10 @@ double SrArapLocalStep::run(const ArapCells& cells, const RowPositions& X, std::
   });
   sweep(R, basis, pool);
   double energy = evaluate(cells, R, pool, start == Start::relax ? nullptr : per_cell);
-  last_sweeps_ = 1;
   if (start == Start::relax) {
     // Each sweep is a block-coordinate descent step: stop once it no longer pays.
     constexpr int kMaxSweeps = 20000;
-    for (; last_sweeps_ < kMaxSweeps; ++last_sweeps_) {
+    for (int sweeps = 1; sweeps < kMaxSweeps; ++sweeps) {
       sweep(R, basis, pool);
       const double next = evaluate(cells, R, pool, nullptr);
       const bool done = !(energy - next > 1e-13 * energy);

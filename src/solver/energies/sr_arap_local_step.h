@@ -53,10 +53,7 @@ class SrArapLocalStep {
   double run(const ArapCells& cells, const RowPositions& X, std::vector<Eigen::Matrix3d>& R,
              std::vector<Eigen::Matrix3d>& basis, ParallelFor& pool, std::vector<double>* per_cell, Start start);
 
-  [[nodiscard]] double surface_area() const { return area_; }
   [[nodiscard]] int num_colors() const { return coloring_.num_colors(); }
-  /// Sweeps the last `relax` run took.
-  [[nodiscard]] int last_sweeps() const { return last_sweeps_; }
 
  private:
   void sweep(std::vector<Eigen::Matrix3d>& R, std::vector<Eigen::Matrix3d>& basis, ParallelFor& pool);
@@ -66,8 +63,6 @@ class SrArapLocalStep {
   VertexAdjacency adjacency_;
   std::vector<double> gamma_;  // per adjacency entry (i → j): γ_ij
   VertexColoring coloring_;
-  double area_ = 0.0;
-  int last_sweeps_ = 0;
   std::vector<Eigen::Matrix3d> covariance_;  // scratch: S_i at the current positions
   std::vector<double> deformed_sq_;          // scratch: Σ w ‖deformed edge‖² per cell
 };
