@@ -192,8 +192,7 @@ class Editor:
         self.frames(2)
 
     def key(self, combo):
-        # Held for a few frames, as a person's key press is (a press and release within one
-        # frame would be invisible to Dear ImGui 1.86's key state).
+        # Held for a few frames, as a person's key press is (quick taps are tested apart).
         xdotool("keydown", combo)
         self.frames(2)
         xdotool("keyup", combo)
@@ -283,6 +282,15 @@ def test_edit(exe, out):
         screenshot(rest_shot)
 
         s, name, probe = select_and_make_group(ed, use_shortcut=False)
+        # Quick taps, pressed and released between two frames as xdotool sends them: Dear ImGui
+        # 1.86 alone never saw them (quick_key_events holds the release for a frame).
+        groups = len(s["groups"])
+        xdotool("key", "ctrl+z")
+        ed.wait("a quick Ctrl+Z undoing the new group", lambda s: len(s["groups"]) == groups - 1)
+        xdotool("key", "ctrl+shift+z")
+        s = ed.wait("a quick Ctrl+Shift+Z redoing it",
+                    lambda s: len(s["groups"]) == groups and s["active_group"] >= 0
+                    and s["groups"][s["active_group"]]["name"] == name)
         mid_drag = {}
 
         def check_mid_drag():

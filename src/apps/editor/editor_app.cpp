@@ -654,6 +654,19 @@ EditorApp::FramePace EditorApp::frame_pace() const {
   return FramePace::idle;
 }
 
+double EditorApp::idle_wait_seconds() const {
+  // Four redraws a second of an unchanged armadillo had cost 19% of a core (llvmpipe).
+  constexpr double kLongest = 2.0, kShort = 0.25;
+  // The e2e tests read the status file, and helper threads hand their results over in update().
+  if (options_.debug_status || distortion_.busy() || bvh_builder_.busy() || simplifier_.busy()) return kShort;
+  double wait = kLongest;
+  const std::chrono::duration<double> notice_left =
+      std::chrono::seconds(6) - (std::chrono::steady_clock::now() - notice_time_);
+  if (!notice_.empty() && notice_left.count() > 0.0) wait = std::min(wait, notice_left.count() + 0.05);
+  if (autosaver_ && modified()) wait = std::min(wait, 1.0);  // an autosave is at most this late
+  return std::max(wait, 0.05);
+}
+
 void EditorApp::request_quit() {
   if (modified()) {
     pending_ = Pending::quit;

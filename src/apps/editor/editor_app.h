@@ -94,6 +94,9 @@ class EditorApp {
   /// ~10 fps, so the loader or the factorizer, not llvmpipe, gets the cores; else `idle`.
   enum class FramePace { idle, background, interactive };
   [[nodiscard]] FramePace frame_pace() const;
+  /// How long an idle editor may wait for input before its next frame: until something it
+  /// shows or does on a timer is due (a notice fading, an autosave), at most 2 s.
+  [[nodiscard]] double idle_wait_seconds() const;
   /// A file is being read (or its result waits for the GPU upload of the next frame).
   [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs

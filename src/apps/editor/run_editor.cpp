@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "apps/editor/editor_app.h"
+#include "apps/editor/quick_key_events.h"
 #include "render/context/glfw_context.h"
 #include "render/gl_functions.h"
 
@@ -96,7 +97,8 @@ void drop_callback(GLFWwindow* window, int count, const char** paths) {
   app->drop_files(files);
 }
 
-// ARAPEDIT_TRACE_INPUT=1 prints the key events GLFW delivers (ImGui's backend chains to it).
+// ARAPEDIT_TRACE_INPUT=1 prints the key events GLFW delivers (ImGui's backend chains to it;
+// releases held back by quick_key_events print when they are passed on).
 void trace_key(GLFWwindow*, int key, int scancode, int action, int mods) {
   std::fprintf(stderr, "arapedit: key %d scancode %d action %d mods %d\n", key, scancode, action, mods);
 }
@@ -199,6 +201,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       launch.editor.trace_input = true;
     }
     ImGui_ImplGlfw_InitForOpenGL(window, true);
+    install_quick_key_events(window);
     ImGui_ImplOpenGL3_Init("#version 330");
 
     int exit_code = 0;
@@ -212,15 +215,15 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       double last_frame_seconds = 0.0;  // update to swap, without the wait for events
       while (!app->quit_confirmed()) {
         const auto frame_start = Clock::now();
-        // Poll while anything moves; otherwise sleep until input (0% CPU at rest), waking a
-        // few times a second for the autosave timer and the status line.
+        // Poll while anything moves; otherwise sleep until input (near 0% CPU at rest), waking
+        // when a timer the app shows or runs is due (EditorApp::idle_wait_seconds).
         const EditorApp::FramePace pace = app->frame_pace();
         if (quiet_frames > 4 && pace != EditorApp::FramePace::interactive) {
           // While a file loads or a factorization runs, a few frames a second keep its progress
           // moving and leave the reader or factorizer the CPU a free-running loop would take:
           // at most a quarter of it, however long a frame takes (0.4 s on 5.5M triangles).
           glfwWaitEventsTimeout(pace == EditorApp::FramePace::background ? std::max(0.1, 3.0 * last_frame_seconds)
-                                                                          : 0.25);
+                                                                          : app->idle_wait_seconds());
         } else {
           glfwPollEvents();
         }
@@ -237,6 +240,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         ImGui::NewFrame();
         const auto t0 = Clock::now();
         app->update();
+        quick_key_events_frame_done();
         ImGui::Render();
         const auto t1 = Clock::now();
         app->render();
