@@ -653,7 +653,11 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     throw SolverError("the starting pose's energy is not finite: the targets are too far from the mesh to square "
                       "their distances in double precision");
 
-  const double zero_energy = 1e-24 * std::max(s.energy_scale, 1e-300);
+  // Zero, as far as the energy's arithmetic can tell: rounding leaves ~1e-16 of the rest
+  // energies' sum in a pose that is rigid (7e-17 on the armadillo, bunny and cactus at rest),
+  // and iterating on that noise never passes a relative test (200 iterations at E = 5e-16).
+  // 1e-14 of it is a relative strain of ~1e-7: nothing left to see.
+  const double zero_energy = 1e-14 * std::max(s.energy_scale, 1e-300);
   const auto n_free = static_cast<Eigen::Index>(s.vertex_of_free.size());
   if (iterates_in_pairs) {  // the pairs hold the whole of X from here on
     if (rotations_from_last_solve) s.load_positions(X, s.position_pairs);  // else the local step above did

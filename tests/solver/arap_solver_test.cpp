@@ -40,6 +40,31 @@ TEST_CASE("a rigid motion of the constraints moves the whole mesh rigidly with z
   CHECK(result.energy <= 1e-12 * diagonal * diagonal);
 }
 
+TEST_CASE("a solve whose handles sit at rest converges at once, not on rounding noise") {
+  // The rest pose's energy is rounding, ~1e-16 of the rest energies' sum; a relative test on it
+  // never passes (the armadillo had run to the iteration cap at E = 5e-16).
+  std::vector<Mesh> meshes{make_cactus()};
+  if (const auto path = shared_mesh("armadillo.obj")) meshes.push_back(read_mesh(*path));
+  for (const Mesh& mesh : meshes) {
+    std::vector<int> handles;
+    for (int v = 0; v < mesh.num_vertices(); v += 20) handles.push_back(v);
+    Constraints c;
+    c.indices = handles;
+    c.targets.resize(static_cast<Eigen::Index>(handles.size()), 3);
+    for (std::size_t k = 0; k < handles.size(); ++k) c.targets.row(static_cast<Eigen::Index>(k)) = mesh.V.row(handles[k]);
+    for (int anderson : {0, 5}) {
+      SolveOptions options;
+      options.anderson_history = anderson;
+      const SolveResult result = deform(mesh, c, {}, options);
+      CAPTURE(mesh.num_vertices());
+      CAPTURE(anderson);
+      CHECK(result.status == SolveStatus::converged);
+      CHECK(result.iterations <= 1);
+      CHECK((result.positions - mesh.V).cwiseAbs().maxCoeff() <= 1e-12 * bounding_box(mesh.V).diagonal());
+    }
+  }
+}
+
 TEST_CASE("constraints are met exactly and the energy never increases (bar and cactus)") {
   const Mesh bar = make_bar({});
   const Mesh cactus = make_cactus();
