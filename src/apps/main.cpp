@@ -41,6 +41,13 @@ int run_cli(int argc, char** argv) {
   arapedit::cli::add_render_command(app);
   arapedit::cli::add_session_command(app);
   arapedit::cli::add_bench_command(app);
+  // The editor's options are read by hand before CLI11 sees argv (run_editor.cpp): list them.
+  // After the subcommands, which would inherit the footer.
+  app.footer(
+      "Without a subcommand: the editor.\n"
+      "  arapedit [MESH | SESSION.json] [--window WxH] [--msaa N] [--subdivide N] [--drag-triangles N]\n"
+      "           [--autosave-seconds S] [--state-dir DIR] [--debug-status FILE]\n"
+      "  (no file: the built-in cactus demo; Help > Mouse and keyboard in the editor lists the controls)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

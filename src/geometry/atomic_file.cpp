@@ -109,9 +109,14 @@ void write_file_atomically(const std::filesystem::path& requested,
     // A new file is created 0666 and the kernel applies the umask (fchmod would not); a
     // replaced one starts private and takes the old file's mode below.
     fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, had_old ? 0600 : 0666);
-    if (fd < 0 && errno != EEXIST) fail(requested, "cannot create a temporary file in " + dir.string(), errno);
+    if (fd < 0 && errno != EEXIST) {
+      // Said in the user's terms: the file goes into that folder (the temporary is ours).
+      if (errno == ENOENT || errno == ENOTDIR)
+        throw IOError(requested.string() + ": the folder " + dir.string() + " does not exist");
+      fail(requested, "cannot write in the folder " + dir.string(), errno);
+    }
   }
-  if (fd < 0) fail(requested, "cannot create a temporary file in " + dir.string(), EEXIST);
+  if (fd < 0) fail(requested, "cannot write in the folder " + dir.string(), EEXIST);
 
   Sink sink;
   sink.fd = fd;

@@ -419,10 +419,9 @@ struct LiveSession::Worker {
     s.stats_.iteration = result.iterations;
     s.stats_.iterations_per_second = 0.0;
     s.stats_.phase = converged ? LivePhase::converged : LivePhase::capped;
-    s.stats_.status = converged ? "converged after " + std::to_string(result.iterations) +
-                                      " iterations"
-                                : "stopped at the iteration cap (" +
-                                      std::to_string(result.iterations) + " iterations)";
+    const std::string iterations =
+        std::to_string(result.iterations) + (result.iterations == 1 ? " iteration" : " iterations");
+    s.stats_.status = converged ? "converged after " + iterations : "stopped at the iteration cap (" + iterations + ")";
   }
 };
 

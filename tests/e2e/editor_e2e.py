@@ -130,7 +130,7 @@ class Editor:
         Dear ImGui) reads the cursor only while the window is focused."""
         self.origin = (s["window"]["x"], s["window"]["y"])
         try:
-            xdotool("search", "--sync", "--name", "^arapedit$", "windowfocus", "--sync")
+            xdotool("search", "--sync", "--name", " - arapedit$", "windowfocus", "--sync")
         except subprocess.CalledProcessError:
             pass
 

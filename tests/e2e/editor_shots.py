@@ -420,7 +420,7 @@ def big_ctrl_o(exe, out, mesh):
         e2e.xdotool("keyup", "ctrl+q")
         gone = None
         while time.time() - t2 < 120:
-            r = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "^arapedit$"], capture_output=True)
+            r = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", " - arapedit$"], capture_output=True)
             if gone is None and r.returncode != 0:
                 gone = time.time() - t2
             if ed.proc.poll() is not None:

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -136,8 +137,19 @@ TEST_CASE("atomic write errors name the path and the OS error") {
   } catch (const arapedit::IOError& e) {
     msg = e.what();
   }
-  CHECK(msg.find((dir / "missing" / "x.txt").string()) == 0);
-  CHECK(msg.find("No such file or directory") != std::string::npos);
+  // In the user's terms: the folder is missing (not "cannot create a temporary file").
+  CHECK(msg == (dir / "missing" / "x.txt").string() + ": the folder " + (dir / "missing").string() + " does not exist");
+
+  if (::geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directories(dir / "locked");
+    std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(dir / "locked" / "x.txt", "data"),
+                         ((dir / "locked" / "x.txt").string() + ": cannot write in the folder " +
+                          (dir / "locked").string() + ": Permission denied")
+                             .c_str(),
+                         arapedit::IOError);
+    std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_all);
+  }
 
   std::filesystem::create_directories(dir / "folder");
   CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(dir / "folder", "data"),

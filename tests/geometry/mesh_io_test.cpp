@@ -516,6 +516,6 @@ TEST_CASE("write_mesh errors: unknown extension, empty mesh, missing folder") {
   CHECK(!std::filesystem::exists(dir / "nan.off"));
   std::string msg = message_of<IOError>([&] { write_mesh(dir / "no" / "such" / "m.obj", m); });
   CAPTURE(msg);
-  CHECK(msg.find("No such file or directory") != std::string::npos);
-  CHECK(msg.find((dir / "no" / "such" / "m.obj").string()) == 0);
+  CHECK(msg == (dir / "no" / "such" / "m.obj").string() + ": the folder " + (dir / "no" / "such").string() +
+                   " does not exist");
 }

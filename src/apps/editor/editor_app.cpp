@@ -276,11 +276,13 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   gizmo_drag_.reset();
   modal_.reset();
   energy_history_.clear();
+  last_energy_ = 0.0;
+  last_iteration_ = 0;
   posted_mesh_.reset();
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
   camera_ = OrbitCamera::framing(bounding_box(doc_.rest->V),
-                                 static_cast<double>(std::max(window_w_, 1)) / std::max(window_h_, 1),
+                                 visible_view_aspect(),
                                  UpAxis::y, OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
   touch();
 }

@@ -74,6 +74,11 @@ struct EditorOptions {
 
 class EditorApp {
  public:
+  /// Side panels' widths (window points), and the smallest window that leaves the 3D view
+  /// ~400 points between them (run_editor sets it as the window's size limit).
+  static constexpr float kLeftPanelWidth = 306.0f, kRightPanelWidth = 316.0f;
+  static constexpr int kMinWindowWidth = 1024, kMinWindowHeight = 640;
+
   /// \throw GLError if the renderer cannot be created.
   EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions options);
   ~EditorApp();
@@ -97,6 +102,8 @@ class EditorApp {
   /// How long an idle editor may wait for input before its next frame: until something it
   /// shows or does on a timer is due (a notice fading, an autosave), at most 2 s.
   [[nodiscard]] double idle_wait_seconds() const;
+  /// Width over height of the 3D view between the side panels, for framing.
+  [[nodiscard]] double visible_view_aspect() const;
   /// A file is being read (or its result waits for the GPU upload of the next frame).
   [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs
@@ -223,6 +230,7 @@ class EditorApp {
 
   // Window and GL
   GLFWwindow* window_;
+  std::string window_title_;  // the document title last given to the window
   const GlFunctions& gl_;
   EditorOptions options_;
   std::unique_ptr<SceneRenderer> scene_;
@@ -286,6 +294,7 @@ class EditorApp {
   // Colour view
   enum class ColorView { none, distortion, stiffness, ring_radius };
   static constexpr int kColorViews = 4;
+  static constexpr const char* kColorViewNames[kColorViews] = {"None", "Distortion", "Rigidity", "Ring radius"};
   ColorView color_view_ = ColorView::none;
   ui::DistortionWorker distortion_;
   std::shared_ptr<const Mesh> distortion_mesh_;

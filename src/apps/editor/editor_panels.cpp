@@ -24,7 +24,18 @@ namespace arapedit::editor {
 
 namespace {
 
-constexpr float kLeftWidth = 306.0f, kRightWidth = 316.0f, kStatusHeight = 26.0f;
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+/// `value` as a field with `decimals` shows it: rounding noise such as −1.8e-13 (a fit of a
+/// group's rest and posed vertices) reads "0.0000", not "-0.0000". Only the shown copy changes.
+double shown(double value, int decimals) { return std::abs(value) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : value; }
+
+constexpr float kLeftWidth = EditorApp::kLeftPanelWidth, kRightWidth = EditorApp::kRightPanelWidth,
+                kStatusHeight = 26.0f;
 
 // The radius, falloff and strength sliders both brushes share; `id` keeps their ImGui ids apart.
 void draw_brush_footprint(ui::BrushFootprint& brush, const char* id) {
@@ -336,17 +347,23 @@ void EditorApp::draw_menu_bar() {
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame all", "Home")) frame_view(false);
     if (ImGui::MenuItem("Frame selection", "F")) frame_view(true);
-    if (ImGui::MenuItem("Front", "Numpad 1")) ui::set_standard_view(camera_, ui::StandardView::front);
-    if (ImGui::MenuItem("Right", "Numpad 3")) ui::set_standard_view(camera_, ui::StandardView::right);
-    if (ImGui::MenuItem("Top", "Numpad 7")) ui::set_standard_view(camera_, ui::StandardView::top);
+    if (ImGui::MenuItem("Front", "Numpad 1 / 1")) ui::set_standard_view(camera_, ui::StandardView::front);
+    if (ImGui::MenuItem("Right", "Numpad 3 / 3")) ui::set_standard_view(camera_, ui::StandardView::right);
+    if (ImGui::MenuItem("Top", "Numpad 7 / 7")) ui::set_standard_view(camera_, ui::StandardView::top);
     if (ImGui::MenuItem("Reset camera")) {
       camera_.yaw_degrees = OrbitCamera::kDefaultYaw;
       camera_.pitch_degrees = OrbitCamera::kDefaultPitch;
       frame_view(false);
     }
+    if (ImGui::BeginMenu("Colour")) {
+      for (int v = 0; v < kColorViews; ++v)
+        if (ImGui::MenuItem(kColorViewNames[v], v == 0 ? "V cycles" : nullptr, static_cast<int>(color_view_) == v))
+          color_view_ = static_cast<ColorView>(v);
+      ImGui::EndMenu();
+    }
     ImGui::Separator();
-    ImGui::MenuItem("Left panel", nullptr, &show_left_);
-    ImGui::MenuItem("Right panel", nullptr, &show_right_);
+    ImGui::MenuItem("Left panel", "T", &show_left_);
+    ImGui::MenuItem("Right panel", "Shift+T", &show_right_);
     ImGui::MenuItem("HUD", nullptr, &show_hud_);
     ImGui::EndMenu();
   }
@@ -355,6 +372,10 @@ void EditorApp::draw_menu_bar() {
     ImGui::EndMenu();
   }
   const std::string title = document_title();
+  if (title != window_title_) {  // the task bar and window switcher show it too
+    window_title_ = title;
+    glfwSetWindowTitle(window_, (title + " - arapedit").c_str());
+  }
   const float width = ImGui::CalcTextSize(title.c_str()).x;
   ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20.0f, 0.5f * (static_cast<float>(window_w_) - width)));
   ImGui::TextUnformatted(title.c_str());
@@ -669,7 +690,7 @@ void EditorApp::draw_transform_section() {
   ImGui::SameLine();
   if (ImGui::RadioButton("Local (L)", space == 1)) gizmo_space_ = ui::GizmoSpace::local;
 
-  double t[3] = {g.translation.x(), g.translation.y(), g.translation.z()};
+  double t[3] = {shown(g.translation.x(), 4), shown(g.translation.y(), 4), shown(g.translation.z(), 4)};
   const double step = snap_.translate_step;
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
@@ -679,14 +700,14 @@ void EditorApp::draw_transform_section() {
   }
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit translation of " + g.name);
   Eigen::Vector3d e = euler_degrees(g.rotation);
-  double r[3] = {e.x(), e.y(), e.z()};
+  double r[3] = {shown(e.x(), 2), shown(e.y(), 2), shown(e.z(), 2)};
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Rotate XYZ°", ImGuiDataType_Double, r, 3, 0.5f, nullptr, nullptr, "%.2f")) {
     g.rotation = from_euler_degrees(Eigen::Vector3d(r[0], r[1], r[2]));
     touch();
   }
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit rotation of " + g.name);
-  double p[3] = {g.pivot.x(), g.pivot.y(), g.pivot.z()};
+  double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr, "%.4f")) {
     // Moving the pivot must not move the vertices: compensate the translation.
@@ -733,6 +754,28 @@ void EditorApp::draw_solver_section() {
     }
     ImGui::EndCombo();
   }
+  // The variants' own parameter; a change re-factorizes, so it applies once Enter is pressed.
+  if (s.solver.energy == EnergyVariant::sr_arap) {
+    double alpha = s.solver.sr_alpha;
+    ImGui::SetNextItemWidth(150);
+    if (ImGui::InputDouble("Smoothing α", &alpha, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        std::isfinite(alpha) && alpha >= 0.0 && alpha != s.solver.sr_alpha) {
+      s.solver.sr_alpha = alpha;
+      commit("SR-ARAP smoothing " + format_number(alpha));
+    }
+    help_marker("SR-ARAP's rotation smoothing weight (Levi & Gotsman 2014), times the surface area:\n"
+                "0 = plain ARAP; larger values bend more smoothly. Enter applies it.");
+  } else if (s.solver.energy == EnergyVariant::material) {
+    double lambda = s.solver.material_lambda;
+    ImGui::SetNextItemWidth(150);
+    if (ImGui::InputDouble("Rigidity λ", &lambda, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        std::isfinite(lambda) && lambda > 0.0 && lambda != s.solver.material_lambda) {
+      s.solver.material_lambda = lambda;
+      commit("Material λ " + format_number(lambda));
+    }
+    help_marker("The material energy's penalty λ‖TᵀT − I‖² on each cell's affine map:\n"
+                "large λ approaches ARAP, small λ lets cells stretch. Enter applies it.");
+  }
   ImGui::SetNextItemWidth(150);
   if (ImGui::BeginCombo("Weights", to_string(s.solver.weights).c_str())) {
     for (WeightPolicy w : {WeightPolicy::clamped, WeightPolicy::raw}) {
@@ -767,9 +810,12 @@ void EditorApp::draw_solver_section() {
   help_marker("Anderson acceleration of the local/global iterations (0 = the paper's plain iterations).");
 
   const LiveStats stats = live_->stats();
+  const bool solving_this_document = posted_mesh_ != nullptr;  // else the stats are another one's
   char overlay[96];
   const std::vector<float> curve = energy_history_.curve();
-  if (curve.empty()) {
+  if (!solving_this_document) {
+    std::snprintf(overlay, sizeof overlay, "no solve yet");
+  } else if (curve.empty()) {
     std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)", last_energy_, last_iteration_);
   } else {
     std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)  %s%d..%d", last_energy_, last_iteration_,
@@ -781,16 +827,20 @@ void EditorApp::draw_solver_section() {
   note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", solver_status_text(stats).c_str());
-  ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
-              1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (reused)" : "");
-  if (stats.last_precompute_reused && ImGui::IsItemHovered())
-    ImGui::SetTooltip("Same mesh and solver settings as the last handle set:\nits weights, matrix and ordering were "
-                      "reused, only the factorization ran.");
-  ImGui::Text("%.0f it/s, %s", stats.iterations_per_second,
-              stats.phase == LivePhase::empty ? "no handles"
-              : stats.converged              ? "converged"
-              : stats.phase == LivePhase::capped ? "iteration cap reached"
-                                                  : "not converged yet");
+  if (!solving_this_document) {
+    ImGui::Text("%d vertices, nothing to solve", doc_.rest ? doc_.rest->num_vertices() : 0);
+  } else {
+    ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
+                1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (reused)" : "");
+    if (stats.last_precompute_reused && ImGui::IsItemHovered())
+      ImGui::SetTooltip("Same mesh and solver settings as the last handle set:\nits weights, matrix and ordering were "
+                        "reused, only the factorization ran.");
+    ImGui::Text("%.0f it/s, %s", stats.iterations_per_second,
+                stats.phase == LivePhase::empty ? "no handles"
+                : stats.converged              ? "converged"
+                : stats.phase == LivePhase::capped ? "iteration cap reached"
+                                                    : "not converged yet");
+  }
   if (ImGui::Button("Reset pose")) reset_pose();
   note_widget("solver.reset_pose");
   ImGui::SameLine();
@@ -833,7 +883,6 @@ void EditorApp::draw_view_section() {
   ImGui::SameLine();
   ImGui::Checkbox("Grid", &scene_style_.ground_grid);
   draw_drag_detail_controls();
-  static constexpr const char* kColorViewNames[kColorViews] = {"None", "Distortion", "Rigidity", "Ring radius"};
   int view = static_cast<int>(color_view_);
   ImGui::SetNextItemWidth(150);
   if (ImGui::Combo("Colour", &view, kColorViewNames, kColorViews)) color_view_ = static_cast<ColorView>(view);

@@ -175,6 +175,13 @@ void EditorApp::update_hover() {
   }
 }
 
+double EditorApp::visible_view_aspect() const {
+  // Framing fits the part of the view between the side panels (about centred on the window's
+  // middle, 306 and 316 points wide), not the whole window: F had put the hand under the panels.
+  const double panels = (show_left_ ? kLeftPanelWidth : 0.0) + (show_right_ ? kRightPanelWidth : 0.0);
+  return std::max(window_w_ - panels, 50.0) / std::max(window_h_, 1);
+}
+
 void EditorApp::frame_view(bool selection_only) {
   if (!doc_.rest) return;
   std::vector<int> vertices;
@@ -184,8 +191,7 @@ void EditorApp::frame_view(bool selection_only) {
       vertices = doc_.session.groups[static_cast<std::size_t>(gizmo_group())].vertices;
     }
   }
-  ui::frame_box(camera_, ui::bounding_box_of(positions_, vertices),
-                static_cast<double>(window_w_) / window_h_);
+  ui::frame_box(camera_, ui::bounding_box_of(positions_, vertices), visible_view_aspect());
   if (vertices.empty()) camera_.scene_radius = 0.5 * bounding_box(positions_).diagonal();
 }
 
@@ -302,9 +308,14 @@ void EditorApp::handle_shortcuts() {
     }
     if (key_pressed(GLFW_KEY_F)) frame_view(true);
     if (key_pressed(GLFW_KEY_HOME)) frame_view(false);
-    if (key_pressed(GLFW_KEY_KP_1)) ui::set_standard_view(camera_, shift || alt ? ui::StandardView::back : ui::StandardView::front);
-    if (key_pressed(GLFW_KEY_KP_3)) ui::set_standard_view(camera_, shift || alt ? ui::StandardView::left : ui::StandardView::right);
-    if (key_pressed(GLFW_KEY_KP_7)) ui::set_standard_view(camera_, shift || alt ? ui::StandardView::bottom : ui::StandardView::top);
+    // The top-row digits too, for keyboards without a numpad (Blender's "emulate numpad").
+    if (key_pressed(GLFW_KEY_KP_1) || key_pressed(GLFW_KEY_1))
+      ui::set_standard_view(camera_, shift || alt ? ui::StandardView::back : ui::StandardView::front);
+    if (key_pressed(GLFW_KEY_KP_3) || key_pressed(GLFW_KEY_3))
+      ui::set_standard_view(camera_, shift || alt ? ui::StandardView::left : ui::StandardView::right);
+    if (key_pressed(GLFW_KEY_KP_7) || key_pressed(GLFW_KEY_7))
+      ui::set_standard_view(camera_, shift || alt ? ui::StandardView::bottom : ui::StandardView::top);
+    if (key_pressed(GLFW_KEY_T)) (shift ? show_right_ : show_left_) = !(shift ? show_right_ : show_left_);
     if (key_pressed(GLFW_KEY_DELETE) && doc_.active_group >= 0) {
       const std::string name = doc_.session.groups[static_cast<std::size_t>(doc_.active_group)].name;
       ui::delete_group(doc_, doc_.active_group);
@@ -493,8 +504,9 @@ void EditorApp::handle_viewport_input() {
 }
 
 std::string EditorApp::solver_status_text(const LiveStats& stats) const {
-  // The solver has nothing until the first handle group: say what to do, not "no mesh".
-  if (stats.phase == LivePhase::empty && doc_.rest) return "no handles yet";
+  // The solver has nothing until the first handle group: say what to do, not "no mesh". Nothing
+  // posted for this document: the live session's stats are still the last document's.
+  if (doc_.rest && (stats.phase == LivePhase::empty || !posted_mesh_)) return "no handles yet";
   return stats.status.empty() ? to_string(stats.phase) : stats.status;
 }
 
@@ -684,7 +696,7 @@ void EditorApp::draw_overlays() {
     }
     std::snprintf(text, sizeof text, "%s   %d vertices   %s", rate, doc_.rest->num_vertices(),
                   solver_status_text(stats).c_str());
-    const float x = show_left_ ? 318.0f : 12.0f;
+    const float x = show_left_ ? kLeftPanelWidth + 12.0f : 12.0f;
     dl->AddText(ImVec2(x + 1, 31), rgba(0, 0, 0, 0.6f), text);
     dl->AddText(ImVec2(x, 30), rgba(1, 1, 1, 0.95f), text);
     char ring_mode[128];

@@ -9,8 +9,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -18,6 +21,7 @@
 
 #include "apps/editor/editor_app.h"
 #include "apps/editor/quick_key_events.h"
+#include "geometry/number_parsing.h"
 #include "render/context/glfw_context.h"
 #include "render/gl_functions.h"
 
@@ -36,6 +40,14 @@ struct LaunchOptions {
   int samples = -1;  ///< MSAA samples; −1: 4 on GPUs, none on software rasterisers
 };
 
+/// The whole of `text` as an integer in [low, high] ("4x" is not 4).
+bool integer_in(const std::string& text, int low, int high, int& out) {
+  std::int64_t value = 0;
+  if (!parse_int(text, value) || value < low || value > high) return false;
+  out = static_cast<int>(value);
+  return true;
+}
+
 /// Parses the editor's own flags; returns an error message or empty.
 std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
   for (int i = 1; i < argc; ++i) {
@@ -51,23 +63,25 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
         out.editor.state_dir = value("--state-dir");
       } else if (arg == "--window") {
         const std::string v = value("--window");
-        if (std::sscanf(v.c_str(), "%dx%d", &out.width, &out.height) != 2 || out.width < 320 || out.height < 240) {
-          return "--window expects WIDTHxHEIGHT (at least 320x240), got '" + v + "'";
+        if (std::sscanf(v.c_str(), "%dx%d", &out.width, &out.height) != 2 || out.width < EditorApp::kMinWindowWidth ||
+            out.height < EditorApp::kMinWindowHeight) {
+          return "--window expects WIDTHxHEIGHT (at least " + std::to_string(EditorApp::kMinWindowWidth) + "x" +
+                 std::to_string(EditorApp::kMinWindowHeight) + "), got '" + v + "'";
         }
         out.window_given = true;
       } else if (arg == "--msaa") {
-        out.samples = std::stoi(value("--msaa"));
-        if (out.samples < 0 || out.samples > 16) return "--msaa expects 0..16";
+        if (!integer_in(value("--msaa"), 0, 16, out.samples)) return "--msaa expects an integer in 0..16";
       } else if (arg == "--subdivide") {
-        out.editor.subdivide = std::stoi(value("--subdivide"));
-        if (out.editor.subdivide < 0 || out.editor.subdivide > 4) return "--subdivide expects 0..4";
+        if (!integer_in(value("--subdivide"), 0, 4, out.editor.subdivide)) return "--subdivide expects an integer in 0..4";
       } else if (arg == "--drag-triangles") {
-        out.editor.drag_triangles = std::stoi(value("--drag-triangles"));
-        if (out.editor.drag_triangles < 0) return "--drag-triangles expects a count >= 0 (0: always draw every triangle)";
+        if (!integer_in(value("--drag-triangles"), 0, std::numeric_limits<int>::max(), out.editor.drag_triangles))
+          return "--drag-triangles expects a count >= 0 (0: always draw every triangle)";
       } else if (arg == "--autosave-seconds") {
-        const double s = std::stod(value("--autosave-seconds"));
-        if (!(s > 0.0)) return "--autosave-seconds must be positive";
-        out.editor.autosave_interval = std::chrono::milliseconds(static_cast<long long>(s * 1000.0));
+        double s = 0.0;
+        // Bounded so that the interval's milliseconds fit (inf or 1e300 overflowed the cast).
+        if (parse_double(value("--autosave-seconds"), s) != NumberStatus::ok || !(s > 0.0) || s > 86400.0)
+          return "--autosave-seconds expects a number of seconds in (0, 86400]";
+        out.editor.autosave_interval = std::chrono::milliseconds(std::max(1LL, std::llround(s * 1000.0)));
       } else if (!arg.empty() && arg[0] == '-') {
         return "unknown editor option '" + arg +
                "' (known: --debug-status FILE, --state-dir DIR, --window WxH, --subdivide N, "
@@ -84,10 +98,12 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
   return {};
 }
 
-// Latin-1 (ImGui's default) plus the punctuation, arrows and maths signs the UI's text uses
-// ("factorizing 2,767,426 vertices…", "→", "≈"): without them ImGui draws '?'. Static
-// storage: ImGui reads the ranges when it builds the font atlas, after AddFont returns.
-constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x2000, 0x206F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+// Latin-1 (ImGui's default) plus the Greek letters, modifier letters, punctuation, arrows and
+// maths signs the UI's text uses ("factorizing 2,767,426 vertices…", "→", "≈", "λ‖TᵀT − I‖²"):
+// without them ImGui draws '?'. Static storage: ImGui reads the ranges when it builds the font
+// atlas, after AddFont returns.
+constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D2C, 0x1D6A, 0x2000, 0x206F,
+                                    0x2190, 0x21FF, 0x2200, 0x22FF, 0};
 
 void drop_callback(GLFWwindow* window, int count, const char** paths) {
   auto* app = static_cast<EditorApp*>(glfwGetWindowUserPointer(window));
@@ -176,6 +192,9 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       }
     }
     GLFWwindow* window = context->window();
+    // Smaller, the side panels would leave no 3D view (at 500x400 they overlapped).
+    glfwSetWindowSizeLimits(window, EditorApp::kMinWindowWidth, EditorApp::kMinWindowHeight, GLFW_DONT_CARE,
+                            GLFW_DONT_CARE);
     GlFunctions gl(GlfwContext::proc_loader());
     if (const char* trace = std::getenv("ARAPEDIT_TRACE_INPUT"); trace != nullptr && *trace == '1') {
       const auto* name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
