@@ -34,6 +34,10 @@ struct TargetUpdate {
   std::uint64_t generation = 0;       ///< caller's counter, echoed in the frames that reflect it
   LiveClock::time_point posted_at{};  ///< set by the mailbox
   std::uint64_t post_sequence = 0;    ///< set by the mailbox: 1, 2, 3… per target post
+  /// Optional #V×3 pose to solve from instead of the one the session continues from: undo
+  /// puts back the pose the user saw (ARAP has several minima, and another start can find
+  /// another one). Ignored when its row count is not the mesh's.
+  std::shared_ptr<const Eigen::MatrixX3d> start_pose;
 };
 
 /// Anything that needs a new factorization: a new mesh, a new constrained set, new settings.
@@ -49,6 +53,8 @@ struct StructuralChange {
   Eigen::MatrixX3d targets;
   std::uint64_t generation = 0;       ///< generation of `targets`
   LiveClock::time_point posted_at{};  ///< set by the mailbox
+  /// As TargetUpdate::start_pose, for the first solve on the new structure.
+  std::shared_ptr<const Eigen::MatrixX3d> start_pose;
 };
 
 class LiveMailbox {

@@ -81,6 +81,7 @@ struct LiveSession::Worker {
   bool publish_next = false;  // publish the next iterate whatever the interval
   bool dirty = false;         // an iterate newer than the last published frame exists
   bool first_pose_shown = false;  // this solve's first global step is on screen already
+  bool pose_replaced = false;     // `positions` is not the last solve's: fit rotations afresh
   std::vector<double> solve_energies;  // energy after each iteration of the current solve
   int last_iteration = 0;
   double last_energy = 0.0;
@@ -154,7 +155,16 @@ struct LiveSession::Worker {
     prepare_drag_preview(update.targets);
     const bool already_previewed = update.post_sequence != 0 && update.post_sequence == previewed_post;
     preview_on_screen = false;
+    start_from(update.start_pose);
     set_targets(std::move(update.targets), update.generation, update.posted_at, !already_previewed);
+  }
+
+  // A pose the caller asks the next solve to start from (undo's), if it fits the mesh. The last
+  // solve's rotations belong to the pose replaced: the next solve fits its own.
+  void start_from(const std::shared_ptr<const Eigen::MatrixX3d>& pose) {
+    if (!pose || !mesh || pose->rows() != mesh->V.rows()) return;
+    positions = *pose;
+    pose_replaced = true;
   }
 
   // The second update in a row that moves the same constrained rows starts a drag: from then on
@@ -223,9 +233,11 @@ struct LiveSession::Worker {
     solve_options = change.options;
     solve_options.cancel = nullptr;
     solve_options.on_iteration = nullptr;
+    start_from(change.start_pose);
     if (held_targets) {
       TargetUpdate update = std::move(*held_targets);
       held_targets.reset();
+      start_from(update.start_pose);
       set_targets(std::move(update.targets), update.generation, update.posted_at, true);
     } else if (change.targets.rows() > 0) {
       set_targets(std::move(change.targets), change.generation, change.posted_at, false);
@@ -373,8 +385,10 @@ struct LiveSession::Worker {
     options.on_iteration = [this](const IterationReport& report, const IteratePositions& X) {
       return on_iteration(report, X);
     };
-    // Each solve continues from the last one's pose and rotations (see on_first_global_step).
-    options.continue_rotations = true;
+    // Each solve continues from the last one's pose and rotations (see on_first_global_step),
+    // unless the pose was replaced since.
+    options.continue_rotations = !pose_replaced;
+    pose_replaced = false;
     first_pose_shown = false;
     options.on_first_global_step = [this](const Eigen::MatrixX3d& X) { on_first_global_step(X); };
     const auto start = LiveClock::now();
@@ -465,17 +479,25 @@ void LiveSession::post_structure(StructuralChange change) {
   if (!change.targets.allFinite()) {
     throw InvalidInputError("post_structure: targets contain NaN or Inf");
   }
+  if (change.start_pose && !change.start_pose->allFinite())
+    throw InvalidInputError("post_structure: start pose contains NaN or Inf");
   mailbox_.post_structure(std::move(change));
 }
 
-void LiveSession::post_targets(Eigen::MatrixX3d targets, std::uint64_t generation) {
+void LiveSession::post_targets(Eigen::MatrixX3d targets, std::uint64_t generation,
+                               std::shared_ptr<const Eigen::MatrixX3d> start_pose) {
   for (Eigen::Index r = 0; r < targets.rows(); ++r) {
     if (!targets.row(r).allFinite()) {
       throw InvalidInputError("post_targets: targets row " + std::to_string(r) +
                               " is not finite (NaN or Inf)");
     }
   }
-  mailbox_.post_targets(TargetUpdate{std::move(targets), generation, {}});
+  if (start_pose && !start_pose->allFinite()) throw InvalidInputError("post_targets: start pose contains NaN or Inf");
+  TargetUpdate update;
+  update.targets = std::move(targets);
+  update.generation = generation;
+  update.start_pose = std::move(start_pose);
+  mailbox_.post_targets(std::move(update));
 }
 
 bool LiveSession::try_take_frame(LiveFrame& frame) { return frames_.take(frame); }

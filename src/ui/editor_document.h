@@ -25,6 +25,10 @@ struct EditorDocument {
   Session session;                   ///< groups, transforms, solver settings
   Selection selection;               ///< one flag per rest vertex
   int active_group = -1;             ///< index into session.groups, −1 for none
+  /// In the undo history only: the pose on screen when the user left this state (null: not
+  /// kept). Undo and redo solve from it, so they come back to the pose that was seen: ARAP has
+  /// several minima, and a solve from another pose can settle in another one.
+  std::shared_ptr<const Eigen::MatrixX3d> pose;
 };
 
 /// Anderson history of a document the editor starts (a mesh opened without a session). Drags

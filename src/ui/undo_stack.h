@@ -49,6 +49,13 @@ class UndoStack {
     if (saved_ == static_cast<long>(index_)) saved_ = -1;
   }
 
+  /// The current entry's state, for data that is not an edit (it keeps the saved marker).
+  [[nodiscard]] State& current_for_annotation() { return entries_[index_].state; }
+  /// Calls f(State&) on every entry, oldest first (annotations only, as above).
+  template <class F>
+  void for_each_state(F&& f) {
+    for (Entry& e : entries_) f(e.state);
+  }
   [[nodiscard]] bool can_undo() const { return index_ > 0; }
   [[nodiscard]] bool can_redo() const { return index_ + 1 < entries_.size(); }
 

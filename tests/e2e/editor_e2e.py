@@ -31,6 +31,11 @@ class Failure(Exception):
     pass
 
 
+# Undo and redo restart the solve from the pose kept with the entry, a few steps from where it
+# was: 3e-5 of the cactus's displacement sum here, against 3.5% without the kept pose.
+UNDO_POSE_DRIFT = 1e-3
+
+
 def log(msg):
     print(f"[e2e {time.strftime('%H:%M:%S')}] {msg}", flush=True)
 
@@ -296,6 +301,7 @@ def test_edit(exe, out):
         def check_mid_drag():
             mid_drag.update(ed.wait("the simplified surface while dragging", lambda s: s["drawing_simplified"]))
 
+        before_move_pose = ed.settled()["pose"]
         end, before = drag_x_axis(ed, s, name, during=check_mid_drag)
         log(f"mid-drag the editor drew {mid_drag['simplified_faces']} of {mid_drag['faces']} triangles")
         ed.frames(2)
@@ -326,6 +332,30 @@ def test_edit(exe, out):
         if any(abs(after[k] - posed[k]) > 1e-12 for k in range(3)):
             raise Failure(f"Esc during the drag left the group at {after}, not where the drag found it: {posed}")
         log(f"Delete and Esc mid-drag: {len(s['groups'])} groups, translation back at {after}")
+
+        # Undo and redo come back to the pose that was on screen, not to a fresh solve's (ARAP
+        # has several minima; the solve restarts from the pose the history kept).
+        posed_pose = s["pose"]
+        ed.key("ctrl+z")
+        s = ed.wait("the move undone", lambda s: next(g for g in s["groups"] if g["name"] == name)["translation"][0]
+                    < posed[0] - 0.05)
+        undone_pose = ed.settled()["pose"]
+        ed.key("ctrl+shift+z")
+        ed.wait("the move redone", lambda s: next(g for g in s["groups"] if g["name"] == name)["translation"] == posed)
+        redone_pose = ed.settled()["pose"]
+        def drift(a, b):
+            return abs(a["displacement_sum"] - b["displacement_sum"]) / b["displacement_sum"]
+
+        log(f"pose displacement sums: before the move {before_move_pose['displacement_sum']:.9g}, posed "
+            f"{posed_pose['displacement_sum']:.9g}, undone {undone_pose['displacement_sum']:.9g} (drift "
+            f"{drift(undone_pose, before_move_pose):.2e}), redone {redone_pose['displacement_sum']:.9g} (drift "
+            f"{drift(redone_pose, posed_pose):.2e})")
+        # Without the kept pose the undo's solve, started from the moved pose, had stopped 3.5%
+        # away on the cactus (801.4 against 774.1).
+        if drift(undone_pose, before_move_pose) > UNDO_POSE_DRIFT:
+            raise Failure("undo came back to another pose than the one before the move")
+        if drift(redone_pose, posed_pose) > UNDO_POSE_DRIFT:
+            raise Failure("redo came back to another pose than the one it left")
 
         ed.key("ctrl+s")
         ed.wait("the save dialog", lambda s: s["modal"] == "Save session as")

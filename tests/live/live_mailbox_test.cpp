@@ -22,7 +22,10 @@ arapedit::StructuralChange structure_with(int k) {
 }
 
 arapedit::TargetUpdate update(int k, double value, std::uint64_t generation) {
-  return {Eigen::MatrixX3d::Constant(k, 3, value), generation, {}};
+  arapedit::TargetUpdate u;
+  u.targets = Eigen::MatrixX3d::Constant(k, 3, value);
+  u.generation = generation;
+  return u;
 }
 
 }  // namespace

@@ -399,6 +399,54 @@ TEST_CASE("live session: a new constrained set continues from the current pose")
   CHECK(relative_difference(frame.positions, other.mesh->V) <= 1e-12);
 }
 
+TEST_CASE("live session: a start pose replaces the pose the next solve continues from") {
+  // One iteration per solve, so the frame shows where the solve started: from the given pose,
+  // exactly as the synchronous solver started from it (undo restores a pose this way).
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  SolveOptions one = tight_options();
+  one.max_iterations = 1;
+  LiveSession session;
+  session.post_structure(bar_structure(bar, bar_targets(bar, 40.0, 1.0), 1, one));
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  LiveFrame frame;
+  REQUIRE(drain_frames(session, frame));
+  const Eigen::MatrixX3d continued_from = frame.positions;
+
+  const Eigen::MatrixX3d targets = bar_targets(bar, 20.0, 0.5);
+  const auto start = std::make_shared<const Eigen::MatrixX3d>(
+      synchronous_solve(*bar.mesh, bar.constrained, bar_targets(bar, -30.0, -1.0), {}, tight_options()));
+  ArapSolver reference(*bar.mesh, {});
+  reference.set_constrained_vertices(bar.constrained);
+  const Eigen::MatrixX3d from_start = reference.solve(targets, start.get(), one).positions;
+  const Eigen::MatrixX3d from_current = reference.solve(targets, &continued_from, one).positions;
+  REQUIRE(relative_difference(from_start, from_current) > 1e-3);  // the two starts are told apart
+
+  session.post_targets(targets, 2, start);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  CHECK_FALSE(session.take_error());
+  REQUIRE(drain_frames(session, frame));
+  CHECK(frame.generation == 2);
+  CHECK(relative_difference(frame.positions, from_start) <= 1e-12);
+
+  // On a structural change too (the constrained set undone to the fixed end only).
+  StructuralChange change = bar_structure(bar, {}, 3, one);
+  change.constrained = bar.fixed;
+  change.start_pose = start;
+  session.post_structure(change);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  REQUIRE(drain_frames(session, frame));
+  ArapSolver fixed_only(*bar.mesh, {});
+  fixed_only.set_constrained_vertices(bar.fixed);
+  Eigen::MatrixX3d held(static_cast<Eigen::Index>(bar.fixed.size()), 3);
+  for (std::size_t k = 0; k < bar.fixed.size(); ++k) held.row(static_cast<Eigen::Index>(k)) = start->row(bar.fixed[k]);
+  CHECK(relative_difference(frame.positions, fixed_only.solve(held, start.get(), one).positions) <= 1e-12);
+
+  CHECK_THROWS_AS(session.post_targets(targets, 4,
+                                       std::make_shared<const Eigen::MatrixX3d>(Eigen::MatrixX3d::Constant(
+                                           bar.mesh->num_vertices(), 3, std::numeric_limits<double>::quiet_NaN()))),
+                  InvalidInputError);
+}
+
 TEST_CASE("live session: stop during a factorization returns within a bounded time") {
   const BarCase bar = make_bar_case(20, 3, 6.0);
   std::latch entered(1), release(1);

@@ -284,7 +284,9 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   camera_ = OrbitCamera::framing(bounding_box(doc_.rest->V),
                                  visible_view_aspect(),
                                  UpAxis::y, OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
-  touch();
+  start_pose_.reset();
+  mark_changed();
+  history_version_ = doc_version_;
 }
 
 void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_reference) {
@@ -343,7 +345,9 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     session.camera = ui::to_session_camera(camera_);
     save_session(path, session);
     doc_.session.mesh_path = session.mesh_path;
-    history_->amend(doc_);
+    ui::EditorDocument saved = doc_;
+    saved.pose = history_->current().pose;  // saving is not leaving the state
+    history_->amend(std::move(saved));
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
@@ -445,15 +449,73 @@ void EditorApp::discard_recovery() {
 // Edits and history
 
 void EditorApp::touch() {
+  // The first change since the current history entry: the pose on screen is that entry's
+  // (a drag, say, moves the targets for frames before it is committed).
+  if (doc_version_ == history_version_) keep_pose_in_history();
+  mark_changed();
+}
+
+void EditorApp::return_to_current_entry() {
+  // An uncommitted change taken back (Esc during a drag): the document is the history's current
+  // entry again, and so is the pose the entry kept, not wherever the drag's solve had got to.
+  if (history_ && same_groups(doc_.session.groups, history_->current().session.groups)) {
+    start_pose_ = history_->current().pose;
+    mark_changed();
+    history_version_ = doc_version_;
+  } else {
+    touch();
+  }
+}
+
+void EditorApp::mark_changed() {
   ++doc_version_;
   markers_dirty_ = true;
   stiffness_dirty_ = true;  // undo, redo and open may change the painted rigidity
 }
 
 void EditorApp::commit(const std::string& label) {
-  history_->push(label, doc_);
+  if (doc_version_ == history_version_) keep_pose_in_history();  // an edit committed at once
+  ui::EditorDocument entry = doc_;
+  entry.pose.reset();  // not known until the user leaves the new state
+  history_->push(label, std::move(entry));
   ++change_count_;
-  touch();
+  mark_changed();
+  history_version_ = doc_version_;
+}
+
+std::shared_ptr<const Eigen::MatrixX3d> EditorApp::pose_snapshot() {
+  if (!pose_snapshot_ || pose_snapshot_version_ != pose_version_) {
+    pose_snapshot_ = std::make_shared<const Eigen::MatrixX3d>(positions_);
+    pose_snapshot_version_ = pose_version_;
+  }
+  return pose_snapshot_;  // shared by every entry left with the same pose (selections, renames)
+}
+
+void EditorApp::keep_pose_in_history() {
+  if (!history_ || !doc_.rest || positions_.rows() != doc_.rest->V.rows()) return;
+  history_->current_for_annotation().pose = pose_snapshot();
+  // A budget for the kept poses (the 2.7M-vertex armadillo's is 66 MB): the oldest go first,
+  // and undoing to those solves from the pose on screen, as before poses were kept.
+  constexpr std::size_t kPoseBudgetBytes = std::size_t{256} << 20;
+  std::vector<const Eigen::MatrixX3d*> kept;  // distinct poses, newest first
+  std::vector<ui::EditorDocument*> states;
+  history_->for_each_state([&](ui::EditorDocument& state) { states.push_back(&state); });
+  std::size_t bytes = 0;
+  for (auto it = states.rbegin(); it != states.rend(); ++it) {
+    ui::EditorDocument& state = **it;
+    if (!state.pose) continue;
+    if (std::find(kept.begin(), kept.end(), state.pose.get()) != kept.end()) continue;
+    const std::size_t size = static_cast<std::size_t>(state.pose->size()) * sizeof(double);
+    if (bytes + size > kPoseBudgetBytes && !kept.empty()) {
+      state.pose.reset();
+      continue;
+    }
+    bytes += size;
+    kept.push_back(state.pose.get());
+  }
+  // Entries older than a dropped one may still share a kept pose: drop those whose pose went.
+  for (ui::EditorDocument* state : states)
+    if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) state->pose.reset();
 }
 
 void EditorApp::undo() {
@@ -468,7 +530,10 @@ void EditorApp::redo() {
 
 void EditorApp::jump_to_history(std::size_t index) {
   if (!history_ || index >= history_->size() || drag_ != Drag::none || modal_) return;
+  if (doc_version_ == history_version_) keep_pose_in_history();  // redo comes back to this pose
   doc_ = history_->jump_to(index);
+  start_pose_ = doc_.pose;  // the next post to the solver starts from it
+  doc_.pose.reset();
   if (doc_.rest != renderer_mesh_) {
     positions_ = doc_.rest->V;
     ++pose_version_;
@@ -477,7 +542,8 @@ void EditorApp::jump_to_history(std::size_t index) {
     bvh_stale_ = true;
   }
   ++change_count_;
-  touch();
+  mark_changed();
+  history_version_ = doc_version_;
 }
 
 ui::SelectionOp EditorApp::op_from_modifiers(ui::SelectionOp plain) const {
@@ -535,6 +601,17 @@ void EditorApp::show_rest_positions() {
   }
 }
 
+std::shared_ptr<const Eigen::MatrixX3d> EditorApp::take_start_pose() {
+  std::shared_ptr<const Eigen::MatrixX3d> pose = std::move(start_pose_);
+  start_pose_.reset();
+  if (!pose || !doc_.rest || pose->rows() != doc_.rest->V.rows()) return nullptr;
+  positions_ = *pose;  // shown at once; the solve from it converges in a step or two
+  ++pose_version_;
+  scene_->update_positions(positions_);
+  bvh_stale_ = true;
+  return pose;
+}
+
 void EditorApp::sync_solver() {
   if (!doc_.rest || synced_version_ == doc_version_) return;
   synced_version_ = doc_version_;
@@ -542,6 +619,7 @@ void EditorApp::sync_solver() {
     const Constraints c = session_constraints(doc_.session, doc_.rest->V);
     if (c.indices.empty()) {
       // Without handles ARAP's answer is the rest pose: no solve needed.
+      start_pose_.reset();
       accept_from_generation_ = ~0ull;
       posted_mesh_.reset();
       posted_indices_.clear();
@@ -558,6 +636,7 @@ void EditorApp::sync_solver() {
       change.options = session_solve_options(doc_.session);
       change.targets = c.targets;
       change.generation = ++generation_;
+      change.start_pose = take_start_pose();
       live_->post_structure(std::move(change));
       accept_from_generation_ = generation_;
       posted_mesh_ = doc_.rest;
@@ -566,10 +645,12 @@ void EditorApp::sync_solver() {
       posted_settings_.groups.clear();
       posted_targets_ = c.targets;
     } else if (c.targets.rows() != posted_targets_.rows() || c.targets != posted_targets_) {
-      live_->post_targets(c.targets, ++generation_);
+      live_->post_targets(c.targets, ++generation_, take_start_pose());
       posted_targets_ = c.targets;
     }
+    start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
   } catch (const std::exception& e) {
+    start_pose_.reset();
     report_error(std::string("Solver input: ") + e.what());
   }
 }

@@ -290,6 +290,17 @@ class EditorApp {
   int last_iteration_ = 0;
   bool frame_converged_ = false;
   std::uint64_t pose_version_ = 0;  ///< bumped whenever positions_ changes
+  // Undo's poses (EditorDocument::pose): one snapshot per pose, shared by the entries left with
+  // it; the pose an undo or redo brought back, for the next post to the solver.
+  std::shared_ptr<const Eigen::MatrixX3d> pose_snapshot_;
+  std::uint64_t pose_snapshot_version_ = 0;
+  std::shared_ptr<const Eigen::MatrixX3d> start_pose_;
+  std::uint64_t history_version_ = 0;  ///< doc_version_ when doc_ last equalled the history's current entry
+  void mark_changed();  // touch() without keeping the pose (commits and undo keep it themselves)
+  void return_to_current_entry();
+  std::shared_ptr<const Eigen::MatrixX3d> pose_snapshot();
+  void keep_pose_in_history();
+  std::shared_ptr<const Eigen::MatrixX3d> take_start_pose();
 
   // Colour view
   enum class ColorView { none, distortion, stiffness, ring_radius };

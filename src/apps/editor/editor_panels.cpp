@@ -1091,6 +1091,12 @@ void EditorApp::write_debug_status() {
     j["saves"] = saves_;
     j["vertices"] = doc_.rest ? doc_.rest->num_vertices() : 0;
     j["faces"] = doc_.rest ? doc_.rest->num_faces() : 0;
+    if (doc_.rest && positions_.rows() == doc_.rest->V.rows()) {
+      // The pose on screen, in two numbers: tests compare poses (undo, redo) without exporting.
+      j["pose"] = {{"version", pose_version_},
+                   {"displacement_sum", (positions_ - doc_.rest->V).rowwise().norm().sum()},
+                   {"max_displacement", (positions_ - doc_.rest->V).rowwise().norm().maxCoeff()}};
+    }
     j["simplified_faces"] = scene_->num_simplified_faces();
     j["simplify_while_dragging"] = simplify_while_dragging_;
     j["drawing_simplified"] = wants_simplified_surface() && scene_->num_simplified_faces() > 0;

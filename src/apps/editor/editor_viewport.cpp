@@ -214,7 +214,7 @@ void EditorApp::finish_modal(bool confirm) {
   auto& group = doc_.session.groups[static_cast<std::size_t>(modal_group_)];
   if (!confirm) {
     group = modal_start_group_;
-    touch();
+    return_to_current_entry();
     return;
   }
   if (group.translation != modal_start_group_.translation ||
@@ -228,7 +228,7 @@ void EditorApp::cancel_gizmo_drag() {
   doc_.session.groups[static_cast<std::size_t>(drag_group_)] = drag_start_group_;
   gizmo_drag_.reset();
   drag_ = Drag::none;
-  touch();
+  return_to_current_entry();
 }
 
 void EditorApp::handle_shortcuts() {
@@ -470,6 +470,8 @@ void EditorApp::handle_viewport_input() {
           g.rotation.coeffs() != drag_start_group_.rotation.coeffs()) {
         const bool rotate = gizmo_drag_->part() >= ui::GizmoPart::ring_x;  // rings and trackball
         commit((rotate ? "Rotate " : "Move ") + g.name);
+      } else {
+        return_to_current_entry();  // dragged and brought back: nothing happened
       }
       gizmo_drag_.reset();
       break;

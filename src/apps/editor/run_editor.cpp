@@ -259,8 +259,9 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         ImGui::NewFrame();
         const auto t0 = Clock::now();
         app->update();
-        quick_key_events_frame_done();
         ImGui::Render();
+        // After the frame has ended: ImGui checks that the modifiers did not change within it.
+        quick_key_events_frame_done();
         const auto t1 = Clock::now();
         app->render();
         const auto t2 = Clock::now();
