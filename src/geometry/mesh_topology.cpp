@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/disjoint_sets.h"
+
 namespace arapedit {
 
 bool is_closed_oriented(const Eigen::MatrixX3i& F) {
@@ -50,20 +52,13 @@ bool is_closed_oriented(const Eigen::MatrixX3i& F) {
 bool is_closed_outward(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   if (!is_closed_oriented(F) || F.maxCoeff() >= V.rows()) return false;
   // Components by union-find over the faces' vertices.
-  std::vector<int> parent(static_cast<std::size_t>(V.rows()));
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
-      v = parent[static_cast<std::size_t>(v)];
-    }
-    return v;
-  };
+  DisjointSets sets(static_cast<int>(V.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 1; k < 3; ++k) parent[static_cast<std::size_t>(find(F(f, k)))] = find(F(f, 0));
+    for (int k = 1; k < 3; ++k) sets.unite(F(f, 0), F(f, k));
+  auto find = [&](int v) { return sets.find(v); };
   // Six times each component's signed volume (divergence theorem), about its first vertex's
   // component root so large coordinates do not swamp small parts.
-  std::vector<double> volume(parent.size(), 0.0);
+  std::vector<double> volume(static_cast<std::size_t>(V.rows()), 0.0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int root = find(F(f, 0));
     const Eigen::Vector3d o = V.row(root).transpose();

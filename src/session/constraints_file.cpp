@@ -1,7 +1,7 @@
 #include "session/constraints_file.h"
 
-#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -31,11 +31,8 @@ std::vector<std::string> tokens_of(const std::string& line) {
 
 long long parse_integer(const std::string& token, const std::filesystem::path& path, int line,
                         const char* field) {
-  errno = 0;
-  char* end = nullptr;
-  long long value = std::strtoll(token.c_str(), &end, 10);
-  if (end == token.c_str() || *end != '\0' || errno == ERANGE)
-    fail(path, line, std::string(field) + " '" + token + "' is not an integer");
+  std::int64_t value = 0;
+  if (!parse_int(token, value)) fail(path, line, std::string(field) + " '" + token + "' is not an integer");
   return value;
 }
 

@@ -1,7 +1,6 @@
 #include "session/dmat_import.h"
 
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -55,10 +54,9 @@ long long header_integer(const std::string& path, Cursor& c, const char* what) {
   c.skip_space_in_line();
   const std::string token = c.token();
   if (token.empty()) fail(path, std::to_string(c.line), std::string("header: missing ") + what + " (expected 'cols rows')");
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(token.c_str(), &end, 10);
-  if (*end != '\0' || errno == ERANGE) fail(path, std::to_string(c.line), std::string("header: ") + what + " '" + token + "' is not an integer");
+  std::int64_t v = 0;
+  if (!parse_int(token, v))
+    fail(path, std::to_string(c.line), std::string("header: ") + what + " '" + token + "' is not an integer");
   if (v < 0) fail(path, std::to_string(c.line), std::string("header: ") + what + " " + token + " is negative");
   return v;
 }
@@ -165,8 +163,6 @@ Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_pa
   }
   if (warnings && groups.empty()) warnings->push_back(dmat_path + ": no vertex is selected (all ids are -1)");
 
-  static const Eigen::Vector3d palette[] = {{0.20, 0.45, 0.90}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35},
-                                            {0.85, 0.25, 0.30}, {0.60, 0.40, 0.85}, {0.95, 0.85, 0.20}};
   Session s;
   s.mesh_path = mesh_path;
   s.fingerprint = fingerprint_of(mesh);
@@ -174,7 +170,7 @@ Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_pa
     HandleGroup g;
     g.name = "group " + std::to_string(id);
     g.role = HandleRole::movable;
-    g.color = palette[s.groups.size() % std::size(palette)];
+    g.color = group_palette_color(static_cast<int>(s.groups.size()));
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (int v : vertices) c += mesh.V.row(v).transpose();
     g.pivot = c / static_cast<double>(vertices.size());

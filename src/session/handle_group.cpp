@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <iterator>
 #include <string>
 
 #include "geometry/errors.h"
@@ -11,6 +13,14 @@ const char* to_string(HandleRole role) {
     case HandleRole::movable: return "movable";
   }
   return "movable";
+}
+
+Eigen::Vector3d group_palette_color(int index) {
+  // Distinct hues that read well on the clay surface.
+  static const Eigen::Vector3d kPalette[] = {{0.16, 0.55, 0.95}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35},
+                                             {0.80, 0.30, 0.85}, {0.95, 0.80, 0.15}, {0.10, 0.75, 0.80},
+                                             {0.90, 0.35, 0.45}, {0.55, 0.45, 0.95}};
+  return kPalette[static_cast<std::size_t>(std::max(index, 0)) % std::size(kPalette)];
 }
 
 HandleRole handle_role_from_string(std::string_view name) {

@@ -1,6 +1,5 @@
 #include "session/sel_def_import.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>

@@ -34,6 +34,10 @@ const char* to_string(HandleRole role);
 /// \throw InvalidInputError naming the accepted values.
 HandleRole handle_role_from_string(std::string_view name);
 
+/// The colour of the index-th group where nothing chose one (a file without colours, an
+/// import, a new group in the editor): eight distinguishable colours, cycled.
+Eigen::Vector3d group_palette_color(int index);
+
 /// A named set of vertices moved together. Vertex indices refer to the mesh's vertex order.
 struct HandleGroup {
   std::string name;

@@ -48,10 +48,6 @@ constexpr int kMajor = 1;
 constexpr int kMinor = 0;
 constexpr int kMaxDepth = 32;  // the format nests 4 deep; deeper input is hostile, stop early
 
-// Default colours for groups that have none in the file, cycled by group index.
-const Eigen::Vector3d kPalette[] = {{0.20, 0.45, 0.90}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35},
-                                    {0.85, 0.25, 0.30}, {0.60, 0.40, 0.85}, {0.95, 0.85, 0.20}};
-
 // ---- Writing ---------------------------------------------------------------------------------
 
 std::string number(double v) { return json(v).dump(); }
@@ -299,7 +295,7 @@ HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index) {
   }
 
   g.pivot = r.vec3(r.require(gj, "pivot", at), at + ".pivot");
-  g.color = kPalette[index % std::size(kPalette)];
+  g.color = group_palette_color(static_cast<int>(index));  // none in the file
   if (auto* c = r.find(gj, "color")) g.color = r.vec3(*c, at + ".color");
   if (auto* v = r.find(gj, "visible")) g.visible = r.boolean(*v, at + ".visible");
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "geometry/disjoint_sets.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_validation.h"
 #include "solver/anderson_acceleration.h"
@@ -39,29 +40,11 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Union-find over the vertices joined by cell edges of non-zero weight.
+// Components of the vertices joined by cell edges of non-zero weight.
 std::vector<int> weighted_components(const ArapCells& cells, int& count) {
-  std::vector<int> parent(static_cast<std::size_t>(cells.num_vertices));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
-      v = parent[static_cast<std::size_t>(v)];
-    }
-    return v;
-  };
-  for (const CellEdge& e : cells.edges) {
-    const int ra = find(e.a), rb = find(e.b);
-    if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
-  }
-  std::vector<int> label(parent.size(), -1), root_label(parent.size(), -1);
-  count = 0;
-  for (int v = 0; v < cells.num_vertices; ++v) {
-    const int r = find(v);
-    if (root_label[static_cast<std::size_t>(r)] < 0) root_label[static_cast<std::size_t>(r)] = count++;
-    label[static_cast<std::size_t>(v)] = root_label[static_cast<std::size_t>(r)];
-  }
-  return label;
+  DisjointSets sets(cells.num_vertices);
+  for (const CellEdge& e : cells.edges) sets.unite(e.a, e.b);
+  return sets.labels(count);
 }
 
 }  // namespace

@@ -25,11 +25,6 @@ Eigen::Vector3d rest_centroid(const Mesh& mesh, const std::vector<int>& vertices
   return vertices.empty() ? c : Eigen::Vector3d(c / static_cast<double>(vertices.size()));
 }
 
-// Distinct hues that read well on the clay surface; anchors get their own colour.
-constexpr double kPalette[][3] = {
-    {0.16, 0.55, 0.95}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35}, {0.80, 0.30, 0.85},
-    {0.95, 0.80, 0.15}, {0.10, 0.75, 0.80}, {0.90, 0.35, 0.45}, {0.55, 0.45, 0.95}};
-
 }  // namespace
 
 EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
@@ -42,11 +37,6 @@ EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
   doc.selection = Selection(mesh->num_vertices());
   doc.rest = std::move(mesh);
   return doc;
-}
-
-Eigen::Vector3d group_palette_color(int n) {
-  const auto& c = kPalette[static_cast<std::size_t>(std::max(n, 0)) % 8];
-  return {c[0], c[1], c[2]};
 }
 
 RigidFit fit_rigid(const Eigen::MatrixX3d& from, const Eigen::MatrixX3d& to) {

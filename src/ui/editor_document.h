@@ -43,8 +43,6 @@ inline constexpr int kNewDocumentAndersonHistory = 5;
 EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
                              const std::filesystem::path& mesh_path);
 
-/// A display colour for the n-th group (a fixed, distinguishable palette).
-Eigen::Vector3d group_palette_color(int n);
 
 /// Makes a group from the selected vertices and makes it active. Selected vertices that belong
 /// to other groups move to the new group (a vertex is in at most one group; groups left empty

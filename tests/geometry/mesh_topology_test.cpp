@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include "geometry/disjoint_sets.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/procedural_shapes.h"
 
@@ -81,4 +82,20 @@ TEST_CASE("is_closed_oriented: a fan of 200,000 triangles around one vertex is a
     cone.row(ring + i) << 1, b, a;
   }
   CHECK(is_closed_oriented(cone));
+}
+
+TEST_CASE("DisjointSets: unions, smallest-element roots, labels in first-element order") {
+  arapedit::DisjointSets sets(7);
+  sets.unite(5, 2);
+  sets.unite(2, 6);
+  sets.unite(4, 3);
+  CHECK(sets.find(6) == 2);
+  CHECK(sets.find(4) == 3);
+  CHECK(sets.find(0) == 0);
+  int count = 0;
+  CHECK(sets.labels(count) == std::vector<int>{0, 1, 2, 3, 3, 2, 2});
+  CHECK(count == 4);
+  arapedit::DisjointSets none(0);
+  CHECK(none.labels(count).empty());
+  CHECK(count == 0);
 }
