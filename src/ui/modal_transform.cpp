@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "geometry/errors.h"
@@ -31,6 +32,31 @@ void ModalTransform::toggle_axis(int axis) {
   }
 }
 
+void ModalTransform::type_character(char c) {
+  if (c == '-') {
+    negative_ = !negative_;
+  } else if ((c >= '0' && c <= '9') || (c == '.' && digits_.find('.') == std::string::npos)) {
+    if (digits_.size() < 24) digits_ += c;
+  }
+}
+
+void ModalTransform::erase_character() {
+  if (!digits_.empty()) {
+    digits_.pop_back();
+  } else {
+    negative_ = false;
+  }
+}
+
+std::string ModalTransform::typed() const { return (negative_ ? "-" : "") + digits_; }
+
+bool ModalTransform::has_typed_value() const { return digits_.find_first_of("0123456789") != std::string::npos; }
+
+double ModalTransform::typed_value() const {
+  const double magnitude = std::strtod(digits_.c_str(), nullptr);  // digits and one '.' only
+  return negative_ ? -magnitude : magnitude;
+}
+
 Eigen::Vector3d ModalTransform::axis_direction() const {
   if (axis_ < 0) return Eigen::Vector3d::Zero();
   return local_ ? Eigen::Vector3d(pose_.axes.col(axis_)) : Eigen::Vector3d::Unit(axis_);
@@ -39,6 +65,10 @@ Eigen::Vector3d ModalTransform::axis_direction() const {
 GizmoDelta ModalTransform::update(const Eigen::Vector2d& mouse, const SnapSettings& snap) const {
   GizmoDelta delta;
   const double step = snap.enabled ? snap.translate_step : 0.0;
+  if (has_typed_value() && kind_ == ModalKind::grab) {
+    delta.translation = typed_value() * (axis_ >= 0 ? axis_direction() : Eigen::Vector3d::UnitX());
+    return delta;
+  }
   if (kind_ == ModalKind::grab) {
     if (axis_ < 0) {
       // Free grab: the pivot follows the cursor in the plane facing the camera.
@@ -74,6 +104,8 @@ GizmoDelta ModalTransform::update(const Eigen::Vector2d& mouse, const SnapSettin
     if (axis.dot(toward_viewer) < 0.0) angle = -angle;
   }
   delta.angle = snap_to_step(angle, snap.enabled ? snap.angle_step : 0.0);
+  // A typed angle is about the axis by the right-hand rule (the view axis: counter-clockwise).
+  if (has_typed_value()) delta.angle = typed_value() * std::numbers::pi / 180.0;
   delta.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(delta.angle, axis));
   return delta;
 }
@@ -85,13 +117,16 @@ std::string ModalTransform::describe(const GizmoDelta& delta) const {
             (local_ ? " (local)" : " (world)");
   }
   char buffer[128];
-  if (kind_ == ModalKind::grab) {
+  if (has_typed_value() || negative_) {
+    std::snprintf(buffer, sizeof buffer, ": %s%s (typed; Backspace edits)", typed().c_str(),
+                  kind_ == ModalKind::grab ? "" : " deg");
+  } else if (kind_ == ModalKind::grab) {
     std::snprintf(buffer, sizeof buffer, ": %.4g %.4g %.4g", delta.translation.x(),
                   delta.translation.y(), delta.translation.z());
   } else {
     std::snprintf(buffer, sizeof buffer, ": %.1f deg", delta.angle * 180.0 / std::numbers::pi);
   }
-  return what + buffer + "   (X/Y/Z axis, Ctrl snap, Enter confirm, Esc cancel)";
+  return what + buffer + "   (X/Y/Z axis, type a number, Ctrl snap, Enter confirm, Esc cancel)";
 }
 
 }  // namespace arapedit::ui

@@ -3,6 +3,8 @@
 // mouse then drives it without any button held; X/Y/Z constrain it to an axis (first press:
 // world axis, second: the group's local axis, third: free again); Ctrl snaps; Enter or a
 // left click confirms, Esc or a right click cancels (the caller restores the start state).
+// Typing a number (digits, '.', '-' flips the sign, Backspace) sets the amount exactly, as in
+// Blender: a distance along the axis (X when unconstrained) or an angle in degrees.
 // Thread-safety: a value type without shared state.
 #include <string>
 
@@ -25,7 +27,15 @@ class ModalTransform {
   /// \throw InvalidInputError for an axis outside 0..2.
   void toggle_axis(int axis);
 
-  /// The transform from the start to `mouse`.
+  /// A typed character: '0'..'9' or '.' extend the number, '-' flips its sign; others are
+  /// ignored. Once a number is typed it, not the mouse, sets the amount.
+  void type_character(char c);
+  /// Backspace: drops the last typed character (the sign last); with nothing left the mouse
+  /// drives again.
+  void erase_character();
+  /// What has been typed, e.g. "-1.5" ("" when nothing).
+  [[nodiscard]] std::string typed() const;
+  /// The transform from the start to `mouse` (or the typed amount).
   [[nodiscard]] GizmoDelta update(const Eigen::Vector2d& mouse, const SnapSettings& snap) const;
 
   [[nodiscard]] ModalKind kind() const { return kind_; }
@@ -45,6 +55,10 @@ class ModalTransform {
   Eigen::Vector2d center_px_;
   int axis_ = -1;
   bool local_ = false;
+  std::string digits_;    // typed digits and '.', without the sign
+  bool negative_ = false;  // '-' typed an odd number of times
+  [[nodiscard]] bool has_typed_value() const;
+  [[nodiscard]] double typed_value() const;
 };
 
 }  // namespace arapedit::ui

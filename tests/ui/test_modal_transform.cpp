@@ -73,3 +73,42 @@ TEST_CASE("modal rotate: the angle the cursor sweeps around the pivot") {
   d = rotate.update(c + Eigen::Vector2d(50, -20), snap);  // ≈ 21.8°
   CHECK(d.angle == doctest::Approx(15.0 * std::numbers::pi / 180.0));
 }
+
+TEST_CASE("modal transforms take a typed amount: a distance along the axis, an angle in degrees") {
+  const ui::ScreenView view = test::perspective_view({3, -4, 2});
+  ui::GizmoPose pose;
+  pose.origin = {0.1, 0.2, 0.3};
+  pose.axes = Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector2d start = view.project(pose.origin).pixel;
+  const Eigen::Vector2d elsewhere = start + Eigen::Vector2d(40, -25);
+
+  ui::ModalTransform grab(ui::ModalKind::grab, pose, view, start);
+  grab.toggle_axis(1);
+  for (char c : std::string("1.5")) grab.type_character(c);
+  grab.type_character('.');  // a second point is ignored
+  grab.type_character('x');  // so is anything else
+  CHECK(grab.typed() == "1.5");
+  ui::GizmoDelta d = grab.update(elsewhere, {});  // the mouse no longer matters
+  CHECK(d.translation == Eigen::Vector3d(0, 1.5, 0));
+  grab.type_character('-');
+  CHECK(grab.typed() == "-1.5");
+  CHECK(grab.update(elsewhere, {}).translation == Eigen::Vector3d(0, -1.5, 0));
+  CHECK(grab.describe(d).find("-1.5") != std::string::npos);
+  grab.toggle_axis(1);  // local y
+  CHECK((grab.update(elsewhere, {}).translation - (-1.5) * pose.axes.col(1)).norm() < 1e-15);
+  for (int i = 0; i < 4; ++i) grab.erase_character();  // "5", ".", "1", then the sign
+  CHECK(grab.typed().empty());
+  CHECK(grab.update(start, {}).translation.norm() < 1e-12);  // the mouse drives again
+
+  ui::ModalTransform free_grab(ui::ModalKind::grab, pose, view, start);
+  free_grab.type_character('2');
+  CHECK(free_grab.update(elsewhere, {}).translation == Eigen::Vector3d(2, 0, 0));  // Blender: along X
+
+  ui::ModalTransform rotate(ui::ModalKind::rotate, pose, view, start + Eigen::Vector2d(30, 0));
+  rotate.toggle_axis(2);
+  for (char c : std::string("-90")) rotate.type_character(c);
+  d = rotate.update(elsewhere, {});
+  CHECK(d.angle == doctest::Approx(-std::numbers::pi / 2));
+  const Eigen::Vector3d turned = d.rotation * Eigen::Vector3d::UnitX();
+  CHECK((turned - Eigen::Vector3d(0, -1, 0)).norm() < 1e-12);  // right-hand rule about +Z
+}

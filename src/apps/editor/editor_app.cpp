@@ -333,6 +333,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
   try {
     const std::filesystem::path path = std::filesystem::absolute(path_in);
     Session session = doc_.session;
+    std::optional<std::filesystem::path> mesh_written;
     if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest)) {
       // The rest mesh exists only in memory (demo, subdivided, or a new rest pose): store it
       // beside the session so the file is self-contained.
@@ -340,6 +341,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
       write_mesh(mesh_path, *doc_.rest);
       mesh_on_disk_ = doc_.rest;
       mesh_file_ = mesh_path;
+      mesh_written = mesh_path;
     }
     session.mesh_path = std::filesystem::absolute(mesh_file_);
     session.camera = ui::to_session_camera(camera_);
@@ -362,7 +364,9 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     } catch (const std::exception&) {
     }
     ++saves_;
-    notice_ = "Saved " + path.string();
+    // Say so when the rest mesh went into a file of its own: the user did not name that one.
+    notice_ = "Saved " + path.string() +
+              (mesh_written ? " and its rest mesh " + mesh_written->filename().string() : std::string());
     notice_time_ = std::chrono::steady_clock::now();
     if (save_then_continue_) {
       save_then_continue_ = false;

@@ -295,6 +295,7 @@ class EditorApp {
   std::shared_ptr<const Eigen::MatrixX3d> pose_snapshot_;
   std::uint64_t pose_snapshot_version_ = 0;
   std::shared_ptr<const Eigen::MatrixX3d> start_pose_;
+  std::size_t history_scrolled_to_ = 0, history_scrolled_size_ = 0;  // the history list's scroll
   std::uint64_t history_version_ = 0;  ///< doc_version_ when doc_ last equalled the history's current entry
   void mark_changed();  // touch() without keeping the pose (commits and undo keep it themselves)
   void return_to_current_entry();

@@ -921,7 +921,13 @@ void EditorApp::draw_history_section() {
     if (future) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     if (ImGui::Selectable(history_->label(i).c_str(), current)) jump = i;
     if (future) ImGui::PopStyleColor();
-    if (current && history_->size() > 1 && ImGui::IsWindowAppearing()) ImGui::SetScrollHereY();
+    // Keep the current entry in view when it changes (a new edit, undo), not only on opening.
+    if (current && (ImGui::IsWindowAppearing() || history_scrolled_to_ != history_->index() ||
+                    history_scrolled_size_ != history_->size())) {
+      ImGui::SetScrollHereY();
+      history_scrolled_to_ = history_->index();
+      history_scrolled_size_ = history_->size();
+    }
     ImGui::PopID();
   }
   ImGui::EndChild();

@@ -251,6 +251,12 @@ void EditorApp::handle_shortcuts() {
     if (key_pressed(GLFW_KEY_X)) modal_->toggle_axis(0);
     if (key_pressed(GLFW_KEY_Y)) modal_->toggle_axis(1);
     if (key_pressed(GLFW_KEY_Z)) modal_->toggle_axis(2);
+    // Blender's numeric input: G X 1.5 Enter moves by exactly 1.5 along X.
+    for (int d = 0; d <= 9; ++d)
+      if (key_pressed(GLFW_KEY_0 + d) || key_pressed(GLFW_KEY_KP_0 + d)) modal_->type_character(static_cast<char>('0' + d));
+    if (key_pressed(GLFW_KEY_PERIOD) || key_pressed(GLFW_KEY_KP_DECIMAL)) modal_->type_character('.');
+    if (key_pressed(GLFW_KEY_MINUS) || key_pressed(GLFW_KEY_KP_SUBTRACT)) modal_->type_character('-');
+    if (key_pressed(GLFW_KEY_BACKSPACE)) modal_->erase_character();
     if (key_pressed(GLFW_KEY_ESCAPE)) finish_modal(false);
     if (key_pressed(GLFW_KEY_ENTER) || key_pressed(GLFW_KEY_KP_ENTER)) finish_modal(true);
     return;
