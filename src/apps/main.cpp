@@ -41,6 +41,7 @@ int run_cli(int argc, char** argv) {
   arapedit::cli::add_render_command(app);
   arapedit::cli::add_session_command(app);
   arapedit::cli::add_bench_command(app);
+#ifdef ARAPEDIT_HAS_EDITOR
   // The editor's options are read by hand before CLI11 sees argv (run_editor.cpp): list them.
   // After the subcommands, which would inherit the footer.
   app.footer(
@@ -48,6 +49,7 @@ int run_cli(int argc, char** argv) {
       "  arapedit [MESH | SESSION.json] [--window WxH] [--msaa N] [--subdivide N] [--drag-triangles N]\n"
       "           [--autosave-seconds S] [--state-dir DIR] [--debug-status FILE]\n"
       "  (no file: the built-in cactus demo; Help > Mouse and keyboard in the editor lists the controls)");
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -111,8 +111,8 @@ void write_file_atomically(const std::filesystem::path& requested,
     fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, had_old ? 0600 : 0666);
     if (fd < 0 && errno != EEXIST) {
       // Said in the user's terms: the file goes into that folder (the temporary is ours).
-      if (errno == ENOENT || errno == ENOTDIR)
-        throw IOError(requested.string() + ": the folder " + dir.string() + " does not exist");
+      if (errno == ENOENT) throw IOError(requested.string() + ": the folder " + dir.string() + " does not exist");
+      if (errno == ENOTDIR) throw IOError(requested.string() + ": " + dir.string() + " is not a folder (a file is in the way)");
       fail(requested, "cannot write in the folder " + dir.string(), errno);
     }
   }

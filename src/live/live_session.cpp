@@ -186,7 +186,9 @@ struct LiveSession::Worker {
   bool try_preview(const Eigen::MatrixX3d& pose) {
     if (!drag.built()) return false;
     std::optional<TargetUpdate> pending = s.mailbox_.peek_targets(previewed_post);
-    if (!pending) return false;
+    // An update that brings its own start pose is not a drag step: extrapolating it from the
+    // current pose would show a pose that solve never starts from.
+    if (!pending || pending->start_pose) return false;
     if (!drag.predict(pose, targets, pending->targets, preview_pose) || !preview_pose.allFinite()) return false;
     previewed_post = pending->post_sequence;
     publish_frame(preview_pose, pending->generation, 0, std::numeric_limits<double>::quiet_NaN(), false, true,

@@ -69,6 +69,15 @@ GizmoDelta ModalTransform::update(const Eigen::Vector2d& mouse, const SnapSettin
     delta.translation = typed_value() * (axis_ >= 0 ? axis_direction() : Eigen::Vector3d::UnitX());
     return delta;
   }
+  if (negative_ && !has_typed_value()) {  // '-' alone flips what the mouse does, as in Blender
+    ModalTransform unsigned_copy = *this;
+    unsigned_copy.negative_ = false;
+    delta = unsigned_copy.update(mouse, snap);
+    delta.translation = -delta.translation;
+    delta.angle = -delta.angle;
+    delta.rotation = delta.rotation.conjugate();
+    return delta;
+  }
   if (kind_ == ModalKind::grab) {
     if (axis_ < 0) {
       // Free grab: the pivot follows the cursor in the plane facing the camera.

@@ -296,6 +296,14 @@ def test_edit(exe, out):
         s = ed.wait("a quick Ctrl+Shift+Z redoing it",
                     lambda s: len(s["groups"]) == groups and s["active_group"] >= 0
                     and s["groups"][s["active_group"]]["name"] == name)
+        # Two taps in one go (xdotool sends all eight events at once): two undos, then two redos.
+        xdotool("key", "ctrl+z", "ctrl+z")
+        ed.wait("two quick Ctrl+Z: the group and the vertex selection undone",
+                lambda s: len(s["groups"]) == groups - 1 and s["selected"] == 0)
+        xdotool("key", "ctrl+shift+z", "ctrl+shift+z")
+        s = ed.wait("two quick Ctrl+Shift+Z redoing both",
+                    lambda s: len(s["groups"]) == groups and s["active_group"] >= 0
+                    and s["groups"][s["active_group"]]["name"] == name)
         mid_drag = {}
 
         def check_mid_drag():

@@ -100,6 +100,12 @@ TEST_CASE("modal transforms take a typed amount: a distance along the axis, an a
   CHECK(grab.typed().empty());
   CHECK(grab.update(start, {}).translation.norm() < 1e-12);  // the mouse drives again
 
+  // '-' alone flips the mouse's amount.
+  ui::ModalTransform flipped(ui::ModalKind::grab, pose, view, start);
+  const Eigen::Vector3d by_mouse = flipped.update(elsewhere, {}).translation;
+  flipped.type_character('-');
+  CHECK((flipped.update(elsewhere, {}).translation + by_mouse).norm() < 1e-15);
+
   ui::ModalTransform free_grab(ui::ModalKind::grab, pose, view, start);
   free_grab.type_character('2');
   CHECK(free_grab.update(elsewhere, {}).translation == Eigen::Vector3d(2, 0, 0));  // Blender: along X

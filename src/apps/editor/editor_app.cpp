@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <numeric>
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -429,6 +431,8 @@ void EditorApp::finish_restore(OpenedFile& file) {
   // (a save writes the mesh beside the session when it is not on disk).
   if (mesh_is_copy) doc.session.mesh_path = doc_.session.mesh_path;
   const bool new_mesh = doc.rest != doc_.rest;
+  if (doc_version_ == history_version_) keep_pose_in_history();  // before the pose is replaced
+  history_version_ = ~0ull;  // commit below must not keep the recovered mesh's rest shape
   doc_ = std::move(doc);
   if (new_mesh) {
     positions_ = doc_.rest->V;
@@ -501,12 +505,19 @@ void EditorApp::keep_pose_in_history() {
   // A budget for the kept poses (the 2.7M-vertex armadillo's is 66 MB): the oldest go first,
   // and undoing to those solves from the pose on screen, as before poses were kept.
   constexpr std::size_t kPoseBudgetBytes = std::size_t{256} << 20;
-  std::vector<const Eigen::MatrixX3d*> kept;  // distinct poses, newest first
+  std::vector<const Eigen::MatrixX3d*> kept;  // distinct poses, nearest the current entry first
   std::vector<ui::EditorDocument*> states;
   history_->for_each_state([&](ui::EditorDocument& state) { states.push_back(&state); });
+  // Nearest first, in either direction: the entries an undo or a redo reaches next keep theirs.
+  std::vector<std::size_t> by_distance(states.size());
+  std::iota(by_distance.begin(), by_distance.end(), std::size_t{0});
+  const auto current = static_cast<long long>(history_->index());
+  std::stable_sort(by_distance.begin(), by_distance.end(), [&](std::size_t a, std::size_t b) {
+    return std::llabs(static_cast<long long>(a) - current) < std::llabs(static_cast<long long>(b) - current);
+  });
   std::size_t bytes = 0;
-  for (auto it = states.rbegin(); it != states.rend(); ++it) {
-    ui::EditorDocument& state = **it;
+  for (const std::size_t i : by_distance) {
+    ui::EditorDocument& state = *states[i];
     if (!state.pose) continue;
     if (std::find(kept.begin(), kept.end(), state.pose.get()) != kept.end()) continue;
     const std::size_t size = static_cast<std::size_t>(state.pose->size()) * sizeof(double);
@@ -517,7 +528,7 @@ void EditorApp::keep_pose_in_history() {
     bytes += size;
     kept.push_back(state.pose.get());
   }
-  // Entries older than a dropped one may still share a kept pose: drop those whose pose went.
+  // Entries farther than a dropped one may still share a kept pose: drop those whose pose went.
   for (ui::EditorDocument* state : states)
     if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) state->pose.reset();
 }
@@ -649,7 +660,10 @@ void EditorApp::sync_solver() {
       posted_settings_.groups.clear();
       posted_targets_ = c.targets;
     } else if (c.targets.rows() != posted_targets_.rows() || c.targets != posted_targets_) {
-      live_->post_targets(c.targets, ++generation_, take_start_pose());
+      std::shared_ptr<const Eigen::MatrixX3d> start = take_start_pose();
+      live_->post_targets(c.targets, ++generation_, start);
+      // Frames of the solve this interrupts would cover the pose just put back.
+      if (start) accept_from_generation_ = generation_;
       posted_targets_ = c.targets;
     }
     start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
@@ -746,6 +760,9 @@ double EditorApp::idle_wait_seconds() const {
   constexpr double kLongest = 2.0, kShort = 0.25;
   // The e2e tests read the status file, and helper threads hand their results over in update().
   if (options_.debug_status || distortion_.busy() || bvh_builder_.busy() || simplifier_.busy()) return kShort;
+  // A frame the worker published after the phase this frame read (its last one comes just
+  // before "converged"), and the distortion map that follows it, are due now, not in 2 s.
+  if (live_->stats().frames_published > frame_.sequence || color_view_ != ColorView::none) return kShort;
   double wait = kLongest;
   const std::chrono::duration<double> notice_left =
       std::chrono::seconds(6) - (std::chrono::steady_clock::now() - notice_time_);

@@ -220,6 +220,8 @@ void EditorApp::finish_modal(bool confirm) {
   if (group.translation != modal_start_group_.translation ||
       group.rotation.coeffs() != modal_start_group_.rotation.coeffs()) {
     commit((grab ? "Grab " : "Rotate ") + group.name);
+  } else {
+    return_to_current_entry();  // confirmed where it started: nothing happened
   }
 }
 

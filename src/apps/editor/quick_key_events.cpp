@@ -14,19 +14,24 @@ struct KeyEvent {
   int key, scancode, action, mods;
 };
 
-// Keys pressed (and passed on) since the last frame, and the events held back from it.
-std::vector<int> g_pressed_since_frame;
+// Keys pressed and released (passed on) since the last frame, and the events held back from it.
+std::vector<int> g_pressed_since_frame, g_released_since_frame;
 std::vector<KeyEvent> g_held;
 
+bool contains(const std::vector<int>& keys, int key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); }
+
 void deliver(const KeyEvent& e) {
-  const bool key_waits = std::any_of(g_held.begin(), g_held.end(), [&](const KeyEvent& h) { return h.key == e.key; });
-  // Any release while a press is unseen waits: the key itself, and a modifier let go after it
-  // (Ctrl, g, release g, release Ctrl split across two frames must still read as Ctrl+G).
-  if (key_waits || (e.action == GLFW_RELEASE && !g_pressed_since_frame.empty())) {
-    g_held.push_back(e);  // keeps this key's events in order behind the held release
+  // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
+  // read as Ctrl+S, nor "1.5" as "15."); a release while a press is unseen (the key itself, or a
+  // modifier let go after it); a second press of a key already released since the last frame.
+  const bool wait = !g_held.empty() || (e.action == GLFW_RELEASE && !g_pressed_since_frame.empty()) ||
+                    (e.action == GLFW_PRESS && contains(g_released_since_frame, e.key));
+  if (wait) {
+    g_held.push_back(e);
     return;
   }
   if (e.action == GLFW_PRESS) g_pressed_since_frame.push_back(e.key);
+  if (e.action == GLFW_RELEASE) g_released_since_frame.push_back(e.key);
   ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
 }
 
@@ -40,9 +45,12 @@ void install_quick_key_events(GLFWwindow* window) { glfwSetKeyCallback(window, k
 
 void quick_key_events_frame_done() {
   g_pressed_since_frame.clear();
+  g_released_since_frame.clear();
   std::vector<KeyEvent> held;
   held.swap(g_held);
-  for (const KeyEvent& e : held) deliver(e);
+  for (const KeyEvent& e : held) deliver(e);  // what must wait again goes back, in order
 }
+
+bool quick_key_events_pending() { return !g_held.empty(); }
 
 }  // namespace arapedit::editor

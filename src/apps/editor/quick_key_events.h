@@ -3,8 +3,9 @@
 // released between two frames was never seen, so a quick Ctrl+Z (xdotool, a fast typist, or
 // any tap during a 1 s frame on a big mesh) did nothing. This key callback, installed over
 // the GLFW backend's, passes a press on at once and holds back every release that comes while
-// a press is still unseen (and any later events of a key so held) until a frame has run: each
-// press becomes one frame with the key, and the modifiers held with it, down.
+// a press is still unseen, a second press of a key released in the same frame, and everything
+// after a held event (so the order stays) until a frame has run: each press becomes at least
+// one frame with the key, and the modifiers held with it, down.
 // Thread-safety: GLFW's main thread only; one window.
 #include <GLFW/glfw3.h>
 
@@ -14,7 +15,11 @@ namespace arapedit::editor {
 /// forwards to ImGui_ImplGlfw_KeyCallback (and so to the callbacks that one chains to).
 void install_quick_key_events(GLFWwindow* window);
 
-/// Call once after each frame's input handling: replays the held-back events for the next one.
+/// Call once after each frame has ended (after ImGui::Render, which checks that the modifiers
+/// did not change within the frame): replays the held-back events for the next one.
 void quick_key_events_frame_done();
+
+/// Events are still held back: the loop must run another frame rather than wait for input.
+[[nodiscard]] bool quick_key_events_pending();
 
 }  // namespace arapedit::editor

@@ -63,8 +63,11 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
         out.editor.state_dir = value("--state-dir");
       } else if (arg == "--window") {
         const std::string v = value("--window");
-        if (std::sscanf(v.c_str(), "%dx%d", &out.width, &out.height) != 2 || out.width < EditorApp::kMinWindowWidth ||
-            out.height < EditorApp::kMinWindowHeight) {
+        const std::size_t x = v.find('x');
+        const bool whole = x != std::string::npos &&
+                           integer_in(v.substr(0, x), EditorApp::kMinWindowWidth, 65536, out.width) &&
+                           integer_in(v.substr(x + 1), EditorApp::kMinWindowHeight, 65536, out.height);
+        if (!whole) {
           return "--window expects WIDTHxHEIGHT (at least " + std::to_string(EditorApp::kMinWindowWidth) + "x" +
                  std::to_string(EditorApp::kMinWindowHeight) + "), got '" + v + "'";
         }
@@ -285,7 +288,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
                            ImGui::IsAnyItemActive();
         bool key_down = false;
         for (bool k : io.KeysDown) key_down = key_down || k;
-        quiet_frames = input || key_down ? 0 : quiet_frames + 1;
+        quiet_frames = input || key_down || quick_key_events_pending() ? 0 : quiet_frames + 1;
         const auto spent = Clock::now() - frame_start;
         if (spent < min_frame) std::this_thread::sleep_for(min_frame - spent);
       }
