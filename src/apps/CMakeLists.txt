@@ -10,7 +10,7 @@ add_executable(arapedit
 target_include_directories(arapedit PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit PRIVATE CLI11::CLI11 arapedit_geometry arapedit_solver
   $<TARGET_NAME_IF_EXISTS:arapedit_session>
-  $<TARGET_NAME_IF_EXISTS:arapedit_live>
+  $<TARGET_NAME_IF_EXISTS:arapedit_live_benchmark>
   $<TARGET_NAME_IF_EXISTS:arapedit_render>
   $<TARGET_NAME_IF_EXISTS:arapedit_peer_cgal>)
 arapedit_strict_warnings(arapedit)

@@ -9,7 +9,7 @@ set(live_tests arapedit_live_core_tests)
 if(TARGET arapedit_live)
   arapedit_add_test(arapedit_live_tests
     SOURCES live_session_test.cpp live_benchmark_test.cpp background_factorizer_test.cpp
-    LIBS arapedit_live
+    LIBS arapedit_live_benchmark
     LABELS live)
   # Issue 9's load test: 10,000 target updates and 100 structural changes on a 40k-vertex mesh
   # (smaller counts under ThreadSanitizer; ARAPEDIT_STRESS_UPDATES / _STRUCTURES / _VERTICES
