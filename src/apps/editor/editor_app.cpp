@@ -502,8 +502,8 @@ std::shared_ptr<const Eigen::MatrixX3d> EditorApp::pose_snapshot() {
 void EditorApp::keep_pose_in_history() {
   if (!history_ || !doc_.rest || positions_.rows() != doc_.rest->V.rows()) return;
   history_->current_for_annotation().pose = pose_snapshot();
-  // A budget for the kept poses (the 2.7M-vertex armadillo's is 66 MB): the oldest go first,
-  // and undoing to those solves from the pose on screen, as before poses were kept.
+  // A budget for the kept poses (the 2.7M-vertex armadillo's is 66 MB): those farthest from the
+  // current entry go first, and undoing to those solves from the pose on screen, as before.
   constexpr std::size_t kPoseBudgetBytes = std::size_t{256} << 20;
   std::vector<const Eigen::MatrixX3d*> kept;  // distinct poses, nearest the current entry first
   std::vector<ui::EditorDocument*> states;
