@@ -5,6 +5,7 @@ add_library(arapedit_geometry
   mesh_io.cpp
   mesh_io_common.cpp
   mesh_normals.cpp
+  vertex_normals.cpp
   number_parsing.cpp
   mesh_simplification.cpp
   mesh_topology.cpp

@@ -48,13 +48,9 @@ struct LiveFrame {
 void pack_frame_vertices(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3i& F,
                          bool with_normals, LiveFrame& frame);
 
-// The two passes of pack_frame_vertices, for callers that split them between threads (faces
-// in ranges, each range into its own sums; then vertices in ranges).
+// The second pass of pack_frame_vertices, for callers that split it between threads: the first,
+// face ranges each into their own sums, is add_face_area_normals (geometry/vertex_normals.h).
 
-/// Adds the normals of faces [begin, end) of F, of length twice their area, to `sums`
-/// (3·#V floats, x y z per vertex). \throw InvalidInputError if a face index is out of range.
-void add_face_normals(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3i& F, Eigen::Index begin,
-                      Eigen::Index end, float* sums);
 /// For vertices [begin, end): frame.vertices from positions and, when frame.normals holds
 /// sums, the unit normal of those sums plus `more_sums` (null when there are none). The
 /// frame's arrays are sized already (3·#V floats).

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "geometry/vertex_normals.h"
 #include "live/thread_priority.h"
 #include "solver/affine_drag_response.h"
 #include "solver/parallel_for.h"
@@ -273,11 +274,11 @@ struct LiveSession::Worker {
     pack_pool.run_beside(
         [&] {
           std::fill(f.normals.begin(), f.normals.end(), 0.0f);
-          add_face_normals(X, F, 0, half, f.normals.data());
+          add_face_area_normals(X, F, 0, half, f.normals.data());
         },
         [&] {
           std::fill(normal_sums.begin(), normal_sums.end(), 0.0f);
-          add_face_normals(X, F, half, F.rows(), normal_sums.data());
+          add_face_area_normals(X, F, half, F.rows(), normal_sums.data());
         });
     pack_pool.run(static_cast<std::size_t>(n), [&](std::size_t begin, std::size_t end, int) {
       finish_frame_vertices(X, normal_sums.data(), static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end), f);

@@ -41,7 +41,6 @@ add_library(arapedit_render
   scalar_range.cpp
   shader_program.cpp
   shader_sources.cpp
-  vertex_normals.cpp
   headless_renderer.cpp
   context/osmesa_context.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp

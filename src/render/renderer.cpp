@@ -8,8 +8,8 @@
 
 #include "geometry/errors.h"
 #include "geometry/mesh_topology.h"
+#include "geometry/vertex_normals.h"
 #include "render/gl_error.h"
-#include "render/vertex_normals.h"
 
 namespace arapedit {
 

@@ -1,9 +1,9 @@
 #include "ui/picking.h"
 
-#include <string>
+#include <limits>
 
-#include "geometry/errors.h"
 #include "geometry/mesh.h"
+#include "geometry/vertex_normals.h"
 
 namespace arapedit::ui {
 
@@ -29,33 +29,17 @@ std::optional<SurfacePick> pick_surface(const TriangleBvh& bvh, const Ray& ray,
   return pick;
 }
 
-Eigen::MatrixX3d vertex_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
-  if (F.rows() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows())) {
-    throw InvalidInputError("vertex_normals: a face index is outside [0, " +
-                            std::to_string(V.rows()) + ")");
-  }
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(V.rows(), 3);
-  for (int f = 0; f < F.rows(); ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-    const Eigen::RowVector3d n = (b - a).cross(c - a);  // length = 2·area: area weighting
-    for (int j = 0; j < 3; ++j) N.row(F(f, j)) += n;
-  }
-  for (int v = 0; v < N.rows(); ++v) {
-    const double len = N.row(v).norm();
-    if (len > 0.0) N.row(v) /= len;
-  }
-  return N;
-}
-
 VertexVisibility::VertexVisibility(const TriangleBvh& bvh)
-    : bvh_(&bvh), normals_(vertex_normals(bvh.positions(), bvh.faces())) {
+    : bvh_(&bvh), normals_(static_cast<std::size_t>(3 * bvh.positions().rows())) {
+  compute_vertex_normals(bvh.positions(), bvh.faces(), normals_);
   epsilon_ = 1e-5 * std::max(bounding_box(bvh.positions()).diagonal(), 1e-12);
 }
 
 bool VertexVisibility::visible(int vertex, const ScreenView& view) const {
   const Eigen::Vector3d p = bvh_->positions().row(vertex).transpose();
   const Eigen::Vector3d to_vertex = view.view_direction_at(p);
-  if (normals_.row(vertex).dot(to_vertex) >= 0.0) return false;  // faces away (or isolated)
+  const float* n = normals_.data() + 3 * vertex;
+  if (n[0] * to_vertex.x() + n[1] * to_vertex.y() + n[2] * to_vertex.z() >= 0.0) return false;  // faces away (or isolated)
   Ray ray;
   double distance = 0.0;
   if (view.orthographic()) {

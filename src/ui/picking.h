@@ -25,22 +25,18 @@ struct SurfacePick {
 std::optional<SurfacePick> pick_surface(const TriangleBvh& bvh, const Ray& ray,
                                         FaceFilter filter);
 
-/// Area-weighted vertex normals (#V×3, unit length; zero rows for isolated vertices).
-/// \throw InvalidInputError if F refers to a vertex outside V.
-Eigen::MatrixX3d vertex_normals(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
-
 /// "Can the camera see vertex v?": the vertex normal faces the camera and no triangle lies
 /// between the camera and the vertex. Uses the BVH's current positions.
 class VertexVisibility {
  public:
   /// `bvh` must stay alive and unchanged while this object is used.
   explicit VertexVisibility(const TriangleBvh& bvh);
+  /// \throw InvalidInputError (from the constructor) if a face refers to a vertex outside V.
   [[nodiscard]] bool visible(int vertex, const ScreenView& view) const;
-  [[nodiscard]] const Eigen::MatrixX3d& normals() const { return normals_; }
 
  private:
   const TriangleBvh* bvh_;
-  Eigen::MatrixX3d normals_;
+  std::vector<float> normals_;  ///< area-weighted unit vertex normals, x y z per vertex
   double epsilon_ = 0.0;  ///< distance tolerance for the vertex's own triangles, from the mesh size
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "geometry/errors.h"
+#include "geometry/vertex_normals.h"
 #include "live/live_frame.h"
 #include "test_support.h"
 
@@ -50,8 +51,8 @@ TEST_CASE("frame packing split into ranges (two threads' share) equals the whole
   split.normals.assign(size, 0.0f);
   std::vector<float> second_half(size, 0.0f);
   const Eigen::Index half = box.F.rows() / 2, middle = box.V.rows() / 3;
-  arapedit::add_face_normals(box.V, box.F, 0, half, split.normals.data());
-  arapedit::add_face_normals(box.V, box.F, half, box.F.rows(), second_half.data());
+  arapedit::add_face_area_normals(box.V, box.F, 0, half, split.normals.data());
+  arapedit::add_face_area_normals(box.V, box.F, half, box.F.rows(), second_half.data());
   arapedit::finish_frame_vertices(box.V, second_half.data(), middle, box.V.rows(), split);
   arapedit::finish_frame_vertices(box.V, second_half.data(), 0, middle, split);
   for (std::size_t k = 0; k < size; ++k) {

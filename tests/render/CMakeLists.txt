@@ -12,7 +12,6 @@ arapedit_add_test(arapedit_render_tests
     renderer_test.cpp
     scalar_range_test.cpp
     screenshot_test.cpp
-    vertex_normals_test.cpp
   LIBS arapedit_render arapedit_session arapedit_solver
   LABELS render)
 

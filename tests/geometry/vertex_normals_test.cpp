@@ -1,9 +1,11 @@
-// Smooth-shading normals: area weighting, unit length, degenerate cases, GL layout.
+// Area-weighted vertex normals: area weighting, unit length, degenerate cases, bad indices,
+// the GL layout, and the passes split into ranges as the live session runs them on two threads.
 #include <doctest/doctest.h>
 
 #include <vector>
 
-#include "render/vertex_normals.h"
+#include "geometry/errors.h"
+#include "geometry/vertex_normals.h"
 #include "test_support.h"
 
 using namespace arapedit;
@@ -90,4 +92,37 @@ TEST_CASE("the packed-float overload (the renderer's path) agrees with the doubl
   compute_vertex_normals(box.V, box.F, a);
   compute_vertex_normals(std::span<const float>(packed), box.F, b);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i] == doctest::Approx(b[i]).epsilon(1e-5));
+}
+
+TEST_CASE("an out-of-range or negative face index is an error naming the face, not a crash") {
+  const Mesh box = test::make_box(1, 1, 1, 1.0, 1.0, 1.0);
+  std::vector<float> n(3 * box.V.rows());
+  for (const int bad : {static_cast<int>(box.V.rows()), -1}) {
+    Eigen::MatrixX3i F = box.F;
+    F(2, 1) = bad;
+    CHECK_THROWS_WITH_AS(compute_vertex_normals(box.V, F, n), doctest::Contains("face 2"), InvalidInputError);
+  }
+}
+
+TEST_CASE("the passes split into face and vertex ranges (two threads' shares) equal the whole") {
+  const Mesh box = test::make_box(5, 3, 4, 2.0, 1.0, 1.5);
+  const auto size = static_cast<std::size_t>(3 * box.V.rows());
+  std::vector<float> whole(size), first_half(size, 0.0f), second_half(size, 0.0f);
+  compute_vertex_normals(box.V, box.F, whole);
+  const Eigen::Index half = box.F.rows() / 2, middle = box.V.rows() / 3;
+  add_face_area_normals(box.V, box.F, 0, half, first_half.data());
+  add_face_area_normals(box.V, box.F, half, box.F.rows(), second_half.data());
+  normalize_vertex_normals(first_half.data(), second_half.data(), middle, box.V.rows());
+  normalize_vertex_normals(first_half.data(), second_half.data(), 0, middle);
+  for (std::size_t k = 0; k < size; ++k) CHECK(first_half[k] == doctest::Approx(whole[k]).epsilon(1e-6));
+}
+
+TEST_CASE("an overflowing sum gives a zero normal, never NaN") {
+  Eigen::MatrixX3d V(3, 3);
+  V << 0, 0, 0, 1e30, 0, 0, 0, 1e30, 0;  // the cross product (1e60) overflows a float
+  Eigen::MatrixX3i F(1, 3);
+  F << 0, 1, 2;
+  std::vector<float> n(9, 7.0f);
+  compute_vertex_normals(V, F, n);
+  for (float x : n) CHECK(x == 0.0f);
 }
