@@ -8,26 +8,23 @@
 // that job's precompute (weights, cells, matrix, the mesh's ordering and structure): a new
 // handle set then costs only its own factorization.
 //
-// Latest wins: submit() replaces a queued job; a job that is already factorizing runs to the
-// end (it cannot be cancelled) and its result is discarded if a newer job was submitted
-// meanwhile. At most one factorization runs at a time, so memory and CPU stay bounded however
-// fast structural changes arrive. The destructor joins the helper, so it can wait for one
-// factorization in flight.
+// Latest wins (a LatestWinsWorker that discards superseded results): submit() replaces a queued
+// job; a job that is already factorizing runs to the end (it cannot be cancelled) and its
+// result is discarded if a newer job was submitted meanwhile. At most one factorization runs at
+// a time, so memory and CPU stay bounded however fast structural changes arrive. The destructor
+// joins the helper, so it can wait for one factorization in flight.
 //
 // Thread-safety: submit(), take_result() and request_stop() may be called from any thread;
 // `on_result` runs on the helper thread.
-#include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "geometry/mesh.h"
+#include "live/latest_wins_worker.h"
 #include "solver/arap_solver.h"
 
 namespace arapedit {
@@ -54,7 +51,7 @@ class BackgroundFactorizer {
   explicit BackgroundFactorizer(std::function<void()> on_result,
                                 std::function<void(std::uint64_t id)> before_job_for_testing = {},
                                 int thread_nice = 0);
-  ~BackgroundFactorizer();  ///< request_stop() and join (waits for a running factorization)
+  // Destroying it stops and joins the helper (waits for a running factorization).
   BackgroundFactorizer(const BackgroundFactorizer&) = delete;
   BackgroundFactorizer& operator=(const BackgroundFactorizer&) = delete;
 
@@ -67,22 +64,15 @@ class BackgroundFactorizer {
   void request_stop();
 
  private:
-  void run(std::stop_token stop);
+  Result factorize(Job& job);
 
-  std::mutex mutex_;
-  std::condition_variable_any cv_;
-  std::optional<Job> queued_;
-  std::optional<Result> result_;
-  std::uint64_t latest_id_ = 0;
-  std::function<void()> on_result_;
   std::function<void(std::uint64_t)> before_job_;
-  int thread_nice_ = 0;
   // The helper's own: the last job's precompute and what it was made from. The mesh is held
   // weakly, so a mesh the session has let go of is not kept alive for the cache's sake.
   std::weak_ptr<const Mesh> cached_mesh_;
   SolverSettings cached_settings_;
   std::shared_ptr<const ArapSolver::SharedPrecompute> cached_precompute_;
-  std::jthread thread_;  // last member: started after, and joined before, the state above
+  LatestWinsWorker<Job, Result> worker_;  // last: joined before the cache above goes
 };
 
 }  // namespace arapedit

@@ -19,5 +19,6 @@ add_library(arapedit_ui
   file_browser.cpp
 )
 target_include_directories(arapedit_ui PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(arapedit_ui PUBLIC arapedit_geometry arapedit_solver arapedit_session arapedit_render Eigen3::Eigen)
+target_link_libraries(arapedit_ui PUBLIC arapedit_geometry arapedit_solver arapedit_session arapedit_render arapedit_live_core
+  Eigen3::Eigen)
 arapedit_strict_warnings(arapedit_ui)

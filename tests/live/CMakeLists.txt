@@ -1,7 +1,7 @@
-# Live solve session tests. The primitives (triple buffer, mailbox, frame packing) are tested
+# Live solve session tests. The primitives (triple buffer, mailbox, latest-wins worker, frame packing) are tested
 # without the solver; the session and stress tests need arapedit_live.
 arapedit_add_test(arapedit_live_core_tests
-  SOURCES triple_buffer_test.cpp live_mailbox_test.cpp live_frame_test.cpp
+  SOURCES triple_buffer_test.cpp live_mailbox_test.cpp live_frame_test.cpp latest_wins_worker_test.cpp
   LIBS arapedit_live_core
   LABELS live)
 set(live_tests arapedit_live_core_tests)

@@ -746,7 +746,7 @@ double EditorApp::frames_per_second() const {
 EditorApp::FramePace EditorApp::frame_pace() const {
   const LivePhase phase = live_->stats().phase;
   if (phase == LivePhase::solving || drag_ != Drag::none || modal_.has_value() || screenshot_request_.has_value() ||
-      synced_version_ != doc_version_ || pending_install_.has_value() || ring_estimate_job_.valid()) {
+      synced_version_ != doc_version_ || pending_install_.has_value() || ring_estimator_.busy()) {
     return FramePace::interactive;
   }
   // A free-running loop redrawing an unchanged scene took the cores from the factorizer

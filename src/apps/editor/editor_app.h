@@ -18,7 +18,6 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
-#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -328,11 +327,9 @@ class EditorApp {
   std::vector<double> paint_ring_;   ///< the r stroke's real-valued working copy
   bool stroke_paints_ring_ = false;  ///< the kind of the stroke in progress
   float ring_estimate_fraction_ = 0.05f;  ///< "Estimate r": target = this × bounding-box diagonal
-  // The running estimate (seconds on millions of vertices), and the mesh it is for: a result
-  // for a mesh that is no longer open is dropped.
-  std::future<RingRadiusEstimate> ring_estimate_job_;
-  std::shared_ptr<const Mesh> ring_estimate_mesh_;
-  std::chrono::steady_clock::time_point ring_estimate_start_;
+  // "Estimate r" off the UI thread (seconds on millions of vertices); the user waits for it, as
+  // for picking. A result for a mesh that is no longer open is dropped.
+  BackgroundMeshTask<RingRadiusEstimate> ring_estimator_{"the ring-radius estimate", 3};
   Eigen::Vector2d last_dab_ = Eigen::Vector2d::Zero();
   int paint_changed_ = 0;
 

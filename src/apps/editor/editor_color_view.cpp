@@ -3,7 +3,6 @@
 // brush. A stroke paints into its own copy of the field; the session (and with it the solver's
 // factorization) changes once, when the stroke ends, as one undo step.
 #include <algorithm>
-#include <future>
 #include <utility>
 #include <cmath>
 #include <cstdio>
@@ -90,7 +89,6 @@ void EditorApp::update_color_view() {
     }
     // Distortion: post the newest pose when it changed and the worker is free, at most
     // every kDistortionInterval; show results as they arrive.
-    while (auto error = distortion_.take_error()) report_error(*error);
     if (distortion_mesh_ != doc_.rest || !same_cells(distortion_settings_, doc_.session.solver)) {
       distortion_mesh_ = doc_.rest;
       distortion_settings_ = doc_.session.solver;
@@ -104,12 +102,13 @@ void EditorApp::update_color_view() {
       distortion_posted_pose_ = pose_version_;
       distortion_posted_at_ = now;
     }
-    ui::DistortionResult result;
-    if (distortion_.try_take(result) && result.tag == distortion_key_ &&
-        result.values.size() == doc_.rest->num_vertices()) {
-      distortion_max_ = result.values.size() > 0 ? result.values.maxCoeff() : 0.0;
-      distortion_high_ = robust_upper(result.values, 0.98, 1e-6);
-      scene_->set_scalar_field(result.values, 0.0, distortion_high_);
+    std::optional<ui::DistortionResult> result = distortion_.take();
+    if (result && !result->error.empty()) report_error(result->error);
+    if (result && result->error.empty() && result->tag == distortion_key_ &&
+        result->values.size() == doc_.rest->num_vertices()) {
+      distortion_max_ = result->values.size() > 0 ? result->values.maxCoeff() : 0.0;
+      distortion_high_ = robust_upper(result->values, 0.98, 1e-6);
+      scene_->set_scalar_field(result->values, 0.0, distortion_high_);
       scalar_uploaded_ = true;
       distortion_valid_ = true;
     } else if (!scalar_uploaded_) {
@@ -205,26 +204,22 @@ void EditorApp::reset_ring_radius() {
 }
 
 void EditorApp::estimate_ring_radius() {
-  if (!doc_.rest || ring_estimate_job_.valid()) return;
-  // Off the UI thread: ring by ring per vertex, 0.4 s on the armadillo, tens of seconds on
-  // millions of vertices. The mesh is shared and immutable, so the job reads it safely.
-  ring_estimate_mesh_ = doc_.rest;
-  ring_estimate_start_ = std::chrono::steady_clock::now();
-  ring_estimate_job_ = std::async(std::launch::async, [mesh = doc_.rest, fraction = ring_estimate_fraction_,
-                                                       max_radius = ring_brush_.max_radius] {
-    return arapedit::estimate_ring_radius(*mesh, fraction, max_radius);
-  });
+  if (!doc_.rest || ring_estimator_.busy()) return;
+  // Ring by ring per vertex: 0.4 s on the armadillo, tens of seconds on millions of vertices.
+  ring_estimator_.start(doc_.rest, [fraction = ring_estimate_fraction_, max_radius = ring_brush_.max_radius](
+                                       const Mesh& mesh) { return arapedit::estimate_ring_radius(mesh, fraction, max_radius); });
 }
 
 void EditorApp::take_ring_radius_estimate() {
-  if (!ring_estimate_job_.valid() ||
-      ring_estimate_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+  std::optional<MeshTaskResult<RingRadiusEstimate>> done = ring_estimator_.take();
+  if (!done || done->mesh != doc_.rest) return;  // running, idle, or another mesh was opened meanwhile
+  if (!done->error.empty()) {
+    report_error("Estimate r: " + done->error);
     return;
   }
-  const std::shared_ptr<const Mesh> mesh = std::exchange(ring_estimate_mesh_, nullptr);
   try {
-    const RingRadiusEstimate e = ring_estimate_job_.get();
-    if (mesh != doc_.rest) return;  // another mesh was opened meanwhile
+    const RingRadiusEstimate& e = done->value;
+    if (e.radius.empty()) return;  // a mesh without vertices
     SolverSettings& s = doc_.session.solver;
     std::vector<int> r = e.radius;
     if (ui::ring_radius_painted_count(r, s.ring_radius) == 0) r.clear();  // all at the default: unpainted

@@ -537,7 +537,7 @@ void EditorApp::draw_ring_radius_section() {
   }
   note_widget("ring.default");
   help_marker("The r of vertices without a painted value (session solver.ring_radius).");
-  const bool estimating = ring_estimate_job_.valid();
+  const bool estimating = ring_estimator_.busy();
   ImGui::BeginDisabled(estimating);
   if (ImGui::Button(estimating ? "Estimating..." : "Estimate r")) estimate_ring_radius();
   ImGui::EndDisabled();
