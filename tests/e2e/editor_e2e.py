@@ -470,6 +470,32 @@ def test_recovery(exe, out):
 
         ed.wait("the restored edit", restored)
         log(f"restored '{name}' with x = {moved_x}")
+
+        # Ctrl+O of a file that cannot be read, its changes given up with "Don't save": the
+        # edit must stay on screen as unsaved, its recovery file kept (once it was marked saved
+        # and Ctrl+Q quit without asking).
+        bad = os.path.join(work, "truncated.obj")
+        with open(bad, "w") as f:
+            f.write("v 0 0 0\nv 1 0 0\nv 0 1\n")
+        ed.key("ctrl+o")
+        ed.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", bad)
+        ed.frames(3)
+        ed.key("Return")
+        ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
+        ed.click_widget("unsaved.discard")
+        s = ed.wait("the open error", lambda s: s["modal"] == "error" and len(s["errors"]) == 1)
+        if "truncated.obj:3" not in s["errors"][0]:
+            raise Failure(f"the open error does not name the file and line: {s['errors'][0]}")
+        if not s["modified"] or not restored(dict(s, modal="")):
+            raise Failure("a failed open after 'Don't save' dropped the unsaved mark or the edit")
+        if not os.path.exists(recovery):
+            raise Failure("a failed open after 'Don't save' deleted the recovery file")
+        ed.key("Return")
+        ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
+        log("a failed open kept the unsaved edit and its recovery file")
+
         ed.key("ctrl+q")
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
         ed.click_widget("unsaved.discard")

@@ -1035,14 +1035,14 @@ void EditorApp::draw_modals() {
       ImGui::SameLine();
       if (ImGui::Button("Don't save", ImVec2(120, 0))) {
         ImGui::CloseCurrentPopup();
-        if (autosaver_) autosaver_->clear(change_count_);
         const Pending what = pending_;
         pending_ = Pending::none;
         if (what == Pending::quit) {
+          if (autosaver_) autosaver_->clear(change_count_);
           quit_confirmed_ = true;
         } else {
-          saved_session_ = doc_.session;  // the changes are given up
-          saved_rest_ = doc_.rest;
+          // The changes are given up only once the other file is installed (finish_open): an
+          // open that fails leaves them on screen, still unsaved, with their recovery file.
           open_now(pending_path_);
         }
       }
