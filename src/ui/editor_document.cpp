@@ -109,6 +109,18 @@ int add_group_from_selection(EditorDocument& doc, HandleRole role, const std::st
   return doc.active_group;
 }
 
+std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc) {
+  std::vector<GroupTakenFrom> taken;
+  const auto& groups = doc.session.groups;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    int count = 0;
+    for (int v : groups[g].vertices) count += doc.selection.contains(v) ? 1 : 0;
+    if (count > 0)
+      taken.push_back({static_cast<int>(g), count, count == static_cast<int>(groups[g].vertices.size())});
+  }
+  return taken;
+}
+
 void delete_group(EditorDocument& doc, int group) {
   check_group(doc, group);
   doc.session.groups.erase(doc.session.groups.begin() + group);

@@ -43,7 +43,6 @@ inline constexpr int kNewDocumentAndersonHistory = 5;
 EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
                              const std::filesystem::path& mesh_path);
 
-
 /// Makes a group from the selected vertices and makes it active. Selected vertices that belong
 /// to other groups move to the new group (a vertex is in at most one group; groups left empty
 /// are removed). `current` (#V×3, the displayed pose) gives the new group a best-fit rigid
@@ -52,6 +51,16 @@ EditorDocument make_document(std::shared_ptr<const Mesh> mesh,
 /// `current` has the wrong size.
 int add_group_from_selection(EditorDocument& doc, HandleRole role, const std::string& name,
                              const Eigen::MatrixX3d& current);
+
+/// A group that a new group made from the selection takes vertices from.
+struct GroupTakenFrom {
+  int group = -1;     ///< index into session.groups (before the new group is made)
+  int vertices = 0;   ///< how many of its vertices are selected
+  bool emptied = false;  ///< all of them: the group will be removed
+};
+/// What add_group_from_selection would take from existing groups, in group order (empty when
+/// the selection touches no group), so the editor can say so instead of silently shrinking them.
+std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc);
 
 /// \throw InvalidInputError for an index out of range (for all functions taking `group`).
 void delete_group(EditorDocument& doc, int group);

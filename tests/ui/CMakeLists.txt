@@ -14,6 +14,7 @@ arapedit_add_test(test_ui
     test_energy_history.cpp
     test_distortion_worker.cpp
     test_stiffness_brush.cpp
+    test_editor_document.cpp
   LIBS arapedit_ui
   LABELS ui)
 

@@ -595,7 +595,18 @@ void EditorApp::make_group(HandleRole role) {
           break;
         }
     }
+    // A vertex is in one group at most: say which groups the new one takes vertices from.
+    std::string taken_from;
+    for (const ui::GroupTakenFrom& t : ui::groups_taken_by_selection(doc_)) {
+      taken_from += (taken_from.empty() ? "" : ", ") + std::to_string(t.vertices) + " from '" +
+                    doc_.session.groups[static_cast<std::size_t>(t.group)].name + "'" +
+                    (t.emptied ? " (all: it is removed)" : "");
+    }
     ui::add_group_from_selection(doc_, role, "", positions_);
+    if (!taken_from.empty()) {
+      notice_ = "The new group took " + taken_from + " (a vertex is in one group at most; Ctrl+Z undoes)";
+      notice_time_ = std::chrono::steady_clock::now();
+    }
     doc_.selection.clear();  // the group's colour shows instead of the selection's
     commit(role == HandleRole::anchor ? "New anchor group" : "New movable group");
   } catch (const InvalidInputError& e) {

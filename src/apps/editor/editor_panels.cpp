@@ -890,7 +890,10 @@ void EditorApp::draw_view_section() {
   help_marker("Distortion: per-vertex local ARAP energy over the cell's rest energy (0 = rigid),\n"
               "computed off the UI thread a few times a second. Rigidity: the painted stiffness.\n"
               "Ring radius: the r-ring energy's per-vertex r.");
-  if (color_view_ == ColorView::distortion && distortion_valid_) {
+  if (rigidity_shown() || ring_radius_shown()) {
+    // A brush shows the field it paints, whatever the choice above (which comes back after).
+    ImGui::TextDisabled("showing %s while its brush is active", rigidity_shown() ? "Rigidity" : "Ring radius");
+  } else if (color_view_ == ColorView::distortion && distortion_valid_) {
     ImGui::TextDisabled("colour 0 .. %.3g (98th pct), max %.3g", distortion_high_, distortion_max_);
   }
   if (ImGui::Button("Front")) ui::set_standard_view(camera_, ui::StandardView::front);

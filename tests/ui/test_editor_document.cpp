@@ -1,0 +1,121 @@
+// The editor document's group edits: a new group from the selection (taking vertices from
+// other groups, its best-fit transform on a posed mesh), what it takes, deletion, renaming,
+// roles, the vertex's group, resetting a transform, and applying a pose as the rest shape.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Geometry>
+
+#include "geometry/errors.h"
+#include "test_support.h"
+#include "ui/editor_document.h"
+
+using namespace arapedit;
+
+namespace {
+
+ui::EditorDocument bar_document() {
+  auto mesh = std::make_shared<const Mesh>(test::make_box(6, 2, 2, 3.0, 1.0, 1.0));
+  return ui::make_document(mesh, "bar.obj");
+}
+
+void select(ui::EditorDocument& doc, const std::vector<int>& vertices) {
+  doc.selection.apply(ui::SelectionOp::replace, vertices);
+}
+
+}  // namespace
+
+TEST_CASE("a new group takes its selected vertices from other groups and says which") {
+  ui::EditorDocument doc = bar_document();
+  const Eigen::MatrixX3d& rest = doc.rest->V;
+  select(doc, {0, 1, 2, 3});
+  CHECK(ui::groups_taken_by_selection(doc).empty());
+  CHECK(ui::add_group_from_selection(doc, HandleRole::anchor, "", rest) == 0);
+  select(doc, {4, 5});
+  ui::add_group_from_selection(doc, HandleRole::movable, "tip", rest);
+  REQUIRE(doc.session.groups.size() == 2);
+
+  select(doc, {2, 3, 4, 5, 6});  // half of the anchor, all of "tip", one free vertex
+  const auto taken = ui::groups_taken_by_selection(doc);
+  REQUIRE(taken.size() == 2);
+  CHECK(taken[0].group == 0);
+  CHECK(taken[0].vertices == 2);
+  CHECK_FALSE(taken[0].emptied);
+  CHECK(taken[1].group == 1);
+  CHECK(taken[1].vertices == 2);
+  CHECK(taken[1].emptied);
+
+  const int made = ui::add_group_from_selection(doc, HandleRole::movable, "", rest);
+  REQUIRE(doc.session.groups.size() == 2);  // "tip" was emptied and removed
+  CHECK(made == 1);
+  CHECK(doc.active_group == 1);
+  CHECK(doc.session.groups[0].vertices == std::vector<int>{0, 1});
+  CHECK(doc.session.groups[1].vertices == std::vector<int>{2, 3, 4, 5, 6});
+  CHECK(ui::group_of_vertex(doc, 0) == 0);
+  CHECK(ui::group_of_vertex(doc, 6) == 1);
+  CHECK(ui::group_of_vertex(doc, 7) == -1);
+}
+
+TEST_CASE("a group made on a posed mesh gets the rigid transform of its vertices' pose") {
+  ui::EditorDocument doc = bar_document();
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 0, 1)).toRotationMatrix();
+  const Eigen::RowVector3d shift(0.3, -0.2, 0.5);
+  Eigen::MatrixX3d posed = (doc.rest->V * r.transpose()).rowwise() + shift;
+  select(doc, {10, 11, 12, 20, 30});
+  ui::add_group_from_selection(doc, HandleRole::movable, "", posed);
+  const HandleGroup& g = doc.session.groups[0];
+  for (int v : g.vertices) {
+    const Eigen::Vector3d p = doc.rest->V.row(v).transpose();
+    const Eigen::Vector3d target = g.pivot + g.rotation * (p - g.pivot) + g.translation;
+    CHECK((target - posed.row(v).transpose()).norm() < 1e-9);
+  }
+  ui::reset_group_transform(doc, 0);
+  CHECK(doc.session.groups[0].translation.norm() == 0.0);
+  CHECK(doc.session.groups[0].rotation.angularDistance(Eigen::Quaterniond::Identity()) == 0.0);
+}
+
+TEST_CASE("group edits validate their arguments and keep the active group pointing right") {
+  ui::EditorDocument doc = bar_document();
+  const Eigen::MatrixX3d& rest = doc.rest->V;
+  CHECK_THROWS_AS(ui::add_group_from_selection(doc, HandleRole::movable, "", rest), InvalidInputError);
+  for (int g = 0; g < 3; ++g) {
+    select(doc, {g});
+    ui::add_group_from_selection(doc, HandleRole::movable, "", rest);
+  }
+  CHECK(doc.active_group == 2);
+  ui::delete_group(doc, 0);
+  CHECK(doc.active_group == 1);  // the same group, one place earlier
+  CHECK_THROWS_AS(ui::delete_group(doc, 5), InvalidInputError);
+  CHECK_THROWS_AS(ui::rename_group(doc, 0, ""), InvalidInputError);
+  ui::rename_group(doc, 0, "left");
+  CHECK(doc.session.groups[0].name == "left");
+  ui::set_group_role(doc, 0, HandleRole::anchor);
+  CHECK(doc.session.groups[0].role == HandleRole::anchor);
+  select(doc, {0, 1, 2});
+  CHECK_THROWS_AS(ui::add_group_from_selection(doc, HandleRole::movable, "", Eigen::MatrixX3d::Zero(3, 3)),
+                  InvalidInputError);
+  CHECK(doc.session.groups.size() == 2);  // a failed edit changes nothing
+}
+
+TEST_CASE("applying a pose as the rest shape keeps the handles where they were displayed") {
+  ui::EditorDocument doc = bar_document();
+  select(doc, {3, 4});
+  ui::add_group_from_selection(doc, HandleRole::movable, "", doc.rest->V);
+  HandleGroup& g = doc.session.groups[0];
+  g.translation = Eigen::Vector3d(0.5, 0.0, -0.25);
+  const Eigen::Vector3d shown_pivot = g.pivot + g.translation;
+  Eigen::MatrixX3d pose = doc.rest->V;
+  pose.rowwise() += Eigen::RowVector3d(0.5, 0.0, -0.25);
+  const MeshFingerprint before = doc.session.fingerprint;
+  ui::apply_as_rest_pose(doc, pose);
+  CHECK(doc.rest->V == pose);
+  CHECK(doc.session.groups[0].translation.norm() == 0.0);
+  CHECK((doc.session.groups[0].pivot - shown_pivot).norm() < 1e-15);
+  CHECK_FALSE(doc.session.fingerprint == before);
+  Eigen::MatrixX3d bad = pose;
+  bad(2, 1) = std::nan("");
+  CHECK_THROWS_AS(ui::apply_as_rest_pose(doc, bad), InvalidInputError);
+  CHECK_THROWS_AS(ui::apply_as_rest_pose(doc, pose.topRows(3)), InvalidInputError);
+}
