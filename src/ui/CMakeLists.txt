@@ -13,6 +13,7 @@ add_library(arapedit_ui
   camera_controller.cpp
   energy_history.cpp
   distortion_worker.cpp
+  selection_import.cpp
   stiffness_brush.cpp
   recovery.cpp
   recent_files.cpp

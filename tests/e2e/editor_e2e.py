@@ -496,6 +496,24 @@ def test_recovery(exe, out):
         ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
         log("a failed open kept the unsaved edit and its recovery file")
 
+        # A .sel opened with Ctrl+O imports its groups into this document (one undo step).
+        s = ed.status()
+        groups_before = [g["name"] for g in s["groups"]]
+        sel = os.path.join(work, "ends.sel")
+        n = s["vertices"]
+        with open(sel, "w") as f:
+            f.write("# status per vertex\n" + "".join("0\n" if v < 50 else "2\n" if v >= n - 30 else "1\n" for v in range(n)))
+        ed.key("ctrl+o")
+        ed.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", sel)
+        ed.frames(3)
+        ed.key("Return")
+        s = ed.wait("the imported groups", lambda s: [(g["name"], g["vertices"]) for g in s["groups"]] == [("fixed", 50), ("handle", 30)])
+        ed.key("ctrl+z")
+        s = ed.wait("the import undone", lambda s: [g["name"] for g in s["groups"]] == groups_before)
+        log(f"imported ends.sel (fixed 50, handle 30), undone back to {groups_before}")
+
         ed.key("ctrl+q")
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
         ed.click_widget("unsaved.discard")

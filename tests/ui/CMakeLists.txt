@@ -15,6 +15,7 @@ arapedit_add_test(test_ui
     test_distortion_worker.cpp
     test_stiffness_brush.cpp
     test_editor_document.cpp
+    test_selection_import.cpp
   LIBS arapedit_ui
   LABELS ui)
 

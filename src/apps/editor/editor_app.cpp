@@ -20,6 +20,7 @@
 #include "live/live_session.h"
 #include "render/png_io.h"
 #include "ui/camera_controller.h"
+#include "ui/selection_import.h"
 
 namespace arapedit::editor {
 
@@ -125,6 +126,16 @@ void EditorApp::open_demo() {
 }
 
 void EditorApp::open_path(const std::filesystem::path& path) {
+  if (ui::is_selection_path(path)) {
+    import_selection(path);  // an edit of this document, not another file to open
+    return;
+  }
+  if (lower_case_extension(path) == ".txt") {
+    report_error(path.string() + ": a constraints file (a target per vertex) is read by `arapedit deform "
+                 "--constraints`; the editor imports handle selections: .sel (with its .def) and .dmat "
+                 "(File > Import selection).");
+    return;
+  }
   if (modified()) {
     pending_ = Pending::open;
     pending_path_ = path;
@@ -215,14 +226,14 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       mesh_on_disk_.reset();
       mesh_file_.clear();
       is_demo_ = true;
-      load_warnings_.clear();
+      warnings_.clear();
     } else {
       if (modified() && autosaver_) autosaver_->clear(change_count_);
       document_path_ = file.session_file;
       mesh_on_disk_ = request.subdivide > 0 && !file.session_file ? nullptr : file.doc.rest;
       mesh_file_ = mesh_on_disk_ ? file.mesh_file : std::filesystem::path();
       is_demo_ = false;
-      load_warnings_ = file.warnings;
+      warnings_ = file.warnings;
     }
     // The picking BVH is built beside the upload and the first frame, not before them.
     start_bvh_build(file.doc.rest);
@@ -238,6 +249,11 @@ void EditorApp::finish_open(OpenOutcome outcome) {
         // The recent list is a convenience; a read-only state folder must not block opening.
       }
       after_open(file.session_file ? file.session_file : std::optional<std::filesystem::path>(file.mesh_file));
+      if (!warnings_.empty()) {
+        notice_ = "Opened with " + std::to_string(warnings_.size()) +
+                  (warnings_.size() == 1 ? " warning" : " warnings") + ": " + warnings_.front();
+        notice_time_ = std::chrono::steady_clock::now();
+      }
       browser_.navigate(std::filesystem::absolute(request.path).parent_path());
     } else {
       after_open(std::nullopt);
@@ -611,6 +627,26 @@ void EditorApp::make_group(HandleRole role) {
     commit(role == HandleRole::anchor ? "New anchor group" : "New movable group");
   } catch (const InvalidInputError& e) {
     report_error(e.what());
+  }
+}
+
+void EditorApp::import_selection(const std::filesystem::path& path) {
+  if (!doc_.rest) {
+    report_error("Open a mesh before importing the selection " + path.string() + ".");
+    return;
+  }
+  try {
+    ui::ImportedSelection imported = ui::read_selection_for(doc_, path);
+    const std::size_t replaced = doc_.session.groups.size(), count = imported.groups.size();
+    ui::replace_groups(doc_, std::move(imported.groups));
+    commit("Import " + path.filename().string());
+    notice_ = "Imported " + std::to_string(count) + (count == 1 ? " group" : " groups") + " from " +
+              path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
+              (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "");
+    notice_time_ = std::chrono::steady_clock::now();
+    warnings_ = std::move(imported.warnings);
+  } catch (const std::exception& e) {
+    report_error("Could not import " + path.string() + ":\n" + e.what());
   }
 }
 

@@ -140,6 +140,8 @@ class EditorApp {
   void redo();
   void jump_to_history(std::size_t index);
   void make_group(HandleRole role);
+  // A .sel (with its .def) or .dmat file's groups replace the document's (one undo step).
+  void import_selection(const std::filesystem::path& path);
   void select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label);
   [[nodiscard]] ui::SelectionOp op_from_modifiers(ui::SelectionOp plain) const;
 
@@ -249,7 +251,10 @@ class EditorApp {
   std::uint64_t change_count_ = 0;
   std::optional<ui::Autosaver> autosaver_;
   std::optional<ui::RecoveryCandidate> recovery_offer_;
-  std::vector<std::string> load_warnings_;
+  // What the last open or import warned about (unknown session fields, a normalised quaternion,
+  // an empty imported group): listed from the status bar until the next open.
+  std::vector<std::string> warnings_;
+  bool pending_warnings_ = false;  ///< the warnings list was asked for
 
   // Opening (background read, then install on the UI thread)
   BackgroundOpen opener_;
@@ -393,7 +398,14 @@ class EditorApp {
   bool markers_dirty_ = true;
 
   // Panels and dialogs
-  enum DialogMode { kDialogNone = 0, kDialogOpen, kDialogSaveSession, kDialogExport, kDialogScreenshot };
+  enum DialogMode {
+    kDialogNone = 0,
+    kDialogOpen,
+    kDialogImportSelection,
+    kDialogSaveSession,
+    kDialogExport,
+    kDialogScreenshot
+  };
   int dialog_mode_ = kDialogNone;
   bool dialog_just_opened_ = false;
   ui::FileBrowser browser_;

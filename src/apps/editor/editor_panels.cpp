@@ -128,7 +128,7 @@ constexpr const char* kControls[][2] = {
     {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "Undo / redo"},
     {"Ctrl+O / Ctrl+S / Ctrl+Shift+S", "Open / save session / save as"},
     {"Ctrl+E", "Export the deformed mesh (OBJ, OFF, PLY)"},
-    {"Drop a file on the window", "Open a mesh or a session"},
+    {"Drop a file on the window", "Open a mesh or a session; import a .sel/.dmat selection"},
     {"Ctrl+Q", "Quit (asks when there are unsaved changes)"},
 };
 
@@ -164,6 +164,10 @@ void EditorApp::open_file_dialog(int mode) {
       browser_.set_extensions({".obj", ".off", ".ply", ".json"});
       browser_.file_name.clear();
       break;
+    case kDialogImportSelection:
+      browser_.set_extensions({".sel", ".dmat"});
+      browser_.file_name.clear();
+      break;
     case kDialogSaveSession:
       browser_.set_extensions({".json"});
       browser_.file_name = base + ".session.json";
@@ -183,8 +187,9 @@ void EditorApp::open_file_dialog(int mode) {
 
 void EditorApp::draw_file_dialog() {
   if (dialog_mode_ == kDialogNone) return;
-  const char* title = dialog_mode_ == kDialogOpen          ? "Open mesh or session"
-                      : dialog_mode_ == kDialogSaveSession ? "Save session as"
+  const char* title = dialog_mode_ == kDialogOpen              ? "Open mesh or session"
+                      : dialog_mode_ == kDialogImportSelection ? "Import selection (.sel with its .def, .dmat)"
+                      : dialog_mode_ == kDialogSaveSession     ? "Save session as"
                       : dialog_mode_ == kDialogExport      ? "Export deformed mesh"
                                                            : "Save screenshot";
   if (dialog_just_opened_) {
@@ -251,7 +256,8 @@ void EditorApp::draw_file_dialog() {
   if (ImGui::InputText("##file name", &browser_.file_name, ImGuiInputTextFlags_EnterReturnsTrue)) accept = true;
   note_widget("dialog.file_name");
   ImGui::SameLine();
-  const char* verb = dialog_mode_ == kDialogOpen ? "Open" : "Save";
+  const bool reads = dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogImportSelection;
+  const char* verb = dialog_mode_ == kDialogOpen ? "Open" : reads ? "Import" : "Save";
   if (ImGui::Button(verb, ImVec2(90, 0))) accept = true;
   note_widget("dialog.accept");
   ImGui::SameLine();
@@ -267,7 +273,7 @@ void EditorApp::draw_file_dialog() {
       browser_.navigate(chosen);
       browser_.file_name.clear();
       accept = false;
-    } else if (dialog_mode_ != kDialogOpen && chosen.extension().empty()) {
+    } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
     }
     if (accept) {
@@ -278,6 +284,7 @@ void EditorApp::draw_file_dialog() {
       dialog_just_opened_ = false;
       switch (mode) {
         case kDialogOpen: open_path(chosen); break;
+        case kDialogImportSelection: import_selection(chosen); break;
         case kDialogSaveSession: save_to(chosen); break;
         case kDialogExport: export_mesh(chosen); break;
         case kDialogScreenshot: take_screenshot(chosen); break;
@@ -314,6 +321,8 @@ void EditorApp::draw_menu_bar() {
         open_demo();
       }
     }
+    if (ImGui::MenuItem("Import selection (.sel/.def, .dmat)...", nullptr, false, doc_.rest != nullptr))
+      open_file_dialog(kDialogImportSelection);
     ImGui::Separator();
     if (ImGui::MenuItem("Save session", "Ctrl+S")) save(false);
     if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S")) save(true);
@@ -948,6 +957,15 @@ void EditorApp::draw_status_bar() {
   ImGui::Text("%s", document_title().c_str());
   ImGui::SameLine(0, 24);
   ImGui::TextDisabled("%d selected", doc_.selection.count());
+  // Before the items that come and go (the hovered vertex), so the button stays where it is.
+  if (!warnings_.empty()) {
+    ImGui::SameLine(0, 24);
+    const std::string label = std::to_string(warnings_.size()) + (warnings_.size() == 1 ? " warning" : " warnings");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.35f, 1));
+    if (ImGui::SmallButton(label.c_str())) pending_warnings_ = true;
+    ImGui::PopStyleColor();
+    note_widget("status.warnings");
+  }
   if (hover_vertex_ >= 0) {
     ImGui::SameLine(0, 24);
     ImGui::TextDisabled("vertex %d", hover_vertex_);
@@ -1062,6 +1080,21 @@ void EditorApp::draw_modals() {
     return;
   }
 
+  if (pending_warnings_) {
+    ImGui::OpenPopup("Warnings");
+    pending_warnings_ = false;
+  }
+  ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal("Warnings", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    open_modal_ = "warnings";
+    ImGui::PushTextWrapPos(700);
+    for (const std::string& w : warnings_) ImGui::BulletText("%s", w.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
+    note_widget("warnings.close");
+    ImGui::EndPopup();
+  }
+
   if (pending_help_) {
     ImGui::OpenPopup("Mouse and keyboard");
     pending_help_ = false;
@@ -1115,6 +1148,7 @@ void EditorApp::write_debug_status() {
     j["modal"] = open_modal_;
     j["dialog"] = dialog_mode_;
     j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
+    j["warnings"] = warnings_;
     j["recovery_offered"] = recovery_offer_.has_value();
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
