@@ -288,7 +288,7 @@ def test_edit(exe, out):
 
         s, name, probe = select_and_make_group(ed, use_shortcut=False)
         # Quick taps, pressed and released between two frames as xdotool sends them: Dear ImGui
-        # 1.86 alone never saw them (quick_key_events holds the release for a frame).
+        # 1.86 alone never saw them (quick_input_events holds the release for a frame).
         groups = len(s["groups"])
         xdotool("key", "ctrl+z")
         ed.wait("a quick Ctrl+Z undoing the new group", lambda s: len(s["groups"]) == groups - 1)
@@ -303,6 +303,25 @@ def test_edit(exe, out):
         xdotool("key", "ctrl+shift+z", "ctrl+shift+z")
         s = ed.wait("two quick Ctrl+Shift+Z redoing both",
                     lambda s: len(s["groups"]) == groups and s["active_group"] >= 0
+                    and s["groups"][s["active_group"]]["name"] == name)
+        # A box drag sent in one burst (the press and the moves within one frame, as on a slow
+        # frame): the box starts where the button went down. It had started where the cursor
+        # had got to, an empty box that cleared the selection.
+        history = ed.status()["history"]  # entries in the undo stack
+        selected_before = ed.status()["selected"]
+        ed.move((600, 250))
+        ed.key("b")
+        ed.wait("the box tool armed", lambda s: s["box_armed"])
+        corners = [ed.at(p) for p in ((600, 250), (700, 350), (800, 450), (900, 600), (1000, 700))]
+        xdotool("mousemove", *corners[0], "mousedown", "1", *sum((["mousemove", *c] for c in corners[1:]), []))
+        ed.frames(2)
+        xdotool("mouseup", "1")
+        s = ed.wait("the burst box selection", lambda s: s["history"] == history + 1)
+        if s["selected"] < 50:
+            raise Failure(f"a box drag sent in one burst selected {s['selected']} vertices")
+        log(f"a box drag sent in one burst selected {s['selected']} vertices")
+        xdotool("key", "ctrl+z")
+        s = ed.wait("the box selection undone", lambda s: s["selected"] == selected_before and s["active_group"] >= 0
                     and s["groups"][s["active_group"]]["name"] == name)
         mid_drag = {}
 

@@ -1178,6 +1178,7 @@ void EditorApp::write_debug_status() {
                       : color_view_ == ColorView::ring_radius ? "ring_radius"
                                                               : "none";
     j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::ring ? "ring" : tool_ == Tool::brush ? "brush" : "select";
+    j["box_armed"] = box_armed_;
     j["painted_vertices"] = painted;
     {
       const SolverSettings& s = doc_.session.solver;

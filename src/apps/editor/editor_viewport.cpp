@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "apps/editor/editor_app.h"
+#include "apps/editor/quick_input_events.h"
 
 #include "geometry/mesh_simplification.h"
 #include "geometry/errors.h"
@@ -379,18 +380,27 @@ void EditorApp::handle_viewport_input() {
     press_shift_ = io.KeyShift;
     press_ctrl_ = io.KeyCtrl;
     drag_moved_ = false;
+    // A press and a quick move within one frame (a slow frame, or synthetic input): the drag
+    // starts where the button went down, not where the cursor has got to.
+    const auto start_at_press = [&](int button) {
+      double x = 0.0, y = 0.0;
+      if (first_press_position(button, x, y)) press_ = last_mouse_ = Eigen::Vector2d(x, y);
+    };
     if (ImGui::IsMouseClicked(2)) {
+      start_at_press(2);
       drag_ = Drag::pan;
       drag_button_ = 2;
     } else if (ImGui::IsMouseClicked(0)) {
+      start_at_press(0);
       drag_button_ = 0;
+      if (layout && !box_armed_ && press_ != m) hovered_part_ = layout->hit_test(press_);
       if (box_armed_) {
         drag_ = Drag::box;
       } else if (hovered_part_ != ui::GizmoPart::none) {
         drag_group_ = gizmo_group();
         drag_start_group_ = doc_.session.groups[static_cast<std::size_t>(drag_group_)];
-        gizmo_drag_.emplace(hovered_part_, ui::group_gizmo_pose(drag_start_group_, gizmo_space_), screen_view(), m,
-                            gizmo_style_.radius);
+        gizmo_drag_.emplace(hovered_part_, ui::group_gizmo_pose(drag_start_group_, gizmo_space_), screen_view(),
+                            press_, gizmo_style_.radius);
         drag_ = Drag::gizmo;
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;

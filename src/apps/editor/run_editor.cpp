@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "apps/editor/editor_app.h"
-#include "apps/editor/quick_key_events.h"
+#include "apps/editor/quick_input_events.h"
 #include "geometry/number_parsing.h"
 #include "render/context/glfw_context.h"
 #include "render/gl_functions.h"
@@ -117,7 +117,7 @@ void drop_callback(GLFWwindow* window, int count, const char** paths) {
 }
 
 // ARAPEDIT_TRACE_INPUT=1 prints the key events GLFW delivers (ImGui's backend chains to it;
-// releases held back by quick_key_events print when they are passed on).
+// releases held back by quick_input_events print when they are passed on).
 void trace_key(GLFWwindow*, int key, int scancode, int action, int mods) {
   std::fprintf(stderr, "arapedit: key %d scancode %d action %d mods %d\n", key, scancode, action, mods);
 }
@@ -223,7 +223,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       launch.editor.trace_input = true;
     }
     ImGui_ImplGlfw_InitForOpenGL(window, true);
-    install_quick_key_events(window);
+    install_quick_input_events(window);
     ImGui_ImplOpenGL3_Init("#version 330");
 
     int exit_code = 0;
@@ -264,7 +264,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
         app->update();
         ImGui::Render();
         // After the frame has ended: ImGui checks that the modifiers did not change within it.
-        quick_key_events_frame_done();
+        quick_input_events_frame_done();
         const auto t1 = Clock::now();
         app->render();
         const auto t2 = Clock::now();
@@ -288,7 +288,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
                            ImGui::IsAnyItemActive();
         bool key_down = false;
         for (bool k : io.KeysDown) key_down = key_down || k;
-        quiet_frames = input || key_down || quick_key_events_pending() ? 0 : quiet_frames + 1;
+        quiet_frames = input || key_down || quick_input_events_pending() ? 0 : quiet_frames + 1;
         const auto spent = Clock::now() - frame_start;
         if (spent < min_frame) std::this_thread::sleep_for(min_frame - spent);
       }

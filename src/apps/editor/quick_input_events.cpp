@@ -1,0 +1,99 @@
+#include "apps/editor/quick_input_events.h"
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include <backends/imgui_impl_glfw.h>
+
+namespace arapedit::editor {
+
+namespace {
+
+struct KeyEvent {
+  GLFWwindow* window;
+  int key, scancode, action, mods;
+};
+
+// Keys pressed and released (passed on) since the last frame, and the events held back from it.
+std::vector<int> g_pressed_since_frame, g_released_since_frame;
+std::vector<KeyEvent> g_held;
+
+// The cursor as the events so far left it (glfwGetCursorPos would ask the X server for where it
+// is now), and where each mouse button first went down since the last frame.
+double g_cursor_x = 0.0, g_cursor_y = 0.0;
+bool g_cursor_known = false;
+struct Press {
+  bool happened = false;
+  double x = 0.0, y = 0.0;
+};
+std::array<Press, 3> g_presses;
+GLFWcursorposfun g_previous_cursor_callback = nullptr;
+
+bool contains(const std::vector<int>& keys, int key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); }
+
+void deliver(const KeyEvent& e) {
+  // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
+  // read as Ctrl+S, nor "1.5" as "15."); a release while a press is unseen (the key itself, or a
+  // modifier let go after it); a second press of a key already released since the last frame.
+  const bool wait = !g_held.empty() || (e.action == GLFW_RELEASE && !g_pressed_since_frame.empty()) ||
+                    (e.action == GLFW_PRESS && contains(g_released_since_frame, e.key));
+  if (wait) {
+    g_held.push_back(e);
+    return;
+  }
+  if (e.action == GLFW_PRESS) g_pressed_since_frame.push_back(e.key);
+  if (e.action == GLFW_RELEASE) g_released_since_frame.push_back(e.key);
+  ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
+}
+
+void key_callback(GLFWwindow* window, int key, int scancode, int action, int mods) {
+  deliver({window, key, scancode, action, mods});
+}
+
+void cursor_callback(GLFWwindow* window, double x, double y) {
+  g_cursor_x = x;
+  g_cursor_y = y;
+  g_cursor_known = true;
+  if (g_previous_cursor_callback) g_previous_cursor_callback(window, x, y);
+}
+
+void mouse_button_callback(GLFWwindow* window, int button, int action, int mods) {
+  if (action == GLFW_PRESS && button >= 0 && button < static_cast<int>(g_presses.size()) &&
+      !g_presses[static_cast<std::size_t>(button)].happened) {
+    double x = g_cursor_x, y = g_cursor_y;
+    if (!g_cursor_known) glfwGetCursorPos(window, &x, &y);  // no motion seen yet
+    g_presses[static_cast<std::size_t>(button)] = {true, x, y};
+  }
+  ImGui_ImplGlfw_MouseButtonCallback(window, button, action, mods);
+}
+
+}  // namespace
+
+void install_quick_input_events(GLFWwindow* window) {
+  glfwSetKeyCallback(window, key_callback);
+  glfwSetMouseButtonCallback(window, mouse_button_callback);
+  g_previous_cursor_callback = glfwSetCursorPosCallback(window, cursor_callback);
+}
+
+bool first_press_position(int button, double& x, double& y) {
+  if (button < 0 || button >= static_cast<int>(g_presses.size())) return false;
+  const Press& p = g_presses[static_cast<std::size_t>(button)];
+  if (!p.happened) return false;
+  x = p.x;
+  y = p.y;
+  return true;
+}
+
+void quick_input_events_frame_done() {
+  g_presses = {};
+  g_pressed_since_frame.clear();
+  g_released_since_frame.clear();
+  std::vector<KeyEvent> held;
+  held.swap(g_held);
+  for (const KeyEvent& e : held) deliver(e);  // what must wait again goes back, in order
+}
+
+bool quick_input_events_pending() { return !g_held.empty(); }
+
+}  // namespace arapedit::editor
