@@ -76,6 +76,7 @@ struct SessionCamera {
   double pitch_degrees = 0.0;
   double distance = 1.0;      ///< > 0, from target to eye
   double fov_degrees = 45.0;  ///< vertical field of view, in (0, 180)
+  bool z_up = false;          ///< the world's up axis is +z (meshes modelled Z-up), else +y
 };
 
 struct Session {

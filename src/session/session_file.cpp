@@ -1,4 +1,4 @@
-// The session JSON file. Layout (format 1.0), keys always in this order:
+// The session JSON file. Layout (format 1.1), keys always in this order:
 //
 //   {
 //     "format": "arapedit-session",
@@ -11,9 +11,12 @@
 //                 "rotation": {"w": .., "x": .., "y": .., "z": ..}, "pivot": [x, y, z],
 //                 "color": [r, g, b], "visible": true, "vertices": [i, j, ...]}, ...],
 //     ["camera": {"target": [x, y, z], "yaw_degrees": .., "pitch_degrees": .., "distance": ..,
-//                 "fov_degrees": ..}]
+//                 "fov_degrees": .., ["up": "z"]}]
 //   }
 //
+// Format 1.1 adds the camera's "up" ("y" by default, or "z" for meshes modelled Z-up). A file is
+// written as the lowest version that holds what it stores: 1.0 unless its camera is Z-up, so
+// earlier builds read every session that does not need the new field without a warning.
 // Written by hand rather than by json::dump so that short vectors stay on one line and long
 // index lists wrap at a fixed width (small diffs when a group changes). Numbers are formatted by
 // nlohmann's shortest round-trip double printer, so save → load → save is byte-identical.
@@ -45,7 +48,7 @@ using nlohmann::json;
 
 constexpr const char* kFormatName = "arapedit-session";
 constexpr int kMajor = 1;
-constexpr int kMinor = 0;
+constexpr int kMinor = 1;
 constexpr int kMaxDepth = 32;  // the format nests 4 deep; deeper input is hostile, stop early
 
 // ---- Writing ---------------------------------------------------------------------------------
@@ -316,13 +319,18 @@ void parse_camera(const Reader& r, const json& root, Session& s) {
   const json* cj = r.find(root, "camera");
   if (!cj || cj->is_null()) return;
   r.expect_object(*cj, "camera");
-  r.warn_unknown(*cj, "camera", {"target", "yaw_degrees", "pitch_degrees", "distance", "fov_degrees"});
+  r.warn_unknown(*cj, "camera", {"target", "yaw_degrees", "pitch_degrees", "distance", "fov_degrees", "up"});
   SessionCamera c;
   c.target = r.vec3(r.require(*cj, "target", "camera"), "camera.target");
   c.yaw_degrees = r.number(r.require(*cj, "yaw_degrees", "camera"), "camera.yaw_degrees");
   c.pitch_degrees = r.number(r.require(*cj, "pitch_degrees", "camera"), "camera.pitch_degrees");
   c.distance = r.number(r.require(*cj, "distance", "camera"), "camera.distance");
   c.fov_degrees = r.number(r.require(*cj, "fov_degrees", "camera"), "camera.fov_degrees");
+  if (const json* up = r.find(*cj, "up")) {
+    const std::string axis = r.string(*up, "camera.up");
+    if (axis != "y" && axis != "z") r.fail("camera.up", "expected \"y\" or \"z\", got '" + axis + "'");
+    c.z_up = axis == "z";
+  }
   s.camera = c;
 }
 
@@ -391,7 +399,8 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   std::string o;
   o += "{\n";
   o += "  \"format\": " + quoted(kFormatName) + ",\n";
-  o += "  \"version\": \"" + std::to_string(kMajor) + "." + std::to_string(kMinor) + "\",\n";
+  const int minor = session.camera && session.camera->z_up ? 1 : 0;  // the lowest that holds it
+  o += "  \"version\": \"" + std::to_string(kMajor) + "." + std::to_string(minor) + "\",\n";
   o += "  \"mesh\": {\n";
   o += "    \"path\": " + quoted(mesh_rel.generic_string()) + ",\n";
   o += "    \"vertex_count\": " + std::to_string(session.fingerprint.vertex_count) + ",\n";
@@ -441,7 +450,7 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
     o += "    \"yaw_degrees\": " + number(c.yaw_degrees) + ",\n";
     o += "    \"pitch_degrees\": " + number(c.pitch_degrees) + ",\n";
     o += "    \"distance\": " + number(c.distance) + ",\n";
-    o += "    \"fov_degrees\": " + number(c.fov_degrees) + "\n";
+    o += "    \"fov_degrees\": " + number(c.fov_degrees) + (c.z_up ? ",\n    \"up\": \"z\"\n" : "\n");
     o += "  }";
   }
   o += "\n}\n";

@@ -67,6 +67,7 @@ SessionCamera to_session_camera(const OrbitCamera& camera) {
   c.pitch_degrees = camera.pitch_degrees;
   c.distance = camera.distance;
   c.fov_degrees = camera.fov_y_degrees;
+  c.z_up = camera.up_axis == UpAxis::z;
   return c;
 }
 
@@ -76,6 +77,7 @@ void apply_session_camera(const SessionCamera& saved, OrbitCamera& camera) {
   camera.pitch_degrees = std::clamp(saved.pitch_degrees, -89.0, 89.0);
   camera.distance = saved.distance > 0 ? saved.distance : camera.distance;
   camera.fov_y_degrees = saved.fov_degrees;
+  camera.up_axis = saved.z_up ? UpAxis::z : UpAxis::y;
 }
 
 }  // namespace arapedit::ui

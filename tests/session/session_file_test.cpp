@@ -224,7 +224,7 @@ TEST_CASE("session: versions") {
     const Session s = parse_session(t, "new.json", f.dir, &warnings);
     CHECK(s.groups.size() == f.session.groups.size());
     REQUIRE(warnings.size() == 2);
-    CHECK(warnings[0] == "new.json: ignored unknown field 'layers' (the file is format 1.4, this build reads 1.0)");
+    CHECK(warnings[0] == "new.json: ignored unknown field 'layers' (the file is format 1.4, this build reads 1.1)");
     CHECK(warnings[1].find("'groups[0].falloff'") != std::string::npos);
   }
   SUBCASE("another major version is refused") {
@@ -233,6 +233,38 @@ TEST_CASE("session: versions") {
                          "(a file from a newer arapedit; update arapedit)",
                          InvalidInputError);
   }
+}
+
+TEST_CASE("session: a Z-up camera is format 1.1; every other session stays 1.0") {
+  SessionFixture f = make_session_fixture("session_up_axis");
+  REQUIRE(f.session.camera);
+  CHECK_FALSE(f.session.camera->z_up);
+  const std::string y_up = session_to_json(f.session, f.dir);
+  CHECK(y_up.find("\"version\": \"1.0\"") != std::string::npos);
+  CHECK(y_up.find("\"up\"") == std::string::npos);
+
+  f.session.camera->z_up = true;
+  const std::string z_up = session_to_json(f.session, f.dir);
+  CHECK(z_up.find("\"version\": \"1.1\"") != std::string::npos);
+  CHECK(z_up.find("\"fov_degrees\": 40.0,\n    \"up\": \"z\"\n  }") != std::string::npos);
+  std::vector<std::string> warnings;
+  const Session loaded = parse_session(z_up, "z.json", f.dir, &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(loaded.camera);
+  CHECK(loaded.camera->z_up);
+  CHECK(session_to_json(loaded, f.dir) == z_up);  // byte-identical round trip
+
+  std::string explicit_y = y_up;
+  explicit_y.replace(explicit_y.find("\"fov_degrees\""), 0, "\"up\": \"y\", ");
+  CHECK_FALSE(parse_session(explicit_y, "y.json", f.dir).camera->z_up);
+  std::string bad = y_up;
+  bad.replace(bad.find("\"fov_degrees\""), 0, "\"up\": \"x\", ");
+  CHECK_THROWS_WITH_AS(parse_session(bad, "bad.json", f.dir), "bad.json: camera.up: expected \"y\" or \"z\", got 'x'",
+                       InvalidInputError);
+  std::string number = y_up;
+  number.replace(number.find("\"fov_degrees\""), 0, "\"up\": 2, ");
+  CHECK_THROWS_WITH_AS(parse_session(number, "n.json", f.dir), doctest::Contains("camera.up: expected a string"),
+                       InvalidInputError);
 }
 
 TEST_CASE("session: load refuses a missing session file and a missing mesh") {

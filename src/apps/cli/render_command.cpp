@@ -35,6 +35,7 @@ struct RenderArguments {
   std::string camera;
   double fov = 30.0;
   bool fov_given = false;  ///< --fov overrides a session camera's field of view
+  bool up_given = false;   ///< --up overrides a session camera's up axis
   std::string up = "y";
   bool wireframe = false;
   bool flat = false;
@@ -144,7 +145,7 @@ void run_render(const RenderArguments& args) {
                                  : color_map_from_string(args.color_map);
   int width = 0, height = 0;
   parse_size(args.size, width, height);
-  const UpAxis up = args.up == "z" ? UpAxis::z : UpAxis::y;
+  UpAxis up = args.up == "z" ? UpAxis::z : UpAxis::y;
 
   Mesh mesh;
   std::optional<Session> session;
@@ -157,6 +158,7 @@ void run_render(const RenderArguments& args) {
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
     session = std::move(loaded.session);
+    if (!args.up_given && session->camera && session->camera->z_up) up = UpAxis::z;  // as the editor showed it
   }
 
   Eigen::MatrixX3d shown = mesh.V;
@@ -262,7 +264,7 @@ void add_render_command(CLI::App& app) {
                   "frame the mesh; default: the session's camera, else a 3/4 view (35,20). The command prints "
                   "the camera it used, to reuse for a matching shot");
   cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30, or the session camera's)");
-  cmd->add_option("--up", args->up, "World up axis: y (default) or z");
+  cmd->add_option("--up", args->up, "World up axis: y (default; a session's camera may say z) or z");
   cmd->add_flag("--wireframe", args->wireframe, "Overlay the triangle edges");
   cmd->add_flag("--flat", args->flat, "Flat shading (one normal per face)");
   cmd->add_flag("--show-handles", args->show_handles, "Draw the session's handle vertices (needs --session)");
@@ -281,6 +283,7 @@ void add_render_command(CLI::App& app) {
       ->check(integer_in(0, 64));
   cmd->callback([args, cmd] {
     args->fov_given = cmd->count("--fov") > 0;
+    args->up_given = cmd->count("--up") > 0;
     run_render(*args);
   });
 }

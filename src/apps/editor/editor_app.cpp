@@ -299,9 +299,9 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   posted_mesh_.reset();
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
-  camera_ = OrbitCamera::framing(bounding_box(doc_.rest->V),
-                                 visible_view_aspect(),
-                                 UpAxis::y, OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
+  // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
+  camera_ = OrbitCamera::framing(bounding_box(doc_.rest->V), visible_view_aspect(), camera_.up_axis,
+                                 OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
   start_pose_.reset();
   mark_changed();
   history_version_ = doc_version_;

@@ -140,6 +140,9 @@ class EditorApp {
   void redo();
   void jump_to_history(std::size_t index);
   void make_group(HandleRole role);
+  // The world's up axis (a view setting, saved with the session's camera): the view is reframed
+  // from the default angles about the new axis.
+  void set_up_axis(UpAxis up);
   // A .sel (with its .def) or .dmat file's groups replace the document's (one undo step).
   void import_selection(const std::filesystem::path& path);
   void select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label);

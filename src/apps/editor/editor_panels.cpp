@@ -359,6 +359,8 @@ void EditorApp::draw_menu_bar() {
     if (ImGui::MenuItem("Front", "Numpad 1 / 1")) ui::set_standard_view(camera_, ui::StandardView::front);
     if (ImGui::MenuItem("Right", "Numpad 3 / 3")) ui::set_standard_view(camera_, ui::StandardView::right);
     if (ImGui::MenuItem("Top", "Numpad 7 / 7")) ui::set_standard_view(camera_, ui::StandardView::top);
+    bool z_up = camera_.up_axis == UpAxis::z;
+    if (ImGui::MenuItem("Z up", nullptr, &z_up)) set_up_axis(z_up ? UpAxis::z : UpAxis::y);
     if (ImGui::MenuItem("Reset camera")) {
       camera_.yaw_degrees = OrbitCamera::kDefaultYaw;
       camera_.pitch_degrees = OrbitCamera::kDefaultPitch;
@@ -886,6 +888,13 @@ void EditorApp::draw_view_section() {
   if (ImGui::RadioButton("Flat", shading == 1)) scene_style_.flat_shading = true;
   ImGui::SameLine();
   ImGui::Checkbox("Wireframe", &scene_style_.wireframe);
+  ImGui::SameLine();
+  bool z_up = camera_.up_axis == UpAxis::z;
+  if (ImGui::Checkbox("Z up", &z_up)) set_up_axis(z_up ? UpAxis::z : UpAxis::y);
+  note_widget("view.z_up");
+  help_marker("The world's up axis: Y (the default), or Z for meshes modelled Z-up (the deformation\n"
+              "benchmark's, CAD exports). Orbiting, the standard views and the ground follow it; it is\n"
+              "saved with the session's camera.");
   ImGui::Checkbox("Handles", &scene_style_.show_handles);
   ImGui::SameLine();
   ImGui::Checkbox("Rest ghost", &show_ghost_);
@@ -1179,6 +1188,7 @@ void EditorApp::write_debug_status() {
                                                               : "none";
     j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::ring ? "ring" : tool_ == Tool::brush ? "brush" : "select";
     j["box_armed"] = box_armed_;
+    j["z_up"] = camera_.up_axis == UpAxis::z;
     j["painted_vertices"] = painted;
     {
       const SolverSettings& s = doc_.session.solver;

@@ -341,6 +341,14 @@ void EditorApp::handle_shortcuts() {
   }
 }
 
+void EditorApp::set_up_axis(UpAxis up) {
+  if (camera_.up_axis == up) return;
+  camera_.up_axis = up;
+  camera_.yaw_degrees = OrbitCamera::kDefaultYaw;
+  camera_.pitch_degrees = OrbitCamera::kDefaultPitch;
+  frame_view(false);
+}
+
 void EditorApp::handle_viewport_input() {
   if (!doc_.rest) return;
   ImGuiIO& io = ImGui::GetIO();
