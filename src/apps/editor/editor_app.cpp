@@ -38,6 +38,19 @@ std::string session_stem(const std::filesystem::path& p) {
   return p.stem().string();
 }
 
+}  // namespace
+
+std::string selection_label(const std::string& what, int before, int after) {
+  // "Box select: 94 vertices", "Box select: +40 (134)": the history says what changed.
+  const auto vertices = [](int n) { return std::to_string(n) + (n == 1 ? " vertex" : " vertices"); };
+  if (before == 0 || after == 0) return what + ": " + vertices(after);
+  if (after == before) return what;
+  const int change = after - before;
+  return what + ": " + (change > 0 ? "+" : "−") + std::to_string(std::abs(change)) + " (" + std::to_string(after) + ")";
+}
+
+namespace {
+
 bool same_solver_settings(const Session& a, const Session& b) {
   return a.solver == b.solver && a.max_iterations == b.max_iterations && a.tolerance == b.tolerance &&
          a.anderson_history == b.anderson_history;
@@ -593,7 +606,8 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
     if (g >= 0) doc_.active_group = g;  // clicking a handle's vertex picks that handle
   }
   if (doc_.selection == before && doc_.active_group == active_before) return;
-  commit(label);
+  // A click names its vertex's effect well enough; a box or a stroke says how many it changed.
+  commit(vertices.size() == 1 ? label : selection_label(label, before.count(), doc_.selection.count()));
 }
 
 void EditorApp::make_group(HandleRole role) {

@@ -71,6 +71,9 @@ struct EditorOptions {
   int drag_triangles = 20000;
 };
 
+/// A selection's history label: `what` and how the count went (before → after vertices).
+std::string selection_label(const std::string& what, int before, int after);
+
 class EditorApp {
  public:
   /// Side panels' widths (window points), and the smallest window that leaves the 3D view

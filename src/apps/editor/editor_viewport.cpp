@@ -522,7 +522,7 @@ void EditorApp::handle_viewport_input() {
       break;
     case Drag::brush:
       if (brush_changed_ || !(doc_.selection == stroke_start_)) {
-        commit("Brush select");
+        commit(selection_label("Brush select", stroke_start_.count(), doc_.selection.count()));
       }
       break;
     default:
