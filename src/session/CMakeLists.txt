@@ -5,6 +5,7 @@ add_library(arapedit_session
   mesh_fingerprint.cpp
   session_model.cpp
   session_file.cpp
+  session_pose.cpp
   sel_def_import.cpp
   dmat_import.cpp
 )

@@ -3,24 +3,10 @@
 #include <cstdio>
 #include <string>
 
+#include "session/fnv1a_hash.h"
 #include "session/session.h"
 
 namespace arapedit {
-namespace {
-
-// FNV-1a over the little-endian bytes of each word: simple, stable across platforms and
-// builds, and sensitive to every bit, which is what detecting an edited mesh needs.
-struct Fnv1a64 {
-  std::uint64_t state = 0xcbf29ce484222325ULL;
-  void add(std::uint64_t word, int bytes) {
-    for (int b = 0; b < bytes; ++b) {
-      state ^= (word >> (8 * b)) & 0xffULL;
-      state *= 0x100000001b3ULL;
-    }
-  }
-};
-
-}  // namespace
 
 MeshFingerprint fingerprint_of(const Mesh& mesh) {
   MeshFingerprint fp;

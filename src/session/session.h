@@ -79,6 +79,14 @@ struct SessionCamera {
   bool z_up = false;          ///< the world's up axis is +z (meshes modelled Z-up), else +y
 };
 
+/// The pose saved beside the session (session_pose.h): the positions the editor showed when it
+/// was saved, which reopening continues from (ARAP has several minima: a solve from rest may
+/// settle in another one than the user's drags found).
+struct SessionPose {
+  std::filesystem::path path;  ///< the pose file; resolved and written like mesh_path
+  std::uint64_t hash = 0;      ///< pose_hash of its positions: a file that is not this save's is ignored
+};
+
 struct Session {
   /// The mesh file. In memory it is usable as is (absolute, or relative to the current
   /// directory); save_session writes it relative to the session file's folder and
@@ -95,6 +103,7 @@ struct Session {
   double tolerance = 1e-4;        ///< relative energy change to stop at, ≥ 0
   int anderson_history = 0;       ///< ≥ 0 (0 = the paper's plain iterations)
 
+  std::optional<SessionPose> pose;
   std::optional<SessionCamera> camera;
 };
 
@@ -141,10 +150,13 @@ void save_session(const std::filesystem::path& path, const Session& session);
 struct LoadedSession {
   Session session;
   Mesh mesh;
-  std::vector<std::string> warnings;  ///< from the session and the mesh reader
+  std::vector<std::string> warnings;  ///< from the session, the mesh reader and the pose file
+  /// The saved pose (#V×3), when the session names one and it is this save's; a pose file
+  /// that is missing, damaged or another save's is a warning, and the solve starts from rest.
+  std::optional<Eigen::MatrixX3d> pose;
 };
 
-/// load_session + read_mesh + fingerprint check.
+/// load_session + read_mesh + fingerprint check + the saved pose.
 /// \throw InvalidInputError when the mesh does not match the fingerprint: "session S was made
 ///        for a mesh with 620 vertices, 1236 faces, hash ...; but M has ...". IOError and
 ///        InvalidInputError from reading either file.

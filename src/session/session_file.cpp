@@ -10,13 +10,15 @@
 //     "groups": [{"name": ..., "role": "anchor"|"movable", "translation": [x, y, z],
 //                 "rotation": {"w": .., "x": .., "y": .., "z": ..}, "pivot": [x, y, z],
 //                 "color": [r, g, b], "visible": true, "vertices": [i, j, ...]}, ...],
+//     ["pose": {"path": "arm.pose", "hash": "<16 hex digits>"}],
 //     ["camera": {"target": [x, y, z], "yaw_degrees": .., "pitch_degrees": .., "distance": ..,
 //                 "fov_degrees": .., ["up": "z"]}]
 //   }
 //
-// Format 1.1 adds the camera's "up" ("y" by default, or "z" for meshes modelled Z-up). A file is
-// written as the lowest version that holds what it stores: 1.0 unless its camera is Z-up, so
-// earlier builds read every session that does not need the new field without a warning.
+// Format 1.1 adds "pose" (the pose file saved beside the session, session_pose.h) and the
+// camera's "up" ("y" by default, or "z" for meshes modelled Z-up). A file is written as the
+// lowest version that holds what it stores: 1.0 without a pose and a Z-up camera, so earlier
+// builds read those sessions without a warning.
 // Written by hand rather than by json::dump so that short vectors stay on one line and long
 // index lists wrap at a fixed width (small diffs when a group changes). Numbers are formatted by
 // nlohmann's shortest round-trip double printer, so save → load → save is byte-identical.
@@ -40,6 +42,7 @@
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/session.h"
+#include "session/session_pose.h"
 
 namespace arapedit {
 namespace {
@@ -170,6 +173,14 @@ struct Reader {
                 int hi = std::numeric_limits<int>::max()) const {
     return static_cast<int>(integer(j, field, lo, hi));
   }
+  std::uint64_t hash64(const json& j, const std::string& field) const {
+    const std::string hash = string(j, field);
+    if (hash.size() != 16 || !std::all_of(hash.begin(), hash.end(), [](char c) {
+          return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+        }))
+      fail(field, "'" + hash + "' is not 16 lower-case hexadecimal digits");
+    return std::stoull(hash, nullptr, 16);
+  }
   std::string string(const json& j, const std::string& field) const {
     if (!j.is_string()) fail(field, "expected a string, got " + type_of(j));
     return j.get<std::string>();
@@ -215,23 +226,35 @@ void parse_version(const Reader& r, const json& root, int& major, int& minor) {
                           (major > kMajor ? "newer arapedit; update arapedit" : "older, unsupported format") + ")");
 }
 
+// A path in the file: relative to the session's folder (or absolute), never empty or with NUL.
+std::filesystem::path file_path(const Reader& r, const json& j, const std::string& field,
+                                const std::filesystem::path& session_dir) {
+  const std::string path = r.string(j, field);
+  if (path.empty()) r.fail(field, "is empty");
+  if (path.find('\0') != std::string::npos) r.fail(field, "contains a NUL character");
+  const std::filesystem::path p = std::filesystem::path(path);
+  return (p.is_absolute() ? p : session_dir / p).lexically_normal();
+}
+
 void parse_mesh(const Reader& r, const json& root, const std::filesystem::path& session_dir, Session& s) {
   const json& m = r.require(root, "mesh", "");
   r.expect_object(m, "mesh");
   r.warn_unknown(m, "mesh", {"path", "vertex_count", "face_count", "hash"});
-  const std::string path = r.string(r.require(m, "path", "mesh"), "mesh.path");
-  if (path.empty()) r.fail("mesh.path", "is empty");
-  if (path.find('\0') != std::string::npos) r.fail("mesh.path", "contains a NUL character");
-  const std::filesystem::path p = std::filesystem::path(path);
-  s.mesh_path = (p.is_absolute() ? p : session_dir / p).lexically_normal();
+  s.mesh_path = file_path(r, r.require(m, "path", "mesh"), "mesh.path", session_dir);
   s.fingerprint.vertex_count = r.int_value(r.require(m, "vertex_count", "mesh"), "mesh.vertex_count", 0);
   s.fingerprint.face_count = r.int_value(r.require(m, "face_count", "mesh"), "mesh.face_count", 0);
-  const std::string hash = r.string(r.require(m, "hash", "mesh"), "mesh.hash");
-  if (hash.size() != 16 || !std::all_of(hash.begin(), hash.end(), [](char c) {
-        return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-      }))
-    r.fail("mesh.hash", "'" + hash + "' is not 16 lower-case hexadecimal digits");
-  s.fingerprint.hash = std::stoull(hash, nullptr, 16);
+  s.fingerprint.hash = r.hash64(r.require(m, "hash", "mesh"), "mesh.hash");
+}
+
+void parse_pose_reference(const Reader& r, const json& root, const std::filesystem::path& session_dir, Session& s) {
+  const json* pj = r.find(root, "pose");
+  if (!pj || pj->is_null()) return;
+  r.expect_object(*pj, "pose");
+  r.warn_unknown(*pj, "pose", {"path", "hash"});
+  SessionPose pose;
+  pose.path = file_path(r, r.require(*pj, "path", "pose"), "pose.path", session_dir);
+  pose.hash = r.hash64(r.require(*pj, "hash", "pose"), "pose.hash");
+  s.pose = pose;
 }
 
 void parse_solver(const Reader& r, const json& root, Session& s) {
@@ -399,7 +422,8 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   std::string o;
   o += "{\n";
   o += "  \"format\": " + quoted(kFormatName) + ",\n";
-  const int minor = session.camera && session.camera->z_up ? 1 : 0;  // the lowest that holds it
+  // The lowest version that holds what the session stores.
+  const int minor = session.pose || (session.camera && session.camera->z_up) ? 1 : 0;
   o += "  \"version\": \"" + std::to_string(kMajor) + "." + std::to_string(minor) + "\",\n";
   o += "  \"mesh\": {\n";
   o += "    \"path\": " + quoted(mesh_rel.generic_string()) + ",\n";
@@ -443,6 +467,12 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
     o += "    }";
   }
   o += session.groups.empty() ? "]" : "\n  ]";
+  if (session.pose) {
+    o += ",\n  \"pose\": {\n";
+    o += "    \"path\": " + quoted(path_for_file(session.pose->path, session_dir).generic_string()) + ",\n";
+    o += "    \"hash\": \"" + hex64(session.pose->hash) + "\"\n";
+    o += "  }";
+  }
   if (session.camera) {
     const SessionCamera& c = *session.camera;
     o += ",\n  \"camera\": {\n";
@@ -469,7 +499,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
   int major = 0, minor = 0;
   parse_version(r, root, major, minor);
   r.file_minor = minor;
-  r.warn_unknown(root, "", {"format", "version", "mesh", "solver", "groups", "camera"});
+  r.warn_unknown(root, "", {"format", "version", "mesh", "solver", "groups", "pose", "camera"});
 
   Session s;
   parse_mesh(r, root, session_dir, s);
@@ -478,6 +508,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
   s.groups.reserve(groups.size());
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
     s.groups.push_back(parse_group(r, groups[gi], gi));
+  parse_pose_reference(r, root, session_dir, s);
   parse_camera(r, root, s);
   try {
     validate_session(s);
@@ -523,6 +554,14 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
                             describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() + " has " +
                             describe(actual) +
                             "; the mesh was edited or replaced (restore it, or re-import the selection for the new mesh)");
+  if (out.session.pose) {
+    // The pose is a starting point, not part of the work: a bad one costs only a solve from rest.
+    try {
+      out.pose = read_pose_file(out.session.pose->path, out.mesh.num_vertices(), out.session.pose->hash);
+    } catch (const std::exception& e) {
+      out.warnings.push_back(std::string(e.what()) + "; the pose is solved from rest");
+    }
+  }
   return out;
 }
 

@@ -806,10 +806,10 @@ const std::vector<int>& ArapSolver::constrained_vertices() const { return impl_-
 const Eigen::MatrixX3d& ArapSolver::rest_positions() const { return impl_->shared->rest_external; }
 
 SolveResult deform(const Mesh& mesh, const Constraints& constraints, const SolverSettings& settings,
-                   const SolveOptions& options, PrecomputeReport* report) {
+                   const SolveOptions& options, PrecomputeReport* report, const Eigen::MatrixX3d* initial_guess) {
   ArapSolver solver(mesh, settings);
   solver.set_constrained_vertices(constraints.indices);
-  SolveResult result = solver.solve(constraints.targets, nullptr, options);
+  SolveResult result = solver.solve(constraints.targets, initial_guess, options);
   if (report) *report = solver.report();
   return result;
 }

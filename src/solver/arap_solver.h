@@ -146,9 +146,9 @@ struct Constraints {
   Eigen::MatrixX3d targets;   ///< one row per index
 };
 
-/// One call: precompute, factorize, solve from the rest pose.
+/// One call: precompute, factorize, solve from the rest pose (or from `initial_guess`, #V×3).
 SolveResult deform(const Mesh& mesh, const Constraints& constraints,
                    const SolverSettings& settings = {}, const SolveOptions& options = {},
-                   PrecomputeReport* report = nullptr);
+                   PrecomputeReport* report = nullptr, const Eigen::MatrixX3d* initial_guess = nullptr);
 
 }  // namespace arapedit

@@ -400,6 +400,12 @@ def test_edit(exe, out):
             raise Failure(f"saved translation {t} is not the pose before the drag {before} moved along +x")
         if not os.path.exists(os.path.join(work, "cactus.mesh.obj")):
             raise Failure("the demo mesh was not saved beside the session")
+        with open(saved) as f:
+            saved_json = json.load(f)
+        pose_file = os.path.join(work, "cactus.pose")
+        if saved_json.get("version") != "1.1" or saved_json.get("pose", {}).get("path") != "cactus.pose" \
+                or not os.path.exists(pose_file):
+            raise Failure(f"the pose was not saved beside the session: {saved_json.get('pose')}")
 
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
         # same Enter once closed it in the frame it appeared, leaving the failure unseen).
@@ -443,6 +449,25 @@ def test_edit(exe, out):
         code = ed.proc.wait(timeout=15)
         if code != 0:
             raise Failure(f"the editor exited with {code} after Ctrl+Q on a saved document")
+    finally:
+        ed.close()
+
+    # Reopened, the session continues from the pose saved beside it: a few iterations to the
+    # same pose, where a solve from rest (Algorithm 1) takes dozens and may settle elsewhere.
+    ed = Editor(exe, work, state, "reopen", extra=[saved])
+    try:
+        ed.ready()
+        s = ed.wait("the saved session's solve", lambda s: s["document"] == saved and s["solver"]["phase"] in
+                    ("converged", "capped") and s["solver"]["generation"] == s["solver"]["posted_generation"], 30.0)
+        log(f"reopened: pose displacement sum {s['pose']['displacement_sum']:.9g} (saved "
+            f"{redone_pose['displacement_sum']:.9g}, drift {drift(s['pose'], redone_pose):.2e}) after "
+            f"{s['solver']['iteration']} iterations")
+        if drift(s["pose"], redone_pose) > UNDO_POSE_DRIFT:
+            raise Failure("the reopened session settled in another pose than the one saved")
+        if s["solver"]["iteration"] > 10:
+            raise Failure(f"the reopened session took {s['solver']['iteration']} iterations: did it start from rest?")
+        ed.key("ctrl+q")
+        ed.proc.wait(timeout=15)
         log("edit test passed")
     finally:
         ed.close()

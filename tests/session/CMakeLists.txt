@@ -3,11 +3,20 @@
 # files, and deformations driven by sessions.
 arapedit_add_test(session_tests
   SOURCES session_file_test.cpp session_validation_test.cpp session_corpus_test.cpp
-          session_import_test.cpp session_deform_test.cpp
+          session_import_test.cpp session_deform_test.cpp session_pose_test.cpp
   LIBS arapedit_session
   LABELS session)
 # Own binary: allocation_counter.cpp replaces operator new to bound what the readers allocate on hostile input.
 arapedit_add_test(session_alloc_test SOURCES session_alloc_test.cpp ../allocation_counter.cpp LIBS arapedit_session LABELS session)
+
+# deform / render --session starting from the pose saved beside the session (project assets only).
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET arapedit AND Python3_Interpreter_FOUND)
+  add_test(NAME session_cli_deform_from_saved_pose
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_saved_pose_test.py $<TARGET_FILE:arapedit>
+            ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/saved_pose)
+  set_tests_properties(session_cli_deform_from_saved_pose PROPERTIES LABELS session)
+endif()
 
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).
 if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)

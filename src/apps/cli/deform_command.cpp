@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct DeformArguments {
   int ring_radius_max = 8;
   double lambda = 10.0;
   bool quiet = false;
+  bool from_rest = false;  ///< ignore a session's saved pose
   // Which options the user gave explicitly: they override a session's settings.
   bool given_iterations = false, given_tolerance = false, given_energy = false, given_weights = false,
        given_anderson = false, given_sr_alpha = false, given_ring_radius = false, given_lambda = false,
@@ -72,6 +74,8 @@ void run_deform(const DeformArguments& args) {
   Constraints constraints;
   SolverSettings settings;
   SolveOptions options;
+  std::optional<Eigen::MatrixX3d> start_pose;  // a session's saved pose: what the editor showed
+  if (args.from_rest && args.session.empty()) throw InvalidInputError("deform: --from-rest needs --session S.json");
   if (!args.session.empty()) {
     if (!args.constraints.empty()) throw InvalidInputError("deform: --constraints and --session exclude each other");
     LoadedSession loaded = open_session_with_mesh(args.session);
@@ -81,6 +85,7 @@ void run_deform(const DeformArguments& args) {
     constraints = session_constraints(loaded.session, mesh.V);
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
+    if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
   } else {
     if (args.constraints.empty()) throw InvalidInputError("deform: --constraints FILE is required with MESH");
     refuse_overwriting_inputs("deform", args.output, {args.mesh, args.constraints});
@@ -135,7 +140,8 @@ void run_deform(const DeformArguments& args) {
   solver.set_constrained_vertices(constraints.indices);
   report = solver.report();
   print_precompute(report);
-  const SolveResult result = solver.solve(constraints.targets, nullptr, options);
+  if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
+  const SolveResult result = solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, options);
   std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, rhs %.3f s, solve %.3f s\n",
               to_string(result.status), count_of(result.iterations, "iteration", "iterations").c_str(), result.energy,
               result.initial_energy,
@@ -157,6 +163,8 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--constraints,-c", args->constraints,
                   "Constraints file: K, then K lines 'vertex_index x y z' (0-based)");
   cmd->add_option("--session,-s", args->session, "Session file (handle groups and settings)");
+  cmd->add_flag("--from-rest", args->from_rest,
+                "With --session: solve from the rest pose (Algorithm 1), not from the pose the session was saved with");
   cmd->add_option("--output,-o", args->output, "Output mesh (.obj, .off, .ply)")->required();
   cmd->add_option("--iterations,-n", args->iterations, "Maximum iterations (default 200)")->check(integer_in(0));
   cmd->add_option("--tolerance,-t", args->tolerance, "Relative energy change to stop at (default 1e-4)")

@@ -36,6 +36,7 @@ struct RenderArguments {
   double fov = 30.0;
   bool fov_given = false;  ///< --fov overrides a session camera's field of view
   bool up_given = false;   ///< --up overrides a session camera's up axis
+  bool from_rest = false;  ///< --deformed solves from rest, not from the session's saved pose
   std::string up = "y";
   bool wireframe = false;
   bool flat = false;
@@ -124,6 +125,7 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
 void run_render(const RenderArguments& args) {
   if (args.session.empty() == args.mesh.empty())
     throw InvalidInputError("render: give either MESH or --session S.json (not both)");
+  if (args.from_rest && !args.deformed) throw InvalidInputError("render: --from-rest needs --deformed");
   if (args.session.empty() && (args.show_handles || args.deformed))
     throw InvalidInputError("render: --show-handles and --deformed need --session S.json");
   if (!(args.fov > 0.0 && args.fov < 180.0)) throw InvalidInputError("--fov must be within (0, 180) degrees");
@@ -149,6 +151,7 @@ void run_render(const RenderArguments& args) {
 
   Mesh mesh;
   std::optional<Session> session;
+  std::optional<Eigen::MatrixX3d> start_pose;  // --deformed starts from the session's saved pose
   if (!args.mesh.empty()) {
     MeshReadReport report;
     mesh = read_mesh(args.mesh, &report);
@@ -158,6 +161,7 @@ void run_render(const RenderArguments& args) {
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
     session = std::move(loaded.session);
+    if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
     if (!args.up_given && session->camera && session->camera->z_up) up = UpAxis::z;  // as the editor showed it
   }
 
@@ -169,7 +173,9 @@ void run_render(const RenderArguments& args) {
                               (session->groups.empty() ? std::string(" (the session has no groups)")
                                                        : " (its " + std::to_string(session->groups.size()) +
                                                              " groups are empty)"));
-    const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session));
+    if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
+    const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session), nullptr,
+                                      start_pose ? &*start_pose : nullptr);
     std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
                 result.iterations == 1 ? "" : "s", result.energy);
     shown = result.positions;
@@ -264,6 +270,8 @@ void add_render_command(CLI::App& app) {
                   "frame the mesh; default: the session's camera, else a 3/4 view (35,20). The command prints "
                   "the camera it used, to reuse for a matching shot");
   cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30, or the session camera's)");
+  cmd->add_flag("--from-rest", args->from_rest,
+                "With --deformed: solve from the rest pose, not from the pose the session was saved with");
   cmd->add_option("--up", args->up, "World up axis: y (default; a session's camera may say z) or z");
   cmd->add_flag("--wireframe", args->wireframe, "Overlay the triangle edges");
   cmd->add_flag("--flat", args->flat, "Flat shading (one normal per face)");

@@ -85,6 +85,7 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
       out.warnings = std::move(loaded.warnings);
       out.mesh_file = loaded.session.mesh_path;
       out.session_file = std::filesystem::absolute(request.path);
+      if (loaded.pose) out.pose = std::make_shared<const Eigen::MatrixX3d>(std::move(*loaded.pose));
     }
     out.camera = loaded.session.camera;
     out.doc = session_document(mesh, loaded.session);

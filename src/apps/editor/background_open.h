@@ -64,6 +64,8 @@ struct OpenedFile {
   std::vector<std::string> warnings;    ///< of the session and the mesh reader
   std::filesystem::path mesh_file;      ///< absolute path of the mesh on disk (empty for a demo)
   std::optional<std::filesystem::path> session_file;  ///< absolute, when a session was opened
+  /// The pose the session was saved with (#V×3): the live solve starts from it, as it looked.
+  std::shared_ptr<const Eigen::MatrixX3d> pose;
   OpenTimings timings;
 };
 

@@ -19,6 +19,7 @@
 #include "geometry/procedural_shapes.h"
 #include "live/live_session.h"
 #include "render/png_io.h"
+#include "session/session_pose.h"
 #include "ui/camera_controller.h"
 #include "ui/selection_import.h"
 
@@ -253,6 +254,13 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
     record.upload = install_upload_seconds_;
+    if (file.pose && file.pose->rows() == doc_.rest->V.rows()) {
+      // The solve continues from the pose the session was saved with (and undo comes back to it).
+      start_pose_ = file.pose;
+      ui::EditorDocument opened = doc_;
+      opened.pose = file.pose;
+      history_->amend(std::move(opened));
+    }
     if (file.camera) ui::apply_session_camera(*file.camera, camera_);
     if (!request.demo) {
       recent_.add(request.path);
@@ -376,7 +384,17 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     }
     session.mesh_path = std::filesystem::absolute(mesh_file_);
     session.camera = ui::to_session_camera(camera_);
+    // The pose on screen beside it, so reopening shows it again rather than a solve from rest,
+    // which may settle in another of ARAP's minima. Written first: a crash before the session's
+    // rename leaves the old session, which then finds another save's pose and solves from rest.
+    session.pose.reset();
+    if (positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V && positions_.allFinite()) {
+      const std::filesystem::path pose_path = pose_path_for(path);
+      write_pose_file(pose_path, positions_);
+      session.pose = SessionPose{pose_path, pose_hash(positions_)};
+    }
     save_session(path, session);
+    doc_.session.pose = session.pose;
     doc_.session.mesh_path = session.mesh_path;
     ui::EditorDocument saved = doc_;
     saved.pose = history_->current().pose;  // saving is not leaving the state

@@ -1209,7 +1209,7 @@ void EditorApp::write_debug_status() {
     j["distortion_max"] = distortion_valid_ ? distortion_max_ : -1.0;
     j["energy_plot_points"] = energy_history_.curve().size();
     const LiveStats stats = live_->stats();
-    j["solver"] = {{"phase", to_string(stats.phase)}, {"converged", stats.converged},
+    j["solver"] = {{"phase", to_string(stats.phase)}, {"converged", stats.converged}, {"iteration", last_iteration_},
                    {"iterations_per_second", stats.iterations_per_second},
                    {"factorization_seconds", stats.last_factorization_seconds},
                    {"generation", stats.generation}, {"posted_generation", generation_},

@@ -1,0 +1,124 @@
+#include "session/session_pose.h"
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <system_error>
+
+#include "geometry/atomic_file.h"
+#include "geometry/errors.h"
+#include "geometry/file_names.h"
+#include "session/fnv1a_hash.h"
+
+namespace arapedit {
+namespace {
+
+constexpr std::string_view kMagic = "arapedit-pose 1 ";
+
+std::string hex64(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
+
+// Little-endian bytes of a double, whatever the host's order.
+void put_double(std::string& out, double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  for (int b = 0; b < 8; ++b) out.push_back(static_cast<char>((bits >> (8 * b)) & 0xff));
+}
+double get_double(const unsigned char* p) {
+  std::uint64_t bits = 0;
+  for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(p[b]) << (8 * b);
+  return std::bit_cast<double>(bits);
+}
+
+std::string header_for(Eigen::Index vertex_count) { return std::string(kMagic) + std::to_string(vertex_count) + "\n"; }
+
+}  // namespace
+
+std::uint64_t pose_hash(const Eigen::MatrixX3d& positions) {
+  Fnv1a64 h;
+  for (Eigen::Index v = 0; v < positions.rows(); ++v)
+    for (int c = 0; c < 3; ++c) h.add(std::bit_cast<std::uint64_t>(positions(v, c)), 8);
+  return h.state;
+}
+
+std::filesystem::path pose_path_for(const std::filesystem::path& session_path) {
+  std::string name = session_path.filename().string();
+  for (const std::string suffix : {".session.json", ".json"}) {
+    if (name.size() > suffix.size() && ascii_lower(name.substr(name.size() - suffix.size())) == suffix) {
+      name.resize(name.size() - suffix.size());
+      break;
+    }
+  }
+  return session_path.parent_path() / (name + ".pose");
+}
+
+void write_pose_file(const std::filesystem::path& path, const Eigen::MatrixX3d& positions) {
+  if (!positions.allFinite()) throw InvalidInputError(path.string() + ": the pose has non-finite positions");
+  std::string bytes = header_for(positions.rows());
+  bytes.reserve(bytes.size() + 24 * static_cast<std::size_t>(positions.rows()));
+  for (Eigen::Index v = 0; v < positions.rows(); ++v)
+    for (int c = 0; c < 3; ++c) put_double(bytes, positions(v, c));
+  write_file_atomically(path, bytes);
+}
+
+Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, int vertex_count, std::uint64_t hash) {
+  const std::string expected_header = header_for(vertex_count);
+  if (bytes.substr(0, kMagic.size()) != kMagic)
+    throw InvalidInputError(source + ": not an arapedit pose file (it must start with \"arapedit-pose 1 \")");
+  const std::size_t end_of_line = bytes.find('\n');
+  if (end_of_line == std::string_view::npos || end_of_line > 64)
+    throw InvalidInputError(source + ":1: the header line has no end");
+  if (bytes.substr(0, end_of_line + 1) != expected_header) {
+    const std::string_view count = bytes.substr(kMagic.size(), end_of_line - kMagic.size());
+    const bool digits = !count.empty() && count.find_first_not_of("0123456789") == std::string_view::npos;
+    throw InvalidInputError(source + ":1: " +
+                            (digits ? "the pose is for " + std::string(count) + " vertices, the mesh has " +
+                                          std::to_string(vertex_count)
+                                    : std::string("the vertex count is not a decimal number")));
+  }
+  const std::size_t expected_size = expected_header.size() + 24 * static_cast<std::size_t>(vertex_count);
+  if (bytes.size() != expected_size) {
+    throw InvalidInputError(source + ": " + std::to_string(bytes.size()) + " bytes, expected " +
+                            std::to_string(expected_size) + " (the header and 24 bytes per vertex)");
+  }
+  Eigen::MatrixX3d positions(vertex_count, 3);
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + expected_header.size());
+  for (int v = 0; v < vertex_count; ++v) {
+    for (int c = 0; c < 3; ++c, p += 8) {
+      const double x = get_double(p);
+      if (!std::isfinite(x))
+        throw InvalidInputError(source + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+      positions(v, c) = x;
+    }
+  }
+  if (pose_hash(positions) != hash) {
+    throw InvalidInputError(source + ": hash " + hex64(pose_hash(positions)) + ", the session expects " + hex64(hash) +
+                            " (the pose file is from another save)");
+  }
+  return positions;
+}
+
+Eigen::MatrixX3d read_pose_file(const std::filesystem::path& path, int vertex_count, std::uint64_t hash) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw IOError(path.string() + ": cannot read the pose file (" + ec.message() + ")");
+  // Before reading: a huge file named as a pose is refused without allocating for it.
+  const std::size_t expected = header_for(vertex_count).size() + 24 * static_cast<std::size_t>(vertex_count);
+  if (size != expected) {
+    throw InvalidInputError(path.string() + ": " + std::to_string(size) + " bytes, expected " +
+                            std::to_string(expected) + " for " + std::to_string(vertex_count) + " vertices");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IOError(path.string() + ": cannot open the pose file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (!in) throw IOError(path.string() + ": read error");
+  return parse_pose(bytes, path.string(), vertex_count, hash);
+}
+
+}  // namespace arapedit

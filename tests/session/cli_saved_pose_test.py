@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""`arapedit deform --session` and `render --session --deformed` start from the pose saved beside
+the session (format 1.1 "pose"), and --from-rest solves from rest as before. The pose file is
+written here the way the editor writes it: its deformed positions, from a first solve."""
+import json
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+
+
+def fnv1a64(data):
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def run(*args):
+    p = subprocess.run(list(args), capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"FAILED: {' '.join(args)} exited with {p.returncode}:\n{p.stdout}\n{p.stderr}")
+    return p.stdout + p.stderr
+
+
+def iterations(out):
+    m = re.search(r"(converged|capped) after (\d+) iteration", out)
+    if not m:
+        sys.exit(f"FAILED: no iteration count in:\n{out}")
+    return int(m.group(2))
+
+
+def main():
+    exe, assets, work = sys.argv[1:4]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    session = os.path.join(work, "cactus.session.json")
+    posed = os.path.join(work, "posed.obj")
+    from_rest = iterations(run(exe, "deform", "--session", session, "-o", posed))
+
+    # The pose file: header line, then x y z per vertex as little-endian doubles.
+    vertices = [tuple(float(x) for x in line.split()[1:4]) for line in open(posed) if line.startswith("v ")]
+    values = b"".join(struct.pack("<3d", *v) for v in vertices)
+    with open(os.path.join(work, "cactus.pose"), "wb") as f:
+        f.write(f"arapedit-pose 1 {len(vertices)}\n".encode() + values)
+    with open(session) as f:
+        text = f.read()
+    text = text.replace('"version": "1.0"', '"version": "1.1"')
+    # (The editor writes "pose" after "groups"; any key order is read.)
+    text = text.replace('\n  "groups": [', f'\n  "pose": {{"path": "cactus.pose", "hash": "{fnv1a64(values):016x}"}},\n  "groups": [', 1)
+    with open(session, "w") as f:
+        f.write(text)
+
+    out = run(exe, "deform", "--session", session, "-o", posed)
+    if "start: the session's saved pose" not in out:
+        sys.exit(f"FAILED: deform did not start from the saved pose:\n{out}")
+    warm = iterations(out)
+    if warm > 3 or warm >= from_rest:
+        sys.exit(f"FAILED: from the saved pose {warm} iterations, from rest {from_rest}")
+    out = run(exe, "deform", "--session", session, "-o", posed, "--from-rest")
+    if "start:" in out or iterations(out) != from_rest:
+        sys.exit(f"FAILED: --from-rest did not solve from rest ({iterations(out)} iterations, {from_rest} before)")
+    out = run(exe, "render", "--session", session, "--deformed", "-o", os.path.join(work, "shot.png"),
+              "--size", "160x120")
+    if "start: the session's saved pose" not in out:
+        sys.exit(f"FAILED: render --deformed did not start from the saved pose:\n{out}")
+
+    # A pose file from another save (its bytes changed) is a warning, and the solve starts from rest.
+    with open(os.path.join(work, "cactus.pose"), "r+b") as f:
+        f.seek(40)
+        f.write(b"\x01")
+    out = run(exe, "deform", "--session", session, "-o", posed)
+    if "from another save" not in out or "the pose is solved from rest" not in out:
+        sys.exit(f"FAILED: no warning about the damaged pose file:\n{out}")
+    if iterations(out) != from_rest:
+        sys.exit(f"FAILED: with a damaged pose file {iterations(out)} iterations, from rest {from_rest}")
+    print(f"saved pose: {warm} iterations, from rest {from_rest}; --from-rest and a damaged pose file solve from rest")
+
+
+main()

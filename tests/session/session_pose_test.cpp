@@ -1,0 +1,144 @@
+// The pose saved beside a session: the file round trip (bit-exact), every way a pose file can be
+// wrong (each refused by message, none crashes), the session's reference to it (format 1.1,
+// byte-identical round trip), and open_session_with_mesh, which takes a good pose and warns
+// about a bad one instead of failing the open.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geometry/atomic_file.h"
+#include "geometry/errors.h"
+#include "session/session_pose.h"
+#include "session_test_helpers.h"
+
+using namespace arapedit;
+using namespace arapedit::test;
+
+namespace {
+
+Eigen::MatrixX3d bent(const Eigen::MatrixX3d& rest) {
+  Eigen::MatrixX3d X = rest;
+  for (Eigen::Index v = 0; v < X.rows(); ++v) X(v, 1) += 0.1 * X(v, 0) * X(v, 0) + 1.0 / 3.0;
+  X(0, 2) = -0.0;
+  X(1, 2) = 4.9e-324;
+  return X;
+}
+
+}  // namespace
+
+TEST_CASE("pose file: written and read back bit for bit; the name follows the session's") {
+  SessionFixture f = make_session_fixture("pose_round_trip");
+  const Eigen::MatrixX3d X = bent(f.mesh.V);
+  const auto path = f.dir / "bar.pose";
+  write_pose_file(path, X);
+  const std::string bytes = read_bytes(path);
+  CHECK(bytes.starts_with("arapedit-pose 1 " + std::to_string(X.rows()) + "\n"));
+  const Eigen::MatrixX3d back = read_pose_file(path, f.mesh.num_vertices(), pose_hash(X));
+  REQUIRE(back.rows() == X.rows());
+  for (Eigen::Index v = 0; v < X.rows(); ++v)
+    for (int c = 0; c < 3; ++c) CHECK(std::signbit(back(v, c)) == std::signbit(X(v, c)));
+  CHECK(back == X);
+  CHECK(pose_path_for("/a/arm.session.json") == std::filesystem::path("/a/arm.pose"));
+  CHECK(pose_path_for("/a/arm.SESSION.JSON") == std::filesystem::path("/a/arm.pose"));
+  CHECK(pose_path_for("pose.json") == std::filesystem::path("pose.pose"));
+  CHECK(pose_hash(X) != pose_hash(f.mesh.V));
+}
+
+TEST_CASE("pose file: every kind of damage is refused, naming the file") {
+  SessionFixture f = make_session_fixture("pose_damage");
+  const Eigen::MatrixX3d X = bent(f.mesh.V);
+  const int n = f.mesh.num_vertices();
+  const std::uint64_t hash = pose_hash(X);
+  const auto path = f.dir / "bar.pose";
+  write_pose_file(path, X);
+  const std::string good = read_bytes(path);
+  const auto refused = [&](const std::string& bytes, const std::string& expected) {
+    write_bytes(path, bytes);
+    CHECK_THROWS_WITH_AS(read_pose_file(path, n, hash), doctest::Contains(expected.c_str()), InvalidInputError);
+    CHECK_THROWS_WITH_AS(parse_pose(bytes, "p.pose", n, hash), doctest::Contains("p.pose"), InvalidInputError);
+  };
+  refused(good.substr(0, good.size() - 1), "bytes, expected");
+  refused(good + "x", "bytes, expected");
+  refused("OFF\n" + good.substr(4), "not an arapedit pose file");
+  std::string other_count = good;
+  other_count.replace(16, std::to_string(n).size(), std::string(std::to_string(n).size(), '9'));
+  refused(other_count, "the pose is for");
+  std::string nan = good;
+  const double q = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t first_value = good.find('\n') + 1;
+  for (int b = 0; b < 8; ++b) nan[first_value + 8 + b] = reinterpret_cast<const char*>(&q)[b];
+  CHECK_THROWS_WITH_AS(parse_pose(nan, "p.pose", n, hash), doctest::Contains("vertex 0 has a non-finite"),
+                       InvalidInputError);
+  std::string flipped = good;
+  flipped[first_value + 5] ^= 0x01;
+  CHECK_THROWS_WITH_AS(parse_pose(flipped, "p.pose", n, hash), doctest::Contains("from another save"),
+                       InvalidInputError);
+  CHECK_THROWS_AS(read_pose_file(f.dir / "missing.pose", n, hash), IOError);
+  CHECK_THROWS_AS(parse_pose("", "p.pose", n, hash), InvalidInputError);
+  CHECK_THROWS_AS(parse_pose("arapedit-pose 1 ", "p.pose", n, hash), InvalidInputError);
+  Eigen::MatrixX3d inf = X;
+  inf(3, 1) = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_AS(write_pose_file(f.dir / "inf.pose", inf), InvalidInputError);
+}
+
+TEST_CASE("pose file: a failed write keeps the previous file") {
+  SessionFixture f = make_session_fixture("pose_atomic");
+  const auto path = f.dir / "bar.pose";
+  write_pose_file(path, f.mesh.V);
+  const std::string before = read_bytes(path);
+  set_atomic_write_failure_after_bytes_for_testing(100);
+  CHECK_THROWS_AS(write_pose_file(path, bent(f.mesh.V)), IOError);
+  set_atomic_write_failure_after_bytes_for_testing(0);
+  CHECK(read_bytes(path) == before);
+}
+
+TEST_CASE("session: a pose reference makes the file format 1.1 and round-trips byte for byte") {
+  SessionFixture f = make_session_fixture("pose_reference");
+  f.session.pose = SessionPose{f.dir / "bar.pose", 0x0123456789abcdefULL};
+  const std::string text = session_to_json(f.session, f.dir);
+  CHECK(text.find("\"version\": \"1.1\"") != std::string::npos);
+  CHECK(text.find("\"pose\": {\n    \"path\": \"bar.pose\",\n    \"hash\": \"0123456789abcdef\"\n  }") !=
+        std::string::npos);
+  CHECK(text.find("\"pose\"") < text.find("\"camera\""));
+  std::vector<std::string> warnings;
+  const Session back = parse_session(text, "s.json", f.dir, &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(back.pose);
+  CHECK(back.pose->path == f.dir / "bar.pose");
+  CHECK(back.pose->hash == 0x0123456789abcdefULL);
+  CHECK(session_to_json(back, f.dir) == text);
+
+  std::string bad = text;
+  bad.replace(bad.find("0123456789abcdef"), 16, "0123456789ABCDEF");
+  CHECK_THROWS_WITH_AS(parse_session(bad, "s.json", f.dir), doctest::Contains("pose.hash"), InvalidInputError);
+  std::string empty = text;
+  empty.replace(empty.find("\"bar.pose\""), 10, "\"\"");
+  CHECK_THROWS_WITH_AS(parse_session(empty, "s.json", f.dir), doctest::Contains("pose.path: is empty"),
+                       InvalidInputError);
+}
+
+TEST_CASE("open_session_with_mesh: takes this save's pose, warns about another and solves from rest") {
+  SessionFixture f = make_session_fixture("pose_open");
+  const Eigen::MatrixX3d X = bent(f.mesh.V);
+  const auto pose = f.dir / "bar.pose";
+  write_pose_file(pose, X);
+  f.session.pose = SessionPose{pose, pose_hash(X)};
+  const auto session_path = f.dir / "bar.session.json";
+  save_session(session_path, f.session);
+  LoadedSession loaded = open_session_with_mesh(session_path);
+  REQUIRE(loaded.pose);
+  CHECK(*loaded.pose == X);
+
+  write_pose_file(pose, f.mesh.V);  // another save's pose under the same name
+  loaded = open_session_with_mesh(session_path);
+  CHECK_FALSE(loaded.pose);
+  REQUIRE_FALSE(loaded.warnings.empty());
+  CHECK(loaded.warnings.back().find("from another save") != std::string::npos);
+  CHECK(loaded.warnings.back().ends_with("; the pose is solved from rest"));
+
+  std::filesystem::remove(pose);
+  loaded = open_session_with_mesh(session_path);
+  CHECK_FALSE(loaded.pose);
+  CHECK(loaded.warnings.back().find("bar.pose") != std::string::npos);
+}
