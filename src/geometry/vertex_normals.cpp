@@ -66,10 +66,18 @@ void normalize_vertex_normals(float* sums, const float* more_sums, Eigen::Index 
     if (more_sums) {
       for (int k = 0; k < 3; ++k) p[k] += more_sums[3 * v + k];
     }
-    const float length = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    const float inverse = length > 0.0f && std::isfinite(length) ? 1.0f / length : 0.0f;
-    for (int k = 0; k < 3; ++k) p[k] *= inverse;
-    if (inverse == 0.0f) p[0] = p[1] = p[2] = 0.0f;  // an infinite sum times 0 would be NaN
+    // The length in double: a float sum of squares overflows past ~1.8e19 (edges of ~4e9) and
+    // underflows below ~1e-22, where the direction is still well defined.
+    const double x = p[0], y = p[1], z = p[2];
+    const double length = std::sqrt(x * x + y * y + z * z);
+    if (!(length > 0.0) || !std::isfinite(length)) {
+      p[0] = p[1] = p[2] = 0.0f;  // no area, or an infinite sum (times 0 it would be NaN)
+      continue;
+    }
+    const double inverse = 1.0 / length;
+    p[0] = static_cast<float>(x * inverse);
+    p[1] = static_cast<float>(y * inverse);
+    p[2] = static_cast<float>(z * inverse);
   }
 }
 

@@ -50,11 +50,13 @@ class LatestWinsWorker {
   LatestWinsWorker(const LatestWinsWorker&) = delete;
   LatestWinsWorker& operator=(const LatestWinsWorker&) = delete;
 
-  /// Queues `job`, replacing a queued one (see Superseded for a running one's result).
+  /// Queues `job`, replacing a queued one (see Superseded for a running one's result). After
+  /// request_stop() it is dropped: no job runs any more.
   void submit(Job job) {
     std::optional<Result> stale;  // destroyed outside the lock
     {
       std::lock_guard lock(mutex_);
+      if (thread_.get_stop_token().stop_requested()) return;
       ++submitted_;
       queued_ = std::move(job);
       if (options_.superseded == Superseded::discard) stale = std::exchange(result_, std::nullopt);
@@ -71,7 +73,8 @@ class LatestWinsWorker {
     std::lock_guard lock(mutex_);
     return queued_.has_value() || running_;
   }
-  /// Blocks until no job is queued or running, or `timeout`; false on timeout.
+  /// Blocks until no job is queued or running, or `timeout`; false on timeout. Not from `run`
+  /// or `on_result` (the helper is running then: it would wait for the timeout).
   bool wait_idle(std::chrono::milliseconds timeout) {
     std::unique_lock lock(mutex_);
     return idle_.wait_for(lock, timeout, [&] { return !queued_ && !running_; });

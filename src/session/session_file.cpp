@@ -349,9 +349,10 @@ void parse_camera(const Reader& r, const json& root, Session& s) {
   c.pitch_degrees = r.number(r.require(*cj, "pitch_degrees", "camera"), "camera.pitch_degrees");
   c.distance = r.number(r.require(*cj, "distance", "camera"), "camera.distance");
   c.fov_degrees = r.number(r.require(*cj, "fov_degrees", "camera"), "camera.fov_degrees");
-  if (const json* up = r.find(*cj, "up")) {
+  if (const json* up = r.find(*cj, "up"); up && !up->is_null()) {  // null: the default, like a missing camera
     const std::string axis = r.string(*up, "camera.up");
-    if (axis != "y" && axis != "z") r.fail("camera.up", "expected \"y\" or \"z\", got '" + axis + "'");
+    if (axis != "y" && axis != "z")
+      r.fail("camera.up", "expected \"y\" or \"z\", got '" + (axis.size() > 16 ? axis.substr(0, 16) + "..." : axis) + "'");
     c.z_up = axis == "z";
   }
   s.camera = c;

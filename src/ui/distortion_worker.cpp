@@ -33,6 +33,10 @@ DistortionResult DistortionWorker::evaluate(Request& request) {
     solver_.reset();
     result.values.resize(0);
     result.error = std::string("distortion view: ") + e.what();
+  } catch (...) {  // the worker's `run` must not throw
+    solver_.reset();
+    result.values.resize(0);
+    result.error = "distortion view: unknown error";
   }
   return result;
 }

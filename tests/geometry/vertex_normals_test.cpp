@@ -126,3 +126,13 @@ TEST_CASE("an overflowing sum gives a zero normal, never NaN") {
   compute_vertex_normals(V, F, n);
   for (float x : n) CHECK(x == 0.0f);
 }
+
+TEST_CASE("normals stay unit at extreme but finite scales (the length is taken in double)") {
+  const Mesh box = test::make_box(2, 2, 2, 1.0, 1.0, 1.0);
+  for (const double scale : {1e-12, 1e10}) {
+    const Eigen::MatrixX3d V = box.V * scale;
+    std::vector<float> n(3 * V.rows());
+    compute_vertex_normals(V, box.F, n);
+    for (int v = 0; v < box.num_vertices(); ++v) CHECK(normal_of(n, v).norm() == doctest::Approx(1.0).epsilon(1e-6));
+  }
+}

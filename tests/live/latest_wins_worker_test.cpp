@@ -134,20 +134,50 @@ TEST_CASE("a stop drops the queued job and the running one's result") {
 }
 
 TEST_CASE("the destructor joins a running job without running the queued one") {
+  // Jobs that say when they are destroyed: the stop drops the queued one (job 2) before the
+  // helper can take it, so the gate opens only once that has happened, whatever the timing.
+  struct Job {
+    std::uint64_t id = 0;
+    std::shared_ptr<std::atomic<bool>> dropped;
+    Job(std::uint64_t i, std::shared_ptr<std::atomic<bool>> d) : id(i), dropped(std::move(d)) {}
+    Job(Job&& o) noexcept : id(o.id), dropped(std::move(o.dropped)) {}
+    Job& operator=(Job&& o) noexcept {
+      id = o.id;
+      dropped = std::move(o.dropped);
+      return *this;
+    }
+    ~Job() {
+      if (dropped && id == 2) dropped->store(true);
+    }
+  };
   Harness h;
+  auto dropped = std::make_shared<std::atomic<bool>>(false);
   std::thread releaser;
   {
-    LatestWinsWorker<std::uint64_t, TracedResult> worker([&](std::uint64_t& id) { return h.run(id); },
-                                                         h.options(Superseded::discard));
-    worker.submit(1);
+    LatestWinsWorker<Job, TracedResult> worker([&](Job& job) { return h.run(job.id); },
+                                               {.superseded = Superseded::discard, .on_result = [&] { ++h.published; },
+                                                .thread_nice = 0});
+    worker.submit(Job(1, dropped));
     h.gate.wait_started(1);
-    worker.submit(2);
+    worker.submit(Job(2, dropped));
     releaser = std::thread([&] {
-      std::this_thread::sleep_for(20ms);
+      while (!dropped->load()) std::this_thread::sleep_for(1ms);
       h.gate.release();
     });
-  }
+  }  // ~LatestWinsWorker: stop (drops job 2), then join (job 1 finishes once the gate opens)
   releaser.join();
   CHECK(h.gate.started_jobs() == std::vector<std::uint64_t>{1});
   CHECK(h.published == 0);
+}
+
+TEST_CASE("a submit after the stop is dropped: the worker stays idle") {
+  Harness h;
+  h.gate.release();
+  LatestWinsWorker<std::uint64_t, TracedResult> worker([&](std::uint64_t& id) { return h.run(id); },
+                                                       h.options(Superseded::deliver));
+  worker.request_stop();
+  worker.submit(7);
+  CHECK_FALSE(worker.busy());
+  CHECK(worker.wait_idle(30s));
+  CHECK(h.gate.started_jobs().empty());
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`arapedit deform --session` and `render --session --deformed` start from the pose saved beside
-the session (format 1.1 "pose"), and --from-rest solves from rest as before. The pose file is
-written here the way the editor writes it: its deformed positions, from a first solve."""
+the session (format 1.1 "pose"), and --from-rest solves from rest as before; render takes a
+session camera's up axis (format 1.1 "up"). The pose file is written here the way the editor
+writes it: its deformed positions, from a first solve."""
 import json
 import os
 import re
@@ -68,6 +69,19 @@ def main():
               "--size", "160x120")
     if "start: the session's saved pose" not in out:
         sys.exit(f"FAILED: render --deformed did not start from the saved pose:\n{out}")
+
+    # The session's camera says Z up: render takes it unless --up says otherwise.
+    with open(session) as f:
+        doc = json.load(f)
+    doc["camera"] = {"target": [0, 0, 0.5], "yaw_degrees": 30, "pitch_degrees": 20, "distance": 4,
+                     "fov_degrees": 40, "up": "z"}
+    with open(session, "w") as f:
+        json.dump(doc, f)
+    shot = os.path.join(work, "z.png")
+    if " --up z" not in run(exe, "render", "--session", session, "-o", shot, "--size", "160x120"):
+        sys.exit("FAILED: render --session did not take the session camera's up axis z")
+    if " --up z" in run(exe, "render", "--session", session, "-o", shot, "--size", "160x120", "--up", "y"):
+        sys.exit("FAILED: --up y did not override the session camera's up axis")
 
     # A pose file from another save (its bytes changed) is a warning, and the solve starts from rest.
     with open(os.path.join(work, "cactus.pose"), "r+b") as f:

@@ -211,3 +211,23 @@ TEST_CASE("a camera survives the session round trip; a saved pitch beyond the po
   CHECK(restored.pitch_degrees == doctest::Approx(89.0));
   CHECK(restored.distance == doctest::Approx(4.0));
 }
+
+TEST_CASE("a Z-up camera survives the session round trip; the up axis changes the view") {
+  OrbitCamera c = three_quarter_camera();
+  c.up_axis = UpAxis::z;
+  const SessionCamera saved = ui::to_session_camera(c);
+  CHECK(saved.z_up);
+  OrbitCamera restored;
+  CHECK(restored.up_axis == UpAxis::y);
+  ui::apply_session_camera(saved, restored);
+  CHECK(restored.up_axis == UpAxis::z);
+  CHECK((restored.eye() - c.eye()).norm() < 1e-12);
+  CHECK(restored.world_up() == Eigen::Vector3d::UnitZ());
+
+  OrbitCamera y_up = c;
+  y_up.up_axis = UpAxis::y;
+  CHECK_FALSE(ui::to_session_camera(y_up).z_up);
+  CHECK((y_up.eye() - c.eye()).norm() > 1e-3);  // the same angles look from elsewhere
+  ui::apply_session_camera(ui::to_session_camera(y_up), restored);
+  CHECK(restored.up_axis == UpAxis::y);
+}

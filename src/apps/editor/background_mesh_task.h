@@ -1,7 +1,8 @@
 #pragma once
 // BackgroundMeshTask<Value>: derives one value from an opened mesh on its own thread — the picking
-// BVH (seconds on 5.5M triangles) and the simplified triangle list drawn while dragging — so they
-// build beside the GPU upload and the first frames instead of before them.
+// BVH (seconds on 5.5M triangles), the simplified triangle list drawn while dragging, and the
+// r-ring radius estimate — so they build beside the GPU upload and the frames instead of
+// stalling them.
 //
 // start() supersedes a running build (its result is dropped; the thread finishes on its own and
 // is joined later or by the destructor). Inputs: an immutable mesh, shared.
@@ -90,6 +91,8 @@ class BackgroundMeshTask {
         result.error = "out of memory building " + what;
       } catch (const std::exception& e) {
         result.error = e.what();
+      } catch (...) {
+        result.error = "unknown error building " + what;
       }
       result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       finished.store(true, std::memory_order_release);

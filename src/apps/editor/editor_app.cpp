@@ -41,13 +41,12 @@ std::string session_stem(const std::filesystem::path& p) {
 
 }  // namespace
 
-std::string selection_label(const std::string& what, int before, int after) {
-  // "Box select: 94 vertices", "Box select: +40 (134)": the history says what changed.
+std::string selection_label(const std::string& what, ui::SelectionOp op, int before, int after) {
   const auto vertices = [](int n) { return std::to_string(n) + (n == 1 ? " vertex" : " vertices"); };
-  if (before == 0 || after == 0) return what + ": " + vertices(after);
-  if (after == before) return what;
+  if (op == ui::SelectionOp::replace || before == 0) return what + ": " + vertices(after);
+  if (after == before) return what + ": no change";
   const int change = after - before;
-  return what + ": " + (change > 0 ? "+" : "−") + std::to_string(std::abs(change)) + " (" + std::to_string(after) + ")";
+  return what + ": " + (change > 0 ? "+" : "\u2212") + std::to_string(std::abs(change)) + " (" + std::to_string(after) + ")";
 }
 
 namespace {
@@ -615,7 +614,8 @@ ui::SelectionOp EditorApp::op_from_modifiers(ui::SelectionOp plain) const {
   return plain;
 }
 
-void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label) {
+void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label,
+                                bool counted) {
   const ui::Selection before = doc_.selection;
   const int active_before = doc_.active_group;
   doc_.selection.apply(op, vertices);
@@ -624,8 +624,7 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
     if (g >= 0) doc_.active_group = g;  // clicking a handle's vertex picks that handle
   }
   if (doc_.selection == before && doc_.active_group == active_before) return;
-  // A click names its vertex's effect well enough; a box or a stroke says how many it changed.
-  commit(vertices.size() == 1 ? label : selection_label(label, before.count(), doc_.selection.count()));
+  commit(counted ? selection_label(label, op, before.count(), doc_.selection.count()) : label);
 }
 
 void EditorApp::make_group(HandleRole role) {
@@ -667,8 +666,21 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
     report_error("Open a mesh before importing the selection " + path.string() + ".");
     return;
   }
+  // The groups are about to change under whatever holds one of them (a G/R transform, a drag),
+  // or to be replaced with the document (an open in progress): not now.
+  if (modal_) finish_modal(false);
+  if (drag_ != Drag::none || loading() || pending_ != Pending::none) {
+    report_error("Could not import " + path.string() + " now: finish the drag or the open first.");
+    return;
+  }
   try {
     ui::ImportedSelection imported = ui::read_selection_for(doc_, path);
+    if (imported.groups.empty()) {
+      // Replacing the groups with none would only delete the user's.
+      std::string why = imported.warnings.empty() ? std::string() : ":\n" + imported.warnings.front();
+      report_error("Could not import " + path.string() + ": it selects no vertices" + why);
+      return;
+    }
     const std::size_t replaced = doc_.session.groups.size(), count = imported.groups.size();
     ui::replace_groups(doc_, std::move(imported.groups));
     commit("Import " + path.filename().string());
@@ -676,7 +688,8 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
               path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
               (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "");
     notice_time_ = std::chrono::steady_clock::now();
-    warnings_ = std::move(imported.warnings);
+    // Kept with the open's until the next open.
+    warnings_.insert(warnings_.end(), imported.warnings.begin(), imported.warnings.end());
   } catch (const std::exception& e) {
     report_error("Could not import " + path.string() + ":\n" + e.what());
   }

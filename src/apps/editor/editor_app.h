@@ -71,8 +71,9 @@ struct EditorOptions {
   int drag_triangles = 20000;
 };
 
-/// A selection's history label: `what` and how the count went (before → after vertices).
-std::string selection_label(const std::string& what, int before, int after);
+/// A selection's history label: `what` and what it did ("Box select: 94 vertices" for a
+/// replacing one, "+40 (134)" or "−12 (122)" for one that adds or removes).
+std::string selection_label(const std::string& what, ui::SelectionOp op, int before, int after);
 
 class EditorApp {
  public:
@@ -148,7 +149,9 @@ class EditorApp {
   void set_up_axis(UpAxis up);
   // A .sel (with its .def) or .dmat file's groups replace the document's (one undo step).
   void import_selection(const std::filesystem::path& path);
-  void select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label);
+  // `counted`: the history label says how the selection changed (a box, not a click).
+  void select_vertices(ui::SelectionOp op, const std::vector<int>& vertices, const std::string& label,
+                       bool counted = false);
   [[nodiscard]] ui::SelectionOp op_from_modifiers(ui::SelectionOp plain) const;
 
   // ---- solver ----

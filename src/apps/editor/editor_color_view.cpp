@@ -204,7 +204,8 @@ void EditorApp::reset_ring_radius() {
 }
 
 void EditorApp::estimate_ring_radius() {
-  if (!doc_.rest || ring_estimator_.busy()) return;
+  // One for this mesh at a time; one still running for a mesh opened before is superseded.
+  if (!doc_.rest || ring_estimator_.building(doc_.rest)) return;
   // Ring by ring per vertex: 0.4 s on the armadillo, tens of seconds on millions of vertices.
   ring_estimator_.start(doc_.rest, [fraction = ring_estimate_fraction_, max_radius = ring_brush_.max_radius](
                                        const Mesh& mesh) { return arapedit::estimate_ring_radius(mesh, fraction, max_radius); });

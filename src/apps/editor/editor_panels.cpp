@@ -360,7 +360,8 @@ void EditorApp::draw_menu_bar() {
     if (ImGui::MenuItem("Right", "Numpad 3 / 3")) ui::set_standard_view(camera_, ui::StandardView::right);
     if (ImGui::MenuItem("Top", "Numpad 7 / 7")) ui::set_standard_view(camera_, ui::StandardView::top);
     bool z_up = camera_.up_axis == UpAxis::z;
-    if (ImGui::MenuItem("Z up", nullptr, &z_up)) set_up_axis(z_up ? UpAxis::z : UpAxis::y);
+    if (ImGui::MenuItem("Z up", nullptr, &z_up, !modal_.has_value() && drag_ == Drag::none))
+      set_up_axis(z_up ? UpAxis::z : UpAxis::y);
     if (ImGui::MenuItem("Reset camera")) {
       camera_.yaw_degrees = OrbitCamera::kDefaultYaw;
       camera_.pitch_degrees = OrbitCamera::kDefaultPitch;
@@ -548,7 +549,7 @@ void EditorApp::draw_ring_radius_section() {
   }
   note_widget("ring.default");
   help_marker("The r of vertices without a painted value (session solver.ring_radius).");
-  const bool estimating = ring_estimator_.busy();
+  const bool estimating = ring_estimator_.building(doc_.rest);
   ImGui::BeginDisabled(estimating);
   if (ImGui::Button(estimating ? "Estimating..." : "Estimate r")) estimate_ring_radius();
   ImGui::EndDisabled();
@@ -890,7 +891,10 @@ void EditorApp::draw_view_section() {
   ImGui::Checkbox("Wireframe", &scene_style_.wireframe);
   ImGui::SameLine();
   bool z_up = camera_.up_axis == UpAxis::z;
+  // Not under a transform or a drag, which hold the screen view they started with.
+  ImGui::BeginDisabled(modal_.has_value() || drag_ != Drag::none);
   if (ImGui::Checkbox("Z up", &z_up)) set_up_axis(z_up ? UpAxis::z : UpAxis::y);
+  ImGui::EndDisabled();
   note_widget("view.z_up");
   help_marker("The world's up axis: Y (the default), or Z for meshes modelled Z-up (the deformation\n"
               "benchmark's, CAD exports). Orbiting, the standard views and the ground follow it; it is\n"

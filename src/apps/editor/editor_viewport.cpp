@@ -513,7 +513,7 @@ void EditorApp::handle_viewport_input() {
                                  : press_shift_ ? ui::SelectionOp::add
                                                 : ui::SelectionOp::replace;
       box_armed_ = false;
-      select_vertices(op, vertices, "Box select");
+      select_vertices(op, vertices, "Box select", true);
       break;
     }
     case Drag::paint:
@@ -522,7 +522,10 @@ void EditorApp::handle_viewport_input() {
       break;
     case Drag::brush:
       if (brush_changed_ || !(doc_.selection == stroke_start_)) {
-        commit(selection_label("Brush select", stroke_start_.count(), doc_.selection.count()));
+        const ui::SelectionOp op = press_ctrl_ ? ui::SelectionOp::remove
+                                   : press_shift_ ? ui::SelectionOp::add
+                                                  : ui::SelectionOp::replace;  // a plain stroke starts anew
+        commit(selection_label("Brush select", op, stroke_start_.count(), doc_.selection.count()));
       }
       break;
     default:
