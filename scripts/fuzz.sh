@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan, tests/fuzz) and runs each one for
 # SECONDS_PER_TARGET seconds (default 60) from a seed corpus made of the project's own files
-# (assets/, tests/data/bad_input, tests/data/sessions, small handwritten .sel/.def/.dmat).
+# (assets/, tests/data/bad_input, tests/data/sessions, small handwritten .sel/.def/.dmat/.pose).
 # Fails on any crash, sanitizer report, undocumented exception, timeout or out-of-memory.
 # Everything a run writes (seeds, new corpus units, crash artifacts, logs) goes into one
 # temporary folder: removed when every target passes, kept and printed when one fails.
@@ -16,14 +16,14 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 build="${FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${FUZZ_JOBS:-$(nproc)}"
-targets="${FUZZ_TARGETS:-fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_session_reader fuzz_sel_def_reader fuzz_dmat_reader}"
+targets="${FUZZ_TARGETS:-fuzz_obj_reader fuzz_off_reader fuzz_ply_reader fuzz_session_reader fuzz_sel_def_reader fuzz_dmat_reader fuzz_pose_reader}"
 
 echo "== fuzz: build ($build)"
 # -O1 -g without NDEBUG: fast to build, and Eigen's and our own asserts stay armed.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS=-O1 -DARAPEDIT_BUILD_FUZZERS=ON -DARAPEDIT_SANITIZE=address,undefined \
   -DARAPEDIT_BUILD_GUI=OFF -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_TESTS=OFF >/dev/null
-# One goal when all are wanted, so make can build the six harnesses in parallel.
+# One goal when all are wanted, so make can build the harnesses in parallel.
 if [ -z "${FUZZ_TARGETS:-}" ]; then goals=arapedit_fuzzers; else goals="$targets"; fi
 cmake --build "$build" -j"$(nproc)" --target $goals
 
@@ -51,6 +51,10 @@ d="$work/seeds/fuzz_dmat_reader"
 printf '1 4\n-1\n0\n1\n1\n' >"$d/column.dmat"
 printf '3 1\n2 -1 0\n' >"$d/row.dmat"
 printf '0 0\n1 3\n\0\0\0\0\0\0\xf0\xbf\0\0\0\0\0\0\0\0\0\0\0\0\0\0\xf0\x3f' >"$d/binary.dmat"
+mkdir -p "$work/seeds/fuzz_pose_reader"
+# One vertex at (1, -2, 0.5), as the editor writes it.
+printf 'arapedit-pose 1 1\n\0\0\0\0\0\0\xf0\x3f\0\0\0\0\0\0\0\xc0\0\0\0\0\0\0\xe0\x3f' \
+  >"$work/seeds/fuzz_pose_reader/one_vertex.pose"
 
 dict_of() {  # the token dictionary of a target, if tests/fuzz has one
   local f="tests/fuzz/${1#fuzz_}.dict"

@@ -1,5 +1,6 @@
 # libFuzzer targets (ARAPEDIT_BUILD_FUZZERS=ON, clang only): the OBJ/OFF/PLY readers, the session
-# reader and the .sel/.def and .dmat importers, each fed arbitrary bytes from memory.
+# reader, the .sel/.def and .dmat importers and the session's pose file, each fed arbitrary bytes
+# from memory.
 # scripts/fuzz.sh configures a tree with -DARAPEDIT_SANITIZE=address,undefined, builds the
 # `arapedit_fuzzers` target and runs every fuzzer from a seed corpus made of the project's files.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -50,3 +51,4 @@ arapedit_add_fuzzer(fuzz_ply_reader fuzz_ply_reader.cpp)
 arapedit_add_fuzzer(fuzz_session_reader fuzz_session_reader.cpp)
 arapedit_add_fuzzer(fuzz_sel_def_reader fuzz_sel_def_reader.cpp)
 arapedit_add_fuzzer(fuzz_dmat_reader fuzz_dmat_reader.cpp)
+arapedit_add_fuzzer(fuzz_pose_reader fuzz_pose_reader.cpp)
