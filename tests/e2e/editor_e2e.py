@@ -196,6 +196,15 @@ class Editor:
         xdotool("mouseup", 1)
         self.frames(2)
 
+    def open_file(self, path):
+        """Ctrl+O, the path typed into the open dialog's name field, Enter."""
+        self.key("ctrl+o")
+        self.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
+        self.key("ctrl+a")
+        xdotool("type", "--delay", "40", path)
+        self.frames(3)
+        self.key("Return")
+
     def key(self, combo):
         # Held for a few frames, as a person's key press is (quick taps are tested apart).
         xdotool("keydown", combo)
@@ -521,12 +530,7 @@ def test_recovery(exe, out):
         bad = os.path.join(work, "truncated.obj")
         with open(bad, "w") as f:
             f.write("v 0 0 0\nv 1 0 0\nv 0 1\n")
-        ed.key("ctrl+o")
-        ed.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
-        ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", bad)
-        ed.frames(3)
-        ed.key("Return")
+        ed.open_file(bad)
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
         ed.click_widget("unsaved.discard")
         s = ed.wait("the open error", lambda s: s["modal"] == "error" and len(s["errors"]) == 1)
@@ -547,12 +551,7 @@ def test_recovery(exe, out):
         n = s["vertices"]
         with open(sel, "w") as f:
             f.write("# status per vertex\n" + "".join("0\n" if v < 50 else "2\n" if v >= n - 30 else "1\n" for v in range(n)))
-        ed.key("ctrl+o")
-        ed.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
-        ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", sel)
-        ed.frames(3)
-        ed.key("Return")
+        ed.open_file(sel)
         s = ed.wait("the imported groups", lambda s: [(g["name"], g["vertices"]) for g in s["groups"]] == [("fixed", 50), ("handle", 30)])
         ed.key("ctrl+z")
         s = ed.wait("the import undone", lambda s: [g["name"] for g in s["groups"]] == groups_before)

@@ -56,11 +56,12 @@ TEST_CASE("faces are weighted by area") {
   CHECK((normal_of(n, 3) - Eigen::Vector3d::UnitX()).norm() < 1e-6);
 }
 
-TEST_CASE("isolated vertices and degenerate triangles give zero normals, never NaN") {
+TEST_CASE("isolated vertices, degenerate triangles and overflowing sums give zero normals, never NaN") {
   Eigen::MatrixX3d V(4, 3);
-  V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 5, 5, 5;  // a collinear triangle and a loose vertex
   Eigen::MatrixX3i F(1, 3);
   F << 0, 1, 2;
+  SUBCASE("a collinear triangle and a loose vertex") { V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 5, 5, 5; }
+  SUBCASE("a cross product (1e60) that overflows a float") { V << 0, 0, 0, 1e30, 0, 0, 0, 1e30, 0, 5, 5, 5; }
   std::vector<float> n(12, 7.0f);
   compute_vertex_normals(V, F, n);
   for (float x : n) CHECK(x == 0.0f);
@@ -115,16 +116,6 @@ TEST_CASE("the passes split into face and vertex ranges (two threads' shares) eq
   normalize_vertex_normals(first_half.data(), second_half.data(), middle, box.V.rows());
   normalize_vertex_normals(first_half.data(), second_half.data(), 0, middle);
   for (std::size_t k = 0; k < size; ++k) CHECK(first_half[k] == doctest::Approx(whole[k]).epsilon(1e-6));
-}
-
-TEST_CASE("an overflowing sum gives a zero normal, never NaN") {
-  Eigen::MatrixX3d V(3, 3);
-  V << 0, 0, 0, 1e30, 0, 0, 0, 1e30, 0;  // the cross product (1e60) overflows a float
-  Eigen::MatrixX3i F(1, 3);
-  F << 0, 1, 2;
-  std::vector<float> n(9, 7.0f);
-  compute_vertex_normals(V, F, n);
-  for (float x : n) CHECK(x == 0.0f);
 }
 
 TEST_CASE("normals stay unit at extreme but finite scales (the length is taken in double)") {
