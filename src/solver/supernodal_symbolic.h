@@ -1,9 +1,10 @@
 #pragma once
 // Symbolic Cholesky factorization for a given fill-reducing ordering: elimination tree,
-// postorder, column counts, fundamental supernodes relaxed by CHOLMOD's default rules, and each
-// supernode's row structure. CHOLMOD's own analysis does the same through several general
-// transposes and copies; this one makes two passes over the pattern and one walk per entry of
-// L, about a third of the time on the armadillo (the ordering, AMD, stays SuiteSparse's).
+// postorder, column counts (Gilbert, Ng & Peyton), fundamental supernodes relaxed by CHOLMOD's
+// default rules, and each supernode's row structure. CHOLMOD's own analysis does the same
+// through several general transposes and copies; this one relabels the pattern twice and
+// merges each supernode's rows once, about a third of the time on the armadillo (9 ms; the
+// ordering, AMD, stays SuiteSparse's: 15-17 ms).
 // Thread-safety: pure function.
 #include <cstdint>
 #include <vector>
