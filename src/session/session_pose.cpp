@@ -98,7 +98,7 @@ Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, i
   }
   if (pose_hash(positions) != hash) {
     throw InvalidInputError(source + ": hash " + hex64(pose_hash(positions)) + ", the session expects " + hex64(hash) +
-                            " (the pose file is from another save)");
+                            " (the pose file changed since it was saved, or is from another save)");
   }
   return positions;
 }

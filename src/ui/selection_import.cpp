@@ -27,10 +27,15 @@ ImportedSelection read_selection_for(const EditorDocument& doc, const std::files
   } else {
     imported = import_dmat_selection(*doc.rest, doc.session.mesh_path, file, &out.warnings);
   }
+  std::string left_out;
   for (HandleGroup& g : imported.groups) {
-    if (g.vertices.empty()) continue;  // the importer has said so in a warning
+    if (g.vertices.empty()) {
+      left_out += (left_out.empty() ? "'" : ", '") + g.name + "'";
+      continue;
+    }
     out.groups.push_back(std::move(g));
   }
+  if (!left_out.empty()) out.warnings.push_back(file.string() + ": groups without vertices are not imported: " + left_out);
   return out;
 }
 

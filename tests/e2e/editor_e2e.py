@@ -475,6 +475,17 @@ def test_edit(exe, out):
             raise Failure("the reopened session settled in another pose than the one saved")
         if s["solver"]["iteration"] > 10:
             raise Failure(f"the reopened session took {s['solver']['iteration']} iterations: did it start from rest?")
+        # The same session without its pose, opened over this one with Ctrl+O: a solve from rest,
+        # as in a fresh editor, not a continuation of the pose on screen (same mesh topology).
+        nopose = os.path.join(work, "nopose.session.json")
+        with open(nopose, "w") as f:
+            json.dump({k: v for k, v in dict(saved_json, version="1.0").items() if k != "pose"}, f, indent=1)
+        ed.open_file(nopose)
+        s = ed.wait("the pose-less session's solve", lambda s: s["document"] == nopose and s["solver"]["phase"] in
+                    ("converged", "capped") and s["solver"]["generation"] == s["solver"]["posted_generation"], 30.0)
+        log(f"the same session without its pose, opened over it: {s['solver']['iteration']} iterations")
+        if s["solver"]["iteration"] <= 10:
+            raise Failure("a session without a pose, opened over another document, continued from its pose")
         ed.key("ctrl+q")
         ed.proc.wait(timeout=15)
         log("edit test passed")

@@ -87,8 +87,9 @@ TEST_CASE("a .dmat gives one group per id; empty groups are left out with a warn
   const ui::ImportedSelection fixed_only = ui::read_selection_for(doc, dir / "fixed_only.sel");
   REQUIRE(fixed_only.groups.size() == 1);
   CHECK(fixed_only.groups[0].name == "fixed");
-  REQUIRE_FALSE(fixed_only.warnings.empty());
+  REQUIRE(fixed_only.warnings.size() == 2);
   CHECK(fixed_only.warnings.front().find("no handle vertices") != std::string::npos);
+  CHECK(fixed_only.warnings.back().ends_with("groups without vertices are not imported: 'handle'"));
 }
 
 TEST_CASE("a selection for another mesh is refused, naming the file") {

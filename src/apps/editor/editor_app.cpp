@@ -253,11 +253,15 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
     record.upload = install_upload_seconds_;
-    if (file.pose && file.pose->rows() == doc_.rest->V.rows()) {
-      // The solve continues from the pose the session was saved with (and undo comes back to it).
-      start_pose_ = file.pose;
+    // The first solve starts from the pose the session was saved with, else from rest, as in a
+    // fresh editor: never from the previous document's pose, which the live session would keep
+    // for a mesh of the same topology. Undo back to this entry comes back to it too.
+    start_pose_ = file.pose && file.pose->rows() == doc_.rest->V.rows()
+                      ? file.pose
+                      : std::make_shared<const Eigen::MatrixX3d>(doc_.rest->V);
+    {
       ui::EditorDocument opened = doc_;
-      opened.pose = file.pose;
+      opened.pose = start_pose_;
       history_->amend(std::move(opened));
     }
     if (file.camera) ui::apply_session_camera(*file.camera, camera_);
@@ -688,8 +692,7 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
               path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
               (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "");
     notice_time_ = std::chrono::steady_clock::now();
-    // Kept with the open's until the next open.
-    warnings_.insert(warnings_.end(), imported.warnings.begin(), imported.warnings.end());
+    warnings_ = std::move(imported.warnings);  // what the last open or import warned about
   } catch (const std::exception& e) {
     report_error("Could not import " + path.string() + ":\n" + e.what());
   }
