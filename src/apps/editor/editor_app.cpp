@@ -256,9 +256,10 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     // The first solve starts from the pose the session was saved with, else from rest, as in a
     // fresh editor: never from the previous document's pose, which the live session would keep
     // for a mesh of the same topology. Undo back to this entry comes back to it too.
+    // (The rest pose by the aliasing constructor: it shares the immutable mesh, no copy.)
     start_pose_ = file.pose && file.pose->rows() == doc_.rest->V.rows()
                       ? file.pose
-                      : std::make_shared<const Eigen::MatrixX3d>(doc_.rest->V);
+                      : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
     {
       ui::EditorDocument opened = doc_;
       opened.pose = start_pose_;
