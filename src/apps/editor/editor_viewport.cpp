@@ -413,7 +413,7 @@ void EditorApp::handle_viewport_input() {
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;
       } else if (painting_tool() && hover_hit_) {
-        start_paint_stroke(m);  // rigidity (P) or r (N): the session changes once, on release
+        start_paint_stroke(press_);  // rigidity (P) or r (N): the session changes once, on release
       } else if (tool_ == Tool::brush && hover_hit_) {
         stroke_start_ = doc_.selection;
         brush_op_ = io.KeyCtrl ? ui::SelectionOp::remove : ui::SelectionOp::add;
@@ -618,8 +618,12 @@ void EditorApp::draw_gizmo(const ui::GizmoLayout& layout) {
     dl->AddCircleFilled(iv(c), 3.0f, rgba(1, 1, 1, 0.9f));
   }
   if (active != ui::GizmoPart::none && drag_ == Drag::none) {
-    dl->AddText(iv(c + Eigen::Vector2d(gizmo_style_.radius * 0.9, gizmo_style_.radius * 0.9)), rgba(1, 1, 1, 0.95f),
-                ui::to_string(active));
+    // Below right of the gizmo, or below left where the right panel would cover it.
+    const char* label = ui::to_string(active);
+    const double offset = gizmo_style_.radius * 0.9, width = ImGui::CalcTextSize(label).x;
+    const double view_right = window_w_ - (show_right_ ? kRightPanelWidth : 0.0f);
+    const double x = c.x() + offset + width <= view_right - 4.0 ? c.x() + offset : c.x() - offset - width;
+    dl->AddText(iv(Eigen::Vector2d(x, c.y() + offset)), rgba(1, 1, 1, 0.95f), label);
   }
 }
 
