@@ -662,13 +662,15 @@ void EditorApp::draw_overlays() {
   }
   if (const auto layout = gizmo_layout()) draw_gizmo(*layout);
 
+  // Over a gizmo the next press drags the gizmo, not the brush: no brush circle there.
+  const bool over_gizmo = hovered_part_ != ui::GizmoPart::none && drag_ == Drag::none;
   if (tool_ == Tool::brush && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan && !box_armed_ &&
-      drag_ != Drag::box) {  // B arms a box select: the brush is not what the next drag does
+      drag_ != Drag::box && !over_gizmo) {  // B arms a box select: the brush is not what the next drag does
     const ImU32 color = io.KeyCtrl ? rgba(1.0f, 0.45f, 0.40f, 0.95f) : rgba(1, 1, 1, 0.9f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_), color, 48, 1.5f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_) + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
   }
-  if (painting_tool() && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan) {
+  if (painting_tool() && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan && !over_gizmo) {
     // Outer circle: the radius; inner: where the falloff starts. Blue while Shift lowers.
     const ImU32 color = io.KeyShift ? rgba(0.45f, 0.65f, 1.0f, 0.95f) : rgba(1.0f, 0.55f, 0.45f, 0.95f);
     const ui::BrushFootprint& brush = paint_footprint();
