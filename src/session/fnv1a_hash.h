@@ -2,8 +2,10 @@
 // FNV-1a (64-bit) over the little-endian bytes of each word: simple, stable across platforms and
 // builds, and sensitive to every bit, which is what detecting an edited mesh or a pose file that
 // does not belong to its session needs (not a cryptographic hash: nobody is assumed hostile).
-// Thread-safety: a value type.
+// Thread-safety: a value type; hex64 is reentrant.
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace arapedit {
 
@@ -17,5 +19,12 @@ struct Fnv1a64 {
     }
   }
 };
+
+/// A hash as written in session files and messages: 16 lower-case hexadecimal digits.
+inline std::string hex64(std::uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
 
 }  // namespace arapedit

@@ -1,6 +1,5 @@
 #include <bit>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 
 #include "session/fnv1a_hash.h"
@@ -24,10 +23,8 @@ MeshFingerprint fingerprint_of(const Mesh& mesh) {
 }
 
 std::string describe(const MeshFingerprint& fingerprint) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fingerprint.hash));
   return std::to_string(fingerprint.vertex_count) + " vertices, " + std::to_string(fingerprint.face_count) +
-         " faces, hash " + hex;
+         " faces, hash " + hex64(fingerprint.hash);
 }
 
 }  // namespace arapedit

@@ -41,6 +41,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
+#include "session/fnv1a_hash.h"
 #include "session/session.h"
 #include "session/session_pose.h"
 
@@ -69,11 +70,6 @@ std::string vec3(const Eigen::Vector3d& v) {
   std::string out = "[";
   out.append(number(v.x())).append(", ").append(number(v.y())).append(", ").append(number(v.z())).append("]");
   return out;
-}
-std::string hex64(std::uint64_t h) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
 }
 
 // A JSON array of scalars, `per_line` items per line, indented under `indent`.

@@ -2,8 +2,6 @@
 
 #include <bit>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <string>
 #include <system_error>
@@ -17,12 +15,6 @@ namespace arapedit {
 namespace {
 
 constexpr std::string_view kMagic = "arapedit-pose 1 ";
-
-std::string hex64(std::uint64_t v) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
 
 // Little-endian bytes of a double, whatever the host's order.
 void put_double(std::string& out, double x) {
