@@ -28,13 +28,16 @@ double time_of_first(const std::vector<double>& seconds, int k) {
   return t;
 }
 
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
+}
+
 double warm_median(const std::vector<double>& seconds) {
-  if (seconds.empty()) return 0.0;
-  if (seconds.size() == 1) return seconds.front();
-  std::vector<double> warm(seconds.begin() + 1, seconds.end());
-  std::sort(warm.begin(), warm.end());
-  const std::size_t m = warm.size() / 2;
-  return warm.size() % 2 ? warm[m] : 0.5 * (warm[m - 1] + warm[m]);
+  if (seconds.size() <= 1) return median_of(seconds);
+  return median_of(std::vector<double>(seconds.begin() + 1, seconds.end()));
 }
 
 std::vector<double> sum_of(const std::vector<double>& a, const std::vector<double>& b,

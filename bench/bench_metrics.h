@@ -19,6 +19,9 @@ int iterations_to_within(const std::vector<double>& energies, double reference, 
 /// Σ seconds[0..k-1]: the time of the first k iterations (0 for k ≤ 0).
 double time_of_first(const std::vector<double>& seconds, int k);
 
+/// The median (the mean of the middle two for an even count); 0 when empty.
+double median_of(std::vector<double> values);
+
 /// Median of seconds[1..] (iteration 1 is cold); seconds[0] when there is one; 0 when empty.
 double warm_median(const std::vector<double>& seconds);
 

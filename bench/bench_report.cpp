@@ -183,8 +183,21 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   row(out, "", "arapedit", "CGAL", "arapedit/CGAL", "");
   Ratio q;
   if (a.ok && c_ok) q = ratio_of(a.precompute_seconds, true, r.cgal->precompute_seconds, true, 1.0 / 3.0);
-  row(out, "precompute", A(seconds_text(a.precompute_seconds)), C(seconds_text(c_ok ? r.cgal->precompute_seconds : 0)),
-      q.text, q.verdict);
+  const std::size_t samples = std::max(a.precompute_samples.size(), c_ok ? r.cgal->precompute_samples.size() : 0);
+  row(out, samples > 1 ? "precompute, median of " + std::to_string(samples) + " processes" : std::string("precompute"),
+      A(seconds_text(a.precompute_seconds)), C(seconds_text(c_ok ? r.cgal->precompute_seconds : 0)), q.text, q.verdict);
+  if (samples > 1) {
+    const auto list = [](const std::vector<double>& values) {
+      std::string text;
+      for (const double v : values) {
+        if (!text.empty()) text += ' ';
+        text += seconds_text(v);
+      }
+      return text;
+    };
+    row(out, "  each process (the full run's first)", A(list(a.precompute_samples)),
+        C(c_ok ? list(r.cgal->precompute_samples) : std::string()));
+  }
   row(out, "  CPU (all threads; CGAL incl. mesh)", A(seconds_text(a.precompute_cpu_seconds)),
       C(seconds_text(c_ok ? r.cgal->precompute_cpu_seconds : 0.0)));
   if (a.ok) {
@@ -286,7 +299,8 @@ nlohmann::json machine_json(const MachineFacts& f, const Bandwidth& one, const B
 nlohmann::json scenario_json(const ScenarioResult& r) {
   const auto peer = [&](const PeerRun& p, const PeerScore& s) {
     nlohmann::json j{{"ok", p.ok}, {"error", p.error}, {"status", p.status}, {"iterations", p.iterations},
-                     {"precompute_seconds", p.precompute_seconds}, {"peak_bytes", p.peak_bytes},
+                     {"precompute_seconds", p.precompute_seconds},
+                     {"precompute_samples", p.precompute_samples}, {"peak_bytes", p.peak_bytes},
                      {"baseline_bytes", p.baseline_bytes}, {"peak_reset", p.peak_reset},
                      {"energies", p.energies}, {"iteration_seconds", p.iteration_seconds},
                      {"iteration_cpu_seconds", p.iteration_cpu_seconds},

@@ -1,5 +1,7 @@
 #include "bench/bench_runner.h"
 
+#include "bench/bench_metrics.h"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -23,6 +25,7 @@ void check_options(const BenchOptions& o) {
   if (o.cgal_iterations < 0) throw InvalidInputError("bench: --cgal-iterations must be >= 0");
   if (!(o.tolerance >= 0.0)) throw InvalidInputError("bench: --tolerance must be >= 0");
   if (o.threads < 1) throw InvalidInputError("bench: --threads must be >= 1");
+  if (o.precompute_samples < 1) throw InvalidInputError("bench: --precompute-samples must be >= 1");
   for (const auto& name : o.scenarios) {
     const auto& known = standard_scenario_names();
     if (std::find(known.begin(), known.end(), name) == known.end()) {
@@ -101,6 +104,19 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
     judge_settings.threads = 1;
     const ArapSolver judge(scenario.mesh, judge_settings);
     if (options.run_peer) result.cgal = run_cgal_peer(scenario, run_options, judge);
+
+    // Further cold samples of both precomputes, each in a fresh process and the peers taking
+    // turns: the table shows the median of each peer's samples.
+    if (result.arapedit.ok) result.arapedit.precompute_samples = {result.arapedit.precompute_seconds};
+    if (result.cgal && result.cgal->ok) result.cgal->precompute_samples = {result.cgal->precompute_seconds};
+    for (int k = 1; k < options.precompute_samples; ++k) {
+      if (result.arapedit.ok)
+        result.arapedit.precompute_samples.push_back(precompute_sample("arapedit", scenario, run_options));
+      if (result.cgal && result.cgal->ok)
+        result.cgal->precompute_samples.push_back(precompute_sample("CGAL", scenario, run_options));
+    }
+    result.arapedit.precompute_seconds = median_of(result.arapedit.precompute_samples);
+    if (result.cgal && result.cgal->ok) result.cgal->precompute_seconds = median_of(result.cgal->precompute_samples);
 
     result.load_after = load_average();
     score_scenario(result, scenario, judge, bandwidth, options.threads, /*measure_floor=*/true);

@@ -27,6 +27,7 @@ struct BenchOptions {
   EnergyVariant energy = EnergyVariant::spokes;
   int threads = SolverSettings{}.threads;  ///< arapedit's threads
   int anderson_history = -1;  ///< -1: the solver's default
+  int precompute_samples = 3; ///< cold processes timing each peer's precompute (median shown)
   std::filesystem::path json_path;  ///< empty: no JSON
 };
 

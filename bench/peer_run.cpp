@@ -96,16 +96,28 @@ void cgal_measured_run(const BenchScenario& scenario, const PeerRunOptions& opti
   w.put_f64(back_to_back);
 }
 
+/// The scenario's constrained vertices as arapedit takes them: the fixed ones, then the handles.
+std::vector<int> constrained_vertices(const BenchScenario& scenario) {
+  std::vector<int> constrained = scenario.fixed;
+  constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
+  return constrained;
+}
+
+/// arapedit's precompute as the benchmark times it: the solver built, its constrained set factorized.
+ArapSolver precomputed_solver(const BenchScenario& scenario, const PeerRunOptions& options) {
+  ArapSolver solver(scenario.mesh, options.settings);
+  solver.set_constrained_vertices(constrained_vertices(scenario));
+  return solver;
+}
+
 /// The arapedit peer's measured run, in its own process.
 std::vector<char> arapedit_measured_run(const BenchScenario& scenario, const PeerRunOptions& options) {
   const double cpu0 = process_cpu_seconds();
   const auto t0 = Clock::now();
-  ArapSolver solver(scenario.mesh, options.settings);
-  std::vector<int> constrained = scenario.fixed;
-  constrained.insert(constrained.end(), scenario.handles.begin(), scenario.handles.end());
-  solver.set_constrained_vertices(constrained);
+  ArapSolver solver = precomputed_solver(scenario, options);
   const double precompute = seconds_between(t0, Clock::now());
   const double precompute_cpu = process_cpu_seconds() - cpu0;
+  const std::vector<int> constrained = constrained_vertices(scenario);
 
   Eigen::MatrixX3d targets(static_cast<Eigen::Index>(constrained.size()), 3);
   Eigen::Index row = 0;
@@ -191,6 +203,28 @@ std::vector<char> cgal_run(const BenchScenario& scenario, const PeerRunOptions& 
   return std::move(w.bytes());
 }
 
+/// A precompute-only run (role "<peer>-precompute"): the peer's precompute in a fresh process,
+/// timed exactly as in its full run.
+std::vector<char> precompute_only_run(const std::string& peer_name, const BenchScenario& scenario,
+                                      const PeerRunOptions& options) {
+  double seconds = 0.0;
+  if (peer_name == "arapedit") {
+    const auto t0 = Clock::now();
+    const ArapSolver solver = precomputed_solver(scenario, options);
+    seconds = seconds_between(t0, Clock::now());
+  } else {
+    peer::CgalDeformer deformer(scenario.mesh.V, scenario.mesh.F, options.cgal_energy,
+                                options.settings.sr_alpha);
+    deformer.set_constrained_vertices(scenario.fixed, scenario.handles);
+    seconds = deformer.precompute_seconds();
+  }
+  ByteWriter w;
+  w.put_f64(seconds);
+  return std::move(w.bytes());
+}
+
+constexpr const char* kPrecomputeSuffix = "-precompute";
+
 }  // namespace
 
 peer::PeerEnergy cgal_energy_for(EnergyVariant variant) {
@@ -205,16 +239,28 @@ peer::PeerEnergy cgal_energy_for(EnergyVariant variant) {
 }
 
 int run_peer_process(const std::string& role) {
-  if (role != "arapedit" && role != "CGAL") {
-    throw InvalidInputError("bench peer-process: unknown peer '" + role + "' (expected arapedit or CGAL)");
+  const bool precompute_only = role.ends_with(kPrecomputeSuffix);
+  const std::string peer_name = precompute_only ? role.substr(0, role.size() - std::string(kPrecomputeSuffix).size()) : role;
+  if (peer_name != "arapedit" && peer_name != "CGAL") {
+    throw InvalidInputError("bench peer-process: unknown role '" + role +
+                            "' (expected arapedit, CGAL, arapedit-precompute or CGAL-precompute)");
   }
   return run_as_new_process([&](std::vector<char>& bytes, ChildChannel& channel) {
     const PeerInput input = decode_peer_input(bytes);
     std::vector<char>().swap(bytes);  // the encoded copy is not the peer's input
     channel.start_measuring();
-    return role == "arapedit" ? arapedit_measured_run(input.scenario, input.options)
-                              : cgal_run(input.scenario, input.options, channel);
+    if (precompute_only) return precompute_only_run(peer_name, input.scenario, input.options);
+    return peer_name == "arapedit" ? arapedit_measured_run(input.scenario, input.options)
+                                   : cgal_run(input.scenario, input.options, channel);
   });
+}
+
+double precompute_sample(const std::string& peer_name, const BenchScenario& scenario, const PeerRunOptions& options) {
+  const ChildOutcome outcome = run_in_new_process(peer_process_argv(peer_name + kPrecomputeSuffix),
+                                                  encode_peer_input(scenario, options));
+  if (!outcome.ok) throw SolverError("bench: " + peer_name + "'s precompute-only run failed: " + outcome.error);
+  ByteReader r(outcome.result);
+  return r.get_f64();
 }
 
 PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& options) {

@@ -26,7 +26,9 @@ struct PeerRun {
   std::string error;         ///< why the run failed (exception text, signal)
 
   double precompute_seconds = 0.0;  ///< arapedit: constructor + set_constrained_vertices;
-                                    ///< CGAL: weights + ROI + assembly + SparseLU (preprocess)
+                                    ///< CGAL: weights + ROI + assembly + SparseLU (preprocess);
+                                    ///< the median of precompute_samples once the runner has them
+  std::vector<double> precompute_samples;  ///< each cold process's precompute, the full run's first
   double mesh_build_seconds = 0.0;  ///< CGAL only: V/F → Surface_mesh, not in precompute
   double reorder_seconds = 0.0, weights_seconds = 0.0, matrix_seconds = 0.0, factor_seconds = 0.0;  ///< arapedit split
   double analysis_seconds = 0.0;  ///< arapedit's mesh analysis, on a second thread beside the weights
@@ -80,10 +82,17 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
 PeerRun run_cgal_peer(const BenchScenario& scenario, const PeerRunOptions& options,
                       const ArapSolver& judge);
 
-/// The started peer's side (`arapedit bench peer-process ROLE`, ROLE arapedit or CGAL): reads
-/// the scenario from the parent, runs the peer, sends its figures. Returns the exit code.
+/// The started peer's side (`arapedit bench peer-process ROLE`, ROLE arapedit or CGAL, or
+/// either with "-precompute" for its precompute alone): reads the scenario from the parent,
+/// runs the peer, sends its figures. Returns the exit code.
 /// \throw InvalidInputError for an unknown role.
 int run_peer_process(const std::string& role);
+
+/// One more sample of a peer's precompute ("arapedit" or "CGAL"), in a fresh process of its own
+/// and timed as in its full run: a single cold run moves by a third between runs on a shared
+/// machine, so the benchmark reports the median of several.
+/// \throw SolverError when the run fails.
+double precompute_sample(const std::string& peer_name, const BenchScenario& scenario, const PeerRunOptions& options);
 
 /// The CGAL variant that minimises the same energy as arapedit's `variant`.
 /// \throw InvalidInputError for variants CGAL does not implement.

@@ -166,6 +166,14 @@ TEST_CASE("convergence metrics follow their definitions") {
   CHECK(sum_of({1}, {3, 4}, {5, 6}).empty());
 }
 
+TEST_CASE("median_of: the middle sample, the mean of the middle two for an even count") {
+  CHECK(median_of({}) == 0.0);
+  CHECK(median_of({0.3}) == 0.3);
+  CHECK(median_of({0.9, 0.1, 0.2}) == 0.2);           // a slow outlier does not move it
+  CHECK(median_of({0.4, 0.1, 0.2, 0.3}) == doctest::Approx(0.25));
+  CHECK(warm_median({5.0, 1.0, 3.0, 2.0}) == 2.0);  // the cold first one left out
+}
+
 TEST_CASE("max edge strain: zero at rest, the stretch factor minus one when stretched") {
   const auto m = arapedit::test::make_grid(4, 3, 3.0, 2.0);
   CHECK(max_edge_strain(m.V, m.V, m.F) == doctest::Approx(0.0));

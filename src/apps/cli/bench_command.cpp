@@ -64,7 +64,7 @@ void add_bench_peer_process_command(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("peer-process", "one benchmark peer in a fresh process (internal)");
   cmd->group("");
   auto role = std::make_shared<std::string>();
-  cmd->add_option("role", *role, "arapedit or CGAL")->required();
+  cmd->add_option("role", *role, "arapedit or CGAL, or either with -precompute")->required();
   cmd->callback([role] {
     // The failure went to the benchmark through the pipe already: only the exit code is left.
     if (const int code = bench::run_peer_process(*role); code != 0) throw CLI::RuntimeError(code);
@@ -107,6 +107,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--anderson", options->anderson_history,
                   "arapedit's Anderson history (default: the solver's default)")
       ->check(integer_in(0, kMaxAndersonHistory));
+  cmd->add_option("--precompute-samples", options->precompute_samples,
+                  "fresh processes timing each peer's precompute; the table shows the median "
+                  "(default 3; 2 with --smoke)")
+      ->check(integer_in(1, 100));
   cmd->add_flag("--no-peer", *no_peer, "run arapedit only");
   cmd->add_flag("--smoke", options->smoke,
                 "CI mode: the generated bar, 10 iterations, small bandwidth arrays (seconds)");
@@ -121,6 +125,7 @@ void add_bench_command(CLI::App& app) {
       options->scenarios = {*scenario};
     }
     if (options->smoke && iterations->count() == 0) options->max_iterations = 10;
+    if (options->smoke && cmd->get_option("--precompute-samples")->count() == 0) options->precompute_samples = 2;
     options->energy = energy_variant_from_string(*energy);
     options->run_peer = !*no_peer;
     const int code = bench::run_bench(*options, stdout);
