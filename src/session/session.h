@@ -162,4 +162,9 @@ struct LoadedSession {
 ///        InvalidInputError from reading either file.
 LoadedSession open_session_with_mesh(const std::filesystem::path& path);
 
+/// The pose `session` names, read for a mesh of `vertex_count` vertices; nullopt when it names
+/// none, or when the file is missing, damaged or another save's: then a warning is added.
+std::optional<Eigen::MatrixX3d> read_session_pose(const Session& session, int vertex_count,
+                                                  std::vector<std::string>& warnings);
+
 }  // namespace arapedit

@@ -551,15 +551,20 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
                             describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() + " has " +
                             describe(actual) +
                             "; the mesh was edited or replaced (restore it, or re-import the selection for the new mesh)");
-  if (out.session.pose) {
-    // The pose is a starting point, not part of the work: a bad one costs only a solve from rest.
-    try {
-      out.pose = read_pose_file(out.session.pose->path, out.mesh.num_vertices(), out.session.pose->hash);
-    } catch (const std::exception& e) {
-      out.warnings.push_back(std::string(e.what()) + "; the pose is solved from rest");
-    }
-  }
+  out.pose = read_session_pose(out.session, out.mesh.num_vertices(), out.warnings);
   return out;
+}
+
+std::optional<Eigen::MatrixX3d> read_session_pose(const Session& session, int vertex_count,
+                                                  std::vector<std::string>& warnings) {
+  if (!session.pose) return std::nullopt;
+  // The pose is a starting point, not part of the work: a bad one costs only a solve from rest.
+  try {
+    return read_pose_file(session.pose->path, vertex_count, session.pose->hash);
+  } catch (const std::exception& e) {
+    warnings.push_back(std::string(e.what()) + "; the pose is solved from rest");
+    return std::nullopt;
+  }
 }
 
 }  // namespace arapedit

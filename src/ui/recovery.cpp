@@ -8,18 +8,17 @@
 #include <system_error>
 
 #include "geometry/mesh_io.h"
+#include "session/fnv1a_hash.h"
+#include "session/session_pose.h"
 
 namespace arapedit::ui {
 
 namespace {
 
 std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
+  Fnv1a64 h;
+  for (const unsigned char c : text) h.add(c, 1);
+  return h.state;
 }
 
 std::string sanitise(const std::string& name) {
@@ -47,11 +46,9 @@ std::optional<std::filesystem::path> default_state_directory() {
 RecoveryFiles recovery_files_for(const std::filesystem::path& directory,
                                  const std::string& document_key,
                                  const std::string& display_name) {
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx",
-                static_cast<unsigned long long>(fnv1a(document_key)));
-  const std::string stem = "recovery-" + sanitise(display_name) + "-" + std::string(hash).substr(0, 12);
-  return {directory / (stem + ".session.json"), directory / (stem + ".mesh.obj")};
+  const std::string stem = "recovery-" + sanitise(display_name) + "-" + hex64(fnv1a(document_key)).substr(0, 12);
+  const std::filesystem::path session = directory / (stem + ".session.json");
+  return {session, directory / (stem + ".mesh.obj"), pose_path_for(session)};
 }
 
 std::optional<RecoveryCandidate> find_recovery(
@@ -83,6 +80,7 @@ void remove_recovery(const RecoveryFiles& files) noexcept {
   std::error_code ec;
   std::filesystem::remove(files.session, ec);
   std::filesystem::remove(files.mesh, ec);
+  std::filesystem::remove(files.pose, ec);
 }
 
 Autosaver::Autosaver(RecoveryFiles files, std::chrono::milliseconds interval)
@@ -102,7 +100,8 @@ bool Autosaver::due(std::uint64_t change_count, Clock::time_point now) const {
 }
 
 void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-                      std::uint64_t change_count, Clock::time_point now) {
+                      const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
+                      Clock::time_point now) {
   std::filesystem::create_directories(files_.session.parent_path());
   Session copy = session;
   if (mesh_to_copy != nullptr) {
@@ -113,6 +112,17 @@ void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const vo
     copy.mesh_path = std::filesystem::absolute(files_.mesh);
   } else {
     copy.mesh_path = std::filesystem::absolute(session.mesh_path);
+  }
+  // The pose before the session that names it, as a save does; written again only when it is
+  // another pose than the last write's (the caller's snapshot changes with the pose).
+  copy.pose.reset();
+  if (pose) {
+    if (pose != written_pose_ || !std::filesystem::exists(files_.pose)) {
+      write_pose_file(files_.pose, *pose);
+      written_pose_ = pose;
+      written_pose_hash_ = pose_hash(*pose);
+    }
+    copy.pose = SessionPose{std::filesystem::absolute(files_.pose), written_pose_hash_};
   }
   save_session(files_.session, copy);
   saved_count_ = change_count;
@@ -129,6 +139,7 @@ void Autosaver::forget(std::uint64_t change_count) noexcept {
   saved_count_ = change_count;
   seen_count_ = change_count;
   copied_mesh_ = nullptr;
+  written_pose_.reset();
 }
 
 }  // namespace arapedit::ui

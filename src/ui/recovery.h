@@ -5,12 +5,14 @@
 // and offers to restore it. A save or a deliberate "discard" removes it.
 //
 // Layout: DIR/recovery-<name>-<hash>.session.json, plus DIR/recovery-<name>-<hash>.mesh.obj
-// when the rest mesh exists only in memory (the built-in demo, or after "apply as rest pose").
+// when the rest mesh exists only in memory (the built-in demo, or after "apply as rest pose"),
+// and DIR/recovery-<name>-<hash>.pose when the pose on screen is not the rest pose.
 // DIR is $XDG_STATE_HOME/arapedit, else $HOME/.local/state/arapedit. <hash> identifies the
 // document (its session or mesh path, or "demo"), so two documents never share a file.
 // Thread-safety: functions are reentrant; an Autosaver is used by one thread.
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -25,6 +27,7 @@ std::optional<std::filesystem::path> default_state_directory();
 struct RecoveryFiles {
   std::filesystem::path session;  ///< the recovery session JSON
   std::filesystem::path mesh;     ///< the rest mesh copy (used only when the mesh is not on disk)
+  std::filesystem::path pose;     ///< the pose on screen (session_pose.h), when not the rest pose
 };
 
 /// The recovery files for a document identified by `document_key` (e.g. the absolute session
@@ -55,9 +58,13 @@ class Autosaver {
   /// since the last write (or since the first unsaved change).
   [[nodiscard]] bool due(std::uint64_t change_count, Clock::time_point now) const;
   /// Writes the session (and `mesh_to_copy`, once per mesh object, when the rest mesh is not on
-  /// disk: then the session's mesh path points at the copy). \throw IOError, InvalidInputError.
+  /// disk: then the session's mesh path points at the copy), and `pose` (null: the rest pose)
+  /// beside it, which the session then names: a restore continues from the pose on screen
+  /// rather than solving from rest. The pose file is rewritten only for another snapshot
+  /// object than the last write's. \throw IOError, InvalidInputError.
   void write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-             std::uint64_t change_count, Clock::time_point now);
+             const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
+             Clock::time_point now);
   /// The document was saved or discarded: delete the files and forget the change count.
   void clear(std::uint64_t change_count) noexcept;
   /// Treats `change_count` as saved without touching the files (a document was just opened).
@@ -76,6 +83,8 @@ class Autosaver {
   Clock::time_point first_change_{};
   Clock::time_point last_write_{};
   const void* copied_mesh_ = nullptr;
+  std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot in files_.pose
+  std::uint64_t written_pose_hash_ = 0;
   int writes_ = 0;
 };
 

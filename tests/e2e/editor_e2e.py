@@ -8,8 +8,9 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   edit:     click a vertex, make a movable group, drag the gizmo's X axis, Ctrl+S (save as,
             Enter), then check the saved session (translation along x only) and that the
             screen changed where the arm is.
-  recovery: make an edit, wait for the autosave, kill -9 the editor, start it again, restore
-            the recovery file, check the edit is back, quit without saving (recovery removed).
+  recovery: make an edit, wait for the autosave (session and pose), kill -9 the editor, start it
+            again, restore the recovery file, check the edit and its pose are back, quit without
+            saving (recovery files removed).
 
 Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only edit|recovery]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
@@ -34,6 +35,11 @@ class Failure(Exception):
 # Undo and redo restart the solve from the pose kept with the entry, a few steps from where it
 # was: 3e-5 of the cactus's displacement sum here, against 3.5% without the kept pose.
 UNDO_POSE_DRIFT = 1e-3
+
+
+def drift(a, b):
+    """Relative difference of two poses' displacement sums (debug status "pose")."""
+    return abs(a["displacement_sum"] - b["displacement_sum"]) / b["displacement_sum"]
 
 
 def log(msg):
@@ -379,9 +385,6 @@ def test_edit(exe, out):
         ed.key("ctrl+shift+z")
         ed.wait("the move redone", lambda s: next(g for g in s["groups"] if g["name"] == name)["translation"] == posed)
         redone_pose = ed.settled()["pose"]
-        def drift(a, b):
-            return abs(a["displacement_sum"] - b["displacement_sum"]) / b["displacement_sum"]
-
         log(f"pose displacement sums: before the move {before_move_pose['displacement_sum']:.9g}, posed "
             f"{posed_pose['displacement_sum']:.9g}, undone {undone_pose['displacement_sum']:.9g} (drift "
             f"{drift(undone_pose, before_move_pose):.2e}), redone {redone_pose['displacement_sum']:.9g} (drift "
@@ -514,6 +517,20 @@ def test_recovery(exe, out):
                 return False
 
         ed.wait("the recovery file to hold the drag", lambda s: autosaved_edit(), 15.0)
+        # The pose on screen is kept beside it once the solve has settled (the next autosave
+        # after the pose changed writes it); the restore continues from there.
+        settled_pose = ed.settled()["pose"]
+        recovery_pose = recovery[: -len(".session.json")] + ".pose"
+
+        def autosaved_pose():
+            try:
+                with open(recovery) as f:
+                    named = json.load(f).get("pose", {}).get("path")
+                return named == os.path.basename(recovery_pose) and os.path.exists(recovery_pose)
+            except (OSError, ValueError):
+                return False
+
+        ed.wait("the recovery file to name the pose beside it", lambda s: autosaved_pose(), 15.0)
         log(f"kill -9 the editor (pid {ed.proc.pid}); recovery file {recovery}")
         os.kill(ed.proc.pid, signal.SIGKILL)
         ed.proc.wait()
@@ -533,7 +550,14 @@ def test_recovery(exe, out):
             return g is not None and g["translation"][0] == moved_x and s["modified"] and s["modal"] == ""
 
         ed.wait("the restored edit", restored)
-        log(f"restored '{name}' with x = {moved_x}")
+        s = ed.settled()
+        log(f"restored '{name}' with x = {moved_x}: pose displacement sum {s['pose']['displacement_sum']:.9g} "
+            f"(before the kill {settled_pose['displacement_sum']:.9g}, drift {drift(s['pose'], settled_pose):.2e}) "
+            f"after {s['solver']['iteration']} iterations")
+        if s["solver"]["iteration"] > 10:
+            raise Failure(f"the restore took {s['solver']['iteration']} iterations: did it solve from rest?")
+        if drift(s["pose"], settled_pose) > UNDO_POSE_DRIFT:
+            raise Failure("the restore settled in another pose than the one on screen before the kill")
 
         # Ctrl+O of a file that cannot be read, its changes given up with "Don't save": the
         # edit must stay on screen as unsaved, its recovery file kept (once it was marked saved
@@ -574,8 +598,8 @@ def test_recovery(exe, out):
         code = ed.proc.wait(timeout=15)
         if code != 0:
             raise Failure(f"the editor exited with {code}")
-        if os.path.exists(recovery):
-            raise Failure("'Don't save' left the recovery file behind")
+        if os.path.exists(recovery) or os.path.exists(recovery_pose):
+            raise Failure("'Don't save' left a recovery file behind")
         log("recovery test passed")
     finally:
         ed.close()

@@ -63,14 +63,18 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     // The recovery session usually belongs to the open mesh: reuse it rather than re-read it.
     std::vector<std::string> warnings;
     Session session = load_session(request.path, &warnings);
+    std::optional<Eigen::MatrixX3d> pose;
     if (request.reuse_mesh && session.fingerprint == request.reuse_fingerprint) {
       mesh = request.reuse_mesh;
+      pose = read_session_pose(session, mesh->num_vertices(), warnings);
     } else {
       LoadedSession loaded = open_session_with_mesh(request.path);
       mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
       session = std::move(loaded.session);
       warnings = std::move(loaded.warnings);
+      pose = std::move(loaded.pose);
     }
+    if (pose) out.pose = std::make_shared<const Eigen::MatrixX3d>(std::move(*pose));
     out.timings.read = seconds_since(start);
     out.warnings = std::move(warnings);
     out.mesh_file = session.mesh_path;

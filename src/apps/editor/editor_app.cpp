@@ -494,6 +494,9 @@ void EditorApp::finish_restore(OpenedFile& file) {
   }
   if (file.camera) ui::apply_session_camera(*file.camera, camera_);
   commit("Restore recovered work");
+  // The solve continues from the pose the recovered work showed (a solve from elsewhere may
+  // settle in another of ARAP's minima).
+  if (file.pose && file.pose->rows() == doc_.rest->V.rows()) start_pose_ = file.pose;
   notice_ = "Restored unsaved work from " + candidate.modified_at;
   notice_time_ = std::chrono::steady_clock::now();
 }
@@ -934,8 +937,10 @@ void EditorApp::update() {
           session.camera = ui::to_session_camera(camera_);
           const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
           if (on_disk) session.mesh_path = mesh_file_;
+          const bool posed = positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V &&
+                             positions_.allFinite();
           autosaver_->write(session, on_disk ? nullptr : doc_.rest.get(), doc_.rest.get(),
-                            change_count_, now);
+                            posed ? pose_snapshot() : nullptr, change_count_, now);
         } catch (const std::exception& e) {
           report_error(std::string("Autosave failed: ") + e.what());
           autosaver_->clear(change_count_);  // do not retry every frame
