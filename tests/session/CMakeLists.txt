@@ -28,6 +28,11 @@ if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
             -o ${cli_out}/cactus.session.json)
   set_tests_properties(session_cli_import_sel PROPERTIES LABELS session FIXTURES_SETUP session_cli
     PASS_REGULAR_EXPRESSION "fixed +anchor +68 vertices.*handle +movable +87 vertices")
+  add_test(NAME session_cli_import_sel_names_def_beside
+    COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
+            --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel -o ${cli_out}/cactus_at_rest.session.json)
+  set_tests_properties(session_cli_import_sel_names_def_beside PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "cactus.def beside the selection was not read: the handle stays at rest \\(pass --def")
   add_test(NAME session_cli_export_constraints
     COMMAND arapedit session export-constraints ${cli_out}/cactus.session.json -o ${cli_out}/cactus.constraints.txt)
   set_tests_properties(session_cli_export_constraints PROPERTIES LABELS session FIXTURES_REQUIRED session_cli

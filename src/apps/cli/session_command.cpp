@@ -54,6 +54,16 @@ void run_import(const SessionArguments& args) {
   const Mesh mesh = read_mesh(args.mesh, &read_report);
   std::vector<std::string> warnings;
   for (const auto& w : read_report.warnings) warnings.push_back(args.mesh + ": " + w);
+  if (!args.sel.empty() && args.def.empty()) {
+    // The benchmark ships NAME.def beside NAME.sel (the editor reads it by itself): say so
+    // rather than import the handle at rest without a word.
+    std::filesystem::path def = args.sel;
+    def.replace_extension(".def");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(def, ec))
+      warnings.push_back(def.string() + " beside the selection was not read: the handle stays at rest (pass --def " +
+                         def.string() + " for its transform)");
+  }
   const Session session =
       args.sel.empty()
           ? import_dmat_selection(mesh, args.mesh, args.dmat, &warnings)
