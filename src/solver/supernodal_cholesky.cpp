@@ -63,52 +63,31 @@ bool factor_block(double* Ls, int rows, int cols, const double* diagonal) {
   return true;
 }
 
-// AMD's ordering of the symmetric pattern whose strictly lower entries the compressed columns
-// give. amd_order would check the input and build A + Aᵀ in passes of its own; here a counting
-// pass (which also checks the pattern: rows within [0, n), increasing within a column) and a
-// fill pass build the adjacency for amd_2, the routine amd_order calls, which amd.h calls not
-// meant for users because it checks nothing. Its contract, met here: each row's neighbours at
-// Pe[i], Len[i] of them, no diagonal and no duplicates, iwlen ≥ pfree + n; the permutation
-// comes back in Last.
-std::vector<int> amd_ordering(int n, const int* column_start, const int* row) {
+// AMD's ordering of a symmetric pattern. amd_order would check the input and build A + Aᵀ in
+// passes of its own; here the adjacency (symmetric_adjacency, which checked the pattern) is
+// copied into the workspace of amd_2, the routine amd_order calls, which amd.h calls not meant
+// for users because it checks nothing. Its contract, met here: each row's neighbours at Pe[i],
+// Len[i] of them, no diagonal and no duplicates, iwlen ≥ pfree + n; the permutation comes back
+// in Last. amd_2 overwrites its workspace: the adjacency itself stays for the symbolic pass.
+std::vector<int> amd_ordering(const SymmetricAdjacency& pattern) {
+  const int n = pattern.size();
   const auto un = static_cast<std::size_t>(n);
   std::vector<int> ordering(un);
   if (n == 0) return ordering;
-  std::vector<int> length(un, 0);
-  for (int c = 0; c < n; ++c)
-    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
-      const int r = row[p];
-      if (r < 0 || r >= n || (p > column_start[c] && r <= row[p - 1]))
-        throw SolverError("analyze: column " + std::to_string(c) + " of the pattern has row " + std::to_string(r) +
-                          (r < 0 || r >= n ? " outside [0, " + std::to_string(n) + ")" : " out of increasing order"));
-      if (r > c) {
-        ++length[static_cast<std::size_t>(c)];
-        ++length[static_cast<std::size_t>(r)];
-      }
-    }
-  std::vector<int> start(un);
-  long long used = 0;
-  for (std::size_t v = 0; v < un; ++v) {
-    start[v] = static_cast<int>(used);
-    used += length[v];
-  }
+  const auto used = static_cast<long long>(pattern.neighbour.size());
   // amd_2 needs n free slots past the input; 20% more spares it most of its compactions.
   const long long capacity = used + used / 5 + n;
   if (capacity > std::numeric_limits<int>::max())
     throw SolverError("fill-reducing ordering: the " + std::to_string(n) + "-row system has too many entries (" +
                       std::to_string(used) + ") for AMD's 32-bit indices");
-  std::vector<int> adjacency(static_cast<std::size_t>(capacity));
-  std::vector<int> cursor(start);
-  for (int c = 0; c < n; ++c)
-    for (int p = column_start[c]; p < column_start[c + 1]; ++p)
-      if (const int r = row[p]; r > c) {
-        adjacency[static_cast<std::size_t>(cursor[static_cast<std::size_t>(c)]++)] = r;
-        adjacency[static_cast<std::size_t>(cursor[static_cast<std::size_t>(r)]++)] = c;
-      }
+  std::vector<int> workspace(static_cast<std::size_t>(capacity));
+  std::copy(pattern.neighbour.begin(), pattern.neighbour.end(), workspace.begin());
+  std::vector<int> start(pattern.start.begin(), pattern.start.end() - 1), length(un);
+  for (std::size_t v = 0; v < un; ++v) length[v] = pattern.start[v + 1] - pattern.start[v];
   std::vector<int> supervariable_size(un), inverse(un), head(un), element_length(un), degree(un), work(un);
   double control[AMD_CONTROL], info[AMD_INFO];
   amd_defaults(control);
-  amd_2(n, start.data(), adjacency.data(), length.data(), static_cast<int>(capacity), static_cast<int>(used),
+  amd_2(n, start.data(), workspace.data(), length.data(), static_cast<int>(capacity), static_cast<int>(used),
         supervariable_size.data(), inverse.data(), ordering.data(), head.data(), element_length.data(),
         degree.data(), work.data(), control, info);
   return ordering;
@@ -129,8 +108,9 @@ void SupernodalCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 
 void SupernodalCholesky::analyze(int n, const int* column_start, const int* row) {
   // Nothing changes until the new analysis is complete: a refused pattern leaves the last one.
-  const std::vector<int> ordering = amd_ordering(n, column_start, row);
-  SupernodalStructure structure = supernodal_symbolic(n, column_start, row, ordering.data());
+  const SymmetricAdjacency pattern = symmetric_adjacency(n, column_start, row);
+  const std::vector<int> ordering = amd_ordering(pattern);
+  SupernodalStructure structure = supernodal_symbolic(pattern, ordering.data());
   n_ = n;
   perm_ = std::move(structure.perm);
   super_ = std::move(structure.super);

@@ -2,36 +2,41 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string>
+
+#include "geometry/errors.h"
 
 namespace arapedit {
 namespace {
 
 using Index = std::size_t;
 
-// Compressed columns of the strictly lower entries (r > c) of the input, relabelled by `label`
-// (unknown → position) and oriented by `upper`: each pair goes to column max (rows below it
-// are the row pattern of the upper triangle) or to column min.
-void relabelled_pattern(int n, const int* column_start, const int* row, const std::vector<int>& label, bool upper,
-                        std::vector<int>& start, std::vector<int>& rows) {
-  start.assign(static_cast<Index>(n) + 1, 0);
-  for (int c = 0; c < n; ++c)
-    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
-      const int r = row[p];
-      if (r <= c) continue;
-      const int a = label[static_cast<Index>(r)], b = label[static_cast<Index>(c)];
-      ++start[static_cast<Index>(upper ? std::max(a, b) : std::min(a, b)) + 1];
+// Per position k, the positions of unknown order[k]'s neighbours that come before k (`after`
+// false: column k's rows in the upper triangle) or after it (true: in the lower triangle), as
+// compressed columns. Columns are produced in order, so one pass writes them in place.
+void positioned_pattern(const SymmetricAdjacency& pattern, const int* order, const std::vector<int>& position,
+                        bool after, std::vector<int>& start, std::vector<int>& rows) {
+  const int n = pattern.size();
+  start.resize(static_cast<Index>(n) + 1);
+  // Each edge once, plus one slot: every neighbour is written and kept only when it belongs
+  // (half of them do, unpredictably: a branch there mispredicts half the time).
+  rows.resize(pattern.neighbour.size() / 2 + 1);
+  const int* neighbour = pattern.neighbour.data();
+  const int* position_of = position.data();
+  int* row_out = rows.data();
+  int out = 0;
+  start[0] = 0;
+  for (int k = 0; k < n; ++k) {
+    const int u = order[k];
+    const int end = pattern.start[static_cast<Index>(u) + 1];
+    for (int p = pattern.start[static_cast<Index>(u)]; p < end; ++p) {
+      const int q = position_of[neighbour[p]];
+      row_out[out] = q;
+      out += static_cast<int>(after ? q > k : q < k);
     }
-  for (int k = 0; k < n; ++k) start[static_cast<Index>(k) + 1] += start[static_cast<Index>(k)];
-  rows.resize(static_cast<Index>(start[static_cast<Index>(n)]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int c = 0; c < n; ++c)
-    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
-      const int r = row[p];
-      if (r <= c) continue;
-      const int a = label[static_cast<Index>(r)], b = label[static_cast<Index>(c)];
-      const int column = upper ? std::max(a, b) : std::min(a, b);
-      rows[static_cast<Index>(fill[static_cast<Index>(column)]++)] = upper ? std::min(a, b) : std::max(a, b);
-    }
+    start[static_cast<Index>(k) + 1] = out;
+  }
+  rows.pop_back();
 }
 
 // Nonzeros of each column of L, diagonal included, in O(|A| α(n)) (Gilbert, Ng & Peyton 1994):
@@ -96,7 +101,39 @@ long long block_entries(long long columns, long long rows) { return columns * ro
 
 }  // namespace
 
+SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int* row) {
+  SymmetricAdjacency a;
+  const Index un = static_cast<Index>(n);
+  a.start.assign(un + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
+      const int r = row[p];
+      if (r < 0 || r >= n || (p > column_start[c] && r <= row[p - 1]))
+        throw SolverError("analyze: column " + std::to_string(c) + " of the pattern has row " + std::to_string(r) +
+                          (r < 0 || r >= n ? " outside [0, " + std::to_string(n) + ")" : " out of increasing order"));
+      if (r > c) {
+        ++a.start[static_cast<Index>(c) + 1];
+        ++a.start[static_cast<Index>(r) + 1];
+      }
+    }
+  for (Index v = 0; v < un; ++v) a.start[v + 1] += a.start[v];
+  a.neighbour.resize(static_cast<Index>(a.start[un]));
+  std::vector<int> cursor(a.start.begin(), a.start.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int p = column_start[c]; p < column_start[c + 1]; ++p)
+      if (const int r = row[p]; r > c) {
+        a.neighbour[static_cast<Index>(cursor[static_cast<Index>(c)]++)] = r;
+        a.neighbour[static_cast<Index>(cursor[static_cast<Index>(r)]++)] = c;
+      }
+  return a;
+}
+
 SupernodalStructure supernodal_symbolic(int n, const int* column_start, const int* row, const int* ordering) {
+  return supernodal_symbolic(symmetric_adjacency(n, column_start, row), ordering);
+}
+
+SupernodalStructure supernodal_symbolic(const SymmetricAdjacency& pattern, const int* ordering) {
+  const int n = pattern.size();
   SupernodalStructure out;
   out.row_start.push_back(0);
   if (n == 0) {
@@ -110,7 +147,7 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
   std::vector<int> position(un);
   for (int k = 0; k < n; ++k) position[static_cast<Index>(ordering[k])] = k;
   std::vector<int> upper_start, upper_row;
-  relabelled_pattern(n, column_start, row, position, true, upper_start, upper_row);
+  positioned_pattern(pattern, ordering, position, false, upper_start, upper_row);
   std::vector<int> parent(un, -1), ancestor(un, -1);
   for (int k = 0; k < n; ++k)
     for (int p = upper_start[static_cast<Index>(k)]; p < upper_start[static_cast<Index>(k) + 1]; ++p) {
@@ -170,7 +207,7 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
   std::vector<int> final_position(un);
   for (int k = 0; k < n; ++k) final_position[static_cast<Index>(out.perm[static_cast<Index>(k)])] = k;
   std::vector<int> lower_start, lower_row;
-  relabelled_pattern(n, column_start, row, final_position, false, lower_start, lower_row);
+  positioned_pattern(pattern, out.perm.data(), final_position, true, lower_start, lower_row);
   const std::vector<int> count_post = column_counts(n, parent_post, lower_start, lower_row);
 
   // Fundamental supernodes: a column joins the previous one's when it is that column's only
@@ -231,36 +268,36 @@ SupernodalStructure supernodal_symbolic(int n, const int* column_start, const in
   // child supernodes' rows below it.
   std::vector<int> mark(un, -1);
   std::vector<int> child_head(static_cast<Index>(num_super), -1), child_next(static_cast<Index>(num_super), -1);
-  std::vector<int> below;
+  // Rows are written unconditionally and kept when below the supernode and new to it (an
+  // unpredictable test: branch-free, the pass took 2.2 ms on the armadillo). Marking a row
+  // that is not kept is harmless: only rows below `last` are ever compared with s.
+  std::vector<int> below(un + 1);
+  int* below_out = below.data();
+  int* mark_of = mark.data();
+  const auto gather = [&](int r, int s, int last, int& count) {
+    const int previous = mark_of[r];
+    mark_of[r] = s;
+    below_out[count] = r;
+    count += static_cast<int>((r > last) & (previous != s));
+  };
   out.row_index.reserve(static_cast<Index>(total_rows));
   out.row_start.reserve(static_cast<Index>(num_super) + 1);
   for (int s = 0; s < num_super; ++s) {
     const int first = out.super[static_cast<Index>(s)], last = out.super[static_cast<Index>(s) + 1] - 1;
-    below.clear();
-    for (int c = first; c <= last; ++c)
-      for (int p = lower_start[static_cast<Index>(c)]; p < lower_start[static_cast<Index>(c) + 1]; ++p) {
-        const int r = lower_row[static_cast<Index>(p)];
-        if (r > last && mark[static_cast<Index>(r)] != s) {
-          mark[static_cast<Index>(r)] = s;
-          below.push_back(r);
-        }
-      }
+    int count = 0;
+    for (int p = lower_start[static_cast<Index>(first)]; p < lower_start[static_cast<Index>(last) + 1]; ++p)
+      gather(lower_row[static_cast<Index>(p)], s, last, count);
     for (int t = child_head[static_cast<Index>(s)]; t != -1; t = child_next[static_cast<Index>(t)]) {
       const int t_cols = out.super[static_cast<Index>(t) + 1] - out.super[static_cast<Index>(t)];
-      for (std::int64_t p = out.row_start[static_cast<Index>(t)] + t_cols; p < out.row_start[static_cast<Index>(t) + 1]; ++p) {
-        const int r = out.row_index[static_cast<Index>(p)];
-        if (r > last && mark[static_cast<Index>(r)] != s) {
-          mark[static_cast<Index>(r)] = s;
-          below.push_back(r);
-        }
-      }
+      for (std::int64_t p = out.row_start[static_cast<Index>(t)] + t_cols; p < out.row_start[static_cast<Index>(t) + 1]; ++p)
+        gather(out.row_index[static_cast<Index>(p)], s, last, count);
     }
-    std::sort(below.begin(), below.end());
+    std::sort(below_out, below_out + count);
     for (int c = first; c <= last; ++c) out.row_index.push_back(c);
-    out.row_index.insert(out.row_index.end(), below.begin(), below.end());
+    out.row_index.insert(out.row_index.end(), below_out, below_out + count);
     out.row_start.push_back(static_cast<std::int64_t>(out.row_index.size()));
-    if (!below.empty()) {
-      const int p = super_of[static_cast<Index>(below.front())];
+    if (count > 0) {
+      const int p = super_of[static_cast<Index>(below_out[0])];
       child_next[static_cast<Index>(s)] = child_head[static_cast<Index>(p)];
       child_head[static_cast<Index>(p)] = s;
     }

@@ -2,9 +2,10 @@
 // Symbolic Cholesky factorization for a given fill-reducing ordering: elimination tree,
 // postorder, column counts (Gilbert, Ng & Peyton), fundamental supernodes relaxed by CHOLMOD's
 // default rules, and each supernode's row structure. CHOLMOD's own analysis does the same
-// through several general transposes and copies; this one relabels the pattern twice and
-// merges each supernode's rows once, about a third of the time on the armadillo (9 ms; the
-// ordering, AMD, stays SuiteSparse's: 15-17 ms).
+// through several general transposes and copies; this one reads the adjacency AMD ordered,
+// relabels it twice (each a single pass writing in order) and merges each supernode's rows
+// once, about a third of CHOLMOD's time on the armadillo (the ordering, AMD, stays
+// SuiteSparse's: 15-17 ms).
 // Thread-safety: pure function.
 #include <cstdint>
 #include <vector>
@@ -18,10 +19,25 @@ struct SupernodalStructure {
   std::vector<int> row_index;           ///< each supernode's own columns, then the rows below, increasing
 };
 
-/// \param column_start, row the pattern in compressed columns (sorted rows); entries above the
-///        diagonal and the diagonal itself are ignored, so either one triangle or both may be given.
+/// A symmetric pattern as each unknown's neighbours, both triangles and no diagonal: unknown
+/// v's are neighbour[start[v]] .. neighbour[start[v + 1] - 1], in any order, none twice. The
+/// form AMD orders, kept so the symbolic pass reads the same arrays.
+struct SymmetricAdjacency {
+  std::vector<int> start;      ///< n + 1 offsets
+  std::vector<int> neighbour;
+  [[nodiscard]] int size() const { return start.empty() ? 0 : static_cast<int>(start.size()) - 1; }
+};
+
+/// The adjacency of the pattern whose strictly lower entries the compressed columns give
+/// (entries on or above the diagonal are ignored, so either one triangle or both may be given).
+/// \throw SolverError naming the column for a row outside [0, n) or out of increasing order.
+SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int* row);
+
 /// \param ordering a permutation of [0, n): the elimination order (position k eliminates unknown
 ///        ordering[k]), e.g. AMD's.
+SupernodalStructure supernodal_symbolic(const SymmetricAdjacency& pattern, const int* ordering);
+
+/// The same on a pattern in compressed columns (sorted rows; as symmetric_adjacency reads it).
 SupernodalStructure supernodal_symbolic(int n, const int* column_start, const int* row, const int* ordering);
 
 }  // namespace arapedit
