@@ -188,11 +188,13 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
       A(seconds_text(a.precompute_seconds)), C(seconds_text(c_ok ? r.cgal->precompute_seconds : 0)), q.text, q.verdict);
   if (samples > 1) {
     const auto list = [](const std::vector<double>& values) {
+      constexpr std::size_t kShown = 3;  // as many as the column holds
       std::string text;
-      for (const double v : values) {
+      for (std::size_t k = 0; k < values.size() && k < kShown; ++k) {
         if (!text.empty()) text += ' ';
-        text += seconds_text(v);
+        text += seconds_text(values[k]);
       }
+      if (values.size() > kShown) text += " +" + std::to_string(values.size() - kShown);
       return text;
     };
     row(out, "  each process (the full run's first)", A(list(a.precompute_samples)),
@@ -201,7 +203,7 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   row(out, "  CPU (all threads; CGAL incl. mesh)", A(seconds_text(a.precompute_cpu_seconds)),
       C(seconds_text(c_ok ? r.cgal->precompute_cpu_seconds : 0.0)));
   if (a.ok) {
-    row(out, "  reorder / weights / matrix / factor",
+    row(out, samples > 1 ? "  reorder/weights/matrix/factor (1st)" : "  reorder / weights / matrix / factor",
         seconds_text(a.reorder_seconds) + " / " + seconds_text(a.weights_seconds) + " / " +
             seconds_text(a.matrix_seconds) + " / " + seconds_text(a.factor_seconds),
         c_ok ? "+ mesh " + seconds_text(r.cgal->mesh_build_seconds) : "");
@@ -252,8 +254,12 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   if (a.ok && c_ok) q = ratio_of(static_cast<double>(a.peak_bytes), true, static_cast<double>(r.cgal->peak_bytes), true, 1.0);
   row(out, "peak memory (own, above input)", A(bytes_text(static_cast<double>(a.peak_bytes))),
       C(bytes_text(c_ok ? static_cast<double>(r.cgal->peak_bytes) : 0.0)), q.text, q.verdict);
-  row(out, "ended", A(a.status + " after " + std::to_string(a.iterations)),
-      C(c_ok ? r.cgal->status + " after " + std::to_string(r.cgal->iterations) : ""));
+  // Short enough for the columns ("iteration cap reached after 10" ran into its neighbour).
+  const auto ended = [](const PeerRun& p) {
+    return (p.status == "iteration cap reached" ? std::string("capped") : p.status) + " after " +
+           std::to_string(p.iterations);
+  };
+  row(out, "ended", A(ended(a)), C(c_ok ? ended(*r.cgal) : ""));
   if (a.ok) {
     std::fprintf(out, "   arapedit: %s edges, %s clamped weights, %s free vertices\n",
                  count_text(a.num_edges).c_str(), count_text(a.clamped_weights).c_str(),

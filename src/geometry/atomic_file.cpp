@@ -67,6 +67,23 @@ std::string unique_suffix() {
 
 }  // namespace
 
+void check_atomic_write_target(const std::filesystem::path& path) {
+  if (path.filename().empty()) throw IOError(path.string() + ": not a file name");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) {
+    if (errno == ENOENT) throw IOError(path.string() + ": the folder " + dir.string() + " does not exist");
+    fail(path, "cannot write in the folder " + dir.string(), errno);
+  }
+  if (!S_ISDIR(st.st_mode)) throw IOError(path.string() + ": " + dir.string() + " is not a folder (a file is in the way)");
+  // The temporary file is created there, so the folder itself must be writable (a read-only
+  // mount answers EROFS here as well).
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) fail(path, "cannot write in the folder " + dir.string(), errno);
+}
+
 void set_atomic_write_failure_after_bytes_for_testing(std::size_t bytes) { g_fail_after_bytes = bytes; }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {

@@ -19,6 +19,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::FILE*)>& produce);
 
+/// What write_file_atomically(path) needs, checked before the work that produces the content (a
+/// solve, a render, a benchmark): `path` is a file name, not a directory, and its folder exists
+/// and lets this process create files. \throw IOError in the words write_file_atomically uses.
+void check_atomic_write_target(const std::filesystem::path& path);
+
 /// Test hook: when set, the writer fails with IOError after this many bytes of the
 /// temporary file were written (simulates a full disk). 0 disables it. Not thread-safe.
 void set_atomic_write_failure_after_bytes_for_testing(std::size_t bytes);

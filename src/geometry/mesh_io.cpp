@@ -33,12 +33,7 @@ void check_mesh_output_path(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   (void)format_of(path);
-  const std::filesystem::path folder = path.parent_path();
-  if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
-    const bool missing = !ec || ec == std::errc::no_such_file_or_directory;
-    throw IOError(path.string() + ": the folder " + folder.string() +
-                  (missing ? std::string(" does not exist") : " cannot be read (" + ec.message() + ")"));
-  }
+  check_atomic_write_target(path);
 }
 
 const std::vector<std::string>& supported_mesh_extensions() {

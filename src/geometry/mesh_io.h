@@ -58,7 +58,7 @@ const std::vector<std::string>& supported_mesh_extensions();
 
 /// What write_mesh would refuse before writing a byte, checked up front so that a command can
 /// say so before it spends a solve: an unknown extension, an existing directory, a missing
-/// folder. \throw InvalidInputError or IOError with write_mesh's messages.
+/// or unwritable folder. \throw InvalidInputError or IOError with write_mesh's messages.
 void check_mesh_output_path(const std::filesystem::path& path);
 
 }  // namespace arapedit

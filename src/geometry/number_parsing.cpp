@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -36,6 +37,12 @@ bool parse_int(std::string_view token, std::int64_t& out) {
   if (b == e || *b == '+' || (b != token.data() && *b == '-')) return false;
   auto r = std::from_chars(b, e, out);
   return r.ec == std::errc() && r.ptr == e;
+}
+
+std::string number_text(double v, int significant_digits) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", significant_digits, v);
+  return text;
 }
 
 }  // namespace arapedit

@@ -4,6 +4,7 @@
 // write reads back bit-exact and a value means the same in a mesh, a constraints or a .def file.
 // Thread-safety: reentrant.
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace arapedit {
@@ -16,5 +17,8 @@ NumberStatus parse_double(std::string_view token, double& out);
 
 /// Parses the whole token as a decimal integer (leading '+' accepted).
 bool parse_int(std::string_view token, std::int64_t& out);
+
+/// A number as messages quote it: printf's %g with `significant_digits` (17: the exact value).
+std::string number_text(double v, int significant_digits = 6);
 
 }  // namespace arapedit

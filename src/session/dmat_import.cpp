@@ -20,12 +20,6 @@ namespace {
   throw InvalidInputError(path + (where.empty() ? "" : ":" + where) + ": " + what);
 }
 
-std::string short_text(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
 // Cursor over the file text with line tracking for messages.
@@ -157,7 +151,7 @@ Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_pa
   for (std::size_t v = 0; v < m.values.size(); ++v) {
     const double id = m.values[v];
     if (id != std::floor(id) || id < -1.0 || id > 2147483647.0)
-      fail(dmat_path, "", "vertex " + std::to_string(v) + ": group id " + short_text(id) +
+      fail(dmat_path, "", "vertex " + std::to_string(v) + ": group id " + number_text(id, 17) +
                               " is not an integer >= -1 (-1 = free)");
     if (id >= 0.0) groups[static_cast<long long>(id)].push_back(static_cast<int>(v));
   }

@@ -34,13 +34,6 @@ std::string read_text(const std::filesystem::path& path, const char* what) {
 
 std::string without_comment(const std::string& line) { return line.substr(0, line.find('#')); }
 
-std::string short_number(double v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << v;
-  return out.str();
-}
-
 Eigen::Vector3d centroid(const Mesh& mesh, const std::vector<int>& vertices) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int v : vertices) c += mesh.V.row(v).transpose();
@@ -111,17 +104,17 @@ RigidMotion rigid_motion_from_matrix(const Eigen::Matrix4d& m, const std::string
                                      std::vector<std::string>* warnings) {
   const Eigen::RowVector4d last = m.row(3);
   if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
-    throw InvalidInputError(source + ": the last row is " + short_number(last[0]) + " " + short_number(last[1]) + " " +
-                            short_number(last[2]) + " " + short_number(last[3]) +
+    throw InvalidInputError(source + ": the last row is " + number_text(last[0]) + " " + number_text(last[1]) + " " +
+                            number_text(last[2]) + " " + number_text(last[3]) +
                             ", not 0 0 0 1: a projective transform cannot be a handle motion");
   const Eigen::Matrix3d a = m.topLeftCorner<3, 3>();
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d sigma = svd.singularValues();
   if (a.determinant() <= 0.0)
-    throw InvalidInputError(source + ": the 3x3 part has determinant " + short_number(a.determinant()) +
+    throw InvalidInputError(source + ": the 3x3 part has determinant " + number_text(a.determinant()) +
                             " (a reflection or a collapse), not a rotation");
   const double off = (sigma.array() - 1.0).abs().maxCoeff();
-  const std::string sv = short_number(sigma[0]) + ", " + short_number(sigma[1]) + ", " + short_number(sigma[2]);
+  const std::string sv = number_text(sigma[0]) + ", " + number_text(sigma[1]) + ", " + number_text(sigma[2]);
   if (off > 1e-3)
     throw InvalidInputError(source + ": the 3x3 part scales or shears (singular values " + sv +
                             "); a session stores only rotations and translations");

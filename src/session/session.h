@@ -162,9 +162,10 @@ struct LoadedSession {
 ///        InvalidInputError from reading either file.
 LoadedSession open_session_with_mesh(const std::filesystem::path& path);
 
-/// The pose `session` names, read for a mesh of `vertex_count` vertices; nullopt when it names
-/// none, or when the file is missing, damaged or another save's: then a warning is added.
-std::optional<Eigen::MatrixX3d> read_session_pose(const Session& session, int vertex_count,
-                                                  std::vector<std::string>& warnings);
+/// The pose `session` (read from `session_path`, which messages name) names, for the mesh
+/// whose rest positions are `rest`; nullopt when it names none, or when the file is missing,
+/// damaged, another save's or absurdly far from the mesh: then a warning is added.
+std::optional<Eigen::MatrixX3d> read_session_pose(const std::filesystem::path& session_path, const Session& session,
+                                                  const Eigen::MatrixX3d& rest, std::vector<std::string>& warnings);
 
 }  // namespace arapedit

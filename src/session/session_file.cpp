@@ -38,6 +38,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "geometry/number_parsing.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
@@ -551,18 +552,34 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
                             describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() + " has " +
                             describe(actual) +
                             "; the mesh was edited or replaced (restore it, or re-import the selection for the new mesh)");
-  out.pose = read_session_pose(out.session, out.mesh.num_vertices(), out.warnings);
+  out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
   return out;
 }
 
-std::optional<Eigen::MatrixX3d> read_session_pose(const Session& session, int vertex_count,
-                                                  std::vector<std::string>& warnings) {
+std::optional<Eigen::MatrixX3d> read_session_pose(const std::filesystem::path& session_path, const Session& session,
+                                                  const Eigen::MatrixX3d& rest, std::vector<std::string>& warnings) {
   if (!session.pose) return std::nullopt;
   // The pose is a starting point, not part of the work: a bad one costs only a solve from rest.
   try {
-    return read_pose_file(session.pose->path, vertex_count, session.pose->hash);
+    Eigen::MatrixX3d pose = read_pose_file(session.pose->path, static_cast<int>(rest.rows()), session.pose->hash);
+    // Finite but absurd (a bit flipped in an exponent, a hand-made file) would overflow the
+    // energy's squares: farther than a million mesh sizes from the mesh is damage, not a pose.
+    if (rest.rows() > 0) {
+      const Eigen::RowVector3d low = rest.colwise().minCoeff(), high = rest.colwise().maxCoeff();
+      const double size = std::max((high - low).norm(), 1e-300);
+      const Eigen::RowVector3d center = 0.5 * (low + high);
+      for (Eigen::Index v = 0; v < pose.rows(); ++v) {
+        const double distance = (pose.row(v) - center).norm();
+        if (!(distance <= 1e6 * size))
+          throw InvalidInputError(session.pose->path.string() + ": vertex " + std::to_string(v) + " lies " +
+                                  number_text(distance) + " from the mesh's center, over a million times the mesh's size (" +
+                                  number_text(size) + "): the file is damaged");
+      }
+    }
+    return pose;
   } catch (const std::exception& e) {
-    warnings.push_back(std::string(e.what()) + "; the pose is solved from rest");
+    warnings.push_back(session_path.string() + ": its pose (\"pose\".\"path\"): " + e.what() +
+                       "; the pose is solved from rest");
     return std::nullopt;
   }
 }

@@ -6,17 +6,12 @@
 #include <tuple>
 #include <vector>
 
+#include "geometry/number_parsing.h"
 #include "geometry/errors.h"
 #include "session/session.h"
 
 namespace arapedit {
 namespace {
-
-std::string short_text(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
 
 [[noreturn]] void fail(const std::string& field, const std::string& problem) {
   throw InvalidInputError(field + ": " + problem);
@@ -36,7 +31,7 @@ void validate_group_vectors(const HandleGroup& g, const std::string& at) {
   require_finite(g.color, at + ".color");
   for (int c = 0; c < 3; ++c)
     if (g.color[c] < 0.0 || g.color[c] > 1.0)
-      fail(at + ".color[" + std::to_string(c) + "]", "must be in [0, 1], got " + short_text(g.color[c]));
+      fail(at + ".color[" + std::to_string(c) + "]", "must be in [0, 1], got " + number_text(g.color[c]));
 }
 
 // Sort-based so the work is bounded by the listed vertices, not by a (possibly hostile)

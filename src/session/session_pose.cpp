@@ -1,7 +1,9 @@
 #include "session/session_pose.h"
 
 #include <bit>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <system_error>
@@ -58,7 +60,11 @@ void write_pose_file(const std::filesystem::path& path, const Eigen::MatrixX3d& 
   write_file_atomically(path, bytes);
 }
 
-Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, int vertex_count, std::uint64_t hash) {
+namespace {
+
+// The header line of `bytes` (the file's first bytes: the whole file or its start) checked
+// against a pose for `vertex_count` vertices. Returns the header's length.
+std::size_t check_pose_header(std::string_view bytes, const std::string& source, int vertex_count) {
   const std::string expected_header = header_for(vertex_count);
   if (bytes.substr(0, kMagic.size()) != kMagic)
     throw InvalidInputError(source + ": not an arapedit pose file (it must start with \"arapedit-pose 1 \")");
@@ -73,13 +79,22 @@ Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, i
                                           std::to_string(vertex_count)
                                     : std::string("the vertex count is not a decimal number")));
   }
-  const std::size_t expected_size = expected_header.size() + 24 * static_cast<std::size_t>(vertex_count);
-  if (bytes.size() != expected_size) {
-    throw InvalidInputError(source + ": " + std::to_string(bytes.size()) + " bytes, expected " +
-                            std::to_string(expected_size) + " (the header and 24 bytes per vertex)");
-  }
+  return expected_header.size();
+}
+
+std::string size_mismatch(const std::string& source, std::size_t size, std::size_t expected) {
+  return source + ": " + std::to_string(size) + " bytes, expected " + std::to_string(expected) +
+         " (the header and 24 bytes per vertex): the file is cut short or has bytes after the pose";
+}
+
+}  // namespace
+
+Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, int vertex_count, std::uint64_t hash) {
+  const std::size_t header_size = check_pose_header(bytes, source, vertex_count);
+  const std::size_t expected_size = header_size + 24 * static_cast<std::size_t>(vertex_count);
+  if (bytes.size() != expected_size) throw InvalidInputError(size_mismatch(source, bytes.size(), expected_size));
   Eigen::MatrixX3d positions(vertex_count, 3);
-  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + expected_header.size());
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + header_size);
   for (int v = 0; v < vertex_count; ++v) {
     for (int c = 0; c < 3; ++c, p += 8) {
       const double x = get_double(p);
@@ -96,21 +111,33 @@ Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, i
 }
 
 Eigen::MatrixX3d read_pose_file(const std::filesystem::path& path, int vertex_count, std::uint64_t hash) {
+  const std::string source = path.string();
   std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw IOError(path.string() + ": cannot read the pose file (" + ec.message() + ")");
-  // Before reading: a huge file named as a pose is refused without allocating for it.
-  const std::size_t expected = header_for(vertex_count).size() + 24 * static_cast<std::size_t>(vertex_count);
-  if (size != expected) {
-    throw InvalidInputError(path.string() + ": " + std::to_string(size) + " bytes, expected " +
-                            std::to_string(expected) + " for " + std::to_string(vertex_count) + " vertices");
-  }
+  // Only a regular file is opened: a FIFO named as the pose would block the open.
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status))
+    throw IOError(source + ": cannot read the pose file (" + (ec ? ec.message() : std::string("No such file or directory")) + ")");
+  if (!std::filesystem::is_regular_file(status))
+    throw IOError(source + ": " + (std::filesystem::is_directory(status) ? "a directory" : "not a regular file") +
+                  ", not a pose file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw IOError(path.string() + ": cannot open the pose file");
+  if (!in) throw IOError(source + ": cannot open the pose file (" + std::strerror(errno) + ")");
+  // The header first, then the size: a pose for another mesh is told as such, and a huge file
+  // named as a pose is refused without allocating for it.
+  std::string head(64, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  check_pose_header(head, source, vertex_count);
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw IOError(source + ": cannot read the pose file (" + ec.message() + ")");
+  const std::size_t expected = header_for(vertex_count).size() + 24 * static_cast<std::size_t>(vertex_count);
+  if (size != expected) throw InvalidInputError(size_mismatch(source, static_cast<std::size_t>(size), expected));
+  in.clear();
+  in.seekg(0);
   std::string bytes(static_cast<std::size_t>(size), '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (!in) throw IOError(path.string() + ": read error");
-  return parse_pose(bytes, path.string(), vertex_count, hash);
+  if (!in) throw IOError(source + ": read error");
+  return parse_pose(bytes, source, vertex_count, hash);
 }
 
 }  // namespace arapedit

@@ -155,3 +155,26 @@ TEST_CASE("atomic write errors name the path and the OS error") {
   CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(dir / "folder", "data"),
                        ((dir / "folder").string() + ": is a directory").c_str(), arapedit::IOError);
 }
+
+TEST_CASE("check_atomic_write_target refuses, before any work, what the write would refuse, in its words") {
+  auto dir = arapedit::test::scratch_dir("atomic_target");
+  const auto refused = [](const std::filesystem::path& target, const std::string& expected) {
+    CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(target), expected.c_str(), arapedit::IOError);
+  };
+  arapedit::check_atomic_write_target(dir / "new.txt");  // a new file in a writable folder: fine
+  CHECK_FALSE(std::filesystem::exists(dir / "new.txt"));  // and nothing is created
+  refused(dir / "missing" / "x.txt",
+          (dir / "missing" / "x.txt").string() + ": the folder " + (dir / "missing").string() + " does not exist");
+  std::ofstream(dir / "plain") << "a file";
+  refused(dir / "plain" / "x.txt",
+          (dir / "plain" / "x.txt").string() + ": " + (dir / "plain").string() + " is not a folder (a file is in the way)");
+  std::filesystem::create_directories(dir / "folder");
+  refused(dir / "folder", (dir / "folder").string() + ": is a directory");
+  if (::geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directories(dir / "locked");
+    std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    refused(dir / "locked" / "x.txt", (dir / "locked" / "x.txt").string() + ": cannot write in the folder " +
+                                          (dir / "locked").string() + ": Permission denied");
+    std::filesystem::permissions(dir / "locked", std::filesystem::perms::owner_all);
+  }
+}

@@ -14,6 +14,23 @@ if(TARGET arapedit_bench)
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   set_tests_properties(peer_bench_smoke PROPERTIES LABELS peer TIMEOUT 180)
+  # Its options' mistakes are named before minutes of benchmark: a JSON output that would
+  # replace an input (a copy of the mesh stands in), options that exclude each other.
+  set(bench_cli_out ${CMAKE_CURRENT_BINARY_DIR}/output/bench_cli)
+  file(COPY ${PROJECT_SOURCE_DIR}/assets/bar.obj DESTINATION ${bench_cli_out})
+  add_test(NAME peer_cli_bench_json_refuses_input
+    COMMAND arapedit bench --mesh ${bench_cli_out}/bar.obj --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt
+            --no-peer --json ${bench_cli_out}/bar.obj)
+  set_tests_properties(peer_cli_bench_json_refuses_input PROPERTIES LABELS peer
+    PASS_REGULAR_EXPRESSION "bench: --json .*bar.obj is the input .*bar.obj; name another file"
+    FAIL_REGULAR_EXPRESSION "precompute")
+  add_test(NAME peer_cli_bench_json_folder_checked_first
+    COMMAND arapedit bench --smoke --json ${bench_cli_out}/no-such-folder/x.json)
+  set_tests_properties(peer_cli_bench_json_folder_checked_first PROPERTIES LABELS peer
+    PASS_REGULAR_EXPRESSION "x.json: the folder .*no-such-folder does not exist" FAIL_REGULAR_EXPRESSION "precompute")
+  add_test(NAME peer_cli_bench_smoke_refuses_scenario COMMAND arapedit bench --smoke --scenario armadillo16)
+  set_tests_properties(peer_cli_bench_smoke_refuses_scenario PROPERTIES LABELS peer
+    PASS_REGULAR_EXPRESSION "--smoke runs the generated bar; it takes no --scenario" FAIL_REGULAR_EXPRESSION "precompute")
 endif()
 
 # `arapedit bench live` as the CLI runs it: a short drag on the project's own bar.

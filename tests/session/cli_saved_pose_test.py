@@ -56,6 +56,15 @@ def main():
     with open(session, "w") as f:
         f.write(text)
 
+    out = run(exe, "session", "info", session)
+    if "pose: " + os.path.join(work, "cactus.pose") not in out or "matches" not in out:
+        sys.exit(f"FAILED: session info does not name the matching pose:\n{out}")
+    # The pose file is an input: no output may replace it.
+    p = subprocess.run([exe, "session", "export-constraints", session, "-o", os.path.join(work, "cactus.pose")],
+                       capture_output=True, text=True)
+    if p.returncode == 0 or "is the input" not in p.stderr:
+        sys.exit(f"FAILED: export-constraints over the session's pose file was not refused:\n{p.stdout}{p.stderr}")
+
     out = run(exe, "deform", "--session", session, "-o", posed)
     if "start: the session's saved pose" not in out:
         sys.exit(f"FAILED: deform did not start from the saved pose:\n{out}")
@@ -92,7 +101,33 @@ def main():
         sys.exit(f"FAILED: no warning about the damaged pose file:\n{out}")
     if iterations(out) != from_rest:
         sys.exit(f"FAILED: with a damaged pose file {iterations(out)} iterations, from rest {from_rest}")
-    print(f"saved pose: {warm} iterations, from rest {from_rest}; --from-rest and a damaged pose file solve from rest")
+
+    def pose_with(vertex_values, count):
+        data = b"".join(struct.pack("<3d", *v) for v in vertex_values)
+        with open(os.path.join(work, "cactus.pose"), "wb") as f:
+            f.write(f"arapedit-pose 1 {count}\n".encode() + data)
+        with open(session) as f:
+            doc = json.load(f)
+        doc["pose"]["hash"] = f"{fnv1a64(data):016x}"
+        with open(session, "w") as f:
+            json.dump(doc, f)
+
+    # A pose for another mesh is told by its header, whatever its size; the warning names the
+    # session and the field.
+    pose_with(vertices[:-1], len(vertices) - 1)
+    out = run(exe, "deform", "--session", session, "-o", posed)
+    expected = f"the pose is for {len(vertices) - 1} vertices, the mesh has {len(vertices)}"
+    if expected not in out or session + ': its pose ("pose"."path")' not in out:
+        sys.exit(f"FAILED: a pose for another vertex count was not told as such:\n{out}")
+    # Finite but absurd (1e300: the energy's squares overflow) is damage: solved from rest, not an error.
+    far = list(vertices)
+    far[100] = (1e300, 0.0, 0.0)
+    pose_with(far, len(far))
+    out = run(exe, "deform", "--session", session, "-o", posed)
+    if "over a million times the mesh's size" not in out or iterations(out) != from_rest:
+        sys.exit(f"FAILED: a pose with a vertex at 1e300 did not fall back to rest:\n{out}")
+    print(f"saved pose: {warm} iterations, from rest {from_rest}; --from-rest, a damaged pose file, one for "
+          f"another mesh and one with a vertex at 1e300 solve from rest")
 
 
 main()

@@ -69,6 +69,11 @@ void run_deform(const DeformArguments& args) {
   if (args.session.empty() == args.mesh.empty())
     throw InvalidInputError("deform: give either MESH with --constraints FILE, or --session S.json");
   check_mesh_output_path(args.output);  // before the solve it would waste
+  // Named values too, before any file is read.
+  const bool energy_named = args.given_energy || args.session.empty();
+  const EnergyVariant named_energy = energy_named ? energy_variant_from_string(args.energy) : EnergyVariant::spokes;
+  const bool weights_named = args.given_weights || args.session.empty();
+  const WeightPolicy named_weights = weights_named ? weight_policy_from_string(args.weights) : WeightPolicy::clamped;
 
   Mesh mesh;
   Constraints constraints;
@@ -81,7 +86,9 @@ void run_deform(const DeformArguments& args) {
     LoadedSession loaded = open_session_with_mesh(args.session);
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
-    refuse_overwriting_inputs("deform", args.output, {args.session, loaded.session.mesh_path.string()});
+    refuse_overwriting_inputs("deform", args.output,
+                              {args.session, loaded.session.mesh_path.string(),
+                               loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
     constraints = session_constraints(loaded.session, mesh.V);
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
@@ -101,7 +108,7 @@ void run_deform(const DeformArguments& args) {
                             "vertex, or an estimate per vertex)");
   if (args.given_ring_radius_max && !args.given_ring_radius_auto)
     throw InvalidInputError("deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
-  if (args.given_energy || args.session.empty()) settings.energy = energy_variant_from_string(args.energy);
+  if (energy_named) settings.energy = named_energy;
   if (args.given_ring_radius_auto) {
     // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
     if (!args.given_energy) settings.energy = EnergyVariant::r_ring;
@@ -119,7 +126,7 @@ void run_deform(const DeformArguments& args) {
                 *std::max_element(e.radius.begin(), e.radius.end()),
                 static_cast<double>(sum) / static_cast<double>(e.radius.size()), seconds);
   }
-  if (args.given_weights || args.session.empty()) settings.weights = weight_policy_from_string(args.weights);
+  if (weights_named) settings.weights = named_weights;
   if (args.given_iterations) options.max_iterations = args.iterations;
   if (args.given_tolerance) options.relative_tolerance = args.tolerance;
   if (args.given_anderson || args.session.empty()) options.anderson_history = args.anderson;
@@ -180,7 +187,7 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
                   "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the bounding-box "
                   "diagonal (selects --energy r-ring)")
-      ->check(finite_number_above(0.0, true));
+      ->check(fraction_in_unit_interval());
   cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
       ->check(integer_in(1, kMaxEstimatedRingRadius));
   cmd->add_option("--lambda", args->lambda, "Material penalty lambda > 0, relative to each cell's rest energy (default 10)")

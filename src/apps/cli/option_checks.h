@@ -48,4 +48,17 @@ inline CLI::Validator finite_number_above(double low, bool strictly) {
       "FLOAT " + bound);
 }
 
+/// A finite number in (0, 1]: a fraction of something (e.g. of the bounding-box diagonal).
+inline CLI::Validator fraction_in_unit_interval() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0 && value <= 1.0))
+          return "must be a finite number in (0, 1], got '" + text + "'";
+        return {};
+      },
+      "FLOAT in (0, 1]");
+}
+
 }  // namespace arapedit::cli

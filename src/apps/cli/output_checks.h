@@ -13,11 +13,11 @@ namespace arapedit::cli {
 /// \throw InvalidInputError when `output` is (by path, link or relative name) one of `inputs`:
 /// a mesh replaced by a pose or by JSON is lost, and sessions made for it no longer open.
 inline void refuse_overwriting_inputs(const std::string& command, const std::string& output,
-                                      const std::vector<std::string>& inputs) {
+                                      const std::vector<std::string>& inputs, const std::string& option = "-o") {
   std::error_code ec;
   for (const auto& input : inputs)
     if (!input.empty() && std::filesystem::equivalent(output, input, ec))
-      throw InvalidInputError(command + ": -o " + output + " is the input " + input + "; name another file");
+      throw InvalidInputError(command + ": " + option + " " + output + " is the input " + input + "; name another file");
 }
 
 }  // namespace arapedit::cli

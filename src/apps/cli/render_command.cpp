@@ -15,6 +15,7 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/option_checks.h"
 #include "apps/cli/output_checks.h"
+#include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "render/camera.h"
@@ -134,6 +135,8 @@ void run_render(const RenderArguments& args) {
     std::error_code ec;
     if (std::filesystem::is_directory(args.output, ec)) throw IOError(args.output + ": is a directory");
     if (ext != ".png") throw InvalidInputError(args.output + ": render writes PNG: name the output *.png");
+    refuse_overwriting_inputs("render", args.output, {args.mesh, args.session});
+    check_atomic_write_target(args.output);
   }
   if (args.up != "y" && args.up != "z") throw InvalidInputError("--up '" + args.up + "': expected y or z");
   if (args.color != "none" && args.color != "distortion" && args.color != "stiffness")
@@ -159,6 +162,9 @@ void run_render(const RenderArguments& args) {
   } else {
     LoadedSession loaded = open_session_with_mesh(args.session);
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    refuse_overwriting_inputs("render", args.output,
+                              {loaded.session.mesh_path.string(),
+                               loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
     mesh = std::move(loaded.mesh);
     session = std::move(loaded.session);
     if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);

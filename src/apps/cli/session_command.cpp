@@ -11,11 +11,13 @@
 
 #include "apps/cli/commands.h"
 #include "apps/cli/output_checks.h"
+#include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
 #include "session/dmat_import.h"
 #include "session/sel_def_import.h"
+#include "session/fnv1a_hash.h"
 #include "session/session.h"
 
 namespace arapedit::cli {
@@ -38,6 +40,7 @@ void check_text_output(const std::string& command, const std::string& output, co
     if (ext == mesh_ext)
       throw InvalidInputError(command + ": -o " + output + " has a mesh's extension; this writes " +
                               (command == "session import" ? "a session (.json)" : "a constraints file (.txt)"));
+  check_atomic_write_target(output);
 }
 
 void print_groups(const Session& s) {
@@ -79,7 +82,9 @@ void run_import(const SessionArguments& args) {
 void run_export_constraints(const SessionArguments& args) {
   const LoadedSession loaded = open_session_with_mesh(args.session);
   print_warnings(loaded.warnings);
-  check_text_output("session export-constraints", args.output, {args.session, loaded.session.mesh_path.string()});
+  check_text_output("session export-constraints", args.output,
+                    {args.session, loaded.session.mesh_path.string(),
+                     loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
   const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V);
   write_constraints_file(args.output, constraints);
   std::printf("wrote %s: %zu constraints from %zu groups\n", args.output.c_str(), constraints.indices.size(),
@@ -95,6 +100,12 @@ void run_info(const SessionArguments& args) {
   std::printf("solver: %s energy, %s weights, up to %d iterations, tolerance %g, anderson %d\n",
               to_string(s.solver.energy).c_str(), to_string(s.solver.weights).c_str(), s.max_iterations, s.tolerance,
               s.anderson_history);
+  if (s.pose)
+    std::printf("pose: %s (hash %s): %s\n", s.pose->path.string().c_str(), hex64(s.pose->hash).c_str(),
+                loaded.pose ? "matches; deform --session and render --deformed start from it"
+                            : "not used (see the warning); solves start from rest");
+  else
+    std::printf("pose: none saved; solves start from rest\n");
   std::printf("%zu groups:\n", s.groups.size());
   print_groups(s);
 }

@@ -66,7 +66,7 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     std::optional<Eigen::MatrixX3d> pose;
     if (request.reuse_mesh && session.fingerprint == request.reuse_fingerprint) {
       mesh = request.reuse_mesh;
-      pose = read_session_pose(session, mesh->num_vertices(), warnings);
+      pose = read_session_pose(request.path, session, mesh->V, warnings);
     } else {
       LoadedSession loaded = open_session_with_mesh(request.path);
       mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
