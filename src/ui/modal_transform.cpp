@@ -130,8 +130,12 @@ std::string ModalTransform::describe(const GizmoDelta& delta) const {
     std::snprintf(buffer, sizeof buffer, ": %s%s (typed; Backspace edits)", typed().c_str(),
                   kind_ == ModalKind::grab ? "" : " deg");
   } else if (kind_ == ModalKind::grab) {
-    std::snprintf(buffer, sizeof buffer, ": %.4g %.4g %.4g", delta.translation.x(),
-                  delta.translation.y(), delta.translation.z());
+    // Rounding leaves ~1e-16 in the components a local axis does not move along: shown as 0.
+    Eigen::Vector3d t = delta.translation;
+    const double largest = t.cwiseAbs().maxCoeff();
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(t[c]) <= 1e-12 * largest) t[c] = 0.0;
+    std::snprintf(buffer, sizeof buffer, ": %.4g %.4g %.4g", t.x(), t.y(), t.z());
   } else {
     std::snprintf(buffer, sizeof buffer, ": %.1f deg", delta.angle * 180.0 / std::numbers::pi);
   }

@@ -1,6 +1,11 @@
 #include "ui/recovery.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cctype>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -48,7 +53,7 @@ RecoveryFiles recovery_files_for(const std::filesystem::path& directory,
                                  const std::string& display_name) {
   const std::string stem = "recovery-" + sanitise(display_name) + "-" + hex64(fnv1a(document_key)).substr(0, 12);
   const std::filesystem::path session = directory / (stem + ".session.json");
-  return {session, directory / (stem + ".mesh.obj"), pose_path_for(session)};
+  return {session, directory / (stem + ".mesh.obj"), pose_path_for(session), directory / (stem + ".lock")};
 }
 
 std::optional<RecoveryCandidate> find_recovery(
@@ -84,7 +89,23 @@ void remove_recovery(const RecoveryFiles& files) noexcept {
 }
 
 Autosaver::Autosaver(RecoveryFiles files, std::chrono::milliseconds interval)
-    : files_(std::move(files)), interval_(interval) {}
+    : files_(std::move(files)), interval_(interval) {
+  if (files_.lock.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(files_.lock.parent_path(), ec);
+  // No lock (a read-only state folder, say) is no reason not to edit: carry on unlocked. The
+  // file stays when released (unlinking it would race with another editor opening it).
+  lock_fd_ = ::open(files_.lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+  if (lock_fd_ >= 0 && ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    locked_elsewhere_ = errno == EWOULDBLOCK;
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+  }
+}
+
+Autosaver::~Autosaver() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
+}
 
 void Autosaver::note_change(std::uint64_t change_count, Clock::time_point now) {
   if (change_count != seen_count_) {
@@ -94,14 +115,18 @@ void Autosaver::note_change(std::uint64_t change_count, Clock::time_point now) {
 }
 
 bool Autosaver::due(std::uint64_t change_count, Clock::time_point now) const {
-  if (change_count == saved_count_) return false;
+  if (locked_elsewhere_ || change_count == saved_count_) return false;
   const Clock::time_point since = std::max(first_change_, last_write_);
   return now - since >= interval_;
 }
 
+bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const {
+  return !locked_elsewhere_ && holds_work_ && saved_count_ == seen_count_ && pose != written_pose_ && now - last_write_ >= interval_;
+}
+
 void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-                      const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
-                      Clock::time_point now) {
+                      const std::shared_ptr<const Eigen::MatrixX3d>& pose, const Eigen::MatrixX3d& rest,
+                      std::uint64_t change_count, Clock::time_point now) {
   std::filesystem::create_directories(files_.session.parent_path());
   Session copy = session;
   if (mesh_to_copy != nullptr) {
@@ -116,22 +141,26 @@ void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const vo
   // The pose before the session that names it, as a save does; written again only when it is
   // another pose than the last write's (the caller's snapshot changes with the pose).
   copy.pose.reset();
-  if (pose) {
-    if (pose != written_pose_ || !std::filesystem::exists(files_.pose)) {
+  const bool posed = pose && pose->rows() == rest.rows() && *pose != rest && pose->allFinite();
+  if (posed) {
+    if (pose != written_pose_ || !written_pose_hash_ || !std::filesystem::exists(files_.pose)) {
       write_pose_file(files_.pose, *pose);
-      written_pose_ = pose;
       written_pose_hash_ = pose_hash(*pose);
     }
-    copy.pose = SessionPose{std::filesystem::absolute(files_.pose), written_pose_hash_};
+    copy.pose = SessionPose{std::filesystem::absolute(files_.pose), *written_pose_hash_};
+  } else {
+    written_pose_hash_.reset();  // the rest pose: no file (a stale one is not named)
   }
+  written_pose_ = pose;
   save_session(files_.session, copy);
+  holds_work_ = true;
   saved_count_ = change_count;
   last_write_ = now;
   ++writes_;
 }
 
 void Autosaver::clear(std::uint64_t change_count) noexcept {
-  remove_recovery(files_);
+  if (!locked_elsewhere_) remove_recovery(files_);  // else they are the other editor's
   forget(change_count);
 }
 
@@ -140,6 +169,7 @@ void Autosaver::forget(std::uint64_t change_count) noexcept {
   seen_count_ = change_count;
   copied_mesh_ = nullptr;
   written_pose_.reset();
+  holds_work_ = false;
 }
 
 }  // namespace arapedit::ui

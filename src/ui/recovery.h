@@ -28,6 +28,7 @@ struct RecoveryFiles {
   std::filesystem::path session;  ///< the recovery session JSON
   std::filesystem::path mesh;     ///< the rest mesh copy (used only when the mesh is not on disk)
   std::filesystem::path pose;     ///< the pose on screen (session_pose.h), when not the rest pose
+  std::filesystem::path lock;     ///< held by the editor that has the document open (Autosaver)
 };
 
 /// The recovery files for a document identified by `document_key` (e.g. the absolute session
@@ -52,19 +53,34 @@ void remove_recovery(const RecoveryFiles& files) noexcept;
 class Autosaver {
  public:
   using Clock = std::chrono::steady_clock;
+  /// Takes the document's recovery lock (an flock on a ".lock" file beside the recovery
+  /// files, released when this object goes or the process dies): two editors on one document
+  /// must not write, offer or delete each other's recovery files.
   Autosaver(RecoveryFiles files, std::chrono::milliseconds interval);
+  ~Autosaver();
+  Autosaver(const Autosaver&) = delete;
+  Autosaver& operator=(const Autosaver&) = delete;
+
+  /// Another running editor holds this document's recovery lock: this one neither writes nor
+  /// removes the recovery files (due and pose_due are false, clear leaves the files), and its
+  /// caller should not offer them for restoring.
+  [[nodiscard]] bool locked_by_another_editor() const { return locked_elsewhere_; }
 
   /// True when `change_count` differs from the last saved one and the interval has passed
   /// since the last write (or since the first unsaved change).
   [[nodiscard]] bool due(std::uint64_t change_count, Clock::time_point now) const;
+  /// True when the work is written already but `pose` — a snapshot of the pose on screen, a new
+  /// object whenever the pose changed — is not the one written with it, and the interval has
+  /// passed since: a write that came mid-solve is followed by one of the settled pose.
+  [[nodiscard]] bool pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const;
   /// Writes the session (and `mesh_to_copy`, once per mesh object, when the rest mesh is not on
-  /// disk: then the session's mesh path points at the copy), and `pose` (null: the rest pose)
-  /// beside it, which the session then names: a restore continues from the pose on screen
-  /// rather than solving from rest. The pose file is rewritten only for another snapshot
-  /// object than the last write's. \throw IOError, InvalidInputError.
+  /// disk: then the session's mesh path points at the copy), and `pose` beside it unless it is
+  /// `rest` (or null), which the session then names: a restore continues from the pose on
+  /// screen rather than solving from rest. The pose file is rewritten only for another
+  /// snapshot object than the last write's. \throw IOError, InvalidInputError.
   void write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-             const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
-             Clock::time_point now);
+             const std::shared_ptr<const Eigen::MatrixX3d>& pose, const Eigen::MatrixX3d& rest,
+             std::uint64_t change_count, Clock::time_point now);
   /// The document was saved or discarded: delete the files and forget the change count.
   void clear(std::uint64_t change_count) noexcept;
   /// Treats `change_count` as saved without touching the files (a document was just opened).
@@ -83,9 +99,12 @@ class Autosaver {
   Clock::time_point first_change_{};
   Clock::time_point last_write_{};
   const void* copied_mesh_ = nullptr;
-  std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot in files_.pose
-  std::uint64_t written_pose_hash_ = 0;
+  std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot the last write had
+  std::optional<std::uint64_t> written_pose_hash_;        // of files_.pose, when it holds that snapshot
   int writes_ = 0;
+  bool holds_work_ = false;  // the files hold this document's work (written, not cleared since)
+  int lock_fd_ = -1;
+  bool locked_elsewhere_ = false;
 };
 
 }  // namespace arapedit::ui

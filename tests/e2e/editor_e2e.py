@@ -435,6 +435,25 @@ def test_edit(exe, out):
         ed.key("Return")
         ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
 
+        # Save as onto another existing file asks first; the first Enter replaces nothing.
+        other = os.path.join(work, "other.session.json")
+        with open(other, "w") as f:
+            f.write("keep me\n")
+        ed.key("ctrl+shift+s")
+        ed.wait("the save-as dialog", lambda s: s["modal"] == "Save session as")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", other)
+        ed.frames(3)
+        ed.key("Return")
+        ed.wait("the replace question", lambda s: s["dialog_overwrite_asked"] == other and s["modal"] == "Save session as")
+        ed.frames(3)
+        with open(other) as f:
+            if f.read() != "keep me\n":
+                raise Failure("Save as replaced an existing file without asking")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        log("Save as onto an existing file asked before replacing it")
+
         # Deselect (click empty space) so no gizmo covers the arm, then compare with the rest.
         empty = (400, 120)
         ed.move(empty)
@@ -531,6 +550,23 @@ def test_recovery(exe, out):
                 return False
 
         ed.wait("the recovery file to name the pose beside it", lambda s: autosaved_pose(), 15.0)
+
+        # A second window on the same document: the recovery file is the first one's live work,
+        # neither offered there nor deleted.
+        other = Editor(exe, work, state, "other-window")
+        try:
+            s2 = other.wait("the second window", lambda s: s["frame"] > 3 and "probe" in s, 30.0)
+            if s2["recovery_offered"] or not any("Another arapedit window" in w for w in s2["warnings"]):
+                raise Failure(f"the second window offered the first's recovery file or did not say why not: "
+                              f"offered {s2['recovery_offered']}, warnings {s2['warnings']}")
+            other.proc.terminate()
+            other.proc.wait(timeout=15)
+        finally:
+            other.close()
+        if not (os.path.exists(recovery) and os.path.exists(recovery_pose)):
+            raise Failure("a second window on the document removed the first's recovery files")
+        log("a second window on the same document left the first's recovery files alone")
+        ed.focus(ed.status())
         log(f"kill -9 the editor (pid {ed.proc.pid}); recovery file {recovery}")
         os.kill(ed.proc.pid, signal.SIGKILL)
         ed.proc.wait()

@@ -16,6 +16,7 @@ arapedit_add_test(test_ui
     test_stiffness_brush.cpp
     test_editor_document.cpp
     test_selection_import.cpp
+    test_recovery.cpp
   LIBS arapedit_ui
   LABELS ui)
 

@@ -49,6 +49,10 @@ TEST_CASE("modal grab: free in the view plane, or along a world or local axis") 
   CHECK(std::fmod(d.translation.z(), 0.5) == doctest::Approx(0.0));
   CHECK_THROWS_AS(grab.toggle_axis(3), InvalidInputError);
   CHECK(grab.describe(d).find("Grab along Z (world)") == 0);
+  // Rounding's leftovers in the other components read as 0, not 4.441e-16.
+  ui::GizmoDelta rounded;
+  rounded.translation = {0.7307, 4.440892098500626e-16, -0.5116};
+  CHECK(grab.describe(rounded).find(": 0.7307 0 -0.5116") != std::string::npos);
 }
 
 TEST_CASE("modal rotate: the angle the cursor sweeps around the pivot") {

@@ -238,6 +238,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       document_path_.reset();
       mesh_on_disk_.reset();
       mesh_file_.clear();
+      derived_from_.clear();
       is_demo_ = true;
       warnings_.clear();
     } else {
@@ -245,6 +246,8 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       document_path_ = file.session_file;
       mesh_on_disk_ = request.subdivide > 0 && !file.session_file ? nullptr : file.doc.rest;
       mesh_file_ = mesh_on_disk_ ? file.mesh_file : std::filesystem::path();
+      derived_from_ = mesh_on_disk_ ? std::filesystem::path() : std::filesystem::absolute(file.mesh_file);
+      derived_subdivisions_ = request.subdivide;
       is_demo_ = false;
       warnings_ = file.warnings;
     }
@@ -333,12 +336,23 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
 }
 
 void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_reference) {
-  const std::string name = document_path_ ? session_stem(*document_path_)
-                           : is_demo_   ? std::string("cactus-demo")
-                                        : mesh_file_.stem().string();
+  const std::string name = document_path_     ? session_stem(*document_path_)
+                           : is_demo_           ? std::string("cactus-demo")
+                           : !mesh_file_.empty() ? mesh_file_.stem().string()
+                                                : derived_stem();
   const ui::RecoveryFiles files = ui::recovery_files_for(state_dir() / "recovery", recovery_key(), name);
+  autosaver_.reset();  // the previous document's lock first: it may be this one's
   autosaver_.emplace(files, options_.autosave_interval);
   autosaver_->forget(change_count_);
+  if (autosaver_->locked_by_another_editor()) {
+    // Its recovery file is that editor's live work, not a crash's: neither offered nor touched.
+    recovery_offer_.reset();
+    warnings_.push_back("Another arapedit window has " + document_name() +
+                        " open: this window does not autosave it (its recovery file is the other window's)");
+    notice_ = warnings_.back();
+    notice_time_ = std::chrono::steady_clock::now();
+    return;
+  }
   // A recovery file newer than the document is work a crash interrupted: offer it.
   recovery_offer_ = ui::find_recovery(files, recovery_reference);
 }
@@ -348,14 +362,24 @@ std::string EditorApp::recovery_key() const {
   if (!is_demo_ && !mesh_file_.empty()) {
     return "mesh:" + std::filesystem::absolute(mesh_file_).lexically_normal().string();
   }
+  if (!is_demo_ && !derived_from_.empty())
+    return "subdivided:" + std::to_string(derived_subdivisions_) + ":" + derived_from_.lexically_normal().string();
   return "demo";
+}
+
+std::string EditorApp::derived_stem() const {
+  return derived_from_.empty() ? std::string("untitled")
+                               : derived_from_.stem().string() + "-subdivided" + std::to_string(derived_subdivisions_);
 }
 
 std::string EditorApp::document_name() const {
   return document_path_ ? document_path_->filename().string()
          : is_demo_    ? std::string("cactus demo (untitled)")
          : !mesh_file_.empty() ? mesh_file_.filename().string() + " (no session yet)"
-                               : std::string("untitled");
+         : !derived_from_.empty()
+             ? derived_from_.filename().string() + " subdivided " + std::to_string(derived_subdivisions_) +
+                   (derived_subdivisions_ == 1 ? " time" : " times") + " (no session yet)"
+             : std::string("untitled");
 }
 
 std::string EditorApp::document_title() const { return document_name() + (modified() ? " *" : ""); }
@@ -498,6 +522,11 @@ void EditorApp::finish_restore(OpenedFile& file) {
   // settle in another of ARAP's minima).
   if (file.pose && file.pose->rows() == doc_.rest->V.rows()) start_pose_ = file.pose;
   notice_ = "Restored unsaved work from " + candidate.modified_at;
+  if (!file.warnings.empty()) {  // e.g. a damaged recovery pose: the restore solves from rest
+    warnings_ = file.warnings;
+    notice_ += ", with " + std::to_string(warnings_.size()) + (warnings_.size() == 1 ? " warning" : " warnings") +
+               ": " + warnings_.front();
+  }
   notice_time_ = std::chrono::steady_clock::now();
 }
 
@@ -694,7 +723,10 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
     commit("Import " + path.filename().string());
     notice_ = "Imported " + std::to_string(count) + (count == 1 ? " group" : " groups") + " from " +
               path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
-              (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "");
+              (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "") +
+              (lower_case_extension(path) == ".sel" && !imported.def_file
+                   ? "; no " + path.stem().string() + ".def beside it: the handle stays at rest"
+                   : "");
     notice_time_ = std::chrono::steady_clock::now();
     warnings_ = std::move(imported.warnings);  // what the last open or import warned about
   } catch (const std::exception& e) {
@@ -931,16 +963,23 @@ void EditorApp::update() {
   if (autosaver_ && history_ && !recovery_offer_) {
     if (modified()) {
       autosaver_->note_change(change_count_, now);
-      if (autosaver_->due(change_count_, now)) {
+      // Besides each change: the pose once the solve has settled, when the last write came
+      // while it was still moving (a restore then continues from what was on screen).
+      bool due = autosaver_->due(change_count_, now);
+      if (!due && autosaver_->writes() > 0) {
+        const LiveStats stats = live_->stats();
+        const bool settled = (stats.phase == LivePhase::converged || stats.phase == LivePhase::capped) &&
+                             stats.generation == generation_;
+        due = settled && autosaver_->pose_due(pose_snapshot(), now);
+      }
+      if (due) {
         try {
           Session session = doc_.session;
           session.camera = ui::to_session_camera(camera_);
           const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
           if (on_disk) session.mesh_path = mesh_file_;
-          const bool posed = positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V &&
-                             positions_.allFinite();
-          autosaver_->write(session, on_disk ? nullptr : doc_.rest.get(), doc_.rest.get(),
-                            posed ? pose_snapshot() : nullptr, change_count_, now);
+          autosaver_->write(session, on_disk ? nullptr : doc_.rest.get(), doc_.rest.get(), pose_snapshot(),
+                            doc_.rest->V, change_count_, now);
         } catch (const std::exception& e) {
           report_error(std::string("Autosave failed: ") + e.what());
           autosaver_->clear(change_count_);  // do not retry every frame

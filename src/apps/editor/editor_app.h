@@ -134,6 +134,7 @@ class EditorApp {
   void discard_recovery();
   [[nodiscard]] std::string document_title() const;  // the name, then " *" while modified
   [[nodiscard]] std::string document_name() const;   // for sentences ("Save the changes to …?")
+  [[nodiscard]] std::string derived_stem() const;    // a subdivided mesh's file stem ("arm-subdivided1"), else "untitled"
   [[nodiscard]] std::string recovery_key() const;
   [[nodiscard]] std::filesystem::path state_dir() const;
 
@@ -253,6 +254,11 @@ class EditorApp {
   std::optional<std::filesystem::path> document_path_;  ///< the session file, when there is one
   std::shared_ptr<const Mesh> mesh_on_disk_;             ///< the rest mesh as stored in mesh_file_
   std::filesystem::path mesh_file_;
+  /// A mesh made in memory from a file (opened with --subdivide): where it came from and how,
+  /// so its name and recovery file are its own, not the demo's. Empty path otherwise.
+  std::filesystem::path derived_from_;
+  std::optional<std::filesystem::path> overwrite_asked_;  ///< the save dialog asked to replace this file
+  int derived_subdivisions_ = 0;
   Session saved_session_;                    ///< content as last opened or saved
   std::shared_ptr<const Mesh> saved_rest_;
   bool is_demo_ = false;

@@ -87,6 +87,28 @@ Eigen::Quaterniond from_euler_degrees(const Eigen::Vector3d& e) {
       .normalized();
 }
 
+// `text` cut to fit `width` pixels, ending in "..." when cut.
+std::string elided_to_width(const std::string& text, float width) {
+  if (ImGui::CalcTextSize(text.c_str()).x <= width) return text;
+  std::string cut = text;
+  while (!cut.empty() && ImGui::CalcTextSize((cut + "...").c_str()).x > width) {
+    // One whole UTF-8 character off the end: its continuation bytes, then its first byte.
+    while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
+    if (!cut.empty()) cut.pop_back();
+  }
+  return cut + "...";
+}
+
+// ImGui::SameLine when a checkbox labelled `label` and its help marker still fit on this line
+// (else they start the next one rather than run past the panel's edge).
+void same_line_if_checkbox_fits(const char* label) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float width = ImGui::GetFrameHeight() + style.ItemInnerSpacing.x + ImGui::CalcTextSize(label).x +
+                      style.ItemSpacing.x + ImGui::CalcTextSize("(?)").x;
+  const float line_end = ImGui::GetItemRectMax().x + style.ItemSpacing.x + width;
+  if (line_end <= ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x) ImGui::SameLine();
+}
+
 void help_marker(const char* text) {
   ImGui::SameLine();
   ImGui::TextDisabled("(?)");
@@ -143,6 +165,7 @@ void EditorApp::note_widget(const std::string& name) {
 void EditorApp::open_file_dialog(int mode) {
   dialog_mode_ = mode;
   dialog_just_opened_ = true;
+  overwrite_asked_.reset();
   std::filesystem::path dir = std::filesystem::current_path();
   if (document_path_) {
     dir = document_path_->parent_path();
@@ -152,7 +175,7 @@ void EditorApp::open_file_dialog(int mode) {
   const std::string stem = document_path_ ? document_path_->filename().string()
                            : is_demo_     ? std::string("cactus")
                            : !mesh_file_.empty() ? mesh_file_.stem().string()
-                                                 : std::string("untitled");
+                                                 : derived_stem();
   std::string base = stem;
   for (const char* suffix : {".session.json", ".json"}) {
     const std::string s(suffix);
@@ -255,6 +278,7 @@ void EditorApp::draw_file_dialog() {
   ImGui::SetNextItemWidth(-200);
   if (ImGui::InputText("##file name", &browser_.file_name, ImGuiInputTextFlags_EnterReturnsTrue)) accept = true;
   note_widget("dialog.file_name");
+  if (ImGui::IsItemEdited()) overwrite_asked_.reset();  // another name: ask again
   ImGui::SameLine();
   const bool reads = dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogImportSelection;
   const char* verb = dialog_mode_ == kDialogOpen ? "Open" : reads ? "Import" : "Save";
@@ -263,6 +287,14 @@ void EditorApp::draw_file_dialog() {
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(90, 0))) keep_open = false;
   note_widget("dialog.cancel");
+  if (overwrite_asked_ && !accept) {
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s already exists.", overwrite_asked_->filename().string().c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Replace it")) accept = true;
+    note_widget("dialog.replace");
+    ImGui::SameLine();
+    ImGui::TextDisabled("(or Save again; another name keeps it)");
+  }
 
   if (accept) {
     std::filesystem::path chosen = browser_.chosen_path();
@@ -275,6 +307,13 @@ void EditorApp::draw_file_dialog() {
       accept = false;
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
+    }
+    // Replacing another file takes a second yes (Save again, Enter again, or Replace); saving
+    // the open document over itself does not.
+    if (accept && !reads && std::filesystem::exists(chosen, ec) &&
+        !(document_path_ && std::filesystem::equivalent(chosen, *document_path_, ec)) && overwrite_asked_ != chosen) {
+      overwrite_asked_ = chosen;
+      accept = false;
     }
     if (accept) {
       const int mode = dialog_mode_;
@@ -596,7 +635,9 @@ void EditorApp::draw_groups_section() {
       ImGui::TableNextColumn();
       ImGui::ColorButton("##c", to_imvec(g.color), ImGuiColorEditFlags_NoTooltip, ImVec2(14, 14));
       ImGui::TableNextColumn();
-      if (ImGui::Selectable(g.name.c_str(), doc_.active_group == gi, ImGuiSelectableFlags_AllowDoubleClick)) {
+      // A name wider than its column ends in "..." (the tooltip has it whole), not under the role.
+      const std::string shown = elided_to_width(g.name, ImGui::GetContentRegionAvail().x);
+      if (ImGui::Selectable((shown + "##name").c_str(), doc_.active_group == gi, ImGuiSelectableFlags_AllowDoubleClick)) {
         if (ImGui::IsMouseDoubleClicked(0)) {
           ui::select_group(doc_, gi);
           commit("Select " + g.name);
@@ -606,7 +647,9 @@ void EditorApp::draw_groups_section() {
         }
       }
       note_widget("group." + std::to_string(i));
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click: make active (gizmo). Double-click: select its vertices.");
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s%sClick: make active (gizmo). Double-click: select its vertices.",
+                          shown != g.name ? g.name.c_str() : "", shown != g.name ? "\n" : "");
       ImGui::TableNextColumn();
       ImGui::TextColored(g.role == HandleRole::anchor ? ImVec4(0.95f, 0.45f, 0.4f, 1) : ImVec4(0.45f, 0.7f, 1, 1), "%s",
                          to_string(g.role));
@@ -889,7 +932,7 @@ void EditorApp::draw_view_section() {
   if (ImGui::RadioButton("Flat", shading == 1)) scene_style_.flat_shading = true;
   ImGui::SameLine();
   ImGui::Checkbox("Wireframe", &scene_style_.wireframe);
-  ImGui::SameLine();
+  same_line_if_checkbox_fits("Z up");
   bool z_up = camera_.up_axis == UpAxis::z;
   // Not under a transform or a drag, which hold the screen view they started with.
   ImGui::BeginDisabled(modal_.has_value() || drag_ != Drag::none);
@@ -1159,6 +1202,7 @@ void EditorApp::write_debug_status() {
     j["hover_vertex"] = hover_vertex_;
     j["active_group"] = doc_.active_group;
     j["modal"] = open_modal_;
+    j["dialog_overwrite_asked"] = overwrite_asked_ ? overwrite_asked_->string() : std::string();
     j["dialog"] = dialog_mode_;
     j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
     j["warnings"] = warnings_;
