@@ -52,14 +52,20 @@ std::vector<int> parse_sel(std::string_view text, const std::string& path, int n
   status.reserve(static_cast<std::size_t>(std::max(num_vertices, 0)));
   std::string line;
   int line_number = 0;
+  // Statuses come one per line; a line with more is read, but named when the count is wrong,
+  // as the likely cause (the count alone points at the file's end).
+  std::string crowded;
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream tokens(without_comment(line));
+    int on_line = 0;
     for (std::string token; tokens >> token;) {
       if (token != "0" && token != "1" && token != "2")
         fail(path, line_number, "vertex status '" + token + "' is not 0 (fixed), 1 (free) or 2 (handle)");
+      if (++on_line == 2 && crowded.empty())
+        crowded = "; line " + std::to_string(line_number) + " holds more than one (one status per line is expected)";
       if (static_cast<long long>(status.size()) >= num_vertices)
-        fail(path, line_number, "more statuses than the mesh's " + std::to_string(num_vertices) + " vertices");
+        fail(path, line_number, "more statuses than the mesh's " + std::to_string(num_vertices) + " vertices" + crowded);
       status.push_back(token[0] - '0');
     }
   }
@@ -68,7 +74,7 @@ std::vector<int> parse_sel(std::string_view text, const std::string& path, int n
                             " vertices (one per vertex expected)");
   if (static_cast<long long>(status.size()) != num_vertices)
     fail(path, line_number, "truncated: " + std::to_string(status.size()) + " statuses for a mesh of " +
-                                std::to_string(num_vertices) + " vertices (one per vertex expected)");
+                                std::to_string(num_vertices) + " vertices (one per vertex expected)" + crowded);
   return status;
 }
 
@@ -82,11 +88,15 @@ Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {
   int count = 0;
   std::string line;
   int line_number = 0;
+  std::string uneven;  // the first line that is not a row of four, named when the count is wrong
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream tokens(without_comment(line));
+    int on_line = 0;
     for (std::string token; tokens >> token;) {
-      if (count == 16) fail(path, line_number, "more than 16 numbers (expected one 4x4 matrix)");
+      if (++on_line == 5 && uneven.empty())
+        uneven = "; line " + std::to_string(line_number) + " holds more than 4 (the matrix is 4 lines of 4)";
+      if (count == 16) fail(path, line_number, "more than 16 numbers (expected one 4x4 matrix)" + uneven);
       double v = 0;
       const NumberStatus status = parse_double(token, v);
       if (status == NumberStatus::not_a_number) fail(path, line_number, "'" + token + "' is not a number");
@@ -94,9 +104,14 @@ Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {
       m(count / 4, count % 4) = v;
       ++count;
     }
+    if (on_line > 0 && on_line < 4 && uneven.empty())
+      uneven = "; line " + std::to_string(line_number) + " holds " + std::to_string(on_line) +
+               " (the matrix is 4 lines of 4)";
   }
+  if (count == 0) throw InvalidInputError(path + ": no numbers: expected a 4x4 matrix, row by row");
   if (count != 16)
-    fail(path, line_number, "truncated: " + std::to_string(count) + " numbers, expected 16 (a 4x4 matrix, row by row)");
+    fail(path, line_number,
+         "truncated: " + std::to_string(count) + " numbers, expected 16 (a 4x4 matrix, row by row)" + uneven);
   return m;
 }
 

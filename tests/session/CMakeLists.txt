@@ -33,6 +33,11 @@ if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
             --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel -o ${cli_out}/cactus_at_rest.session.json)
   set_tests_properties(session_cli_import_sel_names_def_beside PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "cactus.def beside the selection was not read: the handle stays at rest \\(pass --def")
+  add_test(NAME session_cli_import_wants_json
+    COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
+            --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel -o ${cli_out}/cactus.session.txt)
+  set_tests_properties(session_cli_import_wants_json PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "a session is JSON: name it \\*.json")
   add_test(NAME session_cli_export_constraints
     COMMAND arapedit session export-constraints ${cli_out}/cactus.session.json -o ${cli_out}/cactus.constraints.txt)
   set_tests_properties(session_cli_export_constraints PROPERTIES LABELS session FIXTURES_REQUIRED session_cli

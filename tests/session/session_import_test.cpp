@@ -131,6 +131,14 @@ TEST_CASE("import .sel: broken files are refused by file and line") {
   write_bytes(sel, "0\n0\n1\n1\n1\n1\n2\n2\n2\n");
   CHECK_THROWS_WITH_AS(read_sel_file(sel, 8), doctest::Contains(":9: more statuses than the mesh's 8 vertices"),
                        InvalidInputError);
+  // A count gone wrong names the first line with more than one status, the likely cause.
+  write_bytes(sel, "0\n0\n1\n1 2\n1\n1\n2\n2\n");
+  CHECK_THROWS_WITH_AS(read_sel_file(sel, 8),
+                       doctest::Contains("more statuses than the mesh's 8 vertices; line 4 holds more than one"),
+                       InvalidInputError);
+  write_bytes(sel, "0\n0\n1 1\n");
+  CHECK_THROWS_WITH_AS(read_sel_file(sel, 8), doctest::Contains("(one per vertex expected); line 3 holds more than one"),
+                       InvalidInputError);
   write_bytes(sel, "0\n0.5\n");
   CHECK_THROWS_WITH_AS(read_sel_file(sel, 8), doctest::Contains(":2: vertex status '0.5'"), InvalidInputError);
   write_bytes(sel, "");
@@ -158,6 +166,15 @@ TEST_CASE("import .def: only rigid 4x4 transforms") {
   CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains("truncated: 11 numbers, expected 16"), InvalidInputError);
   write_bytes(def, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1 7\n");
   CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains(":4: more than 16 numbers"), InvalidInputError);
+  // The first line that is not a row of four is named when the count is wrong.
+  write_bytes(def, "1 0 0 0\n0 1 0 0 0\n0 0 1 0\n0 0 0 1\n");
+  CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains("; line 2 holds more than 4 (the matrix is 4 lines of 4)"),
+                       InvalidInputError);
+  write_bytes(def, "1 0 0 0\n0 1 0\n");
+  CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains("truncated: 7 numbers, expected 16 (a 4x4 matrix, row by row); line 2 holds 3"),
+                       InvalidInputError);
+  write_bytes(def, "# nothing\n");
+  CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains("x.def: no numbers: expected a 4x4 matrix"), InvalidInputError);
   write_bytes(def, "1 0 0 0\n0 one 0 0\n");
   CHECK_THROWS_WITH_AS(read_def_file(def), doctest::Contains(":2: 'one' is not a number"), InvalidInputError);
   write_bytes(def, "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 nan\n");

@@ -40,6 +40,10 @@ void check_text_output(const std::string& command, const std::string& output, co
     if (ext == mesh_ext)
       throw InvalidInputError(command + ": -o " + output + " has a mesh's extension; this writes " +
                               (command == "session import" ? "a session (.json)" : "a constraints file (.txt)"));
+  // The editor and render --session tell a session by its extension.
+  if (command == "session import" && ext != ".json")
+    throw InvalidInputError(command + ": -o " + output + ": a session is JSON: name it *.json (the editor opens "
+                            "sessions by that extension)");
   check_atomic_write_target(output);
 }
 
