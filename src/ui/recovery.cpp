@@ -121,7 +121,8 @@ bool Autosaver::due(std::uint64_t change_count, Clock::time_point now) const {
 }
 
 bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const {
-  return !locked_elsewhere_ && holds_work_ && saved_count_ == seen_count_ && pose != written_pose_ && now - last_write_ >= interval_;
+  return !locked_elsewhere_ && holds_work_ && saved_count_ == seen_count_ && pose != written_pose_ &&
+         now - last_write_ >= interval_;
 }
 
 void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
