@@ -575,6 +575,21 @@ def test_recovery(exe, out):
     if not os.path.exists(recovery):
         raise Failure("the recovery file did not survive kill -9")
 
+    # Ctrl+Q at the recovery prompt leaves without answering: the files stay for the next start.
+    ed = Editor(exe, work, state, "quit-at-prompt")
+    try:
+        s = ed.wait("the recovery prompt", lambda s: s["recovery_offered"] and s["modal"] == "recovery", 30.0)
+        ed.focus(s)
+        ed.key("ctrl+q")
+        code = ed.proc.wait(timeout=15)
+        if code != 0:
+            raise Failure(f"Ctrl+Q at the recovery prompt: exit code {code}")
+    finally:
+        ed.close()
+    if not (os.path.exists(recovery) and os.path.exists(recovery_pose)):
+        raise Failure("quitting at the recovery prompt deleted the recovery files")
+    log("Ctrl+Q at the recovery prompt quit and kept the recovery files")
+
     ed = Editor(exe, work, state, "second")
     try:
         s = ed.wait("the recovery prompt", lambda s: s["recovery_offered"] and s["modal"] == "recovery", 30.0)

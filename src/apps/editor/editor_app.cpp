@@ -907,7 +907,8 @@ void EditorApp::request_quit() {
     pending_ = Pending::quit;
     return;
   }
-  if (autosaver_) autosaver_->clear(change_count_);
+  // An unanswered recovery offer's files are the crashed session's work: kept for the next start.
+  if (autosaver_ && !recovery_offer_) autosaver_->clear(change_count_);
   quit_confirmed_ = true;
 }
 

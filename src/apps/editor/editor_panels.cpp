@@ -1062,6 +1062,10 @@ void EditorApp::draw_modals() {
         discard_recovery();
       }
       note_widget("recovery.discard");
+      ImGui::SameLine();
+      ImGui::TextDisabled("Ctrl+Q quits; the next start asks again");
+      // The question need not be answered to leave: the recovery file stays for the next start.
+      if (ImGui::IsKeyPressed(GLFW_KEY_Q, false) && ImGui::GetIO().KeyCtrl) request_quit();
       ImGui::EndPopup();
     }
     return;
