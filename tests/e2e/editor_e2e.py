@@ -204,8 +204,18 @@ class Editor:
 
     def open_file(self, path):
         """Ctrl+O, the path typed into the open dialog's name field, Enter."""
-        self.key("ctrl+o")
-        self.wait("the open dialog", lambda s: s["modal"] == "Open mesh or session")
+        self.enter_in_dialog("ctrl+o", "Open mesh or session", path)
+
+    def expect_exit(self, after):
+        """Waits for the editor to exit by itself (after Ctrl+Q, say) with code 0."""
+        code = self.proc.wait(timeout=15)
+        if code != 0:
+            raise Failure(f"the editor exited with {code} after {after}")
+
+    def enter_in_dialog(self, shortcut, title, path):
+        """The shortcut that opens the file dialog `title`, the path typed into its name field, Enter."""
+        self.key(shortcut)
+        self.wait(f"the dialog '{title}'", lambda s: s["modal"] == title)
         self.key("ctrl+a")
         xdotool("type", "--delay", "40", path)
         self.frames(3)
@@ -421,12 +431,7 @@ def test_edit(exe, out):
 
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
         # same Enter once closed it in the frame it appeared, leaving the failure unseen).
-        ed.key("ctrl+shift+s")
-        ed.wait("the save-as dialog", lambda s: s["modal"] == "Save session as")
-        ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", os.path.join(work, "no-such-folder", "x.session.json"))
-        ed.frames(3)
-        ed.key("Return")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", os.path.join(work, "no-such-folder", "x.session.json"))
         s = ed.wait("the save error", lambda s: s["modal"] == "error" and len(s["errors"]) == 1)
         ed.frames(6)
         if ed.status()["modal"] != "error":
@@ -439,12 +444,7 @@ def test_edit(exe, out):
         other = os.path.join(work, "other.session.json")
         with open(other, "w") as f:
             f.write("keep me\n")
-        ed.key("ctrl+shift+s")
-        ed.wait("the save-as dialog", lambda s: s["modal"] == "Save session as")
-        ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", other)
-        ed.frames(3)
-        ed.key("Return")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", other)
         ed.wait("the replace question", lambda s: s["dialog_overwrite_asked"] == other and s["modal"] == "Save session as")
         ed.frames(3)
         with open(other) as f:
@@ -477,9 +477,7 @@ def test_edit(exe, out):
             raise Failure(f"{far} pixels changed far from the arm: the view itself moved?")
 
         ed.key("ctrl+q")
-        code = ed.proc.wait(timeout=15)
-        if code != 0:
-            raise Failure(f"the editor exited with {code} after Ctrl+Q on a saved document")
+        ed.expect_exit("Ctrl+Q on a saved document")
     finally:
         ed.close()
 
@@ -581,9 +579,7 @@ def test_recovery(exe, out):
         s = ed.wait("the recovery prompt", lambda s: s["recovery_offered"] and s["modal"] == "recovery", 30.0)
         ed.focus(s)
         ed.key("ctrl+q")
-        code = ed.proc.wait(timeout=15)
-        if code != 0:
-            raise Failure(f"Ctrl+Q at the recovery prompt: exit code {code}")
+        ed.expect_exit("Ctrl+Q at the recovery prompt")
     finally:
         ed.close()
     if not (os.path.exists(recovery) and os.path.exists(recovery_pose)):
@@ -646,9 +642,7 @@ def test_recovery(exe, out):
         ed.key("ctrl+q")
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
         ed.click_widget("unsaved.discard")
-        code = ed.proc.wait(timeout=15)
-        if code != 0:
-            raise Failure(f"the editor exited with {code}")
+        ed.expect_exit("Ctrl+Q, Don't save")
         if os.path.exists(recovery) or os.path.exists(recovery_pose):
             raise Failure("'Don't save' left a recovery file behind")
         log("recovery test passed")
