@@ -13,6 +13,7 @@ add_library(arapedit_solver
   sparse_cholesky.cpp
   anderson_acceleration.cpp
   affine_drag_response.cpp
+  rigid_motion_fit.cpp
   arap_solver.cpp
   benchmark_scenario.cpp
   energies/vertex_adjacency.cpp

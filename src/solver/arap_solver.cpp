@@ -16,6 +16,7 @@
 #include "solver/anderson_acceleration.h"
 #include "solver/arap_cells.h"
 #include "solver/cotan_weights.h"
+#include "solver/rigid_motion_fit.h"
 #include "solver/energies/cell_covariance.h"
 #include "solver/energies/material_local_step.h"
 #include "solver/energies/r_ring_cells.h"
@@ -579,6 +580,19 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   RowPositions X = initial_guess ? rows_to_internal<RowPositions>(*initial_guess, s.order) : RowPositions(s.mesh.V);
   for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
     X.row(s.constrained_internal[k]) = targets.row(static_cast<Eigen::Index>(k));
+  // Targets that one rigid motion puts on the constrained vertices' rest positions (all held
+  // at rest, or the whole mesh moved): that motion of the mesh is the minimum, E = 0, taken at
+  // once. The iteration would only approach it (from a posed start for ever: a relative test
+  // does not end a solve whose energy goes to zero; anchors alone had run to the cap). One
+  // weighted component only: several may each have a motion of their own.
+  const std::optional<RigidTransform3d> rigid =
+      s.num_components == 1 && !s.vertex_of_free.empty()
+          ? rigid_motion_of_targets(s.mesh.V, s.constrained_internal, targets)
+          : std::nullopt;
+  if (rigid) {
+    for (const int v : s.vertex_of_free)
+      X.row(v) = (rigid->rotation * s.mesh.V.row(v).transpose() + rigid->translation).transpose();
+  }
 
   // The plain variants' iterates go straight into the local step's position pairs, not into
   // X (one pass over the positions fewer per iteration); X's free rows are then brought up to
@@ -622,7 +636,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   // from the last pose); the rest-based guess starts it afresh, so equal calls give equal results.
   // The energy of the pose the next global step starts from; unknown (NaN) when that step
   // takes the last solve's rotations as they are.
-  const bool rotations_from_last_solve = options.continue_rotations && initial_guess && options.max_iterations > 0 &&
+  const bool rotations_from_last_solve = !rigid && options.continue_rotations && initial_guess && options.max_iterations > 0 &&
                                          !s.vertex_of_free.empty() &&
                                          s.rotations.size() == static_cast<std::size_t>(s.cells.num_cells());
   double energy = std::numeric_limits<double>::quiet_NaN();

@@ -5,7 +5,7 @@ if(ARAPEDIT_SANITIZE MATCHES "thread")
   set(solver_tests_args --test-suite-exclude=long_single_solve)
 endif()
 arapedit_add_test(solver_tests
-  SOURCES cotan_weights_test.cpp rotation_fit_test.cpp arap_solver_test.cpp weight_policy_test.cpp arap_cells_test.cpp
+  SOURCES cotan_weights_test.cpp rotation_fit_test.cpp arap_solver_test.cpp rigid_motion_fit_test.cpp weight_policy_test.cpp arap_cells_test.cpp
           sparse_cholesky_test.cpp supernodal_cholesky_test.cpp supernodal_symbolic_test.cpp
           degenerate_topology_test.cpp vertex_locality_order_test.cpp affine_drag_response_test.cpp
           anderson_acceleration_test.cpp parallel_for_test.cpp

@@ -27,17 +27,48 @@ TEST_CASE("a rigid motion of the constraints moves the whole mesh rigidly with z
   std::vector<int> handles;
   for (int v = 0; v < bar.num_vertices(); ++v)
     if (bar.V(v, 0) < 1e-9 || bar.V(v, 0) > 10.0 - 1e-9 || v % 37 == 0) handles.push_back(v);
-  const Constraints c = rigid_constraints(bar, handles, R, t);
+  Constraints c = rigid_constraints(bar, handles, R, t);
   SolveOptions options;
   options.max_iterations = 1500;
   options.relative_tolerance = 0.0;
-  const SolveResult result = deform(bar, c, {}, options);
-  MESSAGE("rigid motion: " << std::string(to_string(result.status)) << " after " << result.iterations << " iterations, energy "
-                           << result.energy);
   const Eigen::MatrixX3d expected = (bar.V * R.transpose()).rowwise() + t.transpose();
   const double diagonal = bounding_box(bar.V).diagonal();
+  // Exactly rigid targets: the motion itself, at once (the solver recognises them).
+  SolveResult result = deform(bar, c, {}, options);
+  CHECK(result.status == SolveStatus::converged);
+  CHECK(result.iterations == 0);
+  CHECK((result.positions - expected).rowwise().norm().maxCoeff() <= 1e-12 * diagonal);
+  CHECK(result.energy <= 1e-12 * diagonal * diagonal);
+  // One handle off by 1e-9 of the diagonal, past the shortcut's tolerance: the local/global
+  // iteration itself must come to the motion.
+  c.targets(0, 0) += 1e-9 * diagonal;
+  result = deform(bar, c, {}, options);
+  MESSAGE("near-rigid motion: " << std::string(to_string(result.status)) << " after " << result.iterations
+                                << " iterations, energy " << result.energy);
+  CHECK(result.iterations > 0);
   CHECK((result.positions - expected).rowwise().norm().maxCoeff() <= 1e-6 * diagonal);
   CHECK(result.energy <= 1e-12 * diagonal * diagonal);
+}
+
+TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterations to the cap") {
+  // Every group turned into an anchor after a drag: the answer is the rest pose (E = 0), which
+  // the iteration approaches only linearly, and a relative test never ends a solve whose
+  // energy goes to zero (this ran to the cap at E ~ 1e-10).
+  const Mesh cactus = make_cactus();
+  const Constraints bent = make_benchmark_scenario(cactus).constraints;
+  const SolveResult posed = deform(cactus, bent, {}, {});
+  Constraints at_rest = bent;
+  for (std::size_t k = 0; k < at_rest.indices.size(); ++k)
+    at_rest.targets.row(static_cast<Eigen::Index>(k)) = cactus.V.row(at_rest.indices[k]);
+  ArapSolver solver(cactus, {});
+  solver.set_constrained_vertices(at_rest.indices);
+  SolveOptions options;
+  options.max_iterations = 500;
+  options.anderson_history = 5;
+  const SolveResult result = solver.solve(at_rest.targets, &posed.positions, options);
+  CHECK(result.status == SolveStatus::converged);
+  CHECK(result.iterations == 0);
+  CHECK((result.positions - cactus.V).cwiseAbs().maxCoeff() <= 1e-12 * bounding_box(cactus.V).diagonal());
 }
 
 TEST_CASE("a solve whose handles sit at rest converges at once, not on rounding noise") {
