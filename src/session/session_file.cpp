@@ -214,7 +214,7 @@ void parse_version(const Reader& r, const json& root, int& major, int& minor) {
     return !s.empty() && s.size() <= 6 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
   if (dot == std::string::npos || !digits(text.substr(0, dot)) || !digits(text.substr(dot + 1)))
-    r.fail("version", "'" + text + "' is not of the form MAJOR.MINOR (e.g. \"1.0\")");
+    r.fail("version", "'" + text + "' is not of the form MAJOR.MINOR (e.g. \"1.0\"; each part at most 6 digits)");
   major = std::stoi(text.substr(0, dot));
   minor = std::stoi(text.substr(dot + 1));
   if (major != kMajor)
