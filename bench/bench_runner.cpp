@@ -3,7 +3,9 @@
 #include "bench/bench_metrics.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 
 #include <nlohmann/json.hpp>
 
@@ -109,11 +111,17 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
     // turns: the table shows the median of each peer's samples.
     if (result.arapedit.ok) result.arapedit.precompute_samples = {result.arapedit.precompute_seconds};
     if (result.cgal && result.cgal->ok) result.cgal->precompute_samples = {result.cgal->precompute_seconds};
+    // A sample that fails is reported and left out (the full runs' figures stand).
+    const auto add_sample = [&](PeerRun& run, const char* peer_name) {
+      try {
+        run.precompute_samples.push_back(precompute_sample(peer_name, scenario, run_options));
+      } catch (const std::exception& e) {
+        std::fprintf(out, "   warning: %s\n", e.what());
+      }
+    };
     for (int k = 1; k < options.precompute_samples; ++k) {
-      if (result.arapedit.ok)
-        result.arapedit.precompute_samples.push_back(precompute_sample("arapedit", scenario, run_options));
-      if (result.cgal && result.cgal->ok)
-        result.cgal->precompute_samples.push_back(precompute_sample("CGAL", scenario, run_options));
+      if (result.arapedit.ok) add_sample(result.arapedit, "arapedit");
+      if (result.cgal && result.cgal->ok) add_sample(*result.cgal, "CGAL");
     }
     result.arapedit.precompute_seconds = median_of(result.arapedit.precompute_samples);
     if (result.cgal && result.cgal->ok) result.cgal->precompute_seconds = median_of(result.cgal->precompute_samples);

@@ -383,6 +383,7 @@ struct LiveSession::Worker {
   }
 
   void solve() {
+    solve_energies.clear();  // a solve that ends before its first iteration has no history
     SolveOptions options = solve_options;
     options.cancel = s.mailbox_.stop_flag();  // stop: at once, even before iteration 1
     options.on_iteration = [this](const IterationReport& report, const IteratePositions& X) {

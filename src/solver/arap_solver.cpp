@@ -641,7 +641,10 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
                                          s.rotations.size() == static_cast<std::size_t>(s.cells.num_cells());
   double energy = std::numeric_limits<double>::quiet_NaN();
   if (!rotations_from_last_solve) {
-    energy = s.local_step(X, s.rotations, s.bases, nullptr, initial_guess ? Impl::Start::warm : Impl::Start::fresh);
+    // The rigid pose's state is built afresh: SR-ARAP's sweep from a previous solve's
+    // rotations would leave them pulled toward stale neighbours, above zero energy.
+    energy = s.local_step(X, s.rotations, s.bases, nullptr,
+                          initial_guess && !rigid ? Impl::Start::warm : Impl::Start::fresh);
     result.local_seconds += seconds_since(start);
   }
   result.initial_energy = energy;

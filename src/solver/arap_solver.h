@@ -36,7 +36,8 @@ struct SolveResult {
   /// cancelled before its first iteration (nothing evaluated it).
   double energy = 0.0;
   /// Energy of the initial guess (handles at their targets); NaN when not evaluated
-  /// (SolveOptions::continue_rotations).
+  /// (SolveOptions::continue_rotations). Targets that are one rigid motion of their vertices'
+  /// rest positions replace the guess by that motion of the mesh: then this is its energy, ~0.
   double initial_energy = 0.0;
   std::vector<IterationReport> history;
   double local_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include "geometry/errors.h"
@@ -105,6 +106,7 @@ SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int
   SymmetricAdjacency a;
   const Index un = static_cast<Index>(n);
   a.start.assign(un + 1, 0);
+  long long entries = 0;  // both triangles: checked against int's range before any offset is summed
   for (int c = 0; c < n; ++c)
     for (int p = column_start[c]; p < column_start[c + 1]; ++p) {
       const int r = row[p];
@@ -114,8 +116,13 @@ SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int
       if (r > c) {
         ++a.start[static_cast<Index>(c) + 1];
         ++a.start[static_cast<Index>(r) + 1];
+        entries += 2;
       }
     }
+  // AMD's workspace needs a fifth more and n spare: refused here, before the sums overflow.
+  if (entries + entries / 5 + n > std::numeric_limits<int>::max())
+    throw SolverError("fill-reducing ordering: the " + std::to_string(n) + "-row system has too many entries (" +
+                      std::to_string(entries) + ") for AMD's 32-bit indices");
   for (Index v = 0; v < un; ++v) a.start[v + 1] += a.start[v];
   a.neighbour.resize(static_cast<Index>(a.start[un]));
   std::vector<int> cursor(a.start.begin(), a.start.end() - 1);

@@ -452,7 +452,20 @@ def test_edit(exe, out):
                 raise Failure("Save as replaced an existing file without asking")
         ed.key("Escape")
         ed.wait("the dialog closed", lambda s: s["modal"] == "")
-        log("Save as onto an existing file asked before replacing it")
+        # A new session name whose pose file (written beside it) exists: that is asked too.
+        beside = os.path.join(work, "other2.pose")
+        with open(beside, "w") as f:
+            f.write("another session's pose\n")
+        target = os.path.join(work, "other2.session.json")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", target)
+        ed.wait("the replace question for the pose beside it",
+                lambda s: s["dialog_overwrite_asked"] == target and s["modal"] == "Save session as")
+        ed.frames(3)
+        if os.path.exists(target) or open(beside).read() != "another session's pose\n":
+            raise Failure("Save as replaced the pose file beside the new session without asking")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        log("Save as onto an existing file, or beside another session's pose, asked before replacing it")
 
         # Deselect (click empty space) so no gizmo covers the arm, then compare with the rest.
         empty = (400, 120)

@@ -54,21 +54,31 @@ TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterati
   // Every group turned into an anchor after a drag: the answer is the rest pose (E = 0), which
   // the iteration approaches only linearly, and a relative test never ends a solve whose
   // energy goes to zero (this ran to the cap at E ~ 1e-10).
+  // Every variant, each solver first posed by a solve of its own (so the stateful ones carry
+  // rotations from it into the next solve, as the live session's do).
   const Mesh cactus = make_cactus();
   const Constraints bent = make_benchmark_scenario(cactus).constraints;
-  const SolveResult posed = deform(cactus, bent, {}, {});
   Constraints at_rest = bent;
   for (std::size_t k = 0; k < at_rest.indices.size(); ++k)
     at_rest.targets.row(static_cast<Eigen::Index>(k)) = cactus.V.row(at_rest.indices[k]);
-  ArapSolver solver(cactus, {});
-  solver.set_constrained_vertices(at_rest.indices);
-  SolveOptions options;
-  options.max_iterations = 500;
-  options.anderson_history = 5;
-  const SolveResult result = solver.solve(at_rest.targets, &posed.positions, options);
-  CHECK(result.status == SolveStatus::converged);
-  CHECK(result.iterations == 0);
-  CHECK((result.positions - cactus.V).cwiseAbs().maxCoeff() <= 1e-12 * bounding_box(cactus.V).diagonal());
+  for (const EnergyVariant energy : {EnergyVariant::spokes, EnergyVariant::spokes_rims, EnergyVariant::sr_arap,
+                                     EnergyVariant::r_ring, EnergyVariant::material}) {
+    CAPTURE(to_string(energy));
+    SolverSettings settings;
+    settings.energy = energy;
+    ArapSolver solver(cactus, settings);
+    solver.set_constrained_vertices(at_rest.indices);
+    SolveOptions options;
+    options.max_iterations = 30;
+    const SolveResult posed = solver.solve(bent.targets, nullptr, options);
+    options.max_iterations = 500;
+    options.anderson_history = 5;
+    options.continue_rotations = true;
+    const SolveResult result = solver.solve(at_rest.targets, &posed.positions, options);
+    CHECK(result.status == SolveStatus::converged);
+    CHECK(result.iterations == 0);
+    CHECK((result.positions - cactus.V).cwiseAbs().maxCoeff() <= 1e-12 * bounding_box(cactus.V).diagonal());
+  }
 }
 
 TEST_CASE("a solve whose handles sit at rest converges at once, not on rounding noise") {

@@ -125,7 +125,7 @@ void add_bench_command(CLI::App& app) {
   cmd->callback([cmd, options, scenario, energy, no_peer, iterations, live] {
     if (live->parsed() || cmd->get_subcommand("peer-process")->parsed()) return;  // ran in its own callback
     const bool scenario_given = cmd->count("--scenario") > 0;
-    if (options->smoke && (scenario_given || !options->mesh_path.empty()))
+    if (options->smoke && (scenario_given || !options->mesh_path.empty() || !options->constraints_path.empty()))
       throw InvalidInputError("bench: --smoke runs the generated bar; it takes no --scenario, --mesh or --constraints");
     if (!options->mesh_path.empty() && scenario_given)
       throw InvalidInputError("bench: --scenario and --mesh exclude each other (a standard scenario, or your mesh)");

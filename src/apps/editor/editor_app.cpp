@@ -242,7 +242,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       is_demo_ = true;
       warnings_.clear();
     } else {
-      if (modified() && autosaver_) autosaver_->clear(change_count_);
+      if (modified()) clear_autosave();
       document_path_ = file.session_file;
       mesh_on_disk_ = request.subdivide > 0 && !file.session_file ? nullptr : file.doc.rest;
       mesh_file_ = mesh_on_disk_ ? file.mesh_file : std::filesystem::path();
@@ -342,6 +342,7 @@ void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_
                                                 : derived_stem();
   const ui::RecoveryFiles files = ui::recovery_files_for(state_dir() / "recovery", recovery_key(), name);
   autosaver_.reset();  // the previous document's lock first: it may be this one's
+  recovery_unresolved_ = false;
   autosaver_.emplace(files, options_.autosave_interval);
   autosaver_->forget(change_count_);
   if (autosaver_->locked_by_another_editor()) {
@@ -355,6 +356,7 @@ void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_
   }
   // A recovery file newer than the document is work a crash interrupted: offer it.
   recovery_offer_ = ui::find_recovery(files, recovery_reference);
+  recovery_unresolved_ = recovery_offer_.has_value();
 }
 
 std::string EditorApp::recovery_key() const {
@@ -393,6 +395,32 @@ void EditorApp::save(bool save_as) {
     return;
   }
   open_file_dialog(kDialogSaveSession);
+}
+
+std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std::filesystem::path& path_in) const {
+  // What save_to writes: the session, the mesh beside it when the rest mesh is only in memory,
+  // the pose beside it when posed. The open document's own files are not "another file".
+  const std::filesystem::path path = std::filesystem::absolute(path_in);
+  std::vector<std::filesystem::path> written{path};
+  if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest))
+    written.push_back(path.parent_path() / (session_stem(path) + ".mesh.obj"));
+  if (doc_.rest && positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V)
+    written.push_back(pose_path_for(path));
+  std::vector<std::filesystem::path> own;
+  if (document_path_) own.push_back(*document_path_);
+  if (!mesh_file_.empty()) own.push_back(mesh_file_);
+  if (doc_.session.pose) own.push_back(doc_.session.pose->path);
+  std::vector<std::filesystem::path> replaced;
+  std::error_code ec;
+  for (const auto& file : written) {
+    if (!std::filesystem::exists(file, ec)) continue;
+    const bool ours = std::any_of(own.begin(), own.end(), [&](const std::filesystem::path& o) {
+      std::error_code e;
+      return std::filesystem::equivalent(file, o, e);
+    });
+    if (!ours) replaced.push_back(file);
+  }
+  return replaced;
 }
 
 void EditorApp::save_to(const std::filesystem::path& path_in) {
@@ -499,6 +527,7 @@ void EditorApp::restore_recovery() {
 void EditorApp::finish_restore(OpenedFile& file) {
   const ui::RecoveryCandidate candidate = *restoring_;
   restoring_.reset();
+  recovery_unresolved_ = false;  // restored: the files are this session's autosave from here on
   std::error_code ec;
   const bool mesh_is_copy = std::filesystem::equivalent(file.doc.session.mesh_path, candidate.files.mesh, ec);
   ui::EditorDocument doc = std::move(file.doc);
@@ -534,6 +563,7 @@ void EditorApp::discard_recovery() {
   if (!recovery_offer_) return;
   ui::remove_recovery(recovery_offer_->files);
   recovery_offer_.reset();
+  recovery_unresolved_ = false;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -902,13 +932,18 @@ double EditorApp::idle_wait_seconds() const {
   return std::max(wait, 0.05);
 }
 
+void EditorApp::clear_autosave() {
+  // A crash's recovery files not yet restored or discarded (the offer declined by quitting, a
+  // restore cancelled or failed) are that session's work: kept for the next start.
+  if (autosaver_ && !recovery_unresolved_) autosaver_->clear(change_count_);
+}
+
 void EditorApp::request_quit() {
   if (modified()) {
     pending_ = Pending::quit;
     return;
   }
-  // An unanswered recovery offer's files are the crashed session's work: kept for the next start.
-  if (autosaver_ && !recovery_offer_) autosaver_->clear(change_count_);
+  clear_autosave();
   quit_confirmed_ = true;
 }
 
@@ -961,7 +996,7 @@ void EditorApp::update() {
 
   // Autosave while there are unsaved changes (not while a recovery offer is pending: the
   // file on disk is what the user is being asked about).
-  if (autosaver_ && history_ && !recovery_offer_) {
+  if (autosaver_ && history_ && !recovery_unresolved_) {
     if (modified()) {
       autosaver_->note_change(change_count_, now);
       // Besides each change: the pose once the solve has settled, when the last write came

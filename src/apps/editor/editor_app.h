@@ -93,6 +93,9 @@ class EditorApp {
   /// The user asked to close the window (title bar, Ctrl+Q): prompts when there are unsaved
   /// changes. The loop ends when quit_confirmed().
   void request_quit();
+  void clear_autosave();
+  /// The existing files other than the open document's own that save_to(path) would replace.
+  [[nodiscard]] std::vector<std::filesystem::path> files_replaced_by_saving(const std::filesystem::path& path) const;  // the autosave's files, unless they are an unresolved crash's
   [[nodiscard]] bool quit_confirmed() const { return quit_confirmed_; }
   /// Paths dropped on the window (GLFW drop callback): the first one is opened.
   void drop_files(const std::vector<std::filesystem::path>& paths);
@@ -258,6 +261,7 @@ class EditorApp {
   /// so its name and recovery file are its own, not the demo's. Empty path otherwise.
   std::filesystem::path derived_from_;
   std::optional<std::filesystem::path> overwrite_asked_;  ///< the save dialog asked to replace this file
+  std::string overwrite_names_;  ///< the files that save would replace, as the question names them
   int derived_subdivisions_ = 0;
   Session saved_session_;                    ///< content as last opened or saved
   std::shared_ptr<const Mesh> saved_rest_;
@@ -266,6 +270,9 @@ class EditorApp {
   std::uint64_t change_count_ = 0;
   std::optional<ui::Autosaver> autosaver_;
   std::optional<ui::RecoveryCandidate> recovery_offer_;
+  /// A crash's recovery files were found for this document and neither restored nor discarded
+  /// yet (offered, being restored, or a restore cancelled or failed): nothing writes or removes them.
+  bool recovery_unresolved_ = false;
   // What the last open or import warned about (unknown session fields, a normalised quaternion,
   // an empty imported group): listed from the status bar until the next open.
   std::vector<std::string> warnings_;

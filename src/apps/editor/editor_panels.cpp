@@ -87,16 +87,22 @@ Eigen::Quaterniond from_euler_degrees(const Eigen::Vector3d& e) {
       .normalized();
 }
 
-// `text` cut to fit `width` pixels, ending in "..." when cut.
+// `text` cut to fit `width` pixels, ending in "..." when cut. The cut is searched by halving
+// (a name may be any length), on UTF-8 character boundaries.
 std::string elided_to_width(const std::string& text, float width) {
   if (ImGui::CalcTextSize(text.c_str()).x <= width) return text;
-  std::string cut = text;
-  while (!cut.empty() && ImGui::CalcTextSize((cut + "...").c_str()).x > width) {
-    // One whole UTF-8 character off the end: its continuation bytes, then its first byte.
-    while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
-    if (!cut.empty()) cut.pop_back();
+  const auto boundary = [&](std::size_t n) {  // back to the start of the character at byte n
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+    return n;
+  };
+  const auto fits = [&](std::size_t n) { return ImGui::CalcTextSize((text.substr(0, n) + "...").c_str()).x <= width; };
+  std::size_t low = 0, high = text.size();  // fits(low) or low == 0; !fits(high)
+  while (high - low > 1) {
+    const std::size_t middle = boundary(low + (high - low) / 2);
+    if (middle <= low) break;
+    (fits(middle) ? low : high) = middle;
   }
-  return cut + "...";
+  return text.substr(0, boundary(low)) + "...";
 }
 
 // ImGui::SameLine when a checkbox labelled `label` and its help marker still fit on this line
@@ -288,7 +294,8 @@ void EditorApp::draw_file_dialog() {
   if (ImGui::Button("Cancel", ImVec2(90, 0))) keep_open = false;
   note_widget("dialog.cancel");
   if (overwrite_asked_ && !accept) {
-    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s already exists.", overwrite_asked_->filename().string().c_str());
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s already %s.", overwrite_names_.c_str(),
+                       overwrite_names_.find(", ") == std::string::npos ? "exists" : "exist");
     ImGui::SameLine();
     if (ImGui::SmallButton("Replace it")) accept = true;
     note_widget("dialog.replace");
@@ -308,12 +315,23 @@ void EditorApp::draw_file_dialog() {
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
     }
-    // Replacing another file takes a second yes (Save again, Enter again, or Replace); saving
-    // the open document over itself does not.
-    if (accept && !reads && std::filesystem::exists(chosen, ec) &&
-        !(document_path_ && std::filesystem::equivalent(chosen, *document_path_, ec)) && overwrite_asked_ != chosen) {
-      overwrite_asked_ = chosen;
-      accept = false;
+    // Replacing another file takes a second yes (Save again, Enter again, or Replace it): the
+    // session's and the mesh and pose a session save writes beside it; saving the open
+    // document over its own files does not ask.
+    if (accept && !reads && overwrite_asked_ != chosen) {
+      std::vector<std::filesystem::path> replaced;
+      if (dialog_mode_ == kDialogSaveSession) {
+        replaced = files_replaced_by_saving(chosen);
+      } else if (std::filesystem::exists(chosen, ec)) {
+        replaced.push_back(chosen);
+      }
+      if (!replaced.empty()) {
+        overwrite_asked_ = chosen;
+        overwrite_names_.clear();
+        for (const auto& file : replaced)
+          overwrite_names_ += (overwrite_names_.empty() ? "" : ", ") + file.filename().string();
+        accept = false;
+      }
     }
     if (accept) {
       const int mode = dialog_mode_;
@@ -1119,7 +1137,7 @@ void EditorApp::draw_modals() {
         const Pending what = pending_;
         pending_ = Pending::none;
         if (what == Pending::quit) {
-          if (autosaver_) autosaver_->clear(change_count_);
+          clear_autosave();
           quit_confirmed_ = true;
         } else {
           // The changes are given up only once the other file is installed (finish_open): an
