@@ -79,6 +79,12 @@ class LatestWinsWorker {
     std::unique_lock lock(mutex_);
     return idle_.wait_for(lock, timeout, [&] { return !queued_ && !running_; });
   }
+  /// Drops a queued job that has not started (a running one goes on); later submits run as usual.
+  void drop_queued() {
+    std::lock_guard lock(mutex_);
+    queued_.reset();
+    idle_.notify_all();
+  }
   /// No further job starts (a queued one is dropped); a running one finishes and its result is
   /// dropped.
   void request_stop() {

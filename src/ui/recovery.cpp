@@ -89,7 +89,10 @@ void remove_recovery(const RecoveryFiles& files) noexcept {
 }
 
 Autosaver::Autosaver(RecoveryFiles files, std::chrono::milliseconds interval)
-    : files_(std::move(files)), interval_(interval) {
+    : files_(std::move(files)),
+      interval_(interval),
+      writer_([this](WriteJob& job) { return run_write(job); },
+              {Superseded::deliver, {}, /*thread_nice=*/5}) {  // every failure is reported
   if (files_.lock.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(files_.lock.parent_path(), ec);
@@ -125,42 +128,62 @@ bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Cl
          now - last_write_ >= interval_;
 }
 
-void Autosaver::write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-                      const std::shared_ptr<const Eigen::MatrixX3d>& pose, const Eigen::MatrixX3d& rest,
-                      std::uint64_t change_count, Clock::time_point now) {
-  std::filesystem::create_directories(files_.session.parent_path());
-  Session copy = session;
-  if (mesh_to_copy != nullptr) {
-    if (copied_mesh_ != mesh_identity || !std::filesystem::exists(files_.mesh)) {
-      write_mesh(files_.mesh, *mesh_to_copy);
-      copied_mesh_ = mesh_identity;
-    }
-    copy.mesh_path = std::filesystem::absolute(files_.mesh);
-  } else {
-    copy.mesh_path = std::filesystem::absolute(session.mesh_path);
-  }
-  // The pose before the session that names it, as a save does; written again only when it is
-  // another pose than the last write's (the caller's snapshot changes with the pose).
-  copy.pose.reset();
-  const bool posed = pose && pose->rows() == rest.rows() && *pose != rest && pose->allFinite();
-  if (posed) {
-    if (pose != written_pose_ || !written_pose_hash_ || !std::filesystem::exists(files_.pose)) {
-      write_pose_file(files_.pose, *pose);
-      written_pose_hash_ = pose_hash(*pose);
-    }
-    copy.pose = SessionPose{std::filesystem::absolute(files_.pose), *written_pose_hash_};
-  } else {
-    written_pose_hash_.reset();  // the rest pose: no file (a stale one is not named)
-  }
+void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
+                      const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
+                      Clock::time_point now) {
+  WriteJob job;
+  job.session = session;
+  job.session.mesh_path = std::filesystem::absolute(copy_mesh ? files_.mesh : session.mesh_path);
+  job.rest = rest;
+  job.copy_mesh = copy_mesh;
+  job.pose = pose;
+  writer_.submit(std::move(job));
   written_pose_ = pose;
-  save_session(files_.session, copy);
   holds_work_ = true;
   saved_count_ = change_count;
   last_write_ = now;
   ++writes_;
 }
 
+Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
+  try {
+    std::filesystem::create_directories(files_.session.parent_path());
+    if (job.copy_mesh && (copied_mesh_ != job.rest.get() || !std::filesystem::exists(files_.mesh))) {
+      write_mesh(files_.mesh, *job.rest);
+      copied_mesh_ = job.rest.get();
+    }
+    // The pose before the session that names it, as a save does; none for the rest pose.
+    job.session.pose.reset();
+    const bool posed = job.pose && job.rest && job.pose->rows() == job.rest->V.rows() && *job.pose != job.rest->V &&
+                       job.pose->allFinite();
+    if (posed) {
+      if (job.pose != pose_on_disk_ || !std::filesystem::exists(files_.pose)) {
+        pose_on_disk_.reset();  // until the new one is whole
+        write_pose_file(files_.pose, *job.pose);
+        pose_on_disk_ = job.pose;
+        pose_on_disk_hash_ = pose_hash(*job.pose);
+      }
+      job.session.pose = SessionPose{std::filesystem::absolute(files_.pose), pose_on_disk_hash_};
+    }
+    save_session(files_.session, job.session);
+    return {};
+  } catch (const std::exception& e) {
+    return {e.what()};
+  }
+}
+
+std::optional<std::string> Autosaver::take_error() {
+  std::optional<WriteOutcome> outcome = writer_.take();
+  if (!outcome || outcome->error.empty()) return std::nullopt;
+  return outcome->error;
+}
+
+bool Autosaver::wait_written(std::chrono::milliseconds timeout) { return writer_.wait_idle(timeout); }
+
 void Autosaver::clear(std::uint64_t change_count) noexcept {
+  // A write finishing after the removal would bring the files back: none queued, none running.
+  writer_.drop_queued();
+  writer_.wait_idle(std::chrono::minutes(2));
   if (!locked_elsewhere_) remove_recovery(files_);  // else they are the other editor's
   forget(change_count);
 }
@@ -168,9 +191,12 @@ void Autosaver::clear(std::uint64_t change_count) noexcept {
 void Autosaver::forget(std::uint64_t change_count) noexcept {
   saved_count_ = change_count;
   seen_count_ = change_count;
-  copied_mesh_ = nullptr;
   written_pose_.reset();
   holds_work_ = false;
+  if (writer_.wait_idle(std::chrono::milliseconds(0))) {  // the helper's state, while it is idle
+    copied_mesh_ = nullptr;
+    pose_on_disk_.reset();
+  }
 }
 
 }  // namespace arapedit::ui

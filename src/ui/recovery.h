@@ -17,6 +17,7 @@
 #include <string>
 
 #include "geometry/mesh.h"
+#include "live/latest_wins_worker.h"
 #include "session/session.h"
 
 namespace arapedit::ui {
@@ -73,15 +74,22 @@ class Autosaver {
   /// object whenever the pose changed — is not the one written with it, and the interval has
   /// passed since: a write that came mid-solve is followed by one of the settled pose.
   [[nodiscard]] bool pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const;
-  /// Writes the session (and `mesh_to_copy`, once per mesh object, when the rest mesh is not on
-  /// disk: then the session's mesh path points at the copy), and `pose` beside it unless it is
-  /// `rest` (or null), which the session then names: a restore continues from the pose on
-  /// screen rather than solving from rest. The pose file is rewritten only for another
-  /// snapshot object than the last write's. \throw IOError, InvalidInputError.
-  void write(const Session& session, const Mesh* mesh_to_copy, const void* mesh_identity,
-             const std::shared_ptr<const Eigen::MatrixX3d>& pose, const Eigen::MatrixX3d& rest,
-             std::uint64_t change_count, Clock::time_point now);
-  /// The document was saved or discarded: delete the files and forget the change count.
+  /// Queues a write of the session (and, with `copy_mesh`, of the `rest` mesh once per mesh
+  /// object, when it is not on disk: then the session's mesh path points at the copy), with
+  /// `pose` beside it unless it is the rest pose (or null), which the session then names: a
+  /// restore continues from
+  /// the pose on screen rather than solving from rest. The files are written on a helper
+  /// thread (a 2.7M-vertex pose is 66 MB, its mesh copy 261 MB: the frame does not wait for
+  /// them); a newer write replaces one not started; the pose file is rewritten only for
+  /// another snapshot object than the one it holds. Failures come back through take_error.
+  void write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
+             const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count, Clock::time_point now);
+  /// Why the last write failed, once (the caller reports it and clears).
+  [[nodiscard]] std::optional<std::string> take_error();
+  /// Blocks until no write is queued or running (tests; clear and the destructor do it too).
+  bool wait_written(std::chrono::milliseconds timeout);
+  /// The document was saved or discarded: drops a queued write, waits for a running one, then
+  /// deletes the files and forgets the change count.
   void clear(std::uint64_t change_count) noexcept;
   /// Treats `change_count` as saved without touching the files (a document was just opened).
   void forget(std::uint64_t change_count) noexcept;
@@ -92,19 +100,35 @@ class Autosaver {
   [[nodiscard]] int writes() const { return writes_; }
 
  private:
+  struct WriteJob {
+    Session session;                               // mesh path set; pose named by the helper
+    std::shared_ptr<const Mesh> rest;
+    bool copy_mesh = false;                        // the rest mesh is not on disk
+    std::shared_ptr<const Eigen::MatrixX3d> pose;  // null or the rest pose: no pose file
+  };
+  struct WriteOutcome {
+    std::string error;  // empty: written
+  };
+  WriteOutcome run_write(WriteJob& job);  // on the helper
+
   RecoveryFiles files_;
   std::chrono::milliseconds interval_;
   std::uint64_t saved_count_ = 0;
   std::uint64_t seen_count_ = 0;
   Clock::time_point first_change_{};
   Clock::time_point last_write_{};
-  const void* copied_mesh_ = nullptr;
   std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot the last write had
-  std::optional<std::uint64_t> written_pose_hash_;        // of files_.pose, when it holds that snapshot
   int writes_ = 0;
   bool holds_work_ = false;  // the files hold this document's work (written, not cleared since)
   int lock_fd_ = -1;
   bool locked_elsewhere_ = false;
+  // The helper's own state (touched only by run_write, or while the helper is idle): what the
+  // files on disk hold, so a write replaced before it started is made up by the next.
+  const Mesh* copied_mesh_ = nullptr;
+  std::shared_ptr<const Eigen::MatrixX3d> pose_on_disk_;
+  std::uint64_t pose_on_disk_hash_ = 0;
+  // Last: its destructor joins the helper before the state above goes.
+  LatestWinsWorker<WriteJob, WriteOutcome> writer_;
 };
 
 }  // namespace arapedit::ui

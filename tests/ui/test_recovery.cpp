@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "geometry/procedural_shapes.h"
@@ -16,13 +17,15 @@ using namespace arapedit;
 namespace {
 
 struct Document {
-  Mesh mesh = make_cactus(1);
+  std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>(make_cactus(1));
   Session session;
   Document() {
     session.mesh_path = "cactus.mesh.obj";
-    session.fingerprint = fingerprint_of(mesh);
+    session.fingerprint = fingerprint_of(*mesh);
   }
 };
+
+constexpr std::chrono::seconds kWait(60);
 
 std::shared_ptr<const Eigen::MatrixX3d> posed(const Mesh& mesh, double shift) {
   auto pose = std::make_shared<Eigen::MatrixX3d>(mesh.V);
@@ -40,23 +43,28 @@ TEST_CASE("the autosave keeps the pose beside the session, and once more when th
   ui::Autosaver saver(files, std::chrono::milliseconds(0));
   REQUIRE_FALSE(saver.locked_by_another_editor());
   const auto now = ui::Autosaver::Clock::now();
-  const auto moving = posed(doc.mesh, 0.1), settled = posed(doc.mesh, 0.2);
+  const auto moving = posed(*doc.mesh, 0.1), settled = posed(*doc.mesh, 0.2);
   CHECK_FALSE(saver.pose_due(moving, now));  // nothing written yet: the change count decides
   saver.note_change(1, now);
   REQUIRE(saver.due(1, now));
-  saver.write(doc.session, &doc.mesh, &doc.mesh, moving, doc.mesh.V, 1, now);
+  saver.write(doc.session, doc.mesh, true, moving, 1, now);
+  REQUIRE(saver.wait_written(kWait));  // written on the autosaver's helper thread
+  CHECK_FALSE(saver.take_error());
   CHECK(std::filesystem::exists(files.pose));
+  CHECK(std::filesystem::exists(files.mesh));
   CHECK_FALSE(saver.due(1, now));
   CHECK_FALSE(saver.pose_due(moving, now));  // the same snapshot: nothing new
   CHECK(saver.pose_due(settled, now));       // the solve went on after the write
-  saver.write(doc.session, &doc.mesh, &doc.mesh, settled, doc.mesh.V, 1, now);
+  saver.write(doc.session, doc.mesh, true, settled, 1, now);
+  REQUIRE(saver.wait_written(kWait));
   const LoadedSession loaded = open_session_with_mesh(files.session);
   REQUIRE(loaded.pose);
   CHECK(loaded.pose->isApprox(*settled));
   // Back at rest: no pose is named (a restore solves from rest, which is where it was).
-  const auto rest = std::make_shared<const Eigen::MatrixX3d>(doc.mesh.V);
+  const auto rest = std::make_shared<const Eigen::MatrixX3d>(doc.mesh->V);
   CHECK(saver.pose_due(rest, now));
-  saver.write(doc.session, &doc.mesh, &doc.mesh, rest, doc.mesh.V, 1, now);
+  saver.write(doc.session, doc.mesh, true, rest, 1, now);
+  REQUIRE(saver.wait_written(kWait));
   CHECK_FALSE(open_session_with_mesh(files.session).pose);
   // Discarded: no more writes of the pose, whatever it does.
   saver.clear(1);
@@ -74,13 +82,14 @@ TEST_CASE("a second editor on the document neither writes nor removes the first 
     ui::Autosaver first(files, std::chrono::milliseconds(0));
     REQUIRE_FALSE(first.locked_by_another_editor());
     first.note_change(1, now);
-    first.write(doc.session, &doc.mesh, &doc.mesh, posed(doc.mesh, 0.1), doc.mesh.V, 1, now);
+    first.write(doc.session, doc.mesh, true, posed(*doc.mesh, 0.1), 1, now);
+    REQUIRE(first.wait_written(kWait));
     {
       ui::Autosaver second(files, std::chrono::milliseconds(0));
       CHECK(second.locked_by_another_editor());
       second.note_change(7, now);
       CHECK_FALSE(second.due(7, now));
-      CHECK_FALSE(second.pose_due(posed(doc.mesh, 0.3), now));
+      CHECK_FALSE(second.pose_due(posed(*doc.mesh, 0.3), now));
       second.clear(7);
       CHECK(std::filesystem::exists(files.session));
       CHECK(std::filesystem::exists(files.pose));
@@ -91,4 +100,21 @@ TEST_CASE("a second editor on the document neither writes nor removes the first 
   CHECK_FALSE(next.locked_by_another_editor());
   next.clear(0);
   CHECK_FALSE(std::filesystem::exists(files.session));
+}
+
+TEST_CASE("an autosave that fails says why, from its helper thread") {
+  const auto dir = test::scratch_dir("recovery_failure");
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "not-a-folder") << "a file where the recovery folder should be"; }
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir / "not-a-folder", "demo", "cactus-demo");
+  Document doc;
+  ui::Autosaver saver(files, std::chrono::milliseconds(0));
+  const auto now = ui::Autosaver::Clock::now();
+  saver.note_change(1, now);
+  saver.write(doc.session, doc.mesh, true, nullptr, 1, now);
+  REQUIRE(saver.wait_written(kWait));
+  const std::optional<std::string> error = saver.take_error();
+  REQUIRE(error);
+  CHECK(error->find("not-a-folder") != std::string::npos);
+  CHECK_FALSE(saver.take_error());  // once
 }

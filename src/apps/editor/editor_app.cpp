@@ -997,6 +997,11 @@ void EditorApp::update() {
   // Autosave while there are unsaved changes (not while a recovery offer is pending: the
   // file on disk is what the user is being asked about).
   if (autosaver_ && history_ && !recovery_unresolved_) {
+    // The files are written on the autosaver's helper: a failure comes back a frame or more later.
+    if (const std::optional<std::string> failed = autosaver_->take_error()) {
+      report_error("Autosave failed: " + *failed);
+      autosaver_->clear(change_count_);  // do not retry every frame
+    }
     if (modified()) {
       autosaver_->note_change(change_count_, now);
       // Besides each change: the pose once the solve has settled, when the last write came
@@ -1014,8 +1019,7 @@ void EditorApp::update() {
           session.camera = ui::to_session_camera(camera_);
           const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
           if (on_disk) session.mesh_path = mesh_file_;
-          autosaver_->write(session, on_disk ? nullptr : doc_.rest.get(), doc_.rest.get(), pose_snapshot(),
-                            doc_.rest->V, change_count_, now);
+          autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now);
         } catch (const std::exception& e) {
           report_error(std::string("Autosave failed: ") + e.what());
           autosaver_->clear(change_count_);  // do not retry every frame
