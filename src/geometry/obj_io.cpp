@@ -53,7 +53,8 @@ std::int64_t resolve_index(const std::string& file, std::size_t line, std::strin
                            std::to_string(total) + "]");
     return idx - 1;
   }
-  if (-idx > defined_so_far)
+  // idx < 0 here; compared as idx < −defined (not −idx > defined: −INT64_MIN overflows).
+  if (idx < -defined_so_far)
     fail(file, line, "relative " + std::string(what) + " index " + std::to_string(idx) +
                          " out of range: only " + std::to_string(defined_so_far) +
                          " defined before this line");

@@ -44,6 +44,9 @@ case("obj_index_zero.obj", TRI_V + "f 0 1 2\n", "InvalidInputError", ":4: face i
 case("obj_index_out_of_range.obj", TRI_V + "f 1 2 4\n", "InvalidInputError", ":4: face index 4 out of range [1, 3]")
 case("obj_index_huge.obj", TRI_V + "f 1 2 99999999999\n", "InvalidInputError", ":4: face index 99999999999 out of range [1, 3]")
 case("obj_negative_out_of_range.obj", TRI_V + "f -1 -2 -4\n", "InvalidInputError", ":4: relative face index -4 out of range: only 3 defined before this line")
+# The most negative int64: its negation overflows (found by fuzz_obj_reader under UBSan).
+case("obj_negative_int64_min.obj", TRI_V + "f -1 -2 -9223372036854775808\n", "InvalidInputError",
+     ":4: relative face index -9223372036854775808 out of range: only 3 defined before this line")
 case("obj_negative_forward.obj", "v 0 0 0\nf -1 -2 -3\nv 1 0 0\nv 0 1 0\n", "InvalidInputError", ":2: relative face index -2 out of range: only 1 defined")
 case("obj_negative_ok.obj", TRI_V + "f -3 -2 -1\n", "OK", "V=3 F=1")
 case("obj_vt_out_of_range.obj", TRI_V + "vt 0 0\nf 1/1 2/2 3/1\n", "InvalidInputError", ":5: texture coordinate index 2 out of range [1, 1]")
