@@ -39,6 +39,11 @@ std::string session_stem(const std::filesystem::path& p) {
   return p.stem().string();
 }
 
+/// Where a save to `session_path` writes the rest mesh when it exists only in memory.
+std::filesystem::path mesh_copy_path_for(const std::filesystem::path& session_path) {
+  return session_path.parent_path() / (session_stem(session_path) + ".mesh.obj");
+}
+
 }  // namespace
 
 std::string selection_label(const std::string& what, ui::SelectionOp op, int before, int after) {
@@ -397,15 +402,18 @@ void EditorApp::save(bool save_as) {
   open_file_dialog(kDialogSaveSession);
 }
 
+bool EditorApp::shows_a_pose() const {
+  return doc_.rest && positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V && positions_.allFinite();
+}
+
 std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std::filesystem::path& path_in) const {
   // What save_to writes: the session, the mesh beside it when the rest mesh is only in memory,
   // the pose beside it when posed. The open document's own files are not "another file".
   const std::filesystem::path path = std::filesystem::absolute(path_in);
   std::vector<std::filesystem::path> written{path};
   if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest))
-    written.push_back(path.parent_path() / (session_stem(path) + ".mesh.obj"));
-  if (doc_.rest && positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V)
-    written.push_back(pose_path_for(path));
+    written.push_back(mesh_copy_path_for(path));
+  if (shows_a_pose()) written.push_back(pose_path_for(path));
   std::vector<std::filesystem::path> own;
   if (document_path_) own.push_back(*document_path_);
   if (!mesh_file_.empty()) own.push_back(mesh_file_);
@@ -432,7 +440,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest)) {
       // The rest mesh exists only in memory (demo, subdivided, or a new rest pose): store it
       // beside the session so the file is self-contained.
-      const std::filesystem::path mesh_path = path.parent_path() / (session_stem(path) + ".mesh.obj");
+      const std::filesystem::path mesh_path = mesh_copy_path_for(path);
       write_mesh(mesh_path, *doc_.rest);
       mesh_on_disk_ = doc_.rest;
       mesh_file_ = mesh_path;
@@ -444,7 +452,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     // which may settle in another of ARAP's minima. Written first: a crash before the session's
     // rename leaves the old session, which then finds another save's pose and solves from rest.
     session.pose.reset();
-    if (positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V && positions_.allFinite()) {
+    if (shows_a_pose()) {
       const std::filesystem::path pose_path = pose_path_for(path);
       write_pose_file(pose_path, positions_);
       session.pose = SessionPose{pose_path, pose_hash(positions_)};

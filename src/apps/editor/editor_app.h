@@ -94,6 +94,8 @@ class EditorApp {
   /// changes. The loop ends when quit_confirmed().
   void request_quit();
   void clear_autosave();
+  /// The pose on screen is not the rest pose (a save writes it beside the session).
+  [[nodiscard]] bool shows_a_pose() const;
   /// The existing files other than the open document's own that save_to(path) would replace.
   [[nodiscard]] std::vector<std::filesystem::path> files_replaced_by_saving(const std::filesystem::path& path) const;  // the autosave's files, unless they are an unresolved crash's
   [[nodiscard]] bool quit_confirmed() const { return quit_confirmed_; }
