@@ -40,7 +40,7 @@ std::uint64_t pose_hash(const Eigen::MatrixX3d& positions) {
   return h.state;
 }
 
-std::filesystem::path pose_path_for(const std::filesystem::path& session_path) {
+std::string session_stem(const std::filesystem::path& session_path) {
   std::string name = session_path.filename().string();
   for (const std::string suffix : {".session.json", ".json"}) {
     if (name.size() > suffix.size() && ascii_lower(name.substr(name.size() - suffix.size())) == suffix) {
@@ -48,7 +48,11 @@ std::filesystem::path pose_path_for(const std::filesystem::path& session_path) {
       break;
     }
   }
-  return session_path.parent_path() / (name + ".pose");
+  return name;
+}
+
+std::filesystem::path pose_path_for(const std::filesystem::path& session_path) {
+  return session_path.parent_path() / (session_stem(session_path) + ".pose");
 }
 
 void write_pose_file(const std::filesystem::path& path, const Eigen::MatrixX3d& positions) {

@@ -11,6 +11,7 @@
 // Thread-safety: reentrant.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -19,6 +20,10 @@ namespace arapedit {
 
 /// FNV-1a 64 of the positions' bits in file order (x y z per vertex).
 [[nodiscard]] std::uint64_t pose_hash(const Eigen::MatrixX3d& positions);
+
+/// A session file's name without ".session.json" or ".json" (any case), else its whole name:
+/// "arm.session.json" → "arm", "pose.json" → "pose". What the files saved beside it are named after.
+[[nodiscard]] std::string session_stem(const std::filesystem::path& session_path);
 
 /// The pose file beside a session: "arm.session.json" → "arm.pose", "pose.json" → "pose.pose".
 [[nodiscard]] std::filesystem::path pose_path_for(const std::filesystem::path& session_path);

@@ -75,11 +75,7 @@ std::vector<int> amd_ordering(const SymmetricAdjacency& pattern) {
   std::vector<int> ordering(un);
   if (n == 0) return ordering;
   const auto used = static_cast<long long>(pattern.neighbour.size());
-  // amd_2 needs n free slots past the input; 20% more spares it most of its compactions.
-  const long long capacity = used + used / 5 + n;
-  if (capacity > std::numeric_limits<int>::max())
-    throw SolverError("fill-reducing ordering: the " + std::to_string(n) + "-row system has too many entries (" +
-                      std::to_string(used) + ") for AMD's 32-bit indices");
+  const long long capacity = amd_workspace_size(used, n);  // within int: symmetric_adjacency checked
   std::vector<int> workspace(static_cast<std::size_t>(capacity));
   std::copy(pattern.neighbour.begin(), pattern.neighbour.end(), workspace.begin());
   std::vector<int> start(pattern.start.begin(), pattern.start.end() - 1), length(un);

@@ -119,8 +119,8 @@ SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int
         entries += 2;
       }
     }
-  // AMD's workspace needs a fifth more and n spare: refused here, before the sums overflow.
-  if (entries + entries / 5 + n > std::numeric_limits<int>::max())
+  // Refused here, before the offsets' sums overflow.
+  if (amd_workspace_size(entries, n) > std::numeric_limits<int>::max())
     throw SolverError("fill-reducing ordering: the " + std::to_string(n) + "-row system has too many entries (" +
                       std::to_string(entries) + ") for AMD's 32-bit indices");
   for (Index v = 0; v < un; ++v) a.start[v + 1] += a.start[v];

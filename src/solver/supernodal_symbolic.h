@@ -28,9 +28,14 @@ struct SymmetricAdjacency {
   [[nodiscard]] int size() const { return start.empty() ? 0 : static_cast<int>(start.size()) - 1; }
 };
 
+/// The workspace AMD orders `entries` neighbour entries of n unknowns in: n free slots past the
+/// input, which it needs, and a fifth more, which spares it most of its compactions.
+[[nodiscard]] constexpr long long amd_workspace_size(long long entries, int n) { return entries + entries / 5 + n; }
+
 /// The adjacency of the pattern whose strictly lower entries the compressed columns give
 /// (entries on or above the diagonal are ignored, so either one triangle or both may be given).
-/// \throw SolverError naming the column for a row outside [0, n) or out of increasing order.
+/// \throw SolverError naming the column for a row outside [0, n) or out of increasing order,
+///        or for more entries than AMD's 32-bit workspace (amd_workspace_size) can index.
 SymmetricAdjacency symmetric_adjacency(int n, const int* column_start, const int* row);
 
 /// \param ordering a permutation of [0, n): the elimination order (position k eliminates unknown

@@ -42,6 +42,11 @@ TEST_CASE("pose file: written and read back bit for bit; the name follows the se
   CHECK(pose_path_for("/a/arm.session.json") == std::filesystem::path("/a/arm.pose"));
   CHECK(pose_path_for("/a/arm.SESSION.JSON") == std::filesystem::path("/a/arm.pose"));
   CHECK(pose_path_for("pose.json") == std::filesystem::path("pose.pose"));
+  // The editor names the mesh copy beside a session after the same stem.
+  CHECK(session_stem("/a/arm.session.json") == "arm");
+  CHECK(session_stem("arm.Json") == "arm");
+  CHECK(session_stem("/a/.json") == ".json");  // nothing would be left: the whole name
+  CHECK(session_stem("notes.txt") == "notes.txt");
   CHECK(pose_hash(X) != pose_hash(f.mesh.V));
 }
 

@@ -27,18 +27,6 @@ namespace arapedit::editor {
 
 namespace {
 
-/// "arm.session.json" → "arm"; "pose.json" → "pose".
-std::string session_stem(const std::filesystem::path& p) {
-  std::string name = p.filename().string();
-  for (const char* suffix : {".session.json", ".json"}) {
-    const std::string s(suffix);
-    if (name.size() > s.size() && ascii_lower(name.substr(name.size() - s.size())) == s) {
-      return name.substr(0, name.size() - s.size());
-    }
-  }
-  return p.stem().string();
-}
-
 /// Where a save to `session_path` writes the rest mesh when it exists only in memory.
 std::filesystem::path mesh_copy_path_for(const std::filesystem::path& session_path) {
   return session_path.parent_path() / (session_stem(session_path) + ".mesh.obj");
