@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +35,25 @@ bool looks_like_a_mistyped_subcommand(const std::string& word) {
   return ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".json";
 }
 
+// A usage error as every other error reads ("arapedit: error: ..."), with the status 2 a
+// mistyped subcommand gets, instead of CLI11's bare message and codes 105–114. CLI11 checks
+// required options before it complains of unknown ones: a mistyped option ("--ouput x") is
+// then named itself rather than reported as the missing option it was meant to be.
+int report_usage_error(const CLI::App& app, const CLI::ParseError& error) {
+  const CLI::App* command = &app;
+  std::string invocation = "arapedit";
+  while (!command->get_subcommands().empty()) {
+    command = command->get_subcommands().front();
+    invocation += " " + command->get_name();
+  }
+  std::string message = error.what();
+  const std::vector<std::string> unexpected = command->remaining();
+  if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && !unexpected.empty())
+    message = "unknown option or extra argument '" + unexpected.front() + "' (" + message + ")";
+  std::fprintf(stderr, "arapedit: error: %s\nRun '%s --help' for the options.\n", message.c_str(), invocation.c_str());
+  return 2;
+}
+
 int run_cli(int argc, char** argv) {
   CLI::App app{"arapedit: As-Rigid-As-Possible mesh posing (editor and headless tools)"};
   app.require_subcommand(1);
@@ -52,8 +72,10 @@ int run_cli(int argc, char** argv) {
 #endif
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Success& e) {  // --help
     return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return report_usage_error(app, e);
   }
   return 0;
 }
@@ -79,7 +101,7 @@ int main(int argc, char** argv) {
     if (argc >= 2) file = argv[1];
     return arapedit::editor::run_editor(file, argc, argv);
 #else
-    std::fprintf(stderr, "arapedit: this build has no editor (ARAPEDIT_BUILD_GUI=OFF); use a subcommand: deform, render, session, bench\n");
+    std::fprintf(stderr, "arapedit: error: this build has no editor (ARAPEDIT_BUILD_GUI=OFF); use a subcommand: deform, render, session, bench\n");
     return 2;
 #endif
   } catch (const std::exception& e) {

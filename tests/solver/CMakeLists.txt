@@ -105,6 +105,21 @@ if(TARGET arapedit)
     PASS_REGULAR_EXPRESSION "after 2 iterations")
   # A mistyped subcommand is named as one, not handed to the editor as a file to open (named
   # _cli_ as every test of the command line: the sanitizer stages, which build no CLI, skip them).
+  # Usage errors read as every other error and exit with 2, whatever CLI11's own code; a
+  # mistyped option is named, not reported as the required one it was meant to be.
+  function(solver_cli_usage_error name expect)
+    string(REPLACE ";" "|" args "${ARGN}")
+    add_test(NAME solver_cli_usage_error_${name}
+      COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> "-DARGS=${args}" "-DEXPECT=${expect}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_usage_error.cmake)
+    set_tests_properties(solver_cli_usage_error_${name} PROPERTIES LABELS solver)
+  endfunction()
+  solver_cli_usage_error(mistyped_option "unknown option or extra argument '--ouput'"
+                         deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --ouput ${solver_cli_out}/never.obj)
+  solver_cli_usage_error(missing_output "--output is required" deform ${PROJECT_SOURCE_DIR}/assets/bar.obj)
+  solver_cli_usage_error(bad_value "--iterations: must be an integer >= 0, got 'abc'"
+                         deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --iterations abc -o ${solver_cli_out}/never.obj)
+  solver_cli_usage_error(no_session_subcommand "A subcommand is required" session)
   add_test(NAME solver_cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
   set_tests_properties(solver_cli_unknown_subcommand PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "unknown subcommand 'deforn' \\(deform, render, session, bench\\)")

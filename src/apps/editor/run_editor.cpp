@@ -149,13 +149,13 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
   (void)file;  // argv is parsed here: the first argument may be an editor flag
   LaunchOptions launch;
   if (const std::string error = parse_arguments(argc, argv, launch); !error.empty()) {
-    std::fprintf(stderr, "arapedit: %s\n", error.c_str());
+    std::fprintf(stderr, "arapedit: error: %s\n", error.c_str());
     return 2;
   }
   launch.editor.assets_dir = ARAPEDIT_ASSETS_DIR;
   try {
     if (!glfwInit()) {
-      std::fprintf(stderr, "arapedit: cannot initialise GLFW (no display? use a subcommand for headless work)\n");
+      std::fprintf(stderr, "arapedit: error: cannot initialise GLFW (no display? use a subcommand for headless work)\n");
       return 1;
     }
     if (!launch.window_given) {
@@ -303,7 +303,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
     ImGui::DestroyContext();
     return exit_code;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "arapedit: editor error: %s\n", e.what());
+    std::fprintf(stderr, "arapedit: error: %s\n", e.what());
     return 1;
   }
 }
