@@ -32,8 +32,9 @@ class Failure(Exception):
     pass
 
 
-# Undo and redo restart the solve from the pose kept with the entry, a few steps from where it
-# was: 3e-5 of the cactus's displacement sum here, against 3.5% without the kept pose.
+# Undo and redo restart the solve from the pose kept with the entry: when one iteration confirms
+# it, it stays exactly (drift 0); a solve that goes on settles a few steps away (3e-5 of the
+# cactus's displacement sum), against 3.5% without the kept pose.
 UNDO_POSE_DRIFT = 1e-3
 
 
@@ -506,6 +507,10 @@ def test_edit(exe, out):
             f"{s['solver']['iteration']} iterations")
         if drift(s["pose"], redone_pose) > UNDO_POSE_DRIFT:
             raise Failure("the reopened session settled in another pose than the one saved")
+        # Saved converged, the pose is confirmed by one iteration and stays exactly as saved.
+        if s["solver"]["iteration"] <= 1 and s["pose"]["hash"] != saved_json["pose"]["hash"]:
+            raise Failure(f"the reopened session converged in {s['solver']['iteration']} iteration but shows pose "
+                          f"{s['pose']['hash']}, not the saved {saved_json['pose']['hash']}")
         if s["solver"]["iteration"] > 10:
             raise Failure(f"the reopened session took {s['solver']['iteration']} iterations: did it start from rest?")
         # The same session without its pose, opened over this one with Ctrl+O: a solve from rest,
@@ -618,6 +623,9 @@ def test_recovery(exe, out):
             raise Failure(f"the restore took {s['solver']['iteration']} iterations: did it solve from rest?")
         if drift(s["pose"], settled_pose) > UNDO_POSE_DRIFT:
             raise Failure("the restore settled in another pose than the one on screen before the kill")
+        if s["solver"]["iteration"] <= 1 and s["pose"]["hash"] != settled_pose["hash"]:
+            raise Failure(f"the restore converged in {s['solver']['iteration']} iteration but shows pose "
+                          f"{s['pose']['hash']}, not the one on screen before the kill, {settled_pose['hash']}")
 
         # Ctrl+O of a file that cannot be read, its changes given up with "Don't save": the
         # edit must stay on screen as unsaved, its recovery file kept (once it was marked saved

@@ -809,6 +809,7 @@ void EditorApp::sync_solver() {
       change.targets = c.targets;
       change.generation = ++generation_;
       change.start_pose = take_start_pose();
+      put_back_generation_ = change.start_pose ? generation_ : 0;
       live_->post_structure(std::move(change));
       accept_from_generation_ = generation_;
       posted_mesh_ = doc_.rest;
@@ -821,6 +822,7 @@ void EditorApp::sync_solver() {
       live_->post_targets(c.targets, ++generation_, start);
       // Frames of the solve this interrupts would cover the pose just put back.
       if (start) accept_from_generation_ = generation_;
+      put_back_generation_ = start ? generation_ : 0;
       posted_targets_ = c.targets;
     }
     start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
@@ -836,6 +838,23 @@ void EditorApp::take_solver_frames() {
   if (accept_from_generation_ == ~0ull || frame_.mesh != doc_.rest ||
       frame_.generation < accept_from_generation_ || frame_.positions.rows() != doc_.rest->V.rows()) {
     return;  // a pose for an older mesh or constrained set
+  }
+  // A pose put back was saved converged: when one iteration from it ends the solve, it stays
+  // exactly as it was, so reopening, restoring or undoing shows (and saves again) the very pose
+  // saved, not one a step further on (~1e-4 relative per reopen). A solve that goes on shows
+  // its frames from the second iteration; one answered without iterating (rigid targets: the
+  // motion, found at once) shows its answer.
+  const bool put_back = frame_.generation == put_back_generation_;
+  if (put_back && frame_.iteration <= 1 && !(frame_.converged && frame_.iteration == 0)) {
+    if (!frame_.converged) return;
+    put_back_generation_ = 0;
+    if (std::isfinite(frame_.energy)) {
+      last_iteration_ = frame_.iteration;
+      last_energy_ = frame_.energy;
+      energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
+    }
+    frame_converged_ = true;
+    return;
   }
   positions_ = frame_.positions;
   ++pose_version_;

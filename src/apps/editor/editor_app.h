@@ -311,6 +311,9 @@ class EditorApp {
   Eigen::MatrixX3d posted_targets_;
   Session posted_settings_;  ///< only the solver fields are compared
   std::uint64_t generation_ = 0, accept_from_generation_ = ~0ull;
+  /// The generation whose solve starts from a pose put back (opened, restored, undone): while
+  /// its solve has gone one iteration at most, that pose stays as shown (take_solver_frames).
+  std::uint64_t put_back_generation_ = 0;
   Eigen::MatrixX3d positions_;  ///< the displayed pose, #V×3
   std::shared_ptr<const Mesh> renderer_mesh_;
   ui::EnergyHistory energy_history_;

@@ -17,6 +17,8 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "live/live_session.h"
+#include "session/fnv1a_hash.h"
+#include "session/session_pose.h"
 #include "solver/energies/ring_radius_estimate.h"
 #include "ui/camera_controller.h"
 
@@ -1212,8 +1214,10 @@ void EditorApp::write_debug_status() {
     j["vertices"] = doc_.rest ? doc_.rest->num_vertices() : 0;
     j["faces"] = doc_.rest ? doc_.rest->num_faces() : 0;
     if (doc_.rest && positions_.rows() == doc_.rest->V.rows()) {
-      // The pose on screen, in two numbers: tests compare poses (undo, redo) without exporting.
+      // The pose on screen, in two numbers and the hash a session saves of it: tests compare
+      // poses (undo, redo, reopen) without exporting.
       j["pose"] = {{"version", pose_version_},
+                   {"hash", hex64(pose_hash(positions_))},
                    {"displacement_sum", (positions_ - doc_.rest->V).rowwise().norm().sum()},
                    {"max_displacement", (positions_ - doc_.rest->V).rowwise().norm().maxCoeff()}};
     }
