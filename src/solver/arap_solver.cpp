@@ -13,6 +13,7 @@
 #include "geometry/disjoint_sets.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_validation.h"
+#include "geometry/number_parsing.h"
 #include "solver/anderson_acceleration.h"
 #include "solver/arap_cells.h"
 #include "solver/cotan_weights.h"
@@ -415,12 +416,13 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
                                 std::to_string(kMaxRingRadius) + "], got " +
                                 std::to_string(settings.vertex_ring_radius[v]));
   }
-  if (settings.energy == EnergyVariant::sr_arap && (!(settings.sr_alpha >= 0.0) || !std::isfinite(settings.sr_alpha)))
-    throw InvalidInputError("sr_alpha must be a finite value >= 0, got " + std::to_string(settings.sr_alpha));
+  if (settings.energy == EnergyVariant::sr_arap && !(settings.sr_alpha >= 0.0 && settings.sr_alpha <= kMaxSrAlpha))
+    throw InvalidInputError("sr_alpha must be in [0, " + number_text(kMaxSrAlpha) + "], got " +
+                            number_text(settings.sr_alpha));
   if (settings.energy == EnergyVariant::material &&
-      (!(settings.material_lambda > 0.0) || !std::isfinite(settings.material_lambda)))
-    throw InvalidInputError("material_lambda must be a finite value > 0, got " +
-                            std::to_string(settings.material_lambda));
+      !(settings.material_lambda > 0.0 && settings.material_lambda <= kMaxMaterialLambda))
+    throw InvalidInputError("material_lambda must be in (0, " + number_text(kMaxMaterialLambda) + "], got " +
+                            number_text(settings.material_lambda));
 
   auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings));
   SharedPrecompute* to_build = pre.get();

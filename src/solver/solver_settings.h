@@ -36,6 +36,13 @@ WeightPolicy weight_policy_from_string(const std::string& name);
 /// Largest r-ring radius (ring_radius, vertex_ring_radius, the estimate's maximum): a cell
 /// grows with r², and beyond this a mistyped radius would make every cell most of the mesh.
 inline constexpr int kMaxRingRadius = 32;
+/// Largest material penalty λ: far beyond the λ at which the cells are rigid to the solver's
+/// precision (1e8 matches ARAP), and below the scale at which λ‖TᵀT − I‖² swamps the cell's own
+/// energy in double precision (from ~1e24 the solve ends at wrong poses, "converged").
+inline constexpr double kMaxMaterialLambda = 1e12;
+/// Largest SR-ARAP smoothness weight α: at 1e6 the rotations are already one rigid rotation to
+/// within the solve's tolerance; far larger ones overflow the coupling terms.
+inline constexpr double kMaxSrAlpha = 1e6;
 /// Largest Anderson history: each entry keeps two vectors of 3 × #free doubles, and past a
 /// few dozen the least-squares fit only adds noise.
 inline constexpr int kMaxAndersonHistory = 50;

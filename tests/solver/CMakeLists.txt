@@ -83,6 +83,12 @@ if(TARGET arapedit)
                      --tolerance nan -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(iterations_text "--iterations: must be an integer >= 0, got 'abc'"
                      --iterations abc -o ${solver_cli_out}/never.obj)
+  # Past ~1e24 the material penalty swamps the cell's energy and the solve "converges" to
+  # wrong poses: refused. Numbers are decimal, as in the text files (no hex floats).
+  solver_cli_refuses(lambda_huge "--lambda: must be a finite number in \\(0, 1e\\+12\\], got '1e40'"
+                     --energy material --lambda 1e40 -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(tolerance_hex "--tolerance: must be a finite number >= 0, got '0x1p-3'"
+                     --tolerance 0x1p-3 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(output_format "never.stl: unknown mesh format '.stl'" -o ${solver_cli_out}/never.stl)
   solver_cli_refuses(output_folder "does not exist" -o ${solver_cli_out}/no-such-folder/never.obj)
   solver_cli_refuses(ring_radius_both "--ring-radius and --ring-radius-auto exclude each other"

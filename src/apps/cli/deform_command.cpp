@@ -180,8 +180,9 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--weights", args->weights, "Cotan weight policy: clamped (default) or raw");
   cmd->add_option("--anderson", args->anderson, "Anderson acceleration history (default 0 = off)")
       ->check(integer_in(0, kMaxAndersonHistory));
-  cmd->add_option("--sr-alpha", args->sr_alpha, "SR-ARAP rotation smoothness alpha >= 0 (x area / valence; default 0.02)")
-      ->check(finite_number_above(0.0, false));
+  cmd->add_option("--sr-alpha", args->sr_alpha,
+                  "SR-ARAP rotation smoothness alpha in [0, 1e6] (x area / valence; default 0.02)")
+      ->check(finite_number_in(0.0, false, kMaxSrAlpha));
   cmd->add_option("--ring-radius", args->ring_radius, "r-ring cell radius r in [1, 32] (default 2; 1 = spokes)")
       ->check(integer_in(1, kMaxRingRadius));
   cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
@@ -190,8 +191,9 @@ void add_deform_command(CLI::App& app) {
       ->check(fraction_in_unit_interval());
   cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
       ->check(integer_in(1, kMaxEstimatedRingRadius));
-  cmd->add_option("--lambda", args->lambda, "Material penalty lambda > 0, relative to each cell's rest energy (default 10)")
-      ->check(finite_number_above(0.0, true));
+  cmd->add_option("--lambda", args->lambda,
+                  "Material penalty lambda in (0, 1e12], relative to each cell's rest energy (default 10; 1e8 is ARAP)")
+      ->check(finite_number_in(0.0, true, kMaxMaterialLambda));
   cmd->add_option("--threads", args->threads, "Solver threads (default 2)")->check(integer_in(1, 1024));
   cmd->add_flag("--quiet,-q", args->quiet, "Do not print per-iteration lines");
   cmd->callback([args, cmd] {

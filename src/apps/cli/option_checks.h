@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
+
+#include "geometry/number_parsing.h"
 
 namespace arapedit::cli {
 
@@ -32,33 +35,34 @@ inline CLI::Validator integer_in(int low, int high = std::numeric_limits<int>::m
       "INT " + range);
 }
 
-/// A finite number ≥ low (or > low with `strictly`).
-inline CLI::Validator finite_number_above(double low, bool strictly) {
-  char low_text[32];
-  std::snprintf(low_text, sizeof low_text, "%g", low);
-  const std::string bound = (strictly ? "> " : ">= ") + std::string(low_text);
-  return CLI::Validator(
-      [low, strictly, bound](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);  // subnormals too, unlike std::stod
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || (strictly ? value <= low : value < low))
-          return "must be a finite number " + bound + ", got '" + text + "'";
-        return {};
-      },
-      "FLOAT " + bound);
+/// The option's text as a number, read as the text files' numbers are (decimal only: no hex
+/// floats; geometry/number_parsing.h), after any leading blanks (CLI11 passes " 2" through).
+inline bool option_number(const std::string& text, double& value) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  return first != std::string::npos &&
+         parse_double(std::string_view(text).substr(first), value) == NumberStatus::ok;
 }
 
-/// A finite number in (0, 1]: a fraction of something (e.g. of the bounding-box diagonal).
-inline CLI::Validator fraction_in_unit_interval() {
+/// A finite number in [low, high], or (low, high] with `low_open`; high defaults to no bound.
+inline CLI::Validator finite_number_in(double low, bool low_open, double high = std::numeric_limits<double>::max()) {
+  const bool bounded = high < std::numeric_limits<double>::max();
+  const std::string range = bounded ? std::string("in ") + (low_open ? "(" : "[") + number_text(low) + ", " +
+                                          number_text(high) + "]"
+                                    : (low_open ? "> " : ">= ") + number_text(low);
   return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0 && value <= 1.0))
-          return "must be a finite number in (0, 1], got '" + text + "'";
+      [low, low_open, high, range](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!option_number(text, value) || (low_open ? !(value > low) : !(value >= low)) || !(value <= high))
+          return "must be a finite number " + range + ", got '" + text + "'";
         return {};
       },
-      "FLOAT in (0, 1]");
+      "FLOAT " + range);
 }
+
+/// A finite number ≥ low (or > low with `strictly`).
+inline CLI::Validator finite_number_above(double low, bool strictly) { return finite_number_in(low, strictly); }
+
+/// A finite number in (0, 1]: a fraction of something (e.g. of the bounding-box diagonal).
+inline CLI::Validator fraction_in_unit_interval() { return finite_number_in(0.0, true, 1.0); }
 
 }  // namespace arapedit::cli

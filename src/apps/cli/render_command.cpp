@@ -17,6 +17,7 @@
 #include "apps/cli/output_checks.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/number_parsing.h"
 #include "geometry/mesh_io.h"
 #include "render/camera.h"
 #include "render/headless_renderer.h"
@@ -73,14 +74,8 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
   std::vector<double> values;
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
-    std::size_t used = 0;
     double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
+    if (parse_double(item, v) != NumberStatus::ok)
       throw InvalidInputError(std::string(option) + " '" + text + "': '" + item + "' is not a finite number");
     values.push_back(v);
   }

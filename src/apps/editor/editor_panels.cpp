@@ -833,23 +833,26 @@ void EditorApp::draw_solver_section() {
   if (s.solver.energy == EnergyVariant::sr_arap) {
     double alpha = s.solver.sr_alpha;
     ImGui::SetNextItemWidth(150);
+    // Beyond the bound the answer no longer changes (one rigid rotation): a larger entry is
+    // taken as the bound, as a slider would stop there.
     if (ImGui::InputDouble("Smoothing α", &alpha, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) &&
-        std::isfinite(alpha) && alpha >= 0.0 && alpha != s.solver.sr_alpha) {
-      s.solver.sr_alpha = alpha;
-      commit("SR-ARAP smoothing " + format_number(alpha));
+        alpha >= 0.0 && !std::isnan(alpha) && std::min(alpha, kMaxSrAlpha) != s.solver.sr_alpha) {
+      s.solver.sr_alpha = std::min(alpha, kMaxSrAlpha);
+      commit("SR-ARAP smoothing " + format_number(s.solver.sr_alpha));
     }
     help_marker("SR-ARAP's rotation smoothing weight (Levi & Gotsman 2014), times the surface area:\n"
-                "0 = plain ARAP; larger values bend more smoothly. Enter applies it.");
+                "0 = plain ARAP; larger values bend more smoothly (at most 1e6). Enter applies it.");
   } else if (s.solver.energy == EnergyVariant::material) {
     double lambda = s.solver.material_lambda;
     ImGui::SetNextItemWidth(150);
     if (ImGui::InputDouble("Rigidity λ", &lambda, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue) &&
-        std::isfinite(lambda) && lambda > 0.0 && lambda != s.solver.material_lambda) {
-      s.solver.material_lambda = lambda;
-      commit("Material λ " + format_number(lambda));
+        lambda > 0.0 && std::min(lambda, kMaxMaterialLambda) != s.solver.material_lambda) {
+      s.solver.material_lambda = std::min(lambda, kMaxMaterialLambda);
+      commit("Material λ " + format_number(s.solver.material_lambda));
     }
     help_marker("The material energy's penalty λ‖TᵀT − I‖² on each cell's affine map:\n"
-                "large λ approaches ARAP, small λ lets cells stretch. Enter applies it.");
+                "large λ approaches ARAP (1e8 is ARAP; at most 1e12), small λ lets cells stretch.\n"
+                "Enter applies it.");
   }
   ImGui::SetNextItemWidth(150);
   if (ImGui::BeginCombo("Weights", to_string(s.solver.weights).c_str())) {
