@@ -31,5 +31,8 @@ struct BoundingBox {
   [[nodiscard]] double diagonal() const { return (max - min).norm(); }
 };
 BoundingBox bounding_box(const Eigen::MatrixX3d& V);
+/// The box of the vertices the triangles F use (indices in range; all of V when F is empty):
+/// what is drawn, so framing it never shrinks the mesh to a speck beside stray vertices.
+BoundingBox bounding_box_of_faces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
 }  // namespace arapedit

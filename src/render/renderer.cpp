@@ -89,7 +89,7 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   handle_indices_.clear();
   scalars_.clear();
   has_scalars_ = false;
-  rest_bounds_ = bounding_box(V);
+  rest_bounds_ = bounding_box_of_faces(V, F);
   closed_outward_ = is_closed_outward(V, F);
   upload_positions(V);
 }

@@ -468,6 +468,63 @@ def test_edit(exe, out):
         ed.wait("the dialog closed", lambda s: s["modal"] == "")
         log("Save as onto an existing file, or beside another session's pose, asked before replacing it")
 
+        # An export onto the session's own rest mesh is refused (the session would no longer
+        # open), as is a screenshot under a mesh's name; an export onto another existing file
+        # asks, and Enter again answers yes.
+        rest_mesh = os.path.join(work, "cactus.mesh.obj")
+        rest_bytes = open(rest_mesh, "rb").read()
+        ed.enter_in_dialog("ctrl+e", "Export deformed mesh", rest_mesh)
+        s = ed.wait("the refusal to export over the rest mesh",
+                    lambda s: "rest mesh" in s["dialog_refusal"] and s["modal"] == "Export deformed mesh")
+        ed.key("Return")
+        ed.frames(3)
+        if open(rest_mesh, "rb").read() != rest_bytes:
+            raise Failure("the export replaced the session's rest mesh")
+        log(f"export onto the rest mesh refused: {s['dialog_refusal']}")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        victim = os.path.join(work, "victim.off")
+        with open(victim, "w") as f:
+            f.write("keep me\n")
+        ed.click_widget("view.screenshot")
+        ed.wait("the dialog 'Save screenshot'", lambda s: s["modal"] == "Save screenshot")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", victim)
+        ed.frames(3)
+        ed.key("Return")
+        s = ed.wait("the refusal of a screenshot named .off", lambda s: "PNG" in s["dialog_refusal"])
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        if open(victim).read() != "keep me\n":
+            raise Failure("a screenshot was written over victim.off")
+        other_mesh = os.path.join(work, "other.obj")
+        with open(other_mesh, "w") as f:
+            f.write("keep me\n")
+        ed.enter_in_dialog("ctrl+e", "Export deformed mesh", other_mesh)
+        ed.wait("the replace question for the export", lambda s: s["dialog_overwrite_asked"] == other_mesh)
+        ed.frames(3)
+        ed.key("Return")
+        ed.wait("the export confirmed by Enter again", lambda s: s["modal"] == "")
+        if open(other_mesh).read() == "keep me\n":
+            raise Failure("Enter again did not confirm replacing other.obj")
+        log("export onto the rest mesh and a screenshot named .off refused; Enter again confirmed a replace")
+
+        # Renaming the active group, then undoing it: the Name field follows the undone name
+        # (it kept the new one, which a bare Enter then applied again).
+        ed.click_widget("group.0")
+        s = ed.wait("group 0 active", lambda s: s["active_group"] == 0)
+        first_name = s["groups"][0]["name"]
+        ed.click_widget("group.name")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", "renamed")
+        ed.key("Return")
+        ed.wait("the rename", lambda s: s["groups"][0]["name"] == "renamed")
+        ed.park_mouse()
+        ed.key("ctrl+z")
+        s = ed.wait("the rename undone", lambda s: s["groups"][0]["name"] == first_name)
+        s = ed.wait("the Name field showing the undone name", lambda s: s["group_name_field"] == first_name, 5.0)
+        log(f"rename undone: the Name field shows '{s['group_name_field']}'")
+
         # Deselect (click empty space) so no gizmo covers the arm, then compare with the rest.
         empty = (400, 120)
         ed.move(empty)

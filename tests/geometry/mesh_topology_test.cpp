@@ -1,11 +1,14 @@
 #include <doctest/doctest.h>
 
 #include "geometry/disjoint_sets.h"
+#include "geometry/mesh.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/procedural_shapes.h"
 
 using arapedit::is_closed_oriented;
 using arapedit::is_closed_outward;
+using arapedit::bounding_box_of_faces;
+using arapedit::BoundingBox;
 
 namespace {
 
@@ -98,4 +101,16 @@ TEST_CASE("DisjointSets: unions, smallest-element roots, labels in first-element
   arapedit::DisjointSets none(0);
   CHECK(none.labels(count).empty());
   CHECK(count == 0);
+}
+
+TEST_CASE("bounding_box_of_faces: the drawn vertices only, all of them without faces") {
+  Eigen::MatrixX3d V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 2, 0, 1000, 1000, 1000;  // the last one in no triangle
+  Eigen::MatrixX3i F(1, 3);
+  F << 0, 1, 2;
+  const BoundingBox drawn = bounding_box_of_faces(V, F);
+  CHECK(drawn.min == Eigen::Vector3d(0, 0, 0));
+  CHECK(drawn.max == Eigen::Vector3d(1, 2, 0));
+  const BoundingBox all = bounding_box_of_faces(V, Eigen::MatrixX3i(0, 3));
+  CHECK(all.max == Eigen::Vector3d(1000, 1000, 1000));
 }

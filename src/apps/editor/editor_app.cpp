@@ -321,7 +321,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
   // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
-  camera_ = OrbitCamera::framing(bounding_box(doc_.rest->V), visible_view_aspect(), camera_.up_axis,
+  camera_ = OrbitCamera::framing(bounding_box_of_faces(doc_.rest->V, doc_.rest->F), visible_view_aspect(), camera_.up_axis,
                                  OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
   start_pose_.reset();
   mark_changed();
@@ -419,6 +419,32 @@ std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std
   return replaced;
 }
 
+std::string EditorApp::own_file_role(const std::filesystem::path& path) const {
+  const std::string document = document_path_ ? "the open session" : "the open document";
+  std::vector<std::pair<std::filesystem::path, std::string>> own;
+  if (document_path_) own.emplace_back(*document_path_, document);
+  if (!mesh_file_.empty()) own.emplace_back(mesh_file_, document + "'s rest mesh");
+  if (!doc_.session.mesh_path.empty()) own.emplace_back(doc_.session.mesh_path, document + "'s rest mesh");
+  if (doc_.session.pose) own.emplace_back(doc_.session.pose->path, document + "'s saved pose");
+  for (const auto& [file, role] : own) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(path, file, ec)) return role;
+  }
+  return {};
+}
+
+std::string EditorApp::refusal_to_write(int mode, const std::filesystem::path& path) const {
+  const std::string ext = lower_case_extension(path), name = path.filename().string();
+  if (mode == kDialogSaveSession)  // what else a save replaces, the overwrite question names
+    return ext == ".json" ? std::string() : name + ": a session is a .json file (e.g. pose.session.json)";
+  if (mode == kDialogScreenshot && ext != ".png") return name + ": a screenshot is a PNG image (e.g. shot.png)";
+  if (mode == kDialogExport && ext != ".obj" && ext != ".off" && ext != ".ply")
+    return name + ": the deformed mesh is exported as .obj, .off or .ply";
+  if (const std::string role = own_file_role(path); !role.empty())
+    return name + " is " + role + ": writing over it would lose it (name another file)";
+  return {};
+}
+
 void EditorApp::save_to(const std::filesystem::path& path_in) {
   if (!doc_.rest) return;  // nothing opened yet (the first file is still loading)
   try {
@@ -487,6 +513,10 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
 
 void EditorApp::export_mesh(const std::filesystem::path& path) {
   if (!doc_.rest) return;
+  if (const std::string refusal = refusal_to_write(kDialogExport, path); !refusal.empty()) {
+    report_error("Could not export " + path.string() + ":\n" + refusal);
+    return;
+  }
   try {
     Mesh out = *doc_.rest;
     out.V = positions_;
@@ -501,7 +531,13 @@ void EditorApp::export_mesh(const std::filesystem::path& path) {
   }
 }
 
-void EditorApp::take_screenshot(const std::filesystem::path& path) { screenshot_request_ = path; }
+void EditorApp::take_screenshot(const std::filesystem::path& path) {
+  if (const std::string refusal = refusal_to_write(kDialogScreenshot, path); !refusal.empty()) {
+    report_error("Could not save the screenshot " + path.string() + ":\n" + refusal);
+    return;
+  }
+  screenshot_request_ = path;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Recovery

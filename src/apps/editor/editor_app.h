@@ -97,7 +97,13 @@ class EditorApp {
   /// The pose on screen is not the rest pose (a save writes it beside the session).
   [[nodiscard]] bool shows_a_pose() const;
   /// The existing files other than the open document's own that save_to(path) would replace.
-  [[nodiscard]] std::vector<std::filesystem::path> files_replaced_by_saving(const std::filesystem::path& path) const;  // the autosave's files, unless they are an unresolved crash's
+  [[nodiscard]] std::vector<std::filesystem::path> files_replaced_by_saving(const std::filesystem::path& path) const;
+  /// What `path` is to the open document ("the open session's rest mesh"…) when it is one of
+  /// its files (session, rest mesh, pose), else empty: an export or screenshot there would
+  /// break the session, so the dialog refuses it (as the command line refuses its inputs).
+  [[nodiscard]] std::string own_file_role(const std::filesystem::path& path) const;
+  /// Why the file dialog in `mode` will not write `path` (empty: it may).
+  [[nodiscard]] std::string refusal_to_write(int mode, const std::filesystem::path& path) const;
   [[nodiscard]] bool quit_confirmed() const { return quit_confirmed_; }
   /// Paths dropped on the window (GLFW drop callback): the first one is opened.
   void drop_files(const std::vector<std::filesystem::path>& paths);
@@ -264,6 +270,8 @@ class EditorApp {
   std::filesystem::path derived_from_;
   std::optional<std::filesystem::path> overwrite_asked_;  ///< the save dialog asked to replace this file
   std::string overwrite_names_;  ///< the files that save would replace, as the question names them
+  std::string dialog_refusal_;   ///< why the file dialog refused the name chosen (shown under it)
+  bool refocus_file_name_ = false;  ///< the name field takes the keys again (Enter answers the question)
   int derived_subdivisions_ = 0;
   Session saved_session_;                    ///< content as last opened or saved
   std::shared_ptr<const Mesh> saved_rest_;
@@ -447,6 +455,7 @@ class EditorApp {
   bool quit_confirmed_ = false;
   bool save_then_continue_ = false;  ///< a save from the unsaved-changes prompt, then continue
   std::string rename_buffer_;
+  std::string rename_source_;  ///< the group name rename_buffer_ was filled from
   int renaming_group_ = -1;
   std::optional<std::filesystem::path> screenshot_request_;
   std::string notice_;

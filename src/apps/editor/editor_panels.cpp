@@ -152,13 +152,17 @@ constexpr const char* kControls[][2] = {
     {"Drag gizmo ring / outer ring / inside", "Rotate about an axis / the view axis / freely"},
     {"W / E / L", "Gizmo: move / rotate / toggle world-local frame"},
     {"Ctrl while dragging", "Snap (grid step, 15 degrees)"},
+    {"Esc or right-click while dragging a gizmo", "Cancel the drag: the group goes back to where it was"},
     {"G / R, then X / Y / Z", "Grab / rotate the active handle, constrained (twice: local)"},
+    {"During G / R: type a number", "Exact amount: a distance along the axis (X when free), or degrees"},
     {"Enter or click / Esc or right-click", "Confirm / cancel G or R"},
     {"H / Delete", "Hide / delete the active group"},
+    {"T / Shift+T", "Hide or show the left / right panel"},
     {"Ctrl+Z / Ctrl+Shift+Z, Ctrl+Y", "Undo / redo"},
     {"Ctrl+O / Ctrl+S / Ctrl+Shift+S", "Open / save session / save as"},
     {"Ctrl+E", "Export the deformed mesh (OBJ, OFF, PLY)"},
     {"Drop a file on the window", "Open a mesh or a session; import a .sel/.dmat selection"},
+    {"Esc while a file opens", "Cancel the open (the current document stays)"},
     {"Ctrl+Q", "Quit (asks when there are unsaved changes)"},
 };
 
@@ -282,11 +286,12 @@ void EditorApp::draw_file_dialog() {
       ImGui::EndCombo();
     }
   }
-  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  if (ImGui::IsWindowAppearing() || refocus_file_name_) ImGui::SetKeyboardFocusHere();
+  refocus_file_name_ = false;
   ImGui::SetNextItemWidth(-200);
   if (ImGui::InputText("##file name", &browser_.file_name, ImGuiInputTextFlags_EnterReturnsTrue)) accept = true;
   note_widget("dialog.file_name");
-  if (ImGui::IsItemEdited()) overwrite_asked_.reset();  // another name: ask again
+  if (ImGui::IsItemEdited()) overwrite_asked_.reset(), dialog_refusal_.clear();  // another name: ask again
   ImGui::SameLine();
   const bool reads = dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogImportSelection;
   const char* verb = dialog_mode_ == kDialogOpen ? "Open" : reads ? "Import" : "Save";
@@ -295,6 +300,7 @@ void EditorApp::draw_file_dialog() {
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(90, 0))) keep_open = false;
   note_widget("dialog.cancel");
+  if (!dialog_refusal_.empty() && !accept) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1), "%s", dialog_refusal_.c_str());
   if (overwrite_asked_ && !accept) {
     ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s already %s.", overwrite_names_.c_str(),
                        overwrite_names_.find(", ") == std::string::npos ? "exists" : "exist");
@@ -317,6 +323,10 @@ void EditorApp::draw_file_dialog() {
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
     }
+    if (accept && !reads) {
+      dialog_refusal_ = refusal_to_write(dialog_mode_, chosen);
+      if (!dialog_refusal_.empty()) accept = false, overwrite_asked_.reset();
+    }
     // Replacing another file takes a second yes (Save again, Enter again, or Replace it): the
     // session's and the mesh and pose a session save writes beside it; saving the open
     // document over its own files does not ask.
@@ -333,6 +343,7 @@ void EditorApp::draw_file_dialog() {
         for (const auto& file : replaced)
           overwrite_names_ += (overwrite_names_.empty() ? "" : ", ") + file.filename().string();
         accept = false;
+        refocus_file_name_ = true;  // so that Enter again says yes
       }
     }
     if (accept) {
@@ -700,13 +711,17 @@ void EditorApp::draw_groups_section() {
   if (a < 0 || a >= static_cast<int>(doc_.session.groups.size())) return;
   auto& g = doc_.session.groups[static_cast<std::size_t>(a)];
   ImGui::Separator();
-  if (renaming_group_ != a) {
+  // Refilled when another group is active or this one's name changed under the field (undo,
+  // another document with a group at the same index): never a stale name for Enter to apply.
+  if (renaming_group_ != a || g.name != rename_source_) {
     rename_buffer_ = g.name;
+    rename_source_ = g.name;
     renaming_group_ = a;
   }
   ImGui::SetNextItemWidth(170);
-  if (ImGui::InputText("Name", &rename_buffer_, ImGuiInputTextFlags_EnterReturnsTrue) ||
-      ImGui::IsItemDeactivatedAfterEdit()) {
+  const bool name_entered = ImGui::InputText("Name", &rename_buffer_, ImGuiInputTextFlags_EnterReturnsTrue);
+  note_widget("group.name");
+  if (name_entered || ImGui::IsItemDeactivatedAfterEdit()) {
     if (!rename_buffer_.empty() && rename_buffer_ != g.name) {
       const std::string old = g.name;
       ui::rename_group(doc_, a, rename_buffer_);
@@ -1232,6 +1247,8 @@ void EditorApp::write_debug_status() {
     j["active_group"] = doc_.active_group;
     j["modal"] = open_modal_;
     j["dialog_overwrite_asked"] = overwrite_asked_ ? overwrite_asked_->string() : std::string();
+    j["dialog_refusal"] = dialog_refusal_;
+    j["group_name_field"] = rename_buffer_;
     j["dialog"] = dialog_mode_;
     j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
     j["warnings"] = warnings_;

@@ -192,8 +192,10 @@ void EditorApp::frame_view(bool selection_only) {
       vertices = doc_.session.groups[static_cast<std::size_t>(gizmo_group())].vertices;
     }
   }
-  ui::frame_box(camera_, ui::bounding_box_of(positions_, vertices), visible_view_aspect());
-  if (vertices.empty()) camera_.scene_radius = 0.5 * bounding_box(positions_).diagonal();
+  const BoundingBox box = vertices.empty() ? bounding_box_of_faces(positions_, doc_.rest->F)
+                                           : ui::bounding_box_of(positions_, vertices);
+  ui::frame_box(camera_, box, visible_view_aspect());
+  if (vertices.empty()) camera_.scene_radius = 0.5 * box.diagonal();
 }
 
 void EditorApp::start_modal(ui::ModalKind kind) {
@@ -482,7 +484,7 @@ void EditorApp::handle_viewport_input() {
         const ui::SelectionOp op = press_ctrl_ ? ui::SelectionOp::remove
                                    : press_shift_ ? ui::SelectionOp::add
                                                   : ui::SelectionOp::replace;
-        select_vertices(op, {hover_vertex_}, "Select vertex");
+        select_vertices(op, {hover_vertex_}, op == ui::SelectionOp::remove ? "Deselect vertex" : "Select vertex");
       } else if (!press_shift_ && !press_ctrl_ && (!doc_.selection.empty() || doc_.active_group >= 0)) {
         // A click on empty space deselects everything, the active handle included (its gizmo hides).
         doc_.selection.clear();
