@@ -1,11 +1,13 @@
 #include "geometry/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -65,6 +67,50 @@ std::string unique_suffix() {
   return std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd());
 }
 
+// The longest file name the folder takes (255 on the usual file systems).
+std::size_t longest_name_in(const std::filesystem::path& dir) {
+  const long n = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  return n > 0 ? static_cast<std::size_t>(n) : 255;
+}
+
+// ".NAME.tmp-" for the temporaries of `name`, NAME cut where the whole name with its unique
+// suffix (at most ~40 bytes) would pass the folder's limit: an output name near the limit is
+// valid, and its temporary must be too.
+constexpr std::size_t kLongestUniqueSuffix = 48;
+std::string temporary_prefix(const std::string& name, std::size_t longest_name) {
+  const std::size_t room = longest_name > kLongestUniqueSuffix + 6 ? longest_name - kLongestUniqueSuffix - 6 : 1;
+  std::string prefix = ".";  // by append: GCC 12 warns falsely (-Wrestrict) on operator+
+  prefix.append(name, 0, room).append(".tmp-");
+  return prefix;
+}
+
+// Temporaries a killed writer left beside `path` (its process no longer runs; a running one's,
+// in this process or another, are theirs): removed, so a crash's leftovers do not pile up.
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    if (!entry.starts_with(prefix)) continue;
+    const long long pid = std::atoll(entry.c_str() + prefix.size());  // "PID-COUNT-RANDOM"
+    if (pid <= 0 || pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    if (it->is_regular_file(ignored)) std::filesystem::remove(it->path(), ignored);
+  }
+}
+
+// The file a chain of symbolic links ends at, dangling or not: a save through a link writes
+// the file it names (std::filesystem's canonical forms leave a dangling link itself).
+std::filesystem::path final_link_target(const std::filesystem::path& path) {
+  std::filesystem::path p = path;
+  std::error_code ec;
+  for (int hop = 0; hop < 40 && std::filesystem::is_symlink(p, ec); ++hop) {
+    const std::filesystem::path target = std::filesystem::read_symlink(p, ec);
+    if (ec) break;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return p;
+}
+
 }  // namespace
 
 void check_atomic_write_target(const std::filesystem::path& path) {
@@ -79,6 +125,10 @@ void check_atomic_write_target(const std::filesystem::path& path) {
     fail(path, "cannot write in the folder " + dir.string(), errno);
   }
   if (!S_ISDIR(st.st_mode)) throw IOError(path.string() + ": " + dir.string() + " is not a folder (a file is in the way)");
+  const std::size_t name_bytes = path.filename().string().size(), longest = longest_name_in(dir);
+  if (name_bytes > longest)
+    throw IOError(path.string() + ": the file name is " + std::to_string(name_bytes) + " bytes, longer than the " +
+                  std::to_string(longest) + " the folder " + dir.string() + " allows");
   // The temporary file is created there, so the folder itself must be writable (a read-only
   // mount answers EROFS here as well).
   if (::access(dir.c_str(), W_OK | X_OK) != 0) fail(path, "cannot write in the folder " + dir.string(), errno);
@@ -98,15 +148,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
 void write_file_atomically(const std::filesystem::path& requested,
                            const std::function<void(std::FILE*)>& produce) {
   // Replace the file a symlink points to, not the link itself.
-  std::filesystem::path path = requested;
-  std::error_code ec;
-  if (std::filesystem::is_symlink(path, ec)) {
-    std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
-    if (!ec) path = target;
-  }
+  const std::filesystem::path path = final_link_target(requested);
   if (path.filename().empty()) throw IOError(requested.string() + ": not a file name");
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
+  const std::string prefix = temporary_prefix(path.filename().string(), longest_name_in(dir));
+  remove_stale_temporaries(dir, prefix);
 
   // Keep the permissions of the file we replace (new files get 0666 & ~umask).
   mode_t mode = 0;
@@ -120,8 +167,8 @@ void write_file_atomically(const std::filesystem::path& requested,
   std::filesystem::path temp;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    std::string name = ".";  // built by append: GCC 12 warns falsely (-Wrestrict) on operator+
-    name.append(path.filename().string()).append(".tmp-").append(unique_suffix());
+    std::string name = prefix;  // built by append: GCC 12 warns falsely (-Wrestrict) on operator+
+    name.append(unique_suffix());
     temp = dir / name;
     // A new file is created 0666 and the kernel applies the umask (fchmod would not); a
     // replaced one starts private and takes the old file's mode below.

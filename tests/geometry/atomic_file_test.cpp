@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -113,6 +114,40 @@ TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   arapedit::write_file_atomically(dir / "link.txt", "3");
   CHECK(std::filesystem::is_symlink(dir / "link.txt"));
   CHECK(slurp(p) == "3");
+}
+
+TEST_CASE("a dangling symlink is written through, as one to an existing file") {
+  auto dir = arapedit::test::scratch_dir("atomic_dangling");
+  std::filesystem::create_symlink("made.txt", dir / "link.txt");  // relative, to nothing yet
+  arapedit::write_file_atomically(dir / "link.txt", "through");
+  CHECK(std::filesystem::is_symlink(dir / "link.txt"));
+  CHECK(slurp(dir / "made.txt") == "through");
+}
+
+TEST_CASE("a name near the folder's limit is written (its temporary's name is cut); one past it is refused first") {
+  auto dir = arapedit::test::scratch_dir("atomic_long_name");
+  const std::string longest(251, 'a');  // + ".obj" = 255 bytes, the usual limit
+  arapedit::write_file_atomically(dir / (longest + ".obj"), "long");
+  CHECK(slurp(dir / (longest + ".obj")) == "long");
+  CHECK(listing(dir) == std::vector<std::string>{longest + ".obj"});
+  const auto too_long = dir / (std::string(252, 'b') + ".obj");
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(too_long),
+                       doctest::Contains("the file name is 256 bytes, longer than the 255"), arapedit::IOError);
+}
+
+TEST_CASE("a killed writer's temporary is removed by the next write of that file; a live one's stays") {
+  auto dir = arapedit::test::scratch_dir("atomic_stale");
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);  // its PID now names no process
+  const std::string stale = ".out.obj.tmp-" + std::to_string(child) + "-0-123";
+  const std::string live = ".out.obj.tmp-" + std::to_string(::getppid()) + "-0-456";  // a running process
+  const std::string other = ".other.obj.tmp-" + std::to_string(child) + "-0-789";     // another file's
+  for (const auto& name : {stale, live, other}) std::ofstream(dir / name) << "partial";
+  arapedit::write_file_atomically(dir / "out.obj", "whole");
+  CHECK(listing(dir) == std::vector<std::string>{other, live, "out.obj"});
 }
 
 TEST_CASE("a new file gets 0666 less the umask, as any program's output") {
