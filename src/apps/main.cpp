@@ -1,6 +1,8 @@
 // arapedit: with a subcommand (deform, render, session, bench) it runs headless; with no
 // arguments or a file path it opens the editor.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <optional>
@@ -87,7 +89,15 @@ int main(int argc, char** argv) {
   try {
     if (argc >= 2 && (is_subcommand(argv[1]) || std::string(argv[1]) == "--help" ||
                       std::string(argv[1]) == "-h")) {
-      return run_cli(argc, argv);
+      const int status = run_cli(argc, argv);
+      // The results go to stdout: a write that failed there (a full disk, a closed pipe) is a
+      // failure of the command, not a success with its report lost.
+      if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        std::fprintf(stderr, "arapedit: error: cannot write the standard output: %s\n",
+                     std::strerror(errno ? errno : EIO));
+        return 1;
+      }
+      return status;
     }
     if (argc >= 2 && looks_like_a_mistyped_subcommand(argv[1])) {
       std::fprintf(stderr,

@@ -48,24 +48,6 @@ std::string read_whole_file(const std::filesystem::path& path) {
   return data;
 }
 
-std::string printable(std::string_view token) {
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  std::size_t limit = token.size() > 40 ? 40 : token.size();
-  for (std::size_t i = 0; i < limit; ++i) {
-    auto c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  if (token.size() > limit) out += "...";
-  return out;
-}
-
 void fail(const std::string& file, std::size_t line, const std::string& what) {
   if (line == 0) throw InvalidInputError(file + ": " + what);
   throw InvalidInputError(file + ":" + std::to_string(line) + ": " + what);

@@ -23,9 +23,7 @@ namespace arapedit::mesh_io_detail {
 /// "<path>: <strerror>".
 std::string read_whole_file(const std::filesystem::path& path);
 
-/// A token made printable for an error message: non-printable and non-ASCII bytes become
-/// \xNN (so broken UTF-8 cannot garble the terminal), long tokens are cut at 40 bytes.
-std::string printable(std::string_view token);
+using arapedit::printable;  // geometry/number_parsing.h
 
 /// \throw InvalidInputError "<file>:<line>: <what>" (line 0 omits the line).
 [[noreturn]] void fail(const std::string& file, std::size_t line, const std::string& what);

@@ -39,6 +39,36 @@ bool parse_int(std::string_view token, std::int64_t& out) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+std::string printable(std::string_view token) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  std::size_t limit = token.size() > 40 ? 40 : token.size();
+  for (std::size_t i = 0; i < limit; ++i) {
+    auto c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (token.size() > limit) out += "...";
+  return out;
+}
+
+std::string quoted_token(std::string_view token) {
+  std::string out = "'";  // by append: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+  out.append(printable(token)).append("'");
+  return out;
+}
+
+std::string count_text(long long n, const char* one, const char* many) {
+  std::string out = std::to_string(n);
+  out.append(" ").append(n == 1 ? one : many);
+  return out;
+}
+
 std::string number_text(double v, int significant_digits) {
   char text[40];
   std::snprintf(text, sizeof text, "%.*g", significant_digits, v);

@@ -18,6 +18,17 @@ NumberStatus parse_double(std::string_view token, double& out);
 /// Parses the whole token as a decimal integer (leading '+' accepted).
 bool parse_int(std::string_view token, std::int64_t& out);
 
+/// A token as error messages quote it: non-printable and non-ASCII bytes become \xNN (so a NUL
+/// cannot cut the message short, nor broken UTF-8 garble the terminal), long tokens are cut at
+/// 40 bytes.
+std::string printable(std::string_view token);
+
+/// printable(token) in single quotes: 'token'.
+std::string quoted_token(std::string_view token);
+
+/// A count as messages say it: "1 group", "2 groups".
+std::string count_text(long long n, const char* one, const char* many);
+
 /// A number as messages quote it: printf's %g with `significant_digits` (17: the exact value).
 std::string number_text(double v, int significant_digits = 6);
 

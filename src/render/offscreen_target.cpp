@@ -12,15 +12,19 @@ namespace arapedit {
 namespace {
 constexpr int kMaxSide = 16384;
 
-void require_complete(const GlFunctions& gl, const char* which) {
+// An incomplete framebuffer here is the driver refusing the size: llvmpipe, for one, takes at
+// most ~2^29 samples in all (16384 x 8192 with one, 16384 x 16384 without multisampling).
+void require_complete(const GlFunctions& gl, const char* which, int width, int height, int samples) {
   const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
-  if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw GLError(std::string("OffscreenTarget: ") + which + " framebuffer incomplete (status 0x" +
-                  [&] {
-                    char hex[16];
-                    std::snprintf(hex, sizeof hex, "%x", status);
-                    return std::string(hex);
-                  }() + ")");
+  if (status == GL_FRAMEBUFFER_COMPLETE) return;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "cannot make a %dx%d image%s: the OpenGL driver refused the %s framebuffer (status 0x%x); "
+                "try fewer samples or a smaller size",
+                width, height,
+                samples > 0 ? (" with " + std::to_string(samples) + " samples per pixel").c_str() : "", which,
+                static_cast<unsigned>(status));
+  throw GLError(text);
 }
 }  // namespace
 
@@ -60,10 +64,10 @@ OffscreenTarget::OffscreenTarget(const GlFunctions& gl, int width, int height, i
     gl_.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
-    require_complete(gl_, "draw");
+    require_complete(gl_, "draw", width, height, samples_);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_rb_);
-    require_complete(gl_, "resolve");
+    require_complete(gl_, "resolve", width, height, 0);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
     ARAPEDIT_GL_CHECK_ALWAYS(gl_, "OffscreenTarget: creating framebuffers");
   } catch (...) {

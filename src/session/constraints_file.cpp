@@ -32,7 +32,7 @@ std::vector<std::string> tokens_of(const std::string& line) {
 long long parse_integer(const std::string& token, const std::filesystem::path& path, int line,
                         const char* field) {
   std::int64_t value = 0;
-  if (!parse_int(token, value)) fail(path, line, std::string(field) + " '" + token + "' is not an integer");
+  if (!parse_int(token, value)) fail(path, line, std::string(field) + " " + quoted_token(token) + " is not an integer");
   return value;
 }
 
@@ -40,10 +40,10 @@ double parse_coordinate(const std::string& token, const std::filesystem::path& p
   double value = 0;
   switch (parse_double(token, value)) {
     case NumberStatus::ok: return value;
-    case NumberStatus::not_finite: fail(path, line, "coordinate '" + token + "' is not finite");
+    case NumberStatus::not_finite: fail(path, line, "coordinate " + quoted_token(token) + " is not finite");
     case NumberStatus::not_a_number: break;
   }
-  fail(path, line, "coordinate '" + token + "' is not a number");
+  fail(path, line, "coordinate " + quoted_token(token) + " is not a number");
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ long long header_integer(const std::string& path, Cursor& c, const char* what) {
   if (token.empty()) fail(path, std::to_string(c.line), std::string("header: missing ") + what + " (expected 'cols rows')");
   std::int64_t v = 0;
   if (!parse_int(token, v))
-    fail(path, std::to_string(c.line), std::string("header: ") + what + " '" + token + "' is not an integer");
+    fail(path, std::to_string(c.line), std::string("header: ") + what + " " + quoted_token(token) + " is not an integer");
   if (v < 0) fail(path, std::to_string(c.line), std::string("header: ") + what + " " + token + " is negative");
   return v;
 }
@@ -125,8 +125,8 @@ DmatMatrix parse_dmat(std::string_view text, const std::string& path) {
       fail(path, std::to_string(line), "more values than the declared " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
     double v = 0;
     const NumberStatus status = parse_double(token, v);
-    if (status == NumberStatus::not_a_number) fail(path, std::to_string(line), "'" + token + "' is not a number");
-    if (status == NumberStatus::not_finite) fail(path, std::to_string(line), "'" + token + "' is not finite");
+    if (status == NumberStatus::not_a_number) fail(path, std::to_string(line), quoted_token(token) + " is not a number");
+    if (status == NumberStatus::not_finite) fail(path, std::to_string(line), quoted_token(token) + " is not finite");
     m.values.push_back(v);
   }
   if (m.values.size() != n)

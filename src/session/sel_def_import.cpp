@@ -61,7 +61,7 @@ std::vector<int> parse_sel(std::string_view text, const std::string& path, int n
     int on_line = 0;
     for (std::string token; tokens >> token;) {
       if (token != "0" && token != "1" && token != "2")
-        fail(path, line_number, "vertex status '" + token + "' is not 0 (fixed), 1 (free) or 2 (handle)");
+        fail(path, line_number, "vertex status " + quoted_token(token) + " is not 0 (fixed), 1 (free) or 2 (handle)");
       if (++on_line == 2 && crowded.empty())
         crowded = "; line " + std::to_string(line_number) + " holds more than one (one status per line is expected)";
       if (static_cast<long long>(status.size()) >= num_vertices)
@@ -99,8 +99,8 @@ Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {
       if (count == 16) fail(path, line_number, "more than 16 numbers (expected one 4x4 matrix)" + uneven);
       double v = 0;
       const NumberStatus status = parse_double(token, v);
-      if (status == NumberStatus::not_a_number) fail(path, line_number, "'" + token + "' is not a number");
-      if (status == NumberStatus::not_finite) fail(path, line_number, "'" + token + "' is not finite");
+      if (status == NumberStatus::not_a_number) fail(path, line_number, quoted_token(token) + " is not a number");
+      if (status == NumberStatus::not_finite) fail(path, line_number, quoted_token(token) + " is not finite");
       m(count / 4, count % 4) = v;
       ++count;
     }

@@ -389,10 +389,9 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
       }
     const double diagonal = rest.F.rows() > 0 ? (high - low).norm() : 0.0;
     if (diagonal > 0.0 && (!(diagonal >= 1e-60) || !(diagonal <= 1e60))) {
-      char text[32];
-      std::snprintf(text, sizeof text, "%g", diagonal);
-      throw InvalidInputError(std::string("mesh: its bounding box's diagonal ") + text +
-                              " is outside [1e-60, 1e60], the scales the solver computes in; rescale the mesh");
+      const std::string size = std::isfinite(diagonal) ? number_text(diagonal) : "beyond double's range";
+      throw InvalidInputError("mesh: its bounding box's diagonal (" + size +
+                              ") is outside [1e-60, 1e60], the scales the solver computes in; rescale the mesh");
     }
   }
   if (settings.threads < 1) throw InvalidInputError("solver threads must be >= 1");

@@ -43,6 +43,8 @@ if(TARGET arapedit)
   arapedit_render_cli_fails(missing_mesh "no_such_mesh.obj" ${CMAKE_CURRENT_BINARY_DIR}/no_such_mesh.obj)
   arapedit_render_cli_fails(bad_size "--size '12by7'" ${tetra} --size 12by7)
   arapedit_render_cli_fails(huge_size "each in 1..16384" ${tetra} --size 20000x10)
+  arapedit_render_cli_fails(framebuffer_too_big "cannot make a 16384x16384 image with 4 samples per pixel.*try fewer samples"
+                            ${tetra} --size 16384x16384 --samples 4)
   arapedit_render_cli_fails(bad_camera "'nope' is not a finite number" ${tetra} --camera 10,nope)
   arapedit_render_cli_fails(fov_nan "--fov must be within" ${tetra} --fov nan)
   arapedit_render_cli_fails(camera_arity "expected YAW,PITCH" ${tetra} --camera 1,2,3,4)

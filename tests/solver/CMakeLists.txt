@@ -89,12 +89,30 @@ if(TARGET arapedit)
                      --energy material --lambda 1e40 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(tolerance_hex "--tolerance: must be a finite number >= 0, got '0x1p-3'"
                      --tolerance 0x1p-3 -o ${solver_cli_out}/never.obj)
+  # An energy's own parameter under another energy would be ignored: named instead.
+  solver_cli_refuses(option_of_other_energy "--lambda applies to --energy material only; the energy is spokes"
+                     --lambda 3 -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(energy_name "--energy: unknown energy 'SPOKES'" --energy SPOKES -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(output_format "never.stl: unknown mesh format '.stl'" -o ${solver_cli_out}/never.stl)
   solver_cli_refuses(output_folder "does not exist" -o ${solver_cli_out}/no-such-folder/never.obj)
   solver_cli_refuses(ring_radius_both "--ring-radius and --ring-radius-auto exclude each other"
                      --ring-radius 3 --ring-radius-auto 0.05 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(ring_radius_max_alone "--ring-radius-max bounds --ring-radius-auto"
                      --ring-radius-max 4 -o ${solver_cli_out}/never.obj)
+  # A target whose distance squared overflows is named where it came from, not reported as a
+  # non-finite energy.
+  file(WRITE ${solver_cli_out}/far.constraints.txt "1\n0 0 1e200 0\n")
+  add_test(NAME solver_cli_refuses_far_target
+    COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --constraints ${solver_cli_out}/far.constraints.txt
+            -o ${solver_cli_out}/never.obj)
+  set_tests_properties(solver_cli_refuses_far_target PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "far.constraints.txt: constraint 1: the target of vertex 0 is 1e\\+200 from the mesh's centre"
+    FAIL_REGULAR_EXPRESSION "converged|iteration cap")
+  # Results that cannot reach stdout (a full disk) make the command fail.
+  add_test(NAME solver_cli_stdout_full
+    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DSESSION=${PROJECT_SOURCE_DIR}/assets/bar.session.json
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full.cmake)
+  set_tests_properties(solver_cli_stdout_full PROPERTIES LABELS solver)
   # deform never replaces its own input (a copy stands in, so a broken check overwrites nothing
   # the project keeps); a signed integer reads as CLI11 read it.
   file(COPY ${PROJECT_SOURCE_DIR}/assets/bar.obj DESTINATION ${solver_cli_out}/victim)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "geometry/mesh_normals.h"
+#include "geometry/number_parsing.h"
 #include "session/constraints_file.h"
 #include "session/session.h"
 #include "solver/arap_solver.h"
@@ -47,42 +49,88 @@ struct DeformArguments {
        given_ring_radius_auto = false, given_ring_radius_max = false;
 };
 
-// "1 iteration", "2 iterations"; "1 vertex", "3 vertices".
-std::string count_of(long long n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
 void print_precompute(const PrecomputeReport& r) {
   std::printf("mesh: %d vertices, %d edges; %d negative cotan weights clamped, %d degenerate triangles\n",
               r.num_vertices, r.num_edges, r.clamped_weights, r.degenerate_triangles);
   if (r.unreferenced_vertices > 0 || r.unconstrained_components > 0)
     std::printf("note: %s; %s without a constrained vertex held rigid at rest (%s held)\n",
-                count_of(r.unreferenced_vertices, "unreferenced vertex", "unreferenced vertices").c_str(),
-                count_of(r.unconstrained_components, "component", "components").c_str(), count_of(r.held_vertices, "vertex", "vertices").c_str());
+                count_text(r.unreferenced_vertices, "unreferenced vertex", "unreferenced vertices").c_str(),
+                count_text(r.unconstrained_components, "component", "components").c_str(), count_text(r.held_vertices, "vertex", "vertices").c_str());
   std::printf("precompute: reorder %.3f s, weights %.3f s, matrix %.3f s, analysis %.3f s (beside the weights),"
               " factorization %.3f s (%s, %lld non-zeros, %d free vertices)\n",
               r.reorder_seconds, r.weights_seconds, r.matrix_seconds, r.analysis_seconds, r.factor_seconds,
               r.factorization.c_str(), r.factor_nonzeros, r.free_vertices);
 }
 
+// An energy's own parameter given for another energy would be ignored without a word: a
+// mistake (the option or the energy mistyped) better named than solved around.
+void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant energy) {
+  const auto refuse = [&](const char* option, EnergyVariant owner) {
+    throw InvalidInputError("deform: " + std::string(option) + " applies to --energy " + to_string(owner) +
+                            " only; the energy is " + to_string(energy));
+  };
+  if (args.given_sr_alpha && energy != EnergyVariant::sr_arap) refuse("--sr-alpha", EnergyVariant::sr_arap);
+  if (args.given_ring_radius && energy != EnergyVariant::r_ring) refuse("--ring-radius", EnergyVariant::r_ring);
+  if (args.given_lambda && energy != EnergyVariant::material) refuse("--lambda", EnergyVariant::material);
+}
+
+// A target so far from the mesh that squaring its distances overflows the energy, named where
+// it came from (the solver alone could only say that the energy is not finite).
+void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const std::string& source,
+                        const std::function<std::string(std::size_t)>& where) {
+  const BoundingBox box = bounding_box(mesh.V);
+  const double size = std::max(box.diagonal(), 1e-300);
+  for (std::size_t k = 0; k < constraints.indices.size(); ++k) {
+    const double distance =  // stableNorm: a distance whose square overflows is still named
+        (constraints.targets.row(static_cast<Eigen::Index>(k)).transpose() - box.center()).stableNorm();
+    if (!(distance <= 1e6 * size))
+      throw InvalidInputError(source + ": " + where(k) + ": the target of vertex " +
+                              std::to_string(constraints.indices[k]) + " is " + number_text(distance) +
+                              " from the mesh's centre, over a million times the mesh's size (" + number_text(size) + ")");
+  }
+}
+
 void run_deform(const DeformArguments& args) {
   if (args.session.empty() == args.mesh.empty())
     throw InvalidInputError("deform: give either MESH with --constraints FILE, or --session S.json");
+  if (args.from_rest && args.session.empty()) throw InvalidInputError("deform: --from-rest needs --session S.json");
+  if (!args.session.empty() && !args.constraints.empty())
+    throw InvalidInputError("deform: --constraints and --session exclude each other");
+  if (args.session.empty() && args.constraints.empty())
+    throw InvalidInputError("deform: --constraints FILE is required with MESH");
+  if (args.given_ring_radius && args.given_ring_radius_auto)
+    throw InvalidInputError("deform: --ring-radius and --ring-radius-auto exclude each other (one r for every "
+                            "vertex, or an estimate per vertex)");
+  if (args.given_ring_radius_max && !args.given_ring_radius_auto)
+    throw InvalidInputError("deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
   check_mesh_output_path(args.output);  // before the solve it would waste
   // Named values too, before any file is read.
   const bool energy_named = args.given_energy || args.session.empty();
-  const EnergyVariant named_energy = energy_named ? energy_variant_from_string(args.energy) : EnergyVariant::spokes;
+  EnergyVariant named_energy = EnergyVariant::spokes;
+  try {
+    if (energy_named) named_energy = energy_variant_from_string(args.energy);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(std::string("--energy: ") + e.what());
+  }
+  // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
+  if (args.given_ring_radius_auto && !args.given_energy) named_energy = EnergyVariant::r_ring;
+  if (args.given_ring_radius_auto && named_energy != EnergyVariant::r_ring)
+    throw InvalidInputError("deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
+  if (energy_named || args.given_ring_radius_auto) refuse_options_of_other_energies(args, named_energy);
   const bool weights_named = args.given_weights || args.session.empty();
-  const WeightPolicy named_weights = weights_named ? weight_policy_from_string(args.weights) : WeightPolicy::clamped;
+  WeightPolicy named_weights = WeightPolicy::clamped;
+  try {
+    if (weights_named) named_weights = weight_policy_from_string(args.weights);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(std::string("--weights: ") + e.what());
+  }
 
   Mesh mesh;
   Constraints constraints;
   SolverSettings settings;
   SolveOptions options;
   std::optional<Eigen::MatrixX3d> start_pose;  // a session's saved pose: what the editor showed
-  if (args.from_rest && args.session.empty()) throw InvalidInputError("deform: --from-rest needs --session S.json");
   if (!args.session.empty()) {
-    if (!args.constraints.empty()) throw InvalidInputError("deform: --constraints and --session exclude each other");
     LoadedSession loaded = open_session_with_mesh(args.session);
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     mesh = std::move(loaded.mesh);
@@ -90,30 +138,29 @@ void run_deform(const DeformArguments& args) {
                               {args.session, loaded.session.mesh_path.string(),
                                loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
     constraints = session_constraints(loaded.session, mesh.V);
+    refuse_far_targets(constraints, mesh, args.session, [&](std::size_t k) {
+      for (const HandleGroup& g : loaded.session.groups)
+        if (std::find(g.vertices.begin(), g.vertices.end(), constraints.indices[k]) != g.vertices.end())
+          return "group '" + g.name + "'";
+      return std::string("a group");
+    });
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
     if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
   } else {
-    if (args.constraints.empty()) throw InvalidInputError("deform: --constraints FILE is required with MESH");
     refuse_overwriting_inputs("deform", args.output, {args.mesh, args.constraints});
     MeshReadReport read_report;
     mesh = read_mesh(args.mesh, &read_report);
     for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
     constraints = read_constraints_file(args.constraints, mesh.num_vertices());
+    refuse_far_targets(constraints, mesh, args.constraints,
+                       [](std::size_t k) { return "constraint " + std::to_string(k + 1); });
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
   }
-  if (args.given_ring_radius && args.given_ring_radius_auto)
-    throw InvalidInputError("deform: --ring-radius and --ring-radius-auto exclude each other (one r for every "
-                            "vertex, or an estimate per vertex)");
-  if (args.given_ring_radius_max && !args.given_ring_radius_auto)
-    throw InvalidInputError("deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
-  if (energy_named) settings.energy = named_energy;
+  if (energy_named || args.given_ring_radius_auto) settings.energy = named_energy;
+  refuse_options_of_other_energies(args, settings.energy);  // the session's energy, when not named
   if (args.given_ring_radius_auto) {
-    // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
-    if (!args.given_energy) settings.energy = EnergyVariant::r_ring;
-    if (settings.energy != EnergyVariant::r_ring)
-      throw InvalidInputError("deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
     const auto t0 = std::chrono::steady_clock::now();
     const RingRadiusEstimate e = estimate_ring_radius(mesh, args.ring_radius_auto, args.ring_radius_max);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -143,14 +190,23 @@ void run_deform(const DeformArguments& args) {
     };
   }
   PrecomputeReport report;
-  ArapSolver solver(mesh, settings);
+  std::optional<ArapSolver> built;
+  try {
+    built.emplace(mesh, settings);
+  } catch (const InvalidInputError& e) {
+    // The solver names the mesh "mesh": here it has a file name.
+    const std::string message = e.what();
+    const std::string file = args.session.empty() ? args.mesh : args.session + " (its mesh)";
+    throw InvalidInputError(message.starts_with("mesh: ") ? file + ": " + message.substr(6) : message);
+  }
+  ArapSolver& solver = *built;
   solver.set_constrained_vertices(constraints.indices);
   report = solver.report();
   print_precompute(report);
   if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
   const SolveResult result = solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, options);
   std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, rhs %.3f s, solve %.3f s\n",
-              to_string(result.status), count_of(result.iterations, "iteration", "iterations").c_str(), result.energy,
+              to_string(result.status), count_text(result.iterations, "iteration", "iterations").c_str(), result.energy,
               result.initial_energy,
               result.local_seconds, result.rhs_seconds, result.solve_seconds);
 

@@ -13,6 +13,7 @@
 #include "apps/cli/output_checks.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/number_parsing.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
 #include "session/dmat_import.h"
@@ -78,12 +79,14 @@ void run_import(const SessionArguments& args) {
                            args.def.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.def), &warnings);
   print_warnings(warnings);
   save_session(args.output, session);
-  std::printf("wrote %s: %zu groups for %s (%s)\n", args.output.c_str(), session.groups.size(), args.mesh.c_str(),
+  std::printf("wrote %s: %s for %s (%s)\n", args.output.c_str(),
+              count_text(static_cast<long long>(session.groups.size()), "group", "groups").c_str(), args.mesh.c_str(),
               describe(session.fingerprint).c_str());
   print_groups(session);
 }
 
 void run_export_constraints(const SessionArguments& args) {
+  check_text_output("session export-constraints", args.output, {args.session});  // before a big mesh loads
   const LoadedSession loaded = open_session_with_mesh(args.session);
   print_warnings(loaded.warnings);
   check_text_output("session export-constraints", args.output,
@@ -91,8 +94,9 @@ void run_export_constraints(const SessionArguments& args) {
                      loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
   const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V);
   write_constraints_file(args.output, constraints);
-  std::printf("wrote %s: %zu constraints from %zu groups\n", args.output.c_str(), constraints.indices.size(),
-              loaded.session.groups.size());
+  std::printf("wrote %s: %s from %s\n", args.output.c_str(),
+              count_text(static_cast<long long>(constraints.indices.size()), "constraint", "constraints").c_str(),
+              count_text(static_cast<long long>(loaded.session.groups.size()), "group", "groups").c_str());
 }
 
 void run_info(const SessionArguments& args) {
@@ -110,7 +114,7 @@ void run_info(const SessionArguments& args) {
                             : "not used (see the warning); solves start from rest");
   else
     std::printf("pose: none saved; solves start from rest\n");
-  std::printf("%zu groups:\n", s.groups.size());
+  std::printf("%s:\n", count_text(static_cast<long long>(s.groups.size()), "group", "groups").c_str());
   print_groups(s);
 }
 
