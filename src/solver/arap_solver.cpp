@@ -684,7 +684,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   };
   std::optional<AndersonAccelerator> anderson;
   Eigen::VectorXd x_free, g_free, accelerated;
-  if (options.anderson_history > 0) {
+  if (options.anderson_history > 0 && anderson_applies_to(s.settings.energy)) {
     anderson.emplace(options.anderson_history, 3 * n_free);
     x_free.resize(3 * n_free);
     g_free.resize(3 * n_free);

@@ -47,6 +47,13 @@ inline constexpr double kMaxSrAlpha = 1e6;
 /// few dozen the least-squares fit only adds noise.
 inline constexpr int kMaxAndersonHistory = 50;
 
+/// Whether a solve of `energy` uses SolveOptions::anderson_history. SR-ARAP's does not: its
+/// rotations carry state between iterations (one coupled sweep each), and extrapolating the
+/// positions alone raised the energy in nearly every step, so the safeguard rejected them and
+/// paid a second local step each time: the same iterations for 1.6× the time on the cactus,
+/// bunny and armadillo (e.g. 1,116 against 1,115 iterations, 14.8 against 9.1 s).
+[[nodiscard]] constexpr bool anderson_applies_to(EnergyVariant energy) { return energy != EnergyVariant::sr_arap; }
+
 /// Settings that determine the system matrix: changing any of them needs a new factorization.
 struct SolverSettings {
   EnergyVariant energy = EnergyVariant::spokes;
@@ -103,7 +110,7 @@ struct SolveOptions {
   double relative_tolerance = 1e-4;
   /// Anderson acceleration of the local/global fixed point with an energy safeguard
   /// (history size, at most kMaxAndersonHistory; 0 = plain local/global iterations exactly as
-  /// in the paper).
+  /// in the paper). Not used by sr-arap (anderson_applies_to): the same iterations, 1.6× the time.
   int anderson_history = 0;
   /// Checked between iterations; when it becomes true the solve returns status cancelled.
   const std::atomic<bool>* cancel = nullptr;

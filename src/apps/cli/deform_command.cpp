@@ -181,6 +181,9 @@ void run_deform(const DeformArguments& args) {
   if (args.given_ring_radius) settings.ring_radius = args.ring_radius;
   if (args.given_lambda) settings.material_lambda = args.lambda;
   settings.threads = args.threads;
+  if (options.anderson_history > 0 && !anderson_applies_to(settings.energy))
+    std::fprintf(stderr, "note: Anderson acceleration is not used with --energy %s (it took the same iterations "
+                 "for 1.6x the time): plain iterations\n", to_string(settings.energy).c_str());
   if (!args.quiet) {
     options.on_iteration = [](const IterationReport& it, const IteratePositions&) {
       std::printf("iteration %3d  energy %.9e  local %.2f ms  rhs %.2f ms  solve %.2f ms%s\n", it.iteration, it.energy,

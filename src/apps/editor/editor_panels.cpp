@@ -900,7 +900,11 @@ void EditorApp::draw_solver_section() {
     touch();
   }
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Anderson history");
-  help_marker("Anderson acceleration of the local/global iterations (0 = the paper's plain iterations).");
+  help_marker(anderson_applies_to(s.solver.energy)
+                  ? "Anderson acceleration of the local/global iterations (0 = the paper's plain iterations)."
+                  : "Anderson acceleration of the local/global iterations (0 = the paper's plain iterations).\n"
+                    "Not used with SR-ARAP: its extrapolated steps are rejected nearly always (the same\n"
+                    "iterations for 1.6x the time), so it solves with plain iterations.");
 
   const LiveStats stats = live_->stats();
   const bool solving_this_document = posted_mesh_ != nullptr;  // else the stats are another one's
