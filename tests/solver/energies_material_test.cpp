@@ -194,6 +194,27 @@ TEST_CASE("material at small λ lets the bar stretch toward a point handle") {
   CHECK(soft.energy < 0.2 * arap.energy);
 }
 
+TEST_CASE("material at its largest λ is ARAP; beyond it λ is refused") {
+  // From ~1e24 the penalty swamped the cells' energies in double precision: the solve ended,
+  // "converged", at poses with edges stretched by 100% (λ = 1e40 on the bar).
+  const Mesh bar = make_bar({});
+  const Constraints c = bend_bar(bar);
+  SolveOptions options;
+  options.max_iterations = 300;
+  options.relative_tolerance = 1e-9;
+  const auto solved = [&](const SolverSettings& settings) {
+    ArapSolver solver(bar, settings);
+    solver.set_constrained_vertices(c.indices);
+    return solver.solve(c.targets, nullptr, options);
+  };
+  const SolveResult arap = solved(settings_for(EnergyVariant::spokes));
+  const SolveResult stiff = solved(material(kMaxMaterialLambda));
+  CHECK(stiff.energy == doctest::Approx(arap.energy).epsilon(1e-4));
+  CHECK((stiff.positions - arap.positions).cwiseAbs().maxCoeff() < 1e-3 * bounding_box(bar.V).diagonal());
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, material(1e40)),
+                       doctest::Contains("material_lambda must be in (0, 1e+12], got 1e+40"), InvalidInputError);
+}
+
 TEST_CASE("material rejects λ ≤ 0 or non-finite") {
   const Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
   CHECK_THROWS_WITH_AS(ArapSolver(bar, material(0.0)), doctest::Contains("material_lambda"), InvalidInputError);

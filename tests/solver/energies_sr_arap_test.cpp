@@ -148,13 +148,36 @@ TEST_CASE("sr-arap bends less sharply than ARAP around a point handle") {
   // Measured: ARAP 0.175 rad, SR-ARAP (α = 0.02) 0.102 rad.
 }
 
-TEST_CASE("sr-arap rejects a negative or non-finite α") {
+TEST_CASE("sr-arap solves without Anderson acceleration: the history changes nothing") {
+  // Its extrapolated steps were rejected nearly always, each rejection a second local step.
+  const Mesh cactus = make_cactus();
+  const Constraints c = make_benchmark_scenario(cactus).constraints;
+  SolveResult by_history[2];
+  for (int k = 0; k < 2; ++k) {
+    SolveOptions options;
+    options.max_iterations = 40;
+    options.anderson_history = k == 0 ? 0 : 5;
+    ArapSolver solver(cactus, settings_for(EnergyVariant::sr_arap));
+    solver.set_constrained_vertices(c.indices);
+    by_history[k] = solver.solve(c.targets, nullptr, options);
+  }
+  CHECK(by_history[1].iterations == by_history[0].iterations);
+  CHECK(by_history[1].positions == by_history[0].positions);
+  for (const IterationReport& it : by_history[1].history) CHECK_FALSE(it.accelerated);
+  CHECK_FALSE(anderson_applies_to(EnergyVariant::sr_arap));
+  CHECK(anderson_applies_to(EnergyVariant::material));
+}
+
+TEST_CASE("sr-arap rejects a negative, non-finite or too large α") {
   const Mesh bar = make_bar({4, 2, 2, 4.0, 1.0, 1.0});
   SolverSettings settings = settings_for(EnergyVariant::sr_arap);
   settings.sr_alpha = -1.0;
   CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("sr_alpha"), InvalidInputError);
   settings.sr_alpha = std::nan("");
   CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("sr_alpha"), InvalidInputError);
+  settings.sr_alpha = 1e7;
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("sr_alpha must be in [0, 1e+06], got 1e+07"),
+                       InvalidInputError);
   // Other variants ignore the field.
   settings.energy = EnergyVariant::spokes;
   CHECK_NOTHROW(ArapSolver(bar, settings));
