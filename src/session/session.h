@@ -105,6 +105,10 @@ struct Session {
 
   std::optional<SessionPose> pose;
   std::optional<SessionCamera> camera;
+
+  /// Fields of the file this build did not read (a newer minor version's, or misspelt): a
+  /// save does not write them back, so the editor asks before it replaces the file. Not saved.
+  std::vector<std::string> unread_fields;
 };
 
 /// The per-solve options a session asks for (max_iterations, tolerance, anderson_history).

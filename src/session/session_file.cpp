@@ -112,6 +112,7 @@ struct Reader {
   const std::string& source;
   std::vector<std::string>* warnings;
   int file_minor = kMinor;
+  std::vector<std::string>* unread = nullptr;  // the unknown fields' names, when collected
 
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
     throw InvalidInputError(source + ": " + field + ": " + problem);
@@ -139,6 +140,7 @@ struct Reader {
       const bool is_known = std::any_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; });
       if (is_known) continue;
       const std::string name = field.empty() ? it.key() : field + "." + it.key();
+      if (unread) unread->push_back(name);
       if (file_minor > kMinor)
         warn("ignored unknown field '" + name + "' (the file is format " + std::to_string(kMajor) + "." +
              std::to_string(file_minor) + ", this build reads " + std::to_string(kMajor) + "." +
@@ -497,9 +499,10 @@ Session parse_session(std::string_view text, const std::string& source, const st
   int major = 0, minor = 0;
   parse_version(r, root, major, minor);
   r.file_minor = minor;
+  Session s;
+  r.unread = &s.unread_fields;
   r.warn_unknown(root, "", {"format", "version", "mesh", "solver", "groups", "pose", "camera"});
 
-  Session s;
   parse_mesh(r, root, session_dir, s);
   parse_solver(r, root, s);
   const json& groups = r.array(r.require(root, "groups", ""), "groups");

@@ -581,6 +581,28 @@ def test_edit(exe, out):
         log(f"the same session without its pose, opened over it: {s['solver']['iteration']} iterations")
         if s["solver"]["iteration"] <= 10:
             raise Failure("a session without a pose, opened over another document, continued from its pose")
+        # A newer minor version's session with a field this build does not read: Ctrl+S asks
+        # before it replaces the file (the field would be lost), and Save anyway writes it.
+        newer = os.path.join(work, "newer.session.json")
+        with open(newer, "w") as f:
+            json.dump(dict(saved_json, version="1.7", futurefield={"keep": True}), f, indent=1)
+        newer_bytes = open(newer, "rb").read()
+        ed.open_file(newer)
+        s = ed.wait("the newer session opened", lambda s: s["document"] == newer and s["modal"] in ("", "warnings"))
+        if s["modal"] == "warnings":
+            ed.key("Escape")
+            ed.wait("the warnings closed", lambda s: s["modal"] == "")
+        saves = ed.status()["saves"]
+        ed.key("ctrl+s")
+        ed.wait("the question before dropping the unread field", lambda s: s["modal"] == "unread_fields")
+        ed.frames(3)
+        if open(newer, "rb").read() != newer_bytes:
+            raise Failure("Ctrl+S replaced a newer session before asking about its unread field")
+        ed.click_widget("unread.save")
+        ed.wait("the save after Save anyway", lambda s: s["saves"] == saves + 1 and s["modal"] == "")
+        if "futurefield" in json.load(open(newer)):
+            raise Failure("the saved session still has the field this build does not read?")
+        log("Ctrl+S on a newer session asked before dropping 'futurefield', Save anyway saved it")
         ed.key("ctrl+q")
         ed.proc.wait(timeout=15)
         log("edit test passed")

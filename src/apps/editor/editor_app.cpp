@@ -384,6 +384,12 @@ std::string EditorApp::document_title() const { return document_name() + (modifi
 
 void EditorApp::save(bool save_as) {
   if (!save_as && document_path_) {
+    // The file holds fields this build does not read: replacing it drops them, so ask first
+    // (draw_modals: Save anyway, Save as, Cancel).
+    if (!doc_.session.unread_fields.empty() && !unread_fields_accepted_) {
+      asking_unread_fields_ = true;
+      return;
+    }
     save_to(*document_path_);
     return;
   }
@@ -472,6 +478,8 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
       session.pose = SessionPose{pose_path, pose_hash(positions_)};
     }
     save_session(path, session);
+    doc_.session.unread_fields.clear();  // the file written holds none
+    unread_fields_accepted_ = false;
     doc_.session.pose = session.pose;
     doc_.session.mesh_path = session.mesh_path;
     ui::EditorDocument saved = doc_;

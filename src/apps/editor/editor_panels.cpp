@@ -1141,6 +1141,44 @@ void EditorApp::draw_modals() {
     return;
   }
 
+  if (asking_unread_fields_) {
+    if (!ImGui::IsPopupOpen("Save drops fields")) ImGui::OpenPopup("Save drops fields");
+    ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+    if (ImGui::BeginPopupModal("Save drops fields", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      open_modal_ = "unread_fields";
+      std::string fields;
+      for (const std::string& f : doc_.session.unread_fields) fields += (fields.empty() ? "" : ", ") + f;
+      ImGui::Text("%s holds fields this version of arapedit does not read:", document_name().c_str());
+      ImGui::TextWrapped("%s", fields.c_str());
+      ImGui::TextUnformatted("Saving over it writes the session without them (a newer arapedit may need them).");
+      const auto answered = [&] {
+        ImGui::CloseCurrentPopup();
+        asking_unread_fields_ = false;
+      };
+      if (ImGui::Button("Save anyway", ImVec2(120, 0))) {
+        answered();
+        unread_fields_accepted_ = true;
+        save(false);
+      }
+      note_widget("unread.save");
+      ImGui::SameLine();
+      if (ImGui::Button("Save as...", ImVec2(120, 0))) {
+        answered();
+        save(true);  // another file keeps this one whole
+      }
+      note_widget("unread.save_as");
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+        answered();
+        save_then_continue_ = false;
+        pending_ = Pending::none;
+      }
+      note_widget("unread.cancel");
+      ImGui::EndPopup();
+    }
+    return;
+  }
+
   if (pending_ != Pending::none) {
     if (!ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
     ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
