@@ -184,15 +184,21 @@ void EditorApp::open_file_dialog(int mode) {
   } else if (!mesh_file_.empty()) {
     dir = std::filesystem::absolute(mesh_file_).parent_path();
   }
-  const std::string stem = document_path_ ? document_path_->filename().string()
+  const std::string base = document_path_ ? session_stem(*document_path_)
                            : is_demo_     ? std::string("cactus")
                            : !mesh_file_.empty() ? mesh_file_.stem().string()
                                                  : derived_stem();
-  std::string base = stem;
-  for (const char* suffix : {".session.json", ".json"}) {
-    const std::string s(suffix);
-    if (base.size() > s.size() && base.substr(base.size() - s.size()) == s) base.resize(base.size() - s.size());
-  }
+  // A name no file has yet (the open session's own aside): "cactus-2.session.json" where
+  // "cactus.session.json" exists, so Enter never proposes to replace someone else's file.
+  const auto free_name = [&](const std::string& suffix) {
+    std::string name = base + suffix;
+    std::error_code ec;
+    for (int k = 2; k < 1000 && std::filesystem::exists(dir / name, ec) &&
+                    !(document_path_ && std::filesystem::equivalent(dir / name, *document_path_, ec));
+         ++k)
+      name = base + "-" + std::to_string(k) + suffix;
+    return name;
+  };
   browser_.navigate(dir);
   switch (mode) {
     case kDialogOpen:
@@ -205,11 +211,11 @@ void EditorApp::open_file_dialog(int mode) {
       break;
     case kDialogSaveSession:
       browser_.set_extensions({".json"});
-      browser_.file_name = base + ".session.json";
+      browser_.file_name = free_name(".session.json");
       break;
     case kDialogExport:
       browser_.set_extensions({".obj", ".off", ".ply"});
-      browser_.file_name = base + "-posed.obj";
+      browser_.file_name = free_name("-posed.obj");
       break;
     case kDialogScreenshot:
       browser_.set_extensions({".png"});
