@@ -55,7 +55,7 @@ ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int r
     if (total > kMaxRingCellEdges)
       throw InvalidInputError("r-ring cells would hold more than " + std::to_string(kMaxRingCellEdges) +
                               " edges (radius " + std::to_string(r) + " where the count passed it" +
-                              "): lower ring_radius / vertex_ring_radius");
+                              "): lower the ring radius (--ring-radius, or the session's solver.ring_radius / vertex_ring_radius)");
   }
   return make_cells(mesh.V, n, cell_edges);
 }
