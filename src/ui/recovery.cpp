@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -97,17 +98,35 @@ Autosaver::Autosaver(RecoveryFiles files, std::chrono::milliseconds interval)
   std::error_code ec;
   std::filesystem::create_directories(files_.lock.parent_path(), ec);
   // No lock (a read-only state folder, say) is no reason not to edit: carry on unlocked. The
-  // file stays when released (unlinking it would race with another editor opening it).
-  lock_fd_ = ::open(files_.lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
-  if (lock_fd_ >= 0 && ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    locked_elsewhere_ = errno == EWOULDBLOCK;
+  // holder removes the file when it releases it with nothing to recover, so a lock taken on a
+  // file that was meanwhile unlinked (or replaced) locks nothing: then it is taken again.
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    lock_fd_ = ::open(files_.lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (lock_fd_ < 0) return;
+    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      locked_elsewhere_ = errno == EWOULDBLOCK;
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      return;
+    }
+    struct stat held {}, named {};
+    if (::fstat(lock_fd_, &held) == 0 && ::stat(files_.lock.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+        held.st_ino == named.st_ino)
+      return;  // the lock is on the file the name names
     ::close(lock_fd_);
     lock_fd_ = -1;
   }
 }
 
 Autosaver::~Autosaver() {
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
+  if (lock_fd_ < 0) return;
+  // Nothing to recover (cleared or never written, no write under way): the lock file goes too,
+  // unlinked while held (see the constructor), so a state folder does not gather one per
+  // document ever opened.
+  std::error_code ec;
+  if (!holds_work_ && !writer_.busy() && !std::filesystem::exists(files_.session, ec) && !ec)
+    ::unlink(files_.lock.c_str());
+  ::close(lock_fd_);  // releases the lock
 }
 
 void Autosaver::note_change(std::uint64_t change_count, Clock::time_point now) {

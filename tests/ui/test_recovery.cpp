@@ -2,6 +2,8 @@
 // lock that keeps two editors on one document out of each other's recovery files.
 #include <doctest/doctest.h>
 
+#include <optional>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -96,10 +98,28 @@ TEST_CASE("a second editor on the document neither writes nor removes the first 
     }
   }
   // The first is gone (closed, or killed: the kernel drops its lock): the next one owns it.
-  ui::Autosaver next(files, std::chrono::milliseconds(0));
-  CHECK_FALSE(next.locked_by_another_editor());
-  next.clear(0);
-  CHECK_FALSE(std::filesystem::exists(files.session));
+  {
+    ui::Autosaver next(files, std::chrono::milliseconds(0));
+    CHECK_FALSE(next.locked_by_another_editor());
+    CHECK(std::filesystem::exists(files.lock));  // the first one kept its lock file: work to recover
+    next.clear(0);
+    CHECK_FALSE(std::filesystem::exists(files.session));
+  }
+  // Released with nothing to recover, the lock file goes too: one per document would pile up.
+  CHECK_FALSE(std::filesystem::exists(files.lock));
+}
+
+TEST_CASE("after a released lock file is removed, the next editor makes and holds a new one") {
+  const auto dir = test::scratch_dir("recovery_lock_unlinked");
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir, "demo", "cactus-demo");
+  std::optional<ui::Autosaver> first(std::in_place, files, std::chrono::milliseconds(0));
+  REQUIRE_FALSE(first->locked_by_another_editor());
+  first.reset();
+  ui::Autosaver second(files, std::chrono::milliseconds(0));
+  CHECK_FALSE(second.locked_by_another_editor());
+  CHECK(std::filesystem::exists(files.lock));
+  ui::Autosaver third(files, std::chrono::milliseconds(0));
+  CHECK(third.locked_by_another_editor());
 }
 
 TEST_CASE("an autosave that fails says why, from its helper thread") {
