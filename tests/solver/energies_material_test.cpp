@@ -140,7 +140,7 @@ TEST_CASE("material: the energy, penalty included, never increases (bar, cactus;
       }
 }
 
-TEST_CASE("material at λ = 1e8 reproduces ARAP") {
+TEST_CASE("material at λ = 1e8 and at its largest λ reproduces ARAP; a larger λ is refused") {
   const Mesh bar = make_bar({});
   const Constraints c = bend_bar(bar);
   SolveOptions options;
@@ -148,13 +148,20 @@ TEST_CASE("material at λ = 1e8 reproduces ARAP") {
   options.relative_tolerance = 1e-10;
   options.anderson_history = 5;
   const SolveResult arap = deform(bar, c, settings_for(EnergyVariant::spokes), options);
-  const SolveResult stiff = deform(bar, c, material(1e8), options);
   const double diagonal = bounding_box(bar.V).diagonal();
-  const double deviation = (arap.positions - stiff.positions).rowwise().norm().maxCoeff();
-  MESSAGE("λ = 1e8: max deviation from ARAP " << deviation << " (diagonal " << diagonal << "), energies " << stiff.energy
-                                              << " vs " << arap.energy);
-  CHECK(deviation <= 1e-5 * diagonal);
-  CHECK(stiff.energy == doctest::Approx(arap.energy).epsilon(1e-6));
+  for (const double lambda : {1e8, kMaxMaterialLambda}) {
+    CAPTURE(lambda);
+    const SolveResult stiff = deform(bar, c, material(lambda), options);
+    const double deviation = (arap.positions - stiff.positions).rowwise().norm().maxCoeff();
+    MESSAGE("λ = " << lambda << ": max deviation from ARAP " << deviation << " (diagonal " << diagonal
+                   << "), energies " << stiff.energy << " vs " << arap.energy);
+    CHECK(deviation <= 1e-5 * diagonal);
+    CHECK(stiff.energy == doctest::Approx(arap.energy).epsilon(1e-6));
+  }
+  // From ~1e24 the penalty swamped the cells' energies in double precision: the solve ended,
+  // "converged", at poses with edges stretched by 100% (λ = 1e40 on the bar).
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, material(1e40)),
+                       doctest::Contains("material_lambda must be in (0, 1e+12], got 1e+40"), InvalidInputError);
 }
 
 TEST_CASE("material at small λ lets the bar stretch toward a point handle") {
@@ -192,27 +199,6 @@ TEST_CASE("material at small λ lets the bar stretch toward a point handle") {
   CHECK(soft_shift > arap_shift + 0.3);     // measured 2.45 vs 2.86
   CHECK(soft_spacing > arap_spacing + 0.01);  // measured 0.310 vs 0.322
   CHECK(soft.energy < 0.2 * arap.energy);
-}
-
-TEST_CASE("material at its largest λ is ARAP; beyond it λ is refused") {
-  // From ~1e24 the penalty swamped the cells' energies in double precision: the solve ended,
-  // "converged", at poses with edges stretched by 100% (λ = 1e40 on the bar).
-  const Mesh bar = make_bar({});
-  const Constraints c = bend_bar(bar);
-  SolveOptions options;
-  options.max_iterations = 300;
-  options.relative_tolerance = 1e-9;
-  const auto solved = [&](const SolverSettings& settings) {
-    ArapSolver solver(bar, settings);
-    solver.set_constrained_vertices(c.indices);
-    return solver.solve(c.targets, nullptr, options);
-  };
-  const SolveResult arap = solved(settings_for(EnergyVariant::spokes));
-  const SolveResult stiff = solved(material(kMaxMaterialLambda));
-  CHECK(stiff.energy == doctest::Approx(arap.energy).epsilon(1e-4));
-  CHECK((stiff.positions - arap.positions).cwiseAbs().maxCoeff() < 1e-3 * bounding_box(bar.V).diagonal());
-  CHECK_THROWS_WITH_AS(ArapSolver(bar, material(1e40)),
-                       doctest::Contains("material_lambda must be in (0, 1e+12], got 1e+40"), InvalidInputError);
 }
 
 TEST_CASE("material rejects λ ≤ 0 or non-finite") {
