@@ -78,6 +78,10 @@ int run_cli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return report_usage_error(app, e);
+  } catch (const arapedit::cli::UsageError& e) {
+    std::fprintf(stderr, "arapedit: error: %s\nRun 'arapedit %s --help' for the options.\n", e.what(),
+                 e.command().c_str());
+    return 2;
   }
   return 0;
 }

@@ -143,7 +143,14 @@ if(TARGET arapedit)
   solver_cli_usage_error(missing_output "--output is required" deform ${PROJECT_SOURCE_DIR}/assets/bar.obj)
   solver_cli_usage_error(bad_value "--iterations: must be an integer >= 0, got 'abc'"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --iterations abc -o ${solver_cli_out}/never.obj)
-  solver_cli_usage_error(no_session_subcommand "A subcommand is required" session)
+  solver_cli_usage_error(no_session_subcommand "unknown option or extra argument 'bogus'" session bogus)
+  # Found after parsing, the same: options that exclude each other, a required combination.
+  solver_cli_usage_error(option_of_other_energy "deform: --lambda applies to --energy material only"
+                         deform ${PROJECT_SOURCE_DIR}/assets/bar.obj
+                         --constraints ${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt --lambda 3
+                         -o ${solver_cli_out}/never.obj)
+  solver_cli_usage_error(render_without_input "render: give MESH or --session S.json"
+                         render -o ${solver_cli_out}/never.png)
   add_test(NAME solver_cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
   set_tests_properties(solver_cli_unknown_subcommand PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "unknown subcommand 'deforn' \\(deform, render, session, bench\\)")

@@ -126,13 +126,13 @@ void add_bench_command(CLI::App& app) {
     if (live->parsed() || cmd->get_subcommand("peer-process")->parsed()) return;  // ran in its own callback
     const bool scenario_given = cmd->count("--scenario") > 0;
     if (options->smoke && (scenario_given || !options->mesh_path.empty() || !options->constraints_path.empty()))
-      throw InvalidInputError("bench: --smoke runs the generated bar; it takes no --scenario, --mesh or --constraints");
+      throw UsageError("bench", "bench: --smoke runs the generated bar; it takes no --scenario, --mesh or --constraints");
     if (!options->mesh_path.empty() && scenario_given)
-      throw InvalidInputError("bench: --scenario and --mesh exclude each other (a standard scenario, or your mesh)");
+      throw UsageError("bench", "bench: --scenario and --mesh exclude each other (a standard scenario, or your mesh)");
     if (cmd->count("--json") > 0) {
       // Checked before minutes of benchmark: where the JSON goes, and that it replaces no input.
       const std::string json = options->json_path.string();
-      if (json.empty()) throw InvalidInputError("bench: --json needs a file name");
+      if (json.empty()) throw UsageError("bench", "bench: --json needs a file name");
       const std::filesystem::path meshes = options->meshes_dir.empty() ? bench::default_meshes_dir() : options->meshes_dir;
       refuse_overwriting_inputs("bench", json,
                                 {options->mesh_path.string(), options->constraints_path.string(),
@@ -141,7 +141,7 @@ void add_bench_command(CLI::App& app) {
       const std::string ext = lower_case_extension(json);
       for (const auto& mesh_ext : supported_mesh_extensions())
         if (ext == mesh_ext)
-          throw InvalidInputError("bench: --json " + json + " has a mesh's extension; this writes JSON");
+          throw UsageError("bench", "bench: --json " + json + " has a mesh's extension; this writes JSON");
       check_atomic_write_target(json);
     }
     if (*scenario == "all") {

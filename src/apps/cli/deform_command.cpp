@@ -66,7 +66,7 @@ void print_precompute(const PrecomputeReport& r) {
 // mistake (the option or the energy mistyped) better named than solved around.
 void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant energy) {
   const auto refuse = [&](const char* option, EnergyVariant owner) {
-    throw InvalidInputError("deform: " + std::string(option) + " applies to --energy " + to_string(owner) +
+    throw UsageError("deform", "deform: " + std::string(option) + " applies to --energy " + to_string(owner) +
                             " only; the energy is " + to_string(energy));
   };
   if (args.given_sr_alpha && energy != EnergyVariant::sr_arap) refuse("--sr-alpha", EnergyVariant::sr_arap);
@@ -92,17 +92,17 @@ void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const 
 
 void run_deform(const DeformArguments& args) {
   if (args.session.empty() == args.mesh.empty())
-    throw InvalidInputError("deform: give either MESH with --constraints FILE, or --session S.json");
-  if (args.from_rest && args.session.empty()) throw InvalidInputError("deform: --from-rest needs --session S.json");
+    throw UsageError("deform", "deform: give either MESH with --constraints FILE, or --session S.json");
+  if (args.from_rest && args.session.empty()) throw UsageError("deform", "deform: --from-rest needs --session S.json");
   if (!args.session.empty() && !args.constraints.empty())
-    throw InvalidInputError("deform: --constraints and --session exclude each other");
+    throw UsageError("deform", "deform: --constraints and --session exclude each other");
   if (args.session.empty() && args.constraints.empty())
-    throw InvalidInputError("deform: --constraints FILE is required with MESH");
+    throw UsageError("deform", "deform: --constraints FILE is required with MESH");
   if (args.given_ring_radius && args.given_ring_radius_auto)
-    throw InvalidInputError("deform: --ring-radius and --ring-radius-auto exclude each other (one r for every "
+    throw UsageError("deform", "deform: --ring-radius and --ring-radius-auto exclude each other (one r for every "
                             "vertex, or an estimate per vertex)");
   if (args.given_ring_radius_max && !args.given_ring_radius_auto)
-    throw InvalidInputError("deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
+    throw UsageError("deform", "deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
   check_mesh_output_path(args.output);  // before the solve it would waste
   // Named values too, before any file is read.
   const bool energy_named = args.given_energy || args.session.empty();
@@ -110,19 +110,19 @@ void run_deform(const DeformArguments& args) {
   try {
     if (energy_named) named_energy = energy_variant_from_string(args.energy);
   } catch (const InvalidInputError& e) {
-    throw InvalidInputError(std::string("--energy: ") + e.what());
+    throw UsageError("deform", std::string("--energy: ") + e.what());
   }
   // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
   if (args.given_ring_radius_auto && !args.given_energy) named_energy = EnergyVariant::r_ring;
   if (args.given_ring_radius_auto && named_energy != EnergyVariant::r_ring)
-    throw InvalidInputError("deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
+    throw UsageError("deform", "deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
   if (energy_named || args.given_ring_radius_auto) refuse_options_of_other_energies(args, named_energy);
   const bool weights_named = args.given_weights || args.session.empty();
   WeightPolicy named_weights = WeightPolicy::clamped;
   try {
     if (weights_named) named_weights = weight_policy_from_string(args.weights);
   } catch (const InvalidInputError& e) {
-    throw InvalidInputError(std::string("--weights: ") + e.what());
+    throw UsageError("deform", std::string("--weights: ") + e.what());
   }
 
   Mesh mesh;

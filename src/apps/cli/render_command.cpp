@@ -67,7 +67,7 @@ void parse_size(const std::string& text, int& width, int& height) {
     }
   }
   if (!ok || width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw InvalidInputError("--size '" + text + "': expected WIDTHxHEIGHT, each in 1..16384 (e.g. 1280x800)");
+    throw UsageError("render", "--size '" + text + "': expected WIDTHxHEIGHT, each in 1..16384 (e.g. 1280x800)");
 }
 
 std::vector<double> parse_numbers(const std::string& text, const char* option) {
@@ -76,7 +76,7 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
   for (std::string item; std::getline(in, item, ',');) {
     double v = 0.0;
     if (parse_double(item, v) != NumberStatus::ok)
-      throw InvalidInputError(std::string(option) + " '" + text + "': '" + item + "' is not a finite number");
+      throw UsageError("render", std::string(option) + " '" + text + "': '" + item + "' is not a finite number");
     values.push_back(v);
   }
   return values;
@@ -104,14 +104,14 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
   }
   const std::vector<double> v = parse_numbers(args.camera, "--camera");
   if (v.size() != 2 && v.size() != 3 && v.size() != 6)
-    throw InvalidInputError("--camera '" + args.camera +
+    throw UsageError("render", "--camera '" + args.camera +
                             "': expected YAW,PITCH or YAW,PITCH,DISTANCE or YAW,PITCH,DISTANCE,TX,TY,TZ");
   camera.yaw_degrees = v[0];
   camera.pitch_degrees = v[1];
-  if (v[1] < -89.0 || v[1] > 89.0) throw InvalidInputError("--camera: pitch must be within [-89, 89] degrees");
+  if (v[1] < -89.0 || v[1] > 89.0) throw UsageError("render", "--camera: pitch must be within [-89, 89] degrees");
   camera.frame_points(frame_points, aspect);  // target and distance for the new angles
   if (v.size() >= 3) {
-    if (!(v[2] > 0.0)) throw InvalidInputError("--camera: distance must be positive");
+    if (!(v[2] > 0.0)) throw UsageError("render", "--camera: distance must be positive");
     camera.distance = v[2];
   }
   if (v.size() == 6) camera.target = Eigen::Vector3d(v[3], v[4], v[5]);
@@ -120,26 +120,27 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
 
 void run_render(const RenderArguments& args) {
   if (args.session.empty() == args.mesh.empty())
-    throw InvalidInputError("render: give either MESH or --session S.json (not both)");
-  if (args.from_rest && !args.deformed) throw InvalidInputError("render: --from-rest needs --deformed");
+    throw UsageError("render", args.session.empty() ? "render: give MESH or --session S.json"
+                                                    : "render: give either MESH or --session S.json, not both");
+  if (args.from_rest && !args.deformed) throw UsageError("render", "render: --from-rest needs --deformed");
   if (args.session.empty() && (args.show_handles || args.deformed))
-    throw InvalidInputError("render: --show-handles and --deformed need --session S.json");
-  if (!(args.fov > 0.0 && args.fov < 180.0)) throw InvalidInputError("--fov must be within (0, 180) degrees");
+    throw UsageError("render", "render: --show-handles and --deformed need --session S.json");
+  if (!(args.fov > 0.0 && args.fov < 180.0)) throw UsageError("render", "--fov must be within (0, 180) degrees");
   {  // the output's mistakes before the mesh loads and the picture is drawn
     const std::string ext = lower_case_extension(args.output);
     std::error_code ec;
     if (std::filesystem::is_directory(args.output, ec)) throw IOError(args.output + ": is a directory");
-    if (ext != ".png") throw InvalidInputError(args.output + ": render writes PNG: name the output *.png");
+    if (ext != ".png") throw UsageError("render", args.output + ": render writes PNG: name the output *.png");
     refuse_overwriting_inputs("render", args.output, {args.mesh, args.session});
     check_atomic_write_target(args.output);
   }
-  if (args.up != "y" && args.up != "z") throw InvalidInputError("--up '" + args.up + "': expected y or z");
+  if (args.up != "y" && args.up != "z") throw UsageError("render", "--up '" + args.up + "': expected y or z");
   if (args.color != "none" && args.color != "distortion" && args.color != "stiffness")
-    throw InvalidInputError("--color '" + args.color + "': expected none, distortion or stiffness");
+    throw UsageError("render", "--color '" + args.color + "': expected none, distortion or stiffness");
   if (args.color != "none" && args.session.empty())
-    throw InvalidInputError("render: --color " + args.color + " needs --session S.json");
+    throw UsageError("render", "render: --color " + args.color + " needs --session S.json");
   if (!(args.color_range >= 0.0) || !std::isfinite(args.color_range))
-    throw InvalidInputError("--color-range must be a finite value >= 0 (0 = automatic)");
+    throw UsageError("render", "--color-range must be a finite value >= 0 (0 = automatic)");
   const ColorMap color_map = args.color_map.empty()
                                  ? (args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential)
                                  : color_map_from_string(args.color_map);

@@ -39,11 +39,11 @@ void check_text_output(const std::string& command, const std::string& output, co
   const std::string ext = lower_case_extension(output);
   for (const auto& mesh_ext : supported_mesh_extensions())
     if (ext == mesh_ext)
-      throw InvalidInputError(command + ": -o " + output + " has a mesh's extension; this writes " +
+      throw UsageError(command, command + ": -o " + output + " has a mesh's extension; this writes " +
                               (command == "session import" ? "a session (.json)" : "a constraints file (.txt)"));
   // The editor and render --session tell a session by its extension.
   if (command == "session import" && ext != ".json")
-    throw InvalidInputError(command + ": -o " + output + ": a session is JSON: name it *.json (the editor opens "
+    throw UsageError(command, command + ": -o " + output + ": a session is JSON: name it *.json (the editor opens "
                             "sessions by that extension)");
   check_atomic_write_target(output);
 }
@@ -55,8 +55,9 @@ void print_groups(const Session& s) {
 
 void run_import(const SessionArguments& args) {
   if (args.sel.empty() == args.dmat.empty())
-    throw InvalidInputError("session import: give exactly one of --sel F.sel (with optional --def F.def) or --dmat F.dmat");
-  if (!args.def.empty() && args.sel.empty()) throw InvalidInputError("session import: --def needs --sel");
+    throw UsageError("session import",
+                     "session import: give exactly one of --sel F.sel (with optional --def F.def) or --dmat F.dmat");
+  if (!args.def.empty() && args.sel.empty()) throw UsageError("session import", "session import: --def needs --sel");
   check_text_output("session import", args.output, {args.mesh, args.sel, args.def, args.dmat});
   MeshReadReport read_report;
   const Mesh mesh = read_mesh(args.mesh, &read_report);
