@@ -69,6 +69,12 @@ std::string count_text(long long n, const char* one, const char* many) {
   return out;
 }
 
+std::string exact_number_text(double v) {
+  char text[40];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
 std::string number_text(double v, int significant_digits) {
   char text[40];
   std::snprintf(text, sizeof text, "%.*g", significant_digits, v);

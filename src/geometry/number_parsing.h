@@ -29,6 +29,10 @@ std::string quoted_token(std::string_view token);
 /// A count as messages say it: "1 group", "2 groups".
 std::string count_text(long long n, const char* one, const char* many);
 
+/// The shortest text that reads back as exactly v ("1.0000001e+12", not %g's "1e+12"): for
+/// messages that say a value is out of range, which a rounded value would seem not to be.
+std::string exact_number_text(double v);
+
 /// A number as messages quote it: printf's %g with `significant_digits` (17: the exact value).
 std::string number_text(double v, int significant_digits = 6);
 

@@ -346,6 +346,16 @@ void parse_camera(const Reader& r, const json& root, Session& s) {
   c.target = r.vec3(r.require(*cj, "target", "camera"), "camera.target");
   c.yaw_degrees = r.number(r.require(*cj, "yaw_degrees", "camera"), "camera.yaw_degrees");
   c.pitch_degrees = r.number(r.require(*cj, "pitch_degrees", "camera"), "camera.pitch_degrees");
+  // The orbit camera's range (the editor clamps to it as well): a pitch beyond it is what the
+  // view shows clamped, so it is read clamped, and render's "camera used" can be used again.
+  if (std::abs(c.pitch_degrees) > 89.0 && std::isfinite(c.pitch_degrees)) {
+    const double clamped = std::clamp(c.pitch_degrees, -89.0, 89.0);
+    r.warn("camera.pitch_degrees: " + exact_number_text(c.pitch_degrees) + " is outside [-89, 89]; read as " +
+           number_text(clamped));
+    c.pitch_degrees = clamped;
+  }
+  // A yaw is an angle: read within (-180, 180], so a huge one cannot lose the view to rounding.
+  c.yaw_degrees = std::isfinite(c.yaw_degrees) ? std::remainder(c.yaw_degrees, 360.0) : c.yaw_degrees;
   c.distance = r.number(r.require(*cj, "distance", "camera"), "camera.distance");
   c.fov_degrees = r.number(r.require(*cj, "fov_degrees", "camera"), "camera.fov_degrees");
   if (const json* up = r.find(*cj, "up"); up && !up->is_null()) {  // null: the default, like a missing camera

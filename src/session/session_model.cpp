@@ -75,14 +75,20 @@ void validate_solver(const Session& s) {
   if (s.anderson_history < 0 || s.anderson_history > kMaxAndersonHistory)
     fail("solver.anderson_history",
          "must be in [0, " + std::to_string(kMaxAndersonHistory) + "], got " + std::to_string(s.anderson_history));
-  if (!(st.sr_alpha >= 0.0 && st.sr_alpha <= kMaxSrAlpha))
-    fail("solver.sr_alpha", "must be in [0, " + number_text(kMaxSrAlpha) + "], got " + number_text(st.sr_alpha));
+  // Every energy's parameter is saved; the upper bounds, the solver's, apply to the energy in
+  // use only (a session made before them may carry a large value for an energy it does not use).
+  if (!std::isfinite(st.sr_alpha) || st.sr_alpha < 0.0) fail("solver.sr_alpha", "must be a finite number >= 0");
+  if (st.energy == EnergyVariant::sr_arap && st.sr_alpha > kMaxSrAlpha)
+    fail("solver.sr_alpha", "must be in [0, " + number_text(kMaxSrAlpha) + "] for sr-arap, got " +
+                                exact_number_text(st.sr_alpha));
   if (st.ring_radius < 1 || st.ring_radius > kMaxRingRadius)
     fail("solver.ring_radius",
          "must be in [1, " + std::to_string(kMaxRingRadius) + "], got " + std::to_string(st.ring_radius));
-  if (!(st.material_lambda > 0.0 && st.material_lambda <= kMaxMaterialLambda))
-    fail("solver.material_lambda",
-         "must be in (0, " + number_text(kMaxMaterialLambda) + "], got " + number_text(st.material_lambda));
+  if (!std::isfinite(st.material_lambda) || st.material_lambda <= 0.0)
+    fail("solver.material_lambda", "must be a finite number > 0");
+  if (st.energy == EnergyVariant::material && st.material_lambda > kMaxMaterialLambda)
+    fail("solver.material_lambda", "must be in (0, " + number_text(kMaxMaterialLambda) + "] for material, got " +
+                                       exact_number_text(st.material_lambda));
   if (!st.vertex_stiffness.empty()) {
     if (st.vertex_stiffness.size() != static_cast<std::size_t>(n))
       fail("solver.vertex_stiffness", "has " + std::to_string(st.vertex_stiffness.size()) +
@@ -105,10 +111,7 @@ void validate_solver(const Session& s) {
 void validate_camera(const SessionCamera& c) {
   require_finite(c.target, "camera.target");
   if (!std::isfinite(c.yaw_degrees)) fail("camera.yaw_degrees", "is not finite (NaN or Inf)");
-  // The orbit camera's range: a pitch beyond it would be drawn clamped but printed (render's
-  // "camera used") as given, a --camera render refuses.
-  if (!(c.pitch_degrees >= -89.0 && c.pitch_degrees <= 89.0))
-    fail("camera.pitch_degrees", "must be within [-89, 89] degrees, got " + number_text(c.pitch_degrees));
+  if (!std::isfinite(c.pitch_degrees)) fail("camera.pitch_degrees", "is not finite (NaN or Inf)");
   if (!std::isfinite(c.distance) || c.distance <= 0.0) fail("camera.distance", "must be a finite number > 0");
   if (!std::isfinite(c.fov_degrees) || c.fov_degrees <= 0.0 || c.fov_degrees >= 180.0)
     fail("camera.fov_degrees", "must be in (0, 180)");

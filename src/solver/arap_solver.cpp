@@ -417,11 +417,11 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
   }
   if (settings.energy == EnergyVariant::sr_arap && !(settings.sr_alpha >= 0.0 && settings.sr_alpha <= kMaxSrAlpha))
     throw InvalidInputError("sr_alpha must be in [0, " + number_text(kMaxSrAlpha) + "], got " +
-                            number_text(settings.sr_alpha));
+                            exact_number_text(settings.sr_alpha));
   if (settings.energy == EnergyVariant::material &&
       !(settings.material_lambda > 0.0 && settings.material_lambda <= kMaxMaterialLambda))
     throw InvalidInputError("material_lambda must be in (0, " + number_text(kMaxMaterialLambda) + "], got " +
-                            number_text(settings.material_lambda));
+                            exact_number_text(settings.material_lambda));
 
   auto pre = std::make_shared<SharedPrecompute>(rest, std::move(settings));
   SharedPrecompute* to_build = pre.get();

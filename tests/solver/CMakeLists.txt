@@ -77,16 +77,18 @@ if(TARGET arapedit)
     set_tests_properties(solver_cli_refuses_${name} PROPERTIES LABELS solver WILL_FAIL FALSE
       PASS_REGULAR_EXPRESSION "${expect}" FAIL_REGULAR_EXPRESSION "converged|iteration cap")
   endfunction()
-  solver_cli_refuses(threads_zero "--threads: must be an integer in \\[1, 1024\\], got '0'"
+  solver_cli_refuses(threads_zero "--threads: must be a decimal integer in \\[1, 1024\\], got '0'"
                      --threads 0 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(tolerance_nan "--tolerance: must be a finite number >= 0, got 'nan'"
                      --tolerance nan -o ${solver_cli_out}/never.obj)
-  solver_cli_refuses(iterations_text "--iterations: must be an integer >= 0, got 'abc'"
+  solver_cli_refuses(iterations_text "--iterations: must be a decimal integer >= 0, got 'abc'"
                      --iterations abc -o ${solver_cli_out}/never.obj)
   # Past ~1e24 the material penalty swamps the cell's energy and the solve "converges" to
   # wrong poses: refused. Numbers are decimal, as in the text files (no hex floats).
   solver_cli_refuses(lambda_huge "--lambda: must be a finite number in \\(0, 1e\\+12\\], got '1e40'"
                      --energy material --lambda 1e40 -o ${solver_cli_out}/never.obj)
+  solver_cli_refuses(iterations_octal "--iterations: must be a decimal integer >= 0, got '010'"
+                     --iterations 010 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(tolerance_hex "--tolerance: must be a finite number >= 0, got '0x1p-3'"
                      --tolerance 0x1p-3 -o ${solver_cli_out}/never.obj)
   # An energy's own parameter under another energy would be ignored: named instead.
@@ -141,7 +143,7 @@ if(TARGET arapedit)
   solver_cli_usage_error(mistyped_option "unknown option or extra argument '--ouput'"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --ouput ${solver_cli_out}/never.obj)
   solver_cli_usage_error(missing_output "--output is required" deform ${PROJECT_SOURCE_DIR}/assets/bar.obj)
-  solver_cli_usage_error(bad_value "--iterations: must be an integer >= 0, got 'abc'"
+  solver_cli_usage_error(bad_value "--iterations: must be a decimal integer >= 0, got 'abc'"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --iterations abc -o ${solver_cli_out}/never.obj)
   solver_cli_usage_error(no_session_subcommand "unknown option or extra argument 'bogus'" session bogus)
   # Found after parsing, the same: options that exclude each other, a required combination.

@@ -2,7 +2,7 @@
 // Checks for the subcommands' numeric options, with messages a user can act on: CLI11's own
 // ranges print their open end as 1.797...e308 in full and let NaN through to the solver.
 // CLI11 runs a check on the option's text before converting it and prefixes the message with
-// the option's name ("--threads: must be an integer in [1, 64], got 0").
+// the option's name ("--threads: must be a decimal integer in [1, 64], got 0").
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -24,12 +24,17 @@ inline CLI::Validator integer_in(int low, int high = std::numeric_limits<int>::m
                                                                              std::to_string(high) + "]";
   return CLI::Validator(
       [low, high, range](std::string& text) -> std::string {
-        // As CLI11's own conversion: leading blanks and a sign are fine, trailing text is not.
+        // Leading blanks and a sign are fine, trailing text is not. CLI11 converts with base 0,
+        // where "010" is eight: a leading zero is refused rather than read one way here and
+        // another there.
         char* end = nullptr;
         errno = 0;
         const long long value = std::strtoll(text.c_str(), &end, 10);
-        if (end == text.c_str() || *end != '\0' || errno == ERANGE || value < low || value > high)
-          return "must be an integer " + range + ", got '" + text + "'";
+        const std::size_t digits = text.find_first_of("0123456789");
+        const bool leading_zero = digits != std::string::npos && text[digits] == '0' && digits + 1 < text.size() &&
+                                  text[digits + 1] >= '0' && text[digits + 1] <= '9';
+        if (end == text.c_str() || *end != '\0' || errno == ERANGE || leading_zero || value < low || value > high)
+          return "must be a decimal integer " + range + ", got '" + text + "'";
         return {};
       },
       "INT " + range);

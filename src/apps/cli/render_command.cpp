@@ -74,9 +74,12 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
   std::vector<double> values;
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
+    // Blanks around an item are fine ("30, 20"), as std::stod took them.
+    const std::size_t first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    const std::string number = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
     double v = 0.0;
-    if (parse_double(item, v) != NumberStatus::ok)
-      throw UsageError("render", std::string(option) + " '" + text + "': '" + item + "' is not a finite number");
+    if (parse_double(number, v) != NumberStatus::ok)
+      throw UsageError("render", std::string(option) + " '" + text + "': " + quoted_token(item) + " is not a finite number");
     values.push_back(v);
   }
   return values;
@@ -106,7 +109,7 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
   if (v.size() != 2 && v.size() != 3 && v.size() != 6)
     throw UsageError("render", "--camera '" + args.camera +
                             "': expected YAW,PITCH or YAW,PITCH,DISTANCE or YAW,PITCH,DISTANCE,TX,TY,TZ");
-  camera.yaw_degrees = v[0];
+  camera.yaw_degrees = std::remainder(v[0], 360.0);  // an angle: a huge one would lose the view to rounding
   camera.pitch_degrees = v[1];
   if (v[1] < -89.0 || v[1] > 89.0) throw UsageError("render", "--camera: pitch must be within [-89, 89] degrees");
   camera.frame_points(frame_points, aspect);  // target and distance for the new angles

@@ -147,10 +147,25 @@ mutate("anderson_negative.json", setv(["solver", "anderson_history"], -2), "erro
 mutate("anderson_huge.json", setv(["solver", "anderson_history"], 1000000000), "error", "solver.anderson_history: must be in [0, 50], got 1000000000")
 mutate("ring_radius_zero.json", setv(["solver", "ring_radius"], 0), "error", "solver.ring_radius: must be in [1, 32], got 0")
 mutate("ring_radius_huge.json", setv(["solver", "ring_radius"], 1000000), "error", "solver.ring_radius: must be in [1, 32], got 1000000")
-mutate("material_lambda_zero.json", setv(["solver", "material_lambda"], 0.0), "error", "solver.material_lambda: must be in (0, 1e+12], got 0")
+mutate("material_lambda_zero.json", setv(["solver", "material_lambda"], 0.0), "error", "solver.material_lambda: must be a finite number > 0")
+
+
+def energy_with(energy, field, value):
+    def fn(s):
+        s["solver"]["energy"] = energy
+        s["solver"][field] = value
+    return fn
+
+
 # From ~1e24 the penalty swamps the cell's energy in double precision: wrong poses, "converged".
-mutate("material_lambda_1e40.json", setv(["solver", "material_lambda"], 1e40), "error", "solver.material_lambda: must be in (0, 1e+12], got 1e+40")
-mutate("sr_alpha_1e308.json", setv(["solver", "sr_alpha"], 1e308), "error", "solver.sr_alpha: must be in [0, 1e+06], got 1e+308")
+# The bounds are the solver's, for the energy in use (another energy's large value loads).
+mutate("material_lambda_1e40.json", energy_with("material", "material_lambda", 1e40), "error",
+       "solver.material_lambda: must be in (0, 1e+12] for material, got 1e+40")
+mutate("material_lambda_just_over.json", energy_with("material", "material_lambda", 1.0000001e12), "error",
+       "got 1000000100000")
+mutate("material_lambda_1e40_unused.json", setv(["solver", "material_lambda"], 1e40), "ok", "-")
+mutate("sr_alpha_1e308.json", energy_with("sr-arap", "sr_alpha", 1e308), "error",
+       "solver.sr_alpha: must be in [0, 1e+06] for sr-arap, got 1e+308")
 mutate("stiffness_not_array.json", setv(["solver", "vertex_stiffness"], 1.0), "error", "solver.vertex_stiffness: expected an array, got the number 1.0")
 mutate("stiffness_wrong_length.json", setv(["solver", "vertex_stiffness"], [1.0, 1.0]), "error", "solver.vertex_stiffness: has 2 entries but the mesh has 4 vertices")
 mutate("stiffness_zero.json", setv(["solver", "vertex_stiffness"], [1.0, 0.0, 1.0, 1.0]), "error", "solver.vertex_stiffness[1]: must be a finite number > 0")
@@ -193,7 +208,7 @@ mutate("group_vertex_in_two_groups.json", setv(["groups", 1, "vertices"], [3, 1]
 mutate("camera_array.json", setv(["camera"], [0, 0, 0]), "error", "camera: expected an object, got an array")
 mutate("camera_missing_target.json", delete(["camera", "target"]), "error", "camera.target: missing (required field)")
 mutate("camera_distance_negative.json", setv(["camera", "distance"], -3), "error", "camera.distance: must be a finite number > 0")
-mutate("camera_pitch_1000.json", setv(["camera", "pitch_degrees"], 1000), "error", "camera.pitch_degrees: must be within [-89, 89] degrees, got 1000")
+mutate("camera_pitch_1000.json", setv(["camera", "pitch_degrees"], 1000), "ok", "camera.pitch_degrees: 1000 is outside [-89, 89]; read as 89")
 mutate("camera_fov_180.json", setv(["camera", "fov_degrees"], 180), "error", "camera.fov_degrees: must be in (0, 180)")
 
 # Loads, with the expected warning.
