@@ -96,9 +96,10 @@ int main(int argc, char** argv) {
       const int status = run_cli(argc, argv);
       // The results go to stdout: a write that failed there (a full disk, a closed pipe) is a
       // failure of the command, not a success with its report lost.
+      errno = 0;  // what fflush sets, not an earlier call's leftover
       if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
         std::fprintf(stderr, "arapedit: error: cannot write the standard output: %s\n",
-                     std::strerror(errno ? errno : EIO));
+                     errno ? std::strerror(errno) : "write error");
         return 1;
       }
       return status;

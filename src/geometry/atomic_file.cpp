@@ -7,10 +7,12 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "geometry/errors.h"
 
@@ -78,32 +80,58 @@ std::size_t longest_name_in(const std::filesystem::path& dir) {
 // valid, and its temporary must be too.
 constexpr std::size_t kLongestUniqueSuffix = 48;
 std::string temporary_prefix(const std::string& name, std::size_t longest_name) {
-  const std::size_t room = longest_name > kLongestUniqueSuffix + 6 ? longest_name - kLongestUniqueSuffix - 6 : 1;
+  std::size_t room = longest_name > kLongestUniqueSuffix + 6 ? longest_name - kLongestUniqueSuffix - 6 : 1;
+  // Cut between characters, not inside a UTF-8 sequence (strict file systems refuse the half).
+  if (room < name.size())
+    while (room > 1 && (static_cast<unsigned char>(name[room]) & 0xC0) == 0x80) --room;
   std::string prefix = ".";  // by append: GCC 12 warns falsely (-Wrestrict) on operator+
   prefix.append(name, 0, room).append(".tmp-");
   return prefix;
 }
 
-// Temporaries a killed writer left beside `path` (its process no longer runs; a running one's,
-// in this process or another, are theirs): removed, so a crash's leftovers do not pile up.
+// Whether `rest` is "PID-COUNT-RANDOM", the unique suffix's shape, and its PID.
+bool unique_suffix_pid(std::string_view rest, long long& pid) {
+  int fields = 0;
+  for (std::size_t i = 0; i < rest.size(); ++fields) {
+    const std::size_t start = i;
+    while (i < rest.size() && rest[i] >= '0' && rest[i] <= '9') ++i;
+    if (i == start || i - start > 19) return false;
+    if (fields == 0) pid = std::atoll(std::string(rest.substr(start, i - start)).c_str());
+    if (i < rest.size() && (rest[i] != '-' || fields == 2)) return false;
+    if (i < rest.size()) ++i;
+  }
+  return fields == 3;
+}
+
+// Temporaries a killed writer left beside `path`: ours by name (the prefix, then exactly the
+// unique suffix's shape), their process gone, and untouched for ten minutes (a PID is only
+// known dead on this host and in this PID namespace: a writer on another NFS client, or in a
+// container, has its temporary kept while it writes). Removed, so a crash's leftovers do not
+// pile up.
 void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& prefix) {
+  constexpr auto kStaleAfter = std::chrono::minutes(10);
   std::error_code ec;
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string entry = it->path().filename().string();
-    if (!entry.starts_with(prefix)) continue;
-    const long long pid = std::atoll(entry.c_str() + prefix.size());  // "PID-COUNT-RANDOM"
+    long long pid = 0;
+    if (!entry.starts_with(prefix) || !unique_suffix_pid(std::string_view(entry).substr(prefix.size()), pid)) continue;
     if (pid <= 0 || pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
-    std::error_code ignored;
-    if (it->is_regular_file(ignored)) std::filesystem::remove(it->path(), ignored);
+    std::error_code e;
+    if (!it->is_regular_file(e)) continue;
+    const auto modified = std::filesystem::last_write_time(it->path(), e);
+    if (e || std::filesystem::file_time_type::clock::now() - modified < kStaleAfter) continue;
+    std::filesystem::remove(it->path(), e);
   }
 }
 
 // The file a chain of symbolic links ends at, dangling or not: a save through a link writes
 // the file it names (std::filesystem's canonical forms leave a dangling link itself).
+// \throw IOError for a loop (or a chain past the kernel's 40 links).
 std::filesystem::path final_link_target(const std::filesystem::path& path) {
   std::filesystem::path p = path;
   std::error_code ec;
-  for (int hop = 0; hop < 40 && std::filesystem::is_symlink(p, ec); ++hop) {
+  for (int hop = 0; std::filesystem::is_symlink(p, ec); ++hop) {
+    if (hop == 40) throw IOError(path.string() + ": a loop of symbolic links (or more than 40 of them)");
     const std::filesystem::path target = std::filesystem::read_symlink(p, ec);
     if (ec) break;
     p = target.is_absolute() ? target : p.parent_path() / target;
@@ -113,8 +141,10 @@ std::filesystem::path final_link_target(const std::filesystem::path& path) {
 
 }  // namespace
 
-void check_atomic_write_target(const std::filesystem::path& path) {
-  if (path.filename().empty()) throw IOError(path.string() + ": not a file name");
+void check_atomic_write_target(const std::filesystem::path& requested) {
+  if (requested.filename().empty()) throw IOError(requested.string() + ": not a file name");
+  // Where the write goes: a link's target (its folder, its name's length).
+  const std::filesystem::path path = final_link_target(requested);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
   std::filesystem::path dir = path.parent_path();
@@ -127,8 +157,8 @@ void check_atomic_write_target(const std::filesystem::path& path) {
   if (!S_ISDIR(st.st_mode)) throw IOError(path.string() + ": " + dir.string() + " is not a folder (a file is in the way)");
   const std::size_t name_bytes = path.filename().string().size(), longest = longest_name_in(dir);
   if (name_bytes > longest)
-    throw IOError(path.string() + ": the file name is " + std::to_string(name_bytes) + " bytes, longer than the " +
-                  std::to_string(longest) + " the folder " + dir.string() + " allows");
+    throw IOError(path.string() + ": the file name is " + std::to_string(name_bytes) + " bytes; the folder " +
+                  dir.string() + " allows at most " + std::to_string(longest));
   // The temporary file is created there, so the folder itself must be writable (a read-only
   // mount answers EROFS here as well).
   if (::access(dir.c_str(), W_OK | X_OK) != 0) fail(path, "cannot write in the folder " + dir.string(), errno);

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -132,10 +134,18 @@ TEST_CASE("a name near the folder's limit is written (its temporary's name is cu
   CHECK(listing(dir) == std::vector<std::string>{longest + ".obj"});
   const auto too_long = dir / (std::string(252, 'b') + ".obj");
   CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(too_long),
-                       doctest::Contains("the file name is 256 bytes, longer than the 255"), arapedit::IOError);
+                       doctest::Contains("the file name is 256 bytes; the folder"), arapedit::IOError);
+  // Through a link the check sees where the write goes: a dangling link into no folder.
+  std::filesystem::create_symlink("no-such-folder/x.obj", dir / "dangling.obj");
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(dir / "dangling.obj"), doctest::Contains("does not exist"),
+                       arapedit::IOError);
+  std::filesystem::create_symlink("loop-b.obj", dir / "loop-a.obj");
+  std::filesystem::create_symlink("loop-a.obj", dir / "loop-b.obj");
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(dir / "loop-a.obj"),
+                       doctest::Contains("a loop of symbolic links"), arapedit::IOError);
 }
 
-TEST_CASE("a killed writer's temporary is removed by the next write of that file; a live one's stays") {
+TEST_CASE("a killed writer's old temporary is removed by the next write of that file; others stay") {
   auto dir = arapedit::test::scratch_dir("atomic_stale");
   const pid_t child = ::fork();
   REQUIRE(child >= 0);
@@ -145,9 +155,20 @@ TEST_CASE("a killed writer's temporary is removed by the next write of that file
   const std::string stale = ".out.obj.tmp-" + std::to_string(child) + "-0-123";
   const std::string live = ".out.obj.tmp-" + std::to_string(::getppid()) + "-0-456";  // a running process
   const std::string other = ".other.obj.tmp-" + std::to_string(child) + "-0-789";     // another file's
-  for (const auto& name : {stale, live, other}) std::ofstream(dir / name) << "partial";
+  const std::string recent = ".out.obj.tmp-" + std::to_string(child) + "-1-321";      // written a minute ago
+  const std::string shaped = ".out.obj.tmp-" + std::to_string(child) + ".obj";        // not our suffix: a user's
+  const auto long_ago = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
+  for (const auto& name : {stale, live, other, recent, shaped}) {
+    std::ofstream(dir / name) << "partial";
+    if (name != recent) std::filesystem::last_write_time(dir / name, long_ago);
+  }
+  std::filesystem::last_write_time(dir / recent, std::filesystem::file_time_type::clock::now() - std::chrono::minutes(1));
   arapedit::write_file_atomically(dir / "out.obj", "whole");
-  CHECK(listing(dir) == std::vector<std::string>{other, live, "out.obj"});
+  // Kept: a running process's (it may be writing), another file's, one too recent (a writer on
+  // another host or PID namespace looks dead from here), a name not of our making.
+  std::vector<std::string> kept{other, live, recent, shaped, "out.obj"};
+  std::sort(kept.begin(), kept.end());
+  CHECK(listing(dir) == kept);
 }
 
 TEST_CASE("a new file gets 0666 less the umask, as any program's output") {
