@@ -598,6 +598,16 @@ def test_edit(exe, out):
         ed.frames(3)
         if open(newer, "rb").read() != newer_bytes:
             raise Failure("Ctrl+S replaced a newer session before asking about its unread field")
+        # Save as from the question suggests another name (the file keeps its field).
+        ed.click_widget("unread.save_as")
+        s = ed.wait("the Save as dialog", lambda s: s["modal"] == "Save session as")
+        if s["dialog_file_name"] == "newer.session.json":
+            raise Failure("Save as from the unread-fields question suggested the file it protects")
+        log(f"Save as from the question suggests {s['dialog_file_name']}")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        ed.key("ctrl+s")
+        ed.wait("the question again", lambda s: s["modal"] == "unread_fields")
         ed.click_widget("unread.save")
         ed.wait("the save after Save anyway", lambda s: s["saves"] == saves + 1 and s["modal"] == "")
         if "futurefield" in json.load(open(newer)):

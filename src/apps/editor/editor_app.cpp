@@ -246,8 +246,12 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     }
     // The picking BVH is built beside the upload and the first frame, not before them.
     start_bvh_build(file.doc.rest);
+    // The file's unread fields belong to the file, not to the document's states: kept beside
+    // them (undo cannot bring them back, a restore keeps them), gone once a save rewrote it.
+    std::vector<std::string> unread = std::exchange(file.doc.session.unread_fields, {});
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
+    unread_fields_ = std::move(unread);
     record.upload = install_upload_seconds_;
     // The first solve starts from the pose the session was saved with, else from rest, as in a
     // fresh editor: never from the previous document's pose, which the live session would keep
@@ -295,6 +299,9 @@ void EditorApp::finish_open(OpenOutcome outcome) {
 
 void EditorApp::install_document(ui::EditorDocument doc, const std::string& label) {
   doc_ = std::move(doc);
+  unread_fields_.clear();
+  asking_unread_fields_ = false;
+  unread_fields_accepted_ = false;
   if (history_) {
     history_->reset(doc_, label);
   } else {
@@ -386,7 +393,7 @@ void EditorApp::save(bool save_as) {
   if (!save_as && document_path_) {
     // The file holds fields this build does not read: replacing it drops them, so ask first
     // (draw_modals: Save anyway, Save as, Cancel).
-    if (!doc_.session.unread_fields.empty() && !unread_fields_accepted_) {
+    if (!unread_fields_.empty() && !std::exchange(unread_fields_accepted_, false)) {
       asking_unread_fields_ = true;
       return;
     }
@@ -408,19 +415,15 @@ std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std
   if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest))
     written.push_back(mesh_copy_path_for(path));
   if (shows_a_pose()) written.push_back(pose_path_for(path));
-  std::vector<std::filesystem::path> own;
-  if (document_path_) own.push_back(*document_path_);
-  if (!mesh_file_.empty()) own.push_back(mesh_file_);
-  if (doc_.session.pose) own.push_back(doc_.session.pose->path);
   std::vector<std::filesystem::path> replaced;
   std::error_code ec;
   for (const auto& file : written) {
     if (!std::filesystem::exists(file, ec)) continue;
-    const bool ours = std::any_of(own.begin(), own.end(), [&](const std::filesystem::path& o) {
-      std::error_code e;
-      return std::filesystem::equivalent(file, o, e);
-    });
-    if (!ours) replaced.push_back(file);
+    // The open session's own file counts as another's while it holds fields a save drops.
+    const std::string role = own_file_role(file);
+    const bool dropping = !unread_fields_.empty() && document_path_ &&
+                          std::filesystem::equivalent(file, *document_path_, ec);
+    if (role.empty() || dropping) replaced.push_back(file);
   }
   return replaced;
 }
@@ -478,8 +481,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
       session.pose = SessionPose{pose_path, pose_hash(positions_)};
     }
     save_session(path, session);
-    doc_.session.unread_fields.clear();  // the file written holds none
-    unread_fields_accepted_ = false;
+    unread_fields_.clear();  // the file written holds none (and Save as moved to another file)
     doc_.session.pose = session.pose;
     doc_.session.mesh_path = session.mesh_path;
     ui::EditorDocument saved = doc_;

@@ -454,6 +454,7 @@ class EditorApp {
   std::filesystem::path pending_path_;
   bool quit_confirmed_ = false;
   bool save_then_continue_ = false;  ///< a save from the unsaved-changes prompt, then continue
+  std::vector<std::string> unread_fields_;  ///< fields of the open session's file this build did not read
   bool asking_unread_fields_ = false;  ///< Ctrl+S waits for a yes: the file has fields a save drops
   bool unread_fields_accepted_ = false;  ///< that yes, for the save it allows
   std::string rename_buffer_;

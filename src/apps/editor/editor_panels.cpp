@@ -188,13 +188,15 @@ void EditorApp::open_file_dialog(int mode) {
                            : is_demo_     ? std::string("cactus")
                            : !mesh_file_.empty() ? mesh_file_.stem().string()
                                                  : derived_stem();
-  // A name no file has yet (the open session's own aside): "cactus-2.session.json" where
+  // A name no file has yet (the open session's own aside, unless saving over it would drop
+  // fields this build does not read): "cactus-2.session.json" where
   // "cactus.session.json" exists, so Enter never proposes to replace someone else's file.
   const auto free_name = [&](const std::string& suffix) {
     std::string name = base + suffix;
     std::error_code ec;
     for (int k = 2; k < 1000 && std::filesystem::exists(dir / name, ec) &&
-                    !(document_path_ && std::filesystem::equivalent(dir / name, *document_path_, ec));
+                    !(document_path_ && unread_fields_.empty() &&
+                      std::filesystem::equivalent(dir / name, *document_path_, ec));
          ++k)
       name = base + "-" + std::to_string(k) + suffix;
     return name;
@@ -1153,7 +1155,7 @@ void EditorApp::draw_modals() {
     if (ImGui::BeginPopupModal("Save drops fields", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       open_modal_ = "unread_fields";
       std::string fields;
-      for (const std::string& f : doc_.session.unread_fields) fields += (fields.empty() ? "" : ", ") + f;
+      for (const std::string& f : unread_fields_) fields += (fields.empty() ? "" : ", ") + f;
       ImGui::Text("%s holds fields this version of arapedit does not read:", document_name().c_str());
       ImGui::TextWrapped("%s", fields.c_str());
       ImGui::TextUnformatted("Saving over it writes the session without them (a newer arapedit may need them).");
@@ -1164,13 +1166,15 @@ void EditorApp::draw_modals() {
       if (ImGui::Button("Save anyway", ImVec2(120, 0))) {
         answered();
         unread_fields_accepted_ = true;
+        if (pending_ != Pending::none) save_then_continue_ = true;  // a quit or open waits for this save
         save(false);
       }
       note_widget("unread.save");
       ImGui::SameLine();
       if (ImGui::Button("Save as...", ImVec2(120, 0))) {
         answered();
-        save(true);  // another file keeps this one whole
+        if (pending_ != Pending::none) save_then_continue_ = true;
+        save(true);  // another file keeps this one whole (the dialog suggests a free name)
       }
       note_widget("unread.save_as");
       ImGui::SameLine();
@@ -1296,6 +1300,7 @@ void EditorApp::write_debug_status() {
     j["modal"] = open_modal_;
     j["dialog_overwrite_asked"] = overwrite_asked_ ? overwrite_asked_->string() : std::string();
     j["dialog_refusal"] = dialog_refusal_;
+    j["dialog_file_name"] = browser_.file_name;
     j["group_name_field"] = rename_buffer_;
     j["dialog"] = dialog_mode_;
     j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
