@@ -114,10 +114,16 @@ struct Session {
 /// The per-solve options a session asks for (max_iterations, tolerance, anderson_history).
 SolveOptions session_solve_options(const Session& session);
 
+/// How far from the mesh a target may lie, in mesh sizes (bounding-box diagonals): beyond, a
+/// mistake (a transform typed wrong), not a pose.
+inline constexpr double kFarTargetMeshSizes = 1e6;
+
 /// Constraints derived from the groups, in group order then vertex order. `rest` is #V×3 and
 /// must have fingerprint.vertex_count rows.
-/// \throw InvalidInputError if rest has the wrong row count or an index is out of range.
-Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest);
+/// \throw InvalidInputError if rest has the wrong row count, an index is out of range, or a
+///        group's transform puts a target over kFarTargetMeshSizes from the mesh (naming it).
+/// `source` (the session file, say) starts the messages when given.
+Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest, const std::string& source = {});
 
 /// Checks a session in memory with the same rules load_session applies (indices within the
 /// fingerprint's vertex count, no vertex in two groups, finite numbers, non-zero quaternions,

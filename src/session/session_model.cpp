@@ -138,7 +138,14 @@ SolveOptions session_solve_options(const Session& session) {
   return options;
 }
 
-Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest) {
+Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest, const std::string& source) {
+  if (!source.empty()) {
+    try {
+      return session_constraints(session, rest);
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError(source + ": " + e.what());
+    }
+  }
   if (rest.rows() != session.fingerprint.vertex_count)
     throw InvalidInputError("session constraints: the rest pose has " + std::to_string(rest.rows()) +
                             " vertices but the session's mesh has " +
@@ -149,6 +156,10 @@ Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& 
   c.indices.reserve(total);
   c.targets.resize(static_cast<Eigen::Index>(total), 3);
   std::vector<char> taken(static_cast<std::size_t>(rest.rows()), 0);
+  // A target over a million mesh sizes away is a mistyped transform, not a pose (as for a saved
+  // pose's vertices): refused here, naming the group, for the editor, deform and render alike.
+  const BoundingBox box = bounding_box(rest);
+  const double reach = kFarTargetMeshSizes * std::max(box.diagonal(), 1e-300);
   for (std::size_t gi = 0; gi < session.groups.size(); ++gi) {
     const HandleGroup& g = session.groups[gi];
     for (std::size_t k = 0; k < g.vertices.size(); ++k) {
@@ -160,6 +171,10 @@ Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& 
       taken[static_cast<std::size_t>(v)] = 1;
       const Eigen::Vector3d target = g.target_of(rest.row(v).transpose());
       if (!target.allFinite()) fail(at, "target is not finite (check the group's transform)");
+      if (const double distance = (target - box.center()).stableNorm(); !(distance <= reach))
+        fail("groups[" + std::to_string(gi) + "] ('" + g.name + "')",
+             "its transform puts vertex " + std::to_string(v) + " " + number_text(distance) +
+                 " from the mesh's centre, over a million times the mesh's size (" + number_text(box.diagonal()) + ")");
       c.targets.row(static_cast<Eigen::Index>(c.indices.size())) = target.transpose();
       c.indices.push_back(v);
     }

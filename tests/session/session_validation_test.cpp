@@ -142,6 +142,15 @@ TEST_CASE("session_constraints: anchors at rest, movable groups by their transfo
 
   CHECK_THROWS_WITH_AS(session_constraints(s, rest.topRows(9)),
                        doctest::Contains("the rest pose has 9 vertices but the session's mesh has 10"), InvalidInputError);
+  // A transform that puts a target over a million mesh sizes away is a mistake, named by group
+  // (and by the file, given one), not a solve that overflows.
+  h.translation = Eigen::Vector3d(1e9, 0.0, 0.0);
+  const std::string expected = "arm.session.json: groups[1] ('" + h.name + "'): its transform puts vertex 7";
+  CHECK_THROWS_WITH_AS(session_constraints(s, rest, "arm.session.json"), doctest::Contains(expected.c_str()),
+                       InvalidInputError);
+  h.translation = Eigen::Vector3d(1e6, 0.0, 0.0);  // about 5e4 mesh sizes: a pose
+  CHECK_NOTHROW(session_constraints(s, rest));
+  h.translation = Eigen::Vector3d(0.0, 0.0, 3.0);
   s.groups[1].vertices.push_back(1);
   CHECK_THROWS_WITH_AS(session_constraints(s, rest), doctest::Contains("groups[1].vertices[2]: vertex 1 is in two groups"),
                        InvalidInputError);

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,17 +73,17 @@ void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant
   if (args.given_lambda && energy != EnergyVariant::material) refuse("--lambda", EnergyVariant::material);
 }
 
-// A target so far from the mesh that squaring its distances overflows the energy, named where
-// it came from (the solver alone could only say that the energy is not finite).
-void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const std::string& source,
-                        const std::function<std::string(std::size_t)>& where) {
+// A constraints file's target over a million mesh sizes away (kFarTargetMeshSizes, as a
+// session's groups): a mistake, named by its constraint, rather than a solve that fails on an
+// energy whose squared distances overflowed (or a spike).
+void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const std::string& source) {
   const BoundingBox box = bounding_box(mesh.V);
   const double size = std::max(box.diagonal(), 1e-300);
   for (std::size_t k = 0; k < constraints.indices.size(); ++k) {
     const double distance =  // stableNorm: a distance whose square overflows is still named
         (constraints.targets.row(static_cast<Eigen::Index>(k)).transpose() - box.center()).stableNorm();
-    if (!(distance <= 1e6 * size))
-      throw InvalidInputError(source + ": " + where(k) + ": the target of vertex " +
+    if (!(distance <= kFarTargetMeshSizes * size))
+      throw InvalidInputError(source + ": constraint " + std::to_string(k + 1) + ": the target of vertex " +
                               std::to_string(constraints.indices[k]) + " is " + number_text(distance) +
                               " from the mesh's centre, over a million times the mesh's size (" + number_text(size) + ")");
   }
@@ -137,13 +136,7 @@ void run_deform(const DeformArguments& args) {
     refuse_overwriting_inputs("deform", args.output,
                               {args.session, loaded.session.mesh_path.string(),
                                loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
-    constraints = session_constraints(loaded.session, mesh.V);
-    refuse_far_targets(constraints, mesh, args.session, [&](std::size_t k) {
-      for (const HandleGroup& g : loaded.session.groups)
-        if (std::find(g.vertices.begin(), g.vertices.end(), constraints.indices[k]) != g.vertices.end())
-          return "group '" + g.name + "'";
-      return std::string("a group");
-    });
+    constraints = session_constraints(loaded.session, mesh.V, args.session);
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
     if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
@@ -153,8 +146,7 @@ void run_deform(const DeformArguments& args) {
     mesh = read_mesh(args.mesh, &read_report);
     for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
     constraints = read_constraints_file(args.constraints, mesh.num_vertices());
-    refuse_far_targets(constraints, mesh, args.constraints,
-                       [](std::size_t k) { return "constraint " + std::to_string(k + 1); });
+    refuse_far_targets(constraints, mesh, args.constraints);
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
   }

@@ -172,7 +172,7 @@ void run_render(const RenderArguments& args) {
 
   Eigen::MatrixX3d shown = mesh.V;
   if (args.deformed) {
-    const Constraints constraints = session_constraints(*session, mesh.V);
+    const Constraints constraints = session_constraints(*session, mesh.V, args.session);
     if (constraints.indices.empty())
       throw InvalidInputError(args.session + ": --deformed needs a handle group with vertices" +
                               (session->groups.empty() ? std::string(" (the session has no groups)")

@@ -93,7 +93,7 @@ void run_export_constraints(const SessionArguments& args) {
   check_text_output("session export-constraints", args.output,
                     {args.session, loaded.session.mesh_path.string(),
                      loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
-  const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V);
+  const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V, args.session);
   write_constraints_file(args.output, constraints);
   std::printf("wrote %s: %s from %s\n", args.output.c_str(),
               count_text(static_cast<long long>(constraints.indices.size()), "constraint", "constraints").c_str(),
