@@ -899,7 +899,6 @@ void EditorApp::take_solver_frames() {
       last_energy_ = frame_.energy;
       energy_history_.add(frame_.generation, frame_.iteration, frame_.energy);
     }
-    frame_converged_ = true;
     return;
   }
   positions_ = frame_.positions;
@@ -925,7 +924,6 @@ void EditorApp::take_solver_frames() {
     last_iteration_ = stats.iteration;
     last_energy_ = stats.energy;
   }
-  frame_converged_ = frame_.converged;
 }
 
 void EditorApp::reset_pose() {

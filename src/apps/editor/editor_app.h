@@ -327,7 +327,6 @@ class EditorApp {
   ui::EnergyHistory energy_history_;
   double last_energy_ = 0.0;
   int last_iteration_ = 0;
-  bool frame_converged_ = false;
   std::uint64_t pose_version_ = 0;  ///< bumped whenever positions_ changes
   // Undo's poses (EditorDocument::pose): one snapshot per pose, shared by the entries left with
   // it; the pose an undo or redo brought back, for the next post to the solver.
