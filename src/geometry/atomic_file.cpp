@@ -126,12 +126,21 @@ void remove_stale_temporaries(const std::filesystem::path& dir, const std::strin
 
 // The file a chain of symbolic links ends at, dangling or not: a save through a link writes
 // the file it names (std::filesystem's canonical forms leave a dangling link itself).
-// \throw IOError for a loop (or a chain past the kernel's 40 links).
+// Followed by hand, so the kernel's protected_symlinks rule is applied here as it would be: a
+// link in a sticky, world-writable folder (/tmp) is not followed unless it is ours, or another
+// user could point our output at our own files.
+// \throw IOError for a loop (or a chain past the kernel's 40 links), or such a link.
 std::filesystem::path final_link_target(const std::filesystem::path& path) {
   std::filesystem::path p = path;
   std::error_code ec;
   for (int hop = 0; std::filesystem::is_symlink(p, ec); ++hop) {
     if (hop == 40) throw IOError(path.string() + ": a loop of symbolic links (or more than 40 of them)");
+    struct stat link {}, folder {};
+    const std::filesystem::path parent = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (::lstat(p.c_str(), &link) == 0 && ::stat(parent.c_str(), &folder) == 0 && (folder.st_mode & S_ISVTX) &&
+        (folder.st_mode & S_IWOTH) && link.st_uid != ::geteuid() && link.st_uid != folder.st_uid)
+      throw IOError(path.string() + ": " + p.string() +
+                    " is another user's symbolic link in a shared folder: not followed (name another file)");
     const std::filesystem::path target = std::filesystem::read_symlink(p, ec);
     if (ec) break;
     p = target.is_absolute() ? target : p.parent_path() / target;

@@ -126,6 +126,24 @@ TEST_CASE("a dangling symlink is written through, as one to an existing file") {
   CHECK(slurp(dir / "made.txt") == "through");
 }
 
+TEST_CASE("another user's symbolic link in a sticky shared folder is not followed (the kernel's protected_symlinks)") {
+  auto dir = arapedit::test::scratch_dir("atomic_shared_link");
+  REQUIRE(::chmod(dir.c_str(), 01777) == 0);
+  std::filesystem::create_symlink("victim.txt", dir / "out.txt");
+  if (::lchown((dir / "out.txt").c_str(), 65534, 65534) != 0 || ::geteuid() == 65534) {
+    MESSAGE("skipped: cannot give the link to another user here (not root)");
+    return;
+  }
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(dir / "out.txt"),
+                       doctest::Contains("another user's symbolic link in a shared folder"), arapedit::IOError);
+  CHECK_THROWS_AS(arapedit::write_file_atomically(dir / "out.txt", "x"), arapedit::IOError);
+  CHECK_FALSE(std::filesystem::exists(dir / "victim.txt"));
+  // Ours, it is followed as anywhere else.
+  REQUIRE(::lchown((dir / "out.txt").c_str(), ::geteuid(), ::getegid()) == 0);
+  arapedit::write_file_atomically(dir / "out.txt", "through");
+  CHECK(slurp(dir / "victim.txt") == "through");
+}
+
 TEST_CASE("a name near the folder's limit is written (its temporary's name is cut); one past it is refused first") {
   auto dir = arapedit::test::scratch_dir("atomic_long_name");
   const std::string longest(251, 'a');  // + ".obj" = 255 bytes, the usual limit
