@@ -118,6 +118,11 @@ SolveOptions session_solve_options(const Session& session);
 /// mistake (a transform typed wrong), not a pose.
 inline constexpr double kFarTargetMeshSizes = 1e6;
 
+/// "D from the mesh's centre, over a million times the mesh's size (S)" when `point` lies
+/// farther than kFarTargetMeshSizes diagonals of `box` from its centre (a distance whose square
+/// overflows is still measured), else empty: one rule and one wording for targets and poses.
+std::string too_far_from_mesh(const Eigen::Vector3d& point, const BoundingBox& box);
+
 /// Constraints derived from the groups, in group order then vertex order. `rest` is #V×3 and
 /// must have fingerprint.vertex_count rows.
 /// \throw InvalidInputError if rest has the wrong row count, an index is out of range, or a

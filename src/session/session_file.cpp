@@ -578,16 +578,11 @@ std::optional<Eigen::MatrixX3d> read_session_pose(const std::filesystem::path& s
     // Finite but absurd (a bit flipped in an exponent, a hand-made file) would overflow the
     // energy's squares: farther than a million mesh sizes from the mesh is damage, not a pose.
     if (rest.rows() > 0) {
-      const Eigen::RowVector3d low = rest.colwise().minCoeff(), high = rest.colwise().maxCoeff();
-      const double size = std::max((high - low).norm(), 1e-300);
-      const Eigen::RowVector3d center = 0.5 * (low + high);
-      for (Eigen::Index v = 0; v < pose.rows(); ++v) {
-        const double distance = (pose.row(v) - center).norm();
-        if (!(distance <= 1e6 * size))
-          throw InvalidInputError(session.pose->path.string() + ": vertex " + std::to_string(v) + " lies " +
-                                  number_text(distance) + " from the mesh's center, over a million times the mesh's size (" +
-                                  number_text(size) + "): the file is damaged");
-      }
+      const BoundingBox box = bounding_box(rest);
+      for (Eigen::Index v = 0; v < pose.rows(); ++v)
+        if (const std::string far = too_far_from_mesh(pose.row(v).transpose(), box); !far.empty())
+          throw InvalidInputError(session.pose->path.string() + ": vertex " + std::to_string(v) + " lies " + far +
+                                  ": the file is damaged");
     }
     return pose;
   } catch (const std::exception& e) {

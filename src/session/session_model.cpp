@@ -138,6 +138,14 @@ SolveOptions session_solve_options(const Session& session) {
   return options;
 }
 
+std::string too_far_from_mesh(const Eigen::Vector3d& point, const BoundingBox& box) {
+  const double size = std::max(box.diagonal(), 1e-300);
+  const double distance = (point - box.center()).stableNorm();
+  if (distance <= kFarTargetMeshSizes * size) return {};
+  return number_text(distance) + " from the mesh's centre, over a million times the mesh's size (" + number_text(size) +
+         ")";
+}
+
 Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest, const std::string& source) {
   if (!source.empty()) {
     try {
@@ -159,7 +167,6 @@ Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& 
   // A target over a million mesh sizes away is a mistyped transform, not a pose (as for a saved
   // pose's vertices): refused here, naming the group, for the editor, deform and render alike.
   const BoundingBox box = bounding_box(rest);
-  const double reach = kFarTargetMeshSizes * std::max(box.diagonal(), 1e-300);
   for (std::size_t gi = 0; gi < session.groups.size(); ++gi) {
     const HandleGroup& g = session.groups[gi];
     for (std::size_t k = 0; k < g.vertices.size(); ++k) {
@@ -171,10 +178,9 @@ Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& 
       taken[static_cast<std::size_t>(v)] = 1;
       const Eigen::Vector3d target = g.target_of(rest.row(v).transpose());
       if (!target.allFinite()) fail(at, "target is not finite (check the group's transform)");
-      if (const double distance = (target - box.center()).stableNorm(); !(distance <= reach))
+      if (const std::string far = too_far_from_mesh(target, box); !far.empty())
         fail("groups[" + std::to_string(gi) + "] ('" + g.name + "')",
-             "its transform puts vertex " + std::to_string(v) + " " + number_text(distance) +
-                 " from the mesh's centre, over a million times the mesh's size (" + number_text(box.diagonal()) + ")");
+             "its transform puts vertex " + std::to_string(v) + " " + far);
       c.targets.row(static_cast<Eigen::Index>(c.indices.size())) = target.transpose();
       c.indices.push_back(v);
     }

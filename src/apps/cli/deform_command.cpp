@@ -78,15 +78,12 @@ void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant
 // energy whose squared distances overflowed (or a spike).
 void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const std::string& source) {
   const BoundingBox box = bounding_box(mesh.V);
-  const double size = std::max(box.diagonal(), 1e-300);
-  for (std::size_t k = 0; k < constraints.indices.size(); ++k) {
-    const double distance =  // stableNorm: a distance whose square overflows is still named
-        (constraints.targets.row(static_cast<Eigen::Index>(k)).transpose() - box.center()).stableNorm();
-    if (!(distance <= kFarTargetMeshSizes * size))
+  for (std::size_t k = 0; k < constraints.indices.size(); ++k)
+    if (const std::string far =
+            too_far_from_mesh(constraints.targets.row(static_cast<Eigen::Index>(k)).transpose(), box);
+        !far.empty())
       throw InvalidInputError(source + ": constraint " + std::to_string(k + 1) + ": the target of vertex " +
-                              std::to_string(constraints.indices[k]) + " is " + number_text(distance) +
-                              " from the mesh's centre, over a million times the mesh's size (" + number_text(size) + ")");
-  }
+                              std::to_string(constraints.indices[k]) + " is " + far);
 }
 
 void run_deform(const DeformArguments& args) {
