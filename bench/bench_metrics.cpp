@@ -40,11 +40,14 @@ double warm_median(const std::vector<double>& seconds) {
   return median_of(std::vector<double>(seconds.begin() + 1, seconds.end()));
 }
 
-std::vector<double> sum_of(const std::vector<double>& a, const std::vector<double>& b,
-                           const std::vector<double>& c) {
-  if (a.size() != b.size() || a.size() != c.size()) return {};
-  std::vector<double> s(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) s[i] = a[i] + b[i] + c[i];
+std::vector<double> sum_of(std::initializer_list<std::vector<double>> parts) {
+  if (parts.size() == 0) return {};
+  const std::size_t n = parts.begin()->size();
+  std::vector<double> s(n, 0.0);
+  for (const std::vector<double>& part : parts) {
+    if (part.size() != n) return {};
+    for (std::size_t i = 0; i < n; ++i) s[i] += part[i];
+  }
   return s;
 }
 

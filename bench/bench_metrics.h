@@ -3,6 +3,7 @@
 // by the relative energy change, convergence to within a fraction of the best energy, warm
 // per-iteration time, edge strain.
 // Thread-safety: pure functions, reentrant.
+#include <initializer_list>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,9 +26,8 @@ double median_of(std::vector<double> values);
 /// Median of seconds[1..] (iteration 1 is cold); seconds[0] when there is one; 0 when empty.
 double warm_median(const std::vector<double>& seconds);
 
-/// Element-wise a + b + c, for the local / RHS / solve split. Sizes must match (else empty).
-std::vector<double> sum_of(const std::vector<double>& a, const std::vector<double>& b,
-                           const std::vector<double>& c);
+/// Element-wise sum of the parts of the per-iteration split. Sizes must match (else empty).
+std::vector<double> sum_of(std::initializer_list<std::vector<double>> parts);
 
 /// max over the mesh's edges of |e'| / |e| − 1 (edges of zero rest length are skipped).
 /// rest, deformed: #V×3; F: #F×3.

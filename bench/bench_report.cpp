@@ -79,9 +79,13 @@ PeerScore score_peer(const PeerRun& run, const BenchScenario& scenario, const Ar
   s.per_iteration_wall_seconds = warm_median(run.iteration_seconds);
   if (is_arapedit) {
     s.local_seconds = warm_median(run.local_seconds);
+    s.anderson_seconds = warm_median(run.anderson_seconds);
     s.rhs_seconds = warm_median(run.rhs_seconds);
     s.solve_seconds = warm_median(run.solve_seconds);
-    s.per_iteration_seconds = warm_median(sum_of(run.local_seconds, run.rhs_seconds, run.solve_seconds));
+    s.per_iteration_seconds =
+        warm_median(sum_of({run.local_seconds, run.anderson_seconds, run.rhs_seconds, run.solve_seconds}));
+    s.per_iteration_without_anderson_seconds =
+        warm_median(sum_of({run.local_seconds, run.rhs_seconds, run.solve_seconds}));
   } else {
     // The faster of the judged run and the uninterrupted iterations: never flatters arapedit.
     s.per_iteration_seconds = s.per_iteration_wall_seconds;
@@ -138,6 +142,7 @@ void score_scenario(ScenarioResult& result, const BenchScenario& scenario, const
                                           : L.local_bytes / bandwidth;
     L.limit_seconds = L.solve_floor_seconds + L.local_floor_seconds;
     L.multiple = result.arapedit_score.per_iteration_seconds / L.limit_seconds;
+    L.multiple_without_anderson = result.arapedit_score.per_iteration_without_anderson_seconds / L.limit_seconds;
     L.simplicial_multiple =
         result.arapedit_score.per_iteration_seconds / (2.0 * simplicial_bytes / bandwidth + L.local_floor_seconds);
     result.limit = L;
@@ -217,8 +222,9 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   if (a.ok || c_split) {
     // CGAL's split: its three SparseLU back-substitutions timed apart, the rest of deform(1)
     // being its local step, right-hand side and copies.
-    row(out, "  local / RHS / solve",
-        A(seconds_text(sa.local_seconds) + " / " + seconds_text(sa.rhs_seconds) + " / " + seconds_text(sa.solve_seconds)),
+    row(out, "  local / Anderson / RHS / solve",
+        A(seconds_text(sa.local_seconds) + " / " + seconds_text(sa.anderson_seconds) + " / " +
+          seconds_text(sa.rhs_seconds) + " / " + seconds_text(sa.solve_seconds)),
         c_split ? seconds_text(std::max(0.0, sc.per_iteration_seconds - r.cgal->cgal_solve_seconds)) + " + " +
                       seconds_text(r.cgal->cgal_solve_seconds)
                 : "");
@@ -284,10 +290,13 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
     std::fprintf(out,
                  "          local floor: one read pass over %s (2 E x 28 B + V x 96 B) = %s; limit %s; "
                  "arapedit's %s per iteration = %.2fx the limit (target <= 2; %.2fx with a simplicial "
-                 "factor's nnz x 12 B)\n",
+                 "factor's nnz x 12 B;\n"
+                 "          %.2fx for local + RHS + solve alone, %s, without Anderson's %s)\n",
                  bytes_text(L.local_bytes).c_str(), seconds_text(L.local_floor_seconds).c_str(),
                  seconds_text(L.limit_seconds).c_str(), seconds_text(sa.per_iteration_seconds).c_str(),
-                 L.multiple, L.simplicial_multiple);
+                 L.multiple, L.simplicial_multiple, L.multiple_without_anderson,
+                 seconds_text(sa.per_iteration_without_anderson_seconds).c_str(),
+                 seconds_text(sa.anderson_seconds).c_str());
   }
   std::fflush(out);
 }
@@ -325,9 +334,11 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
       j["factor_seconds"] = p.factor_seconds;
       j["analysis_seconds"] = p.analysis_seconds;
       j["local_seconds"] = p.local_seconds;
+      j["anderson_seconds"] = p.anderson_seconds;
       j["rhs_seconds"] = p.rhs_seconds;
       j["solve_seconds"] = p.solve_seconds;
       j["warm_local_seconds"] = s.local_seconds;
+      j["warm_anderson_seconds"] = s.anderson_seconds;
       j["warm_rhs_seconds"] = s.rhs_seconds;
       j["warm_solve_seconds"] = s.solve_seconds;
       j["factor_nonzeros"] = p.factor_nonzeros;
@@ -359,7 +370,8 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
                   {"bandwidth_beside_bytes_per_second", L.bandwidth_beside},
                   {"solve_floor_seconds", L.solve_floor_seconds}, {"local_bytes", L.local_bytes},
                   {"local_floor_seconds", L.local_floor_seconds}, {"limit_seconds", L.limit_seconds},
-                  {"multiple", L.multiple}, {"simplicial_multiple", L.simplicial_multiple}};
+                  {"multiple", L.multiple}, {"multiple_without_anderson", L.multiple_without_anderson},
+                  {"simplicial_multiple", L.simplicial_multiple}};
   }
   return j;
 }

@@ -20,9 +20,11 @@ struct PeerScore {
   double energy = 0.0;               ///< common energy function (ArapSolver::energy), final pose
   double energy_cgal_weights = 0.0;  ///< peer::cgal_energy (CGAL's weights), final pose
   double max_edge_strain = 0.0;
-  double per_iteration_seconds = 0.0;  ///< warm; arapedit: local + RHS + solve; CGAL: deform(1)
+  double per_iteration_seconds = 0.0;  ///< warm; arapedit: local + Anderson + RHS + solve; CGAL: deform(1)
+  /// arapedit: the same without Anderson's extrapolation (the local + RHS + solve).
+  double per_iteration_without_anderson_seconds = 0.0;
   double per_iteration_wall_seconds = 0.0;  ///< warm wall time per iteration (all included)
-  double local_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;  ///< arapedit, warm medians
+  double local_seconds = 0.0, anderson_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;  ///< arapedit, warm medians
   int iterations_to_tolerance = -1;  ///< -1: not within the run
   double time_to_tolerance = 0.0;    ///< or the whole run's time when not reached
   int iterations_to_best = -1;       ///< to within 0.1% of the best energy of both peers
@@ -42,6 +44,7 @@ struct LimitEstimate {
   double local_floor_seconds = 0.0;   ///< measured read pass over local_bytes
   double limit_seconds = 0.0;
   double multiple = 0.0;              ///< arapedit per-iteration / limit
+  double multiple_without_anderson = 0.0;  ///< the same without Anderson's extrapolation
   /// The same multiple with a simplicial factor's stream (nnz × 12 B) in place of the solver's
   /// storage: the figure benchmark runs before 2026-12-23 22:29 UTC printed as the multiple.
   double simplicial_multiple = 0.0;

@@ -157,10 +157,11 @@ std::vector<char> arapedit_measured_run(const BenchScenario& scenario, const Pee
   w.put_i64(report.clamped_weights);
   w.put_i64(report.free_vertices);
   w.put_i64(solve_options.anderson_history);
-  std::vector<double> energies{result.initial_energy}, wall, local, rhs, solve;
+  std::vector<double> energies{result.initial_energy}, wall, local, anderson, rhs, solve;
   for (const IterationReport& it : result.history) {
     energies.push_back(it.energy);
     local.push_back(it.local_seconds);
+    anderson.push_back(it.anderson_seconds);
     rhs.push_back(it.rhs_seconds);
     solve.push_back(it.solve_seconds);
   }
@@ -179,6 +180,7 @@ std::vector<char> arapedit_measured_run(const BenchScenario& scenario, const Pee
   w.put_doubles(wall);
   w.put_doubles(cpu);
   w.put_doubles(local);
+  w.put_doubles(anderson);
   w.put_doubles(rhs);
   w.put_doubles(solve);
   w.put_i64(result.iterations);
@@ -290,6 +292,7 @@ PeerRun run_arapedit_peer(const BenchScenario& scenario, const PeerRunOptions& o
   run.iteration_seconds = r.get_doubles();
   run.iteration_cpu_seconds = r.get_doubles();
   run.local_seconds = r.get_doubles();
+  run.anderson_seconds = r.get_doubles();
   run.rhs_seconds = r.get_doubles();
   run.solve_seconds = r.get_doubles();
   run.iterations = static_cast<int>(r.get_i64());

@@ -41,7 +41,7 @@ struct PeerRun {
   /// CPU includes its Surface_mesh build.
   std::vector<double> iteration_cpu_seconds;
   double precompute_cpu_seconds = 0.0;
-  std::vector<double> local_seconds, rhs_seconds, solve_seconds;  ///< arapedit, per iteration
+  std::vector<double> local_seconds, anderson_seconds, rhs_seconds, solve_seconds;  ///< arapedit, per iteration
   double back_to_back_seconds = 0.0;  ///< CGAL: per-iteration time of 3 uninterrupted iterations
   /// CGAL: its three back-substitutions timed apart (cgal_global_step_timing, after the run and
   /// not charged to its peak memory); 0 when not measured.

@@ -717,23 +717,27 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
     }
 
     const double previous = energy;
-    start = Clock::now();
     if (anderson) {
+      start = Clock::now();
       s.pool.run_rows(static_cast<std::size_t>(n_free), [&](std::size_t begin, std::size_t end, int) {
         for (std::size_t k = begin; k < end; ++k)
           for (int c = 0; c < 3; ++c) g_free[static_cast<Eigen::Index>(3 * k) + c] = plain_step[k][c];
       });
       it.accelerated = anderson->step(x_free, g_free, accelerated, &s.pool);
-      scatter_packed(accelerated.data());
       const bool keep_state = it.accelerated && s.stateful();
       if (keep_state) {
         saved_rotations = s.rotations;
         saved_bases = s.bases;
       }
+      it.anderson_seconds = seconds_since(start);
+      start = Clock::now();  // the local step's time includes the scatter, as without Anderson
+      scatter_packed(accelerated.data());
       energy = s.local_step(X, s.rotations, s.bases, nullptr, Impl::Start::warm);
+      it.local_seconds = seconds_since(start);
       if (it.accelerated && !(energy < previous)) {
         // Safeguard: the accelerated pose did not lower the energy; take the plain step,
         // which never raises it, and start the history afresh.
+        start = Clock::now();
         it.accelerated = false;
         anderson->reset();
         accelerated = g_free;
@@ -742,18 +746,23 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
           s.rotations.swap(saved_rotations);
           s.bases.swap(saved_bases);
         }
+        it.anderson_seconds += seconds_since(start);
+        start = Clock::now();
         energy = s.local_step(X, s.rotations, s.bases, nullptr, Impl::Start::warm);
+        it.local_seconds += seconds_since(start);
       }
       x_free.swap(accelerated);
     } else {
+      start = Clock::now();
       scatter_rows(plain_step);
       energy = s.local_step(X, s.rotations, s.bases, nullptr, Impl::Start::warm);
+      it.local_seconds = seconds_since(start);
     }
-    it.local_seconds = seconds_since(start);
     it.energy = energy;
 
     result.iterations = iteration;
     result.local_seconds += it.local_seconds;
+    result.anderson_seconds += it.anderson_seconds;
     result.rhs_seconds += it.rhs_seconds;
     result.solve_seconds += it.solve_seconds;
     result.history.push_back(it);

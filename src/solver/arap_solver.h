@@ -40,7 +40,7 @@ struct SolveResult {
   /// rest positions replace the guess by that motion of the mesh: then this is its energy, ~0.
   double initial_energy = 0.0;
   std::vector<IterationReport> history;
-  double local_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;
+  double local_seconds = 0.0, anderson_seconds = 0.0, rhs_seconds = 0.0, solve_seconds = 0.0;
 };
 
 /// What the precompute found and how long it took.

@@ -81,7 +81,10 @@ struct SolverSettings {
 struct IterationReport {
   int iteration = 0;         ///< 1-based count of global steps taken
   double energy = 0.0;       ///< energy of the pose after this iteration (rotations refitted)
-  double local_seconds = 0.0;
+  double local_seconds = 0.0;     ///< the local step (twice when an Anderson step is rejected)
+  /// Anderson's extrapolation and the copies around it (0 without Anderson): part of the
+  /// iteration's cost, timed apart so the local step's figure is the local step's.
+  double anderson_seconds = 0.0;
   double rhs_seconds = 0.0;
   double solve_seconds = 0.0;
   bool accelerated = false;  ///< the Anderson step was accepted

@@ -162,8 +162,9 @@ TEST_CASE("convergence metrics follow their definitions") {
   CHECK(warm_median(t) == 2.0);  // the cold first iteration is left out
   CHECK(warm_median({4.0}) == 4.0);
   CHECK(warm_median({}) == 0.0);
-  CHECK(sum_of({1, 2}, {3, 4}, {5, 6}) == std::vector<double>{9, 12});
-  CHECK(sum_of({1}, {3, 4}, {5, 6}).empty());
+  CHECK(sum_of({{1, 2}, {3, 4}, {5, 6}}) == std::vector<double>{9, 12});
+  CHECK(sum_of({{1, 2}, {3, 4}, {5, 6}, {0.5, 0.25}}) == std::vector<double>{9.5, 12.25});
+  CHECK(sum_of({{1}, {3, 4}, {5, 6}}).empty());
 }
 
 TEST_CASE("median_of: the middle sample, the mean of the middle two for an even count") {

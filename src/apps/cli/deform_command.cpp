@@ -175,9 +175,9 @@ void run_deform(const DeformArguments& args) {
                  "for 1.6x the time): plain iterations\n", to_string(settings.energy).c_str());
   if (!args.quiet) {
     options.on_iteration = [](const IterationReport& it, const IteratePositions&) {
-      std::printf("iteration %3d  energy %.9e  local %.2f ms  rhs %.2f ms  solve %.2f ms%s\n", it.iteration, it.energy,
-                  1e3 * it.local_seconds, 1e3 * it.rhs_seconds, 1e3 * it.solve_seconds,
-                  it.accelerated ? "  (anderson)" : "");
+      std::printf("iteration %3d  energy %.9e  local %.2f ms  anderson %.2f ms  rhs %.2f ms  solve %.2f ms%s\n",
+                  it.iteration, it.energy, 1e3 * it.local_seconds, 1e3 * it.anderson_seconds, 1e3 * it.rhs_seconds,
+                  1e3 * it.solve_seconds, it.accelerated ? "  (accelerated)" : "");
       return true;
     };
   }
@@ -197,10 +197,10 @@ void run_deform(const DeformArguments& args) {
   print_precompute(report);
   if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
   const SolveResult result = solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, options);
-  std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, rhs %.3f s, solve %.3f s\n",
+  std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, anderson %.3f s, rhs %.3f s, solve %.3f s\n",
               to_string(result.status), count_text(result.iterations, "iteration", "iterations").c_str(), result.energy,
-              result.initial_energy,
-              result.local_seconds, result.rhs_seconds, result.solve_seconds);
+              result.initial_energy, result.local_seconds, result.anderson_seconds, result.rhs_seconds,
+              result.solve_seconds);
 
   Mesh out = mesh;
   out.V = result.positions;
