@@ -163,7 +163,7 @@ Mesh MeshBuilder::build(const std::string& file, MeshReadReport* report) {
     for (char u : used) unreferenced += u ? 0 : 1;
     if (unreferenced > 0)
       w.push_back(plural(unreferenced, "unreferenced vertex", "unreferenced vertices") +
-                  " (kept in place; they stay where they are)");
+                  " (in no triangle: each stays where it is unless a constraint moves it)");
   }
   return mesh;
 }

@@ -142,6 +142,8 @@ std::string too_far_from_mesh(const Eigen::Vector3d& point, const BoundingBox& b
   const double size = std::max(box.diagonal(), 1e-300);
   const double distance = (point - box.center()).stableNorm();
   if (distance <= kFarTargetMeshSizes * size) return {};
+  if (!(box.diagonal() > 0.0))
+    return number_text(distance) + " from the mesh's centre, and the mesh has no extent (all its vertices coincide)";
   return number_text(distance) + " from the mesh's centre, over a million times the mesh's size (" + number_text(size) +
          ")";
 }

@@ -171,6 +171,9 @@ struct ArapSolver::Impl {
   std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
   std::vector<int> vertex_of_free;   // reduced row → vertex
   std::vector<char> held;            // held at the initial guess (component without constraint)
+  // Components with free vertices (the others are held, or constrained throughout: a vertex in
+  // no triangle is a component of its own).
+  int moving_components = 0;
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
   SparseCholesky cholesky;
   // The global step works in the solve's row order: the RHS is written there and the solution
@@ -480,6 +483,9 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   }
   int unanchored = 0;
   for (char anchored : component_anchored) unanchored += anchored ? 0 : 1;
+  std::vector<char> component_moves(static_cast<std::size_t>(s.num_components), 0);
+  for (const int v : s.vertex_of_free) component_moves[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])] = 1;
+  s.moving_components = static_cast<int>(std::count(component_moves.begin(), component_moves.end(), 1));
   s.report.unconstrained_components = unanchored;
   s.report.held_vertices = held_count;
   s.report.free_vertices = static_cast<int>(s.vertex_of_free.size());
@@ -585,9 +591,10 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   // at rest, or the whole mesh moved): that motion of the mesh is the minimum, E = 0, taken at
   // once. The iteration would only approach it (from a posed start for ever: a relative test
   // does not end a solve whose energy goes to zero; anchors alone had run to the cap). One
-  // weighted component only: several may each have a motion of their own.
+  // component with free vertices only: several may each have a motion of their own. Held
+  // components and lone vertices stay where they are, as the iteration leaves them.
   const std::optional<RigidTransform3d> rigid =
-      s.num_components == 1 && !s.vertex_of_free.empty()
+      s.moving_components == 1
           ? rigid_motion_of_targets(s.mesh.V, s.constrained_internal, targets)
           : std::nullopt;
   if (rigid) {

@@ -50,6 +50,32 @@ TEST_CASE("a rigid motion of the constraints moves the whole mesh rigidly with z
   CHECK(result.energy <= 1e-12 * diagonal * diagonal);
 }
 
+TEST_CASE("a rigid motion is taken at once beside a vertex in no triangle and an unconstrained piece") {
+  // Each is a component of its own: they once switched the shortcut off (41 iterations to an
+  // approximate pose on a tetrahedron, the cap on the bar). Held pieces stay where they are.
+  const Mesh bar = make_bar({20, 3, 3, 10.0, 1.0, 1.0});
+  Mesh mesh = bar;
+  const int lone = mesh.num_vertices(), piece = lone + 1;
+  mesh.V.conservativeResize(piece + 3, 3);
+  mesh.V.row(lone) = Eigen::RowVector3d(50, 50, 50);
+  mesh.V.middleRows(piece, 3) << 20, 0, 0, 21, 0, 0, 20, 1, 0;
+  mesh.F.conservativeResize(mesh.F.rows() + 1, 3);
+  mesh.F.row(mesh.F.rows() - 1) << piece, piece + 1, piece + 2;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(0.5, 1.0, -2.0);
+  std::vector<int> handles;
+  for (int v = 0; v < bar.num_vertices(); ++v)
+    if (bar.V(v, 0) < 1e-9 || bar.V(v, 0) > 10.0 - 1e-9) handles.push_back(v);
+  SolveOptions options;
+  options.max_iterations = 200;
+  const SolveResult result = deform(mesh, rigid_constraints(mesh, handles, R, t), {}, options);
+  CHECK(result.status == SolveStatus::converged);
+  CHECK(result.iterations == 0);
+  const Eigen::MatrixX3d expected = (bar.V * R.transpose()).rowwise() + t.transpose();
+  CHECK((result.positions.topRows(lone) - expected).cwiseAbs().maxCoeff() <= 1e-12);
+  CHECK(result.positions.bottomRows(4) == mesh.V.bottomRows(4));
+}
+
 TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterations to the cap") {
   // Every group turned into an anchor after a drag: the answer is the rest pose (E = 0), which
   // the iteration approaches only linearly, and a relative test never ends a solve whose

@@ -86,6 +86,18 @@ TEST_CASE("a uniform bar gets one r everywhere: the ring count nearest the targe
   CHECK_NOTHROW(build_r_ring_cells(bar, w, 2, e.radius, {}));
 }
 
+TEST_CASE("a vertex in no triangle, far away, leaves the estimate as it was") {
+  const Mesh bar = make_bar({});
+  Mesh with_lone = bar;
+  with_lone.V.conservativeResize(bar.num_vertices() + 1, 3);
+  with_lone.V.row(bar.num_vertices()) = Eigen::RowVector3d(50, 50, 50);
+  const double fraction = 3.2 * kBarEdge / kBarDiagonal;
+  const RingRadiusEstimate e = estimate_ring_radius(with_lone, fraction, 16);
+  CHECK(e.target_length == doctest::Approx(3.2 * kBarEdge));
+  const std::vector<int> bar_r(e.radius.begin(), e.radius.end() - 1);
+  CHECK(bar_r == estimate_ring_radius(bar, fraction, 16).radius);
+}
+
 TEST_CASE("the subdivided bar (half the edge length) gets twice the r for the same fraction") {
   const Mesh bar = make_bar({});
   const Mesh fine = subdivide_midpoint(bar);
@@ -142,7 +154,7 @@ TEST_CASE("bad arguments throw InvalidInputError naming the argument") {
   CHECK(message_of(bad_face, 0.1, 8).find("face 3") != std::string::npos);
   Mesh point = bar;
   point.V.setZero();
-  CHECK(message_of(point, 0.1, 8).find("zero-size") != std::string::npos);
+  CHECK(message_of(point, 0.1, 8).find("no extent") != std::string::npos);
 }
 
 TEST_CASE("with estimated r the bar and its subdivision bend alike; with one r the finer bar is softer") {

@@ -151,7 +151,13 @@ void run_deform(const DeformArguments& args) {
   refuse_options_of_other_energies(args, settings.energy);  // the session's energy, when not named
   if (args.given_ring_radius_auto) {
     const auto t0 = std::chrono::steady_clock::now();
-    const RingRadiusEstimate e = estimate_ring_radius(mesh, args.ring_radius_auto, args.ring_radius_max);
+    const RingRadiusEstimate e = [&] {
+      try {
+        return estimate_ring_radius(mesh, args.ring_radius_auto, args.ring_radius_max);
+      } catch (const InvalidInputError& error) {
+        throw InvalidInputError((args.session.empty() ? args.mesh : args.session + " (its mesh)") + ": " + error.what());
+      }
+    }();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     settings.vertex_ring_radius = e.radius;
     long long sum = 0;

@@ -58,9 +58,10 @@ RingRadiusEstimate estimate_ring_radius(const Mesh& mesh, double fraction, int m
       if (mesh.F(f, c) < 0 || mesh.F(f, c) >= n)
         throw InvalidInputError("ring radius estimate: face " + std::to_string(f) + " refers to vertex " +
                                 std::to_string(mesh.F(f, c)) + " of " + std::to_string(n));
-  const double target = fraction * bounding_box(mesh.V).diagonal();
+  // Over the triangles' vertices: a vertex in no triangle must not stretch the length r aims at.
+  const double target = fraction * bounding_box_of_faces(mesh.V, mesh.F).diagonal();
   if (!(target > 0.0) || !std::isfinite(target))
-    throw InvalidInputError("ring radius estimate: mesh has a zero-size bounding box");
+    throw InvalidInputError("ring radius estimate: the mesh's triangles have no extent (their vertices coincide)");
 
   // h_v: mean edge length of v's incident triangles (each triangle's mean edge, averaged).
   std::vector<double> h(static_cast<std::size_t>(n), 0.0);
