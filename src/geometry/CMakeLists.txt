@@ -2,6 +2,7 @@
 add_library(arapedit_geometry
   mesh.cpp
   atomic_file.cpp
+  file_reading.cpp
   mesh_io.cpp
   mesh_io_common.cpp
   mesh_normals.cpp

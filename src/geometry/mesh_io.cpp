@@ -4,6 +4,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/file_names.h"
+#include "geometry/file_reading.h"
 #include "geometry/mesh_io_common.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/obj_io.h"
@@ -43,7 +44,7 @@ const std::vector<std::string>& supported_mesh_extensions() {
 
 Mesh read_mesh(const std::filesystem::path& path, MeshReadReport* report) {
   format_of(path);  // an unknown extension is reported before the file is even opened
-  return read_mesh_from_buffer(mesh_io_detail::read_whole_file(path), path, report);
+  return read_mesh_from_buffer(read_regular_file(path), path, report);
 }
 
 Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name_path, MeshReadReport* report) {

@@ -1,52 +1,8 @@
 #include "geometry/mesh_io_common.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-
 #include "geometry/errors.h"
 
 namespace arapedit::mesh_io_detail {
-
-std::string read_whole_file(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    int err = errno;
-    if (err == ENOENT) throw IOError(name + ": no such file");
-    throw IOError(name + ": cannot open: " + std::strerror(err));
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    int err = errno;
-    ::close(fd);
-    throw IOError(name + ": cannot stat: " + std::strerror(err));
-  }
-  if (S_ISDIR(st.st_mode)) {
-    ::close(fd);
-    throw IOError(name + ": is a directory");
-  }
-  std::string data;
-  // The size is a hint only (pipes and /proc files report 0): read until EOF.
-  if (st.st_size > 0) data.reserve(static_cast<std::size_t>(st.st_size));
-  char buf[1 << 16];
-  for (;;) {
-    ssize_t n = ::read(fd, buf, sizeof(buf));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      int err = errno;
-      ::close(fd);
-      throw IOError(name + ": read failed: " + std::strerror(err));
-    }
-    if (n == 0) break;
-    data.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return data;
-}
 
 void fail(const std::string& file, std::size_t line, const std::string& what) {
   if (line == 0) throw InvalidInputError(file + ": " + what);

@@ -19,10 +19,6 @@
 
 namespace arapedit::mesh_io_detail {
 
-/// Reads the whole file. \throw IOError "<path>: no such file", "<path>: is a directory", or
-/// "<path>: <strerror>".
-std::string read_whole_file(const std::filesystem::path& path);
-
 using arapedit::printable;  // geometry/number_parsing.h
 
 /// \throw InvalidInputError "<file>:<line>: <what>" (line 0 omits the line).

@@ -11,6 +11,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/file_reading.h"
 #include "geometry/number_parsing.h"
 
 namespace arapedit {
@@ -49,9 +50,7 @@ double parse_coordinate(const std::string& token, const std::filesystem::path& p
 }  // namespace
 
 Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
-  std::ifstream in(path);
-  if (!in) throw IOError(path.string() + ": cannot open constraints file");
+  std::istringstream in(read_regular_file(path));
 
   std::string line;
   int line_number = 0;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "geometry/errors.h"
+#include "geometry/file_reading.h"
 #include "geometry/number_parsing.h"
 
 namespace arapedit {
@@ -81,12 +82,7 @@ std::size_t checked_count(const std::string& path, long long cols, long long row
 }  // namespace
 
 DmatMatrix read_dmat_file(const std::filesystem::path& path) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IOError(path.string() + ": cannot open dmat file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IOError(path.string() + ": read error");
-  return parse_dmat(text, path.string());
+  return parse_dmat(read_regular_file(path), path.string());
 }
 
 DmatMatrix parse_dmat(std::string_view text, const std::string& path) {

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "geometry/errors.h"
+#include "geometry/file_reading.h"
 #include "geometry/number_parsing.h"
 
 namespace arapedit {
@@ -18,15 +19,9 @@ namespace {
   throw InvalidInputError(path + ":" + std::to_string(line) + ": " + what);
 }
 
-// The whole file; text mode, as the line-by-line parse always read it.
-std::string read_text(const std::filesystem::path& path, const char* what) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
-  std::ifstream in(path);
-  if (!in) throw IOError(path.string() + ": cannot open " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IOError(path.string() + ": read error");
-  std::string content = text.str();
+// The whole file (text and binary modes read alike on POSIX).
+std::string read_text(const std::filesystem::path& path) {
+  std::string content = read_regular_file(path);
   // A UTF-8 byte-order mark (Windows editors add one) is not part of the first value.
   if (content.compare(0, 3, "\xEF\xBB\xBF") == 0) content.erase(0, 3);
   return content;
@@ -43,7 +38,7 @@ Eigen::Vector3d centroid(const Mesh& mesh, const std::vector<int>& vertices) {
 }  // namespace
 
 std::vector<int> read_sel_file(const std::filesystem::path& path, int num_vertices) {
-  return parse_sel(read_text(path, "selection file"), path.string(), num_vertices);
+  return parse_sel(read_text(path), path.string(), num_vertices);
 }
 
 std::vector<int> parse_sel(std::string_view text, const std::string& path, int num_vertices) {
@@ -79,7 +74,7 @@ std::vector<int> parse_sel(std::string_view text, const std::string& path, int n
 }
 
 Eigen::Matrix4d read_def_file(const std::filesystem::path& path) {
-  return parse_def(read_text(path, "transform file"), path.string());
+  return parse_def(read_text(path), path.string());
 }
 
 Eigen::Matrix4d parse_def(std::string_view text, const std::string& path) {

@@ -41,6 +41,7 @@
 #include "geometry/number_parsing.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
 #include "session/fnv1a_hash.h"
 #include "session/session.h"
@@ -530,16 +531,16 @@ Session parse_session(std::string_view text, const std::string& source, const st
 }
 
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  if (std::error_code ec; std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IOError(path.string() + ": cannot open session file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IOError(path.string() + ": read error");
+  const std::string text = read_regular_file(path);
   Session s = parse_session(text, path.string(), path.parent_path(), warnings);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(s.mesh_path, ec))
-    throw IOError(path.string() + ": mesh.path: mesh file '" + s.mesh_path.string() +
-                  "' does not exist (paths are relative to the session file's folder)");
+  const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);
+  if (!std::filesystem::is_regular_file(mesh_status))
+    throw IOError(path.string() + ": mesh.path: '" + s.mesh_path.string() + "' " +
+                  (!std::filesystem::exists(mesh_status)      ? "does not exist"
+                   : std::filesystem::is_directory(mesh_status) ? "is a folder, not a mesh file"
+                                                                : "is not a regular file") +
+                  " (paths are relative to the session file's folder)");
   return s;
 }
 

@@ -2,6 +2,8 @@
 // error paths that do not need a corpus file (missing file, unknown extension, bad writes).
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -497,6 +499,20 @@ TEST_CASE("missing files, folders and unknown extensions") {
   CHECK(msg == (dir / "mesh.stl").string() + ": unknown mesh format '.stl' (supported: .obj, .off, .ply)");
   CHECK(message_of<InvalidInputError>([&] { read_mesh(dir / "mesh"); }).find("(no extension)") != std::string::npos);
   CHECK(arapedit::supported_mesh_extensions() == std::vector<std::string>{".obj", ".off", ".ply"});
+}
+
+TEST_CASE("a FIFO or a device named as a mesh is refused at once, not waited on or read for ever") {
+  auto dir = arapedit::test::scratch_dir("io_fifo");
+  const auto fifo = dir / "fifo.obj";
+  std::filesystem::remove(fifo);
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(message_of<IOError>([&] { read_mesh(fifo); }) ==
+        fifo.string() + ": a FIFO, not a file: only regular files are read");
+  const auto zero = dir / "zero.obj";
+  std::filesystem::remove(zero);
+  std::filesystem::create_symlink("/dev/zero", zero);
+  CHECK(message_of<IOError>([&] { read_mesh(zero); }) ==
+        zero.string() + ": a device, not a file: only regular files are read");
 }
 
 TEST_CASE("write_mesh errors: unknown extension, empty mesh, missing folder") {

@@ -1,6 +1,8 @@
 // Deformations driven by sessions equal those driven by the equivalent constraints files.
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+
 #include <string>
 #include <vector>
 
@@ -113,6 +115,11 @@ TEST_CASE("constraints files: a byte-order mark is skipped, a directory is named
   CHECK(c.targets(1, 0) == 0.5);
   std::filesystem::create_directories(dir / "folder.txt");
   CHECK_THROWS_WITH_AS(read_constraints_file(dir / "folder.txt", 8), doctest::Contains("folder.txt: is a directory"),
+                       IOError);
+  // A FIFO would block the open until some writer came.
+  std::filesystem::remove(dir / "fifo.txt");
+  REQUIRE(::mkfifo((dir / "fifo.txt").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "fifo.txt", 8), doctest::Contains("fifo.txt: a FIFO, not a file"),
                        IOError);
 }
 

@@ -269,12 +269,15 @@ TEST_CASE("session: a Z-up camera is format 1.1; every other session stays 1.0")
 
 TEST_CASE("session: load refuses a missing session file and a missing mesh") {
   const auto dir = scratch_dir("session_missing_files");
-  CHECK_THROWS_WITH_AS(load_session(dir / "none.json"), doctest::Contains("none.json: cannot open session file"), IOError);
+  CHECK_THROWS_WITH_AS(load_session(dir / "none.json"), doctest::Contains("none.json: no such file"), IOError);
   SessionFixture f = make_session_fixture("session_missing_mesh");
   save_session(f.dir / "s.json", f.session);
   std::filesystem::remove(f.mesh_path);
   CHECK_THROWS_WITH_AS(load_session(f.dir / "s.json"),
-                       doctest::Contains(("mesh.path: mesh file '" + f.mesh_path.string() + "' does not exist").c_str()), IOError);
+                       doctest::Contains(("mesh.path: '" + f.mesh_path.string() + "' does not exist").c_str()), IOError);
+  std::filesystem::create_directories(f.mesh_path);  // a folder where the mesh was
+  CHECK_THROWS_WITH_AS(load_session(f.dir / "s.json"),
+                       doctest::Contains(("mesh.path: '" + f.mesh_path.string() + "' is a folder").c_str()), IOError);
 }
 
 TEST_CASE("save -> load -> save is byte-identical for a quaternion a few ulps off unit length") {
