@@ -99,15 +99,18 @@ void add_bench_command(CLI::App& app) {
                   "folder with armadillo.obj (default: $ARAPEDIT_MESHES or " +
                       bench::default_meshes_dir().string() + ")");
   auto* iterations = cmd->add_option("--iterations", options->max_iterations,
-                                     "arapedit's iteration cap (default 1000; 10 with --smoke)");
+                                     "arapedit's iteration cap (default 1000; 10 with --smoke)")
+                         ->check(integer_in(1));
   cmd->add_option("--cgal-iterations", options->cgal_iterations,
                   "CGAL's iteration cap (default: 600 up to 100k vertices, 200 up to 400k, else 50; "
-                  "never above --iterations)");
+                  "never above --iterations)")
+      ->check(integer_in(0));
   cmd->add_option("--tolerance", options->tolerance,
                   "convergence: relative energy change |E_prev - E| / E_prev (default 1e-4)")
       ->check(finite_number_above(0.0, false));
-  cmd->add_option("--energy", *energy, "spokes (CGAL ORIGINAL_ARAP), spokes-rims (SPOKES_AND_RIMS), "
-                                       "sr-arap (SRE_ARAP)");
+  cmd->add_option("--energy", *energy,
+                  "spokes (CGAL ORIGINAL_ARAP), spokes-rims (SPOKES_AND_RIMS), sr-arap (SRE_ARAP); "
+                  "with --no-peer also r-ring and material");
   cmd->add_option("--threads", options->threads, "arapedit's solver threads")->check(integer_in(1, 1024));
   cmd->add_option("--anderson", options->anderson_history,
                   "arapedit's Anderson history (default: the solver's default)")
@@ -129,6 +132,16 @@ void add_bench_command(CLI::App& app) {
       throw UsageError("bench", "bench: --smoke runs the generated bar; it takes no --scenario, --mesh or --constraints");
     if (!options->mesh_path.empty() && scenario_given)
       throw UsageError("bench", "bench: --scenario and --mesh exclude each other (a standard scenario, or your mesh)");
+    if (options->mesh_path.empty() != options->constraints_path.empty())
+      throw UsageError("bench", "bench: --mesh and --constraints go together");
+    try {
+      options->energy = energy_variant_from_string(*energy);
+      if (!*no_peer) (void)bench::cgal_energy_for(options->energy);
+    } catch (const InvalidInputError& e) {
+      std::string message = e.what();
+      if (message.starts_with("bench: ")) message.erase(0, 7);
+      throw UsageError("bench", "bench: --energy: " + message);
+    }
     if (cmd->count("--json") > 0) {
       // Checked before minutes of benchmark: where the JSON goes, and that it replaces no input.
       const std::string json = options->json_path.string();
@@ -151,7 +164,6 @@ void add_bench_command(CLI::App& app) {
     }
     if (options->smoke && iterations->count() == 0) options->max_iterations = 10;
     if (options->smoke && cmd->get_option("--precompute-samples")->count() == 0) options->precompute_samples = 2;
-    options->energy = energy_variant_from_string(*energy);
     options->run_peer = !*no_peer;
     const int code = bench::run_bench(*options, stdout);
     if (code != 0) throw SolverError("bench: a peer failed (see the table above)");

@@ -144,9 +144,14 @@ void run_render(const RenderArguments& args) {
     throw UsageError("render", "render: --color " + args.color + " needs --session S.json");
   if (!(args.color_range >= 0.0) || !std::isfinite(args.color_range))
     throw UsageError("render", "--color-range must be a finite value >= 0 (0 = automatic)");
-  const ColorMap color_map = args.color_map.empty()
-                                 ? (args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential)
-                                 : color_map_from_string(args.color_map);
+  const ColorMap color_map = [&] {
+    if (args.color_map.empty()) return args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential;
+    try {
+      return color_map_from_string(args.color_map);
+    } catch (const InvalidInputError& e) {
+      throw UsageError("render", std::string("--color-map: ") + e.what());
+    }
+  }();
   int width = 0, height = 0;
   parse_size(args.size, width, height);
   UpAxis up = args.up == "z" ? UpAxis::z : UpAxis::y;
