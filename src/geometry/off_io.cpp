@@ -116,6 +116,7 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
   const int base = 3 + (h.normal ? 3 : 0) + (h.st ? 2 : 0);
   double values[16];
   double max_color = 0;
+  bool integer_colors = true;  // every colour component written as an integer
   std::int64_t lines_with_extra_values = 0;  // 3-4 values past what the header declares
   for (std::int64_t i = 0; i < nv; ++i) {
     if (!next_significant(cursor, line))
@@ -125,7 +126,9 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
     int n = 0;
     std::string_view t;
     const int wanted = h.color ? base + 4 : base;
+    unsigned integer_tokens = 0;  // bit k: token k is written as an integer
     while (n < wanted && vt.next(t)) {
+      if (t.find_first_not_of("+-0123456789") == std::string_view::npos) integer_tokens |= 1u << n;
       NumberStatus st = parse_double(t, values[n]);
       if (st == NumberStatus::not_a_number)
         fail(file, cursor.line_number(),
@@ -170,7 +173,10 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
       at += 3;
     }
     if (h.color) {
-      for (int k = 0; k < 3; ++k) max_color = std::max(max_color, values[at + k]);
+      for (int k = 0; k < ncolor; ++k) {
+        max_color = std::max(max_color, values[at + k]);
+        integer_colors = integer_colors && (integer_tokens >> (at + k) & 1u);
+      }
       b.colors.insert(b.colors.end(), values + at, values + at + 3);
       at += ncolor;
     }
@@ -180,9 +186,10 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
     b.warnings.push_back("ignored values past the ones the header declares on " +
                          std::to_string(lines_with_extra_values) + " vertex lines");
   if (h.color) {
-    // Geomview allows 0..255 integers or 0..1 floats; any component above 1 means 0..255.
+    // Geomview's rule: integers are 0..255, floats 0..1 (so "1 1 1 255" is near black). Floats
+    // above 1, alpha included, are read as 0..255 too: no 0..1 file has them.
     // Divide (not multiply by 1/255) so k/255 reads back exactly what the writer rounds from.
-    const double divisor = max_color > 1.0 ? 255.0 : 1.0;
+    const double divisor = integer_colors || max_color > 1.0 ? 255.0 : 1.0;
     std::size_t clamped = 0;
     for (double& c : b.colors) {
       double s = c / divisor;

@@ -314,6 +314,14 @@ TEST_CASE("OFF variants: counts on the header line, comments, edge counts, face 
   CHECK(md.vertex_colors(0, 0) == 0.5);
   CHECK(md.vertex_colors(0, 1) == 0.25);
   CHECK(md.vertex_colors(2, 2) == 1.0);
+  // Integers are 0..255 (Geomview's rule), even where none is above 1 but the alpha: this is
+  // near black, not white.
+  auto dark = write_text(dir, "dark.off", "COFF\n3 1 0\n0 0 0 1 1 1 255\n1 0 0 0 0 1 255\n0 1 0 1 0 0 255\n3 0 1 2\n");
+  Mesh mdark = read_mesh(dark);
+  REQUIRE(mdark.vertex_colors.rows() == 3);
+  CHECK(mdark.vertex_colors(0, 0) == 1.0 / 255.0);
+  CHECK(mdark.vertex_colors(1, 2) == 1.0 / 255.0);
+  CHECK(mdark.vertex_colors(1, 0) == 0.0);
 
   // Headerless OFF (counts first) and trailing content.
   MeshReadReport re;
