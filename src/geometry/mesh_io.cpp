@@ -37,6 +37,25 @@ void check_mesh_output_path(const std::filesystem::path& path) {
   check_atomic_write_target(path);
 }
 
+std::vector<std::string> what_write_mesh_drops(const std::filesystem::path& path, const Mesh& mesh) {
+  const Format format = format_of(path);
+  const bool uvs = mesh.UV.rows() > 0 && mesh.F_uv.rows() == mesh.F.rows();
+  const bool normals = mesh.N.rows() > 0 && mesh.F_normal.rows() == mesh.F.rows();
+  std::vector<std::string> dropped;
+  if (format == Format::off) {
+    if (uvs) dropped.push_back("texture coordinates (OFF has none)");
+    if (normals) dropped.push_back("normals (OFF has none)");
+  } else if (format == Format::ply) {
+    // As write_ply decides: one per vertex, indexed by the faces themselves, or nothing.
+    const auto per_vertex = [&](const auto& values, const Eigen::MatrixX3i& faces) {
+      return values.rows() == mesh.V.rows() && faces == mesh.F;
+    };
+    if (uvs && !per_vertex(mesh.UV, mesh.F_uv)) dropped.push_back("per-corner texture coordinates (PLY keeps one per vertex)");
+    if (normals && !per_vertex(mesh.N, mesh.F_normal)) dropped.push_back("per-corner normals (PLY keeps one per vertex)");
+  }
+  return dropped;
+}
+
 const std::vector<std::string>& supported_mesh_extensions() {
   static const std::vector<std::string> extensions = {".obj", ".off", ".ply"};
   return extensions;

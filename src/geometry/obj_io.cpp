@@ -259,7 +259,13 @@ Mesh read_obj(const std::string& file, std::string& data, MeshReadReport* report
     b.tri_normal.clear();
     b.normals.clear();
   }
-  if (!all_colored) b.colors.clear();
+  if (!all_colored) {
+    const std::size_t colored = b.colors.size() / 3;
+    if (colored > 0)
+      b.warnings.push_back("vertex colours dropped: only " + std::to_string(colored) + " of " +
+                           std::to_string(total.v) + " vertices have them");
+    b.colors.clear();
+  }
   {  // as OFF and PLY do: colours are 0..1, anything outside is clamped and said so
     std::size_t clamped = 0;
     for (double& c : b.colors) {

@@ -175,6 +175,21 @@ TEST_CASE("PLY round trip keeps per-vertex normals and UVs; OBJ-style seams are 
   Mesh sb = read_mesh(dir / "seam.ply");
   CHECK(sb.V == seam.V);
   CHECK(sb.UV.rows() == 0);
+  // What each format drops is said beforehand (deform and the editor's export warn with it).
+  CHECK(what_write_mesh_drops(dir / "m.ply", m).empty());
+  CHECK(what_write_mesh_drops(dir / "seam.ply", seam) ==
+        std::vector<std::string>{"per-corner texture coordinates (PLY keeps one per vertex)"});
+  CHECK(what_write_mesh_drops(dir / "m.off", m) ==
+        std::vector<std::string>{"texture coordinates (OFF has none)", "normals (OFF has none)"});
+  CHECK(what_write_mesh_drops(dir / "seam.obj", seam).empty());
+}
+
+TEST_CASE("OBJ: vertex colours on only some vertices are dropped with a warning") {
+  auto dir = arapedit::test::scratch_dir("obj_partial_colours");
+  MeshReadReport r;
+  const Mesh m = read_mesh(write_text(dir, "p.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0\nf 1 2 3\n"), &r);
+  CHECK(m.vertex_colors.rows() == 0);
+  CHECK(has_warning(r, "vertex colours dropped: only 2 of 3 vertices have them"));
 }
 
 TEST_CASE("PLY writer: normals and UVs without corner indices are left out, not compared out of bounds") {

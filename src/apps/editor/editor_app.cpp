@@ -535,6 +535,7 @@ void EditorApp::export_mesh(const std::filesystem::path& path) {
     recompute_normals(out);
     write_mesh(path, out);
     notice_ = "Exported the deformed mesh to " + path.string();
+    for (const std::string& lost : what_write_mesh_drops(path, out)) notice_ += "\n(without the " + lost + ")";
     notice_time_ = std::chrono::steady_clock::now();
   } catch (const std::exception& e) {
     report_error("Could not export " + path.string() + ":\n" + e.what());
