@@ -133,7 +133,10 @@ void delete_group(EditorDocument& doc, int group) {
 
 void rename_group(EditorDocument& doc, int group, const std::string& name) {
   check_group(doc, group);
-  if (name.empty()) throw InvalidInputError("groups[" + std::to_string(group) + "].name: empty");
+  if (name.empty()) throw InvalidInputError("a group needs a name");
+  for (std::size_t g = 0; g < doc.session.groups.size(); ++g)
+    if (static_cast<int>(g) != group && doc.session.groups[g].name == name)
+      throw InvalidInputError("another group is already named '" + name + "'");
   doc.session.groups[static_cast<std::size_t>(group)].name = name;
 }
 

@@ -64,6 +64,8 @@ std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc)
 
 /// \throw InvalidInputError for an index out of range (for all functions taking `group`).
 void delete_group(EditorDocument& doc, int group);
+/// Also refuses an empty name and one another group has (messages and the history name groups
+/// by name: two alike could not be told apart).
 void rename_group(EditorDocument& doc, int group, const std::string& name);
 void set_group_role(EditorDocument& doc, int group, HandleRole role);
 /// Selects exactly the group's vertices and makes it active.

@@ -325,6 +325,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   last_energy_ = 0.0;
   last_iteration_ = 0;
   posted_mesh_.reset();
+  solver_input_error_.clear();  // a new document's fault is said again
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
   // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
@@ -836,6 +837,7 @@ void EditorApp::sync_solver() {
   synced_version_ = doc_version_;
   try {
     const Constraints c = session_constraints(doc_.session, doc_.rest->V);
+    solver_input_error_.clear();
     if (c.indices.empty()) {
       // Without handles ARAP's answer is the rest pose: no solve needed.
       start_pose_.reset();
@@ -875,7 +877,11 @@ void EditorApp::sync_solver() {
     start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
   } catch (const std::exception& e) {
     start_pose_.reset();
-    report_error(std::string("Solver input: ") + e.what());
+    // Said once: every later edit finds the same fault until the group is mended, and the
+    // status line keeps saying it meanwhile.
+    const std::string message = std::string("Solver input: ") + e.what();
+    if (message != solver_input_error_) report_error(message);
+    solver_input_error_ = message;
   }
 }
 

@@ -352,6 +352,8 @@ class EditorApp {
   std::uint64_t distortion_key_ = 0, distortion_posted_pose_ = ~0ull;
   std::chrono::steady_clock::time_point distortion_posted_at_{};
   double distortion_high_ = 0.0, distortion_max_ = 0.0;
+  int ring_radius_colour_top_ = 2;
+  std::string solver_input_error_;  ///< why the document's groups could not be posted, or empty  // the ring-radius view's top of scale (r = 1 at the bottom)
   bool distortion_valid_ = false;
   bool scalar_uploaded_ = false;       ///< the renderer holds the field for the mode below
   ColorView scalar_mode_ = ColorView::none;

@@ -82,6 +82,7 @@ void EditorApp::update_color_view() {
               ? ui::ring_radius_display_values(ui::ring_radius_from_working(paint_ring_, -1), s.ring_radius, n)
               : ui::ring_radius_display_values(s.vertex_ring_radius, s.ring_radius, n);
       const double top = std::max<double>(ring_brush_.max_radius, r.size() > 0 ? r.maxCoeff() : 1.0);
+      ring_radius_colour_top_ = static_cast<int>(std::max(top, 2.0));
       scene_->set_scalar_field(r, 1.0, std::max(top, 2.0));
       scalar_uploaded_ = true;
       stiffness_dirty_ = false;

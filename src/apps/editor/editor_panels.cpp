@@ -26,6 +26,17 @@ namespace arapedit::editor {
 
 namespace {
 
+// "%.4f" for the coordinates people type; past a million the digits would run out of the field
+// (a translation of 1e308 printed 309 of them), so those read in six significant ones.
+const char* coordinate_format(const double (&v)[3]) {
+  for (double x : v)
+    if (!(std::abs(x) < 1e6)) return "%.6g";
+  return "%.4f";
+}
+
+// The diverging map's ends and middle (render/color_map.cpp), as stiffness_display_values maps k.
+constexpr const char* kStiffnessLegend = "blue k = 0.1  -  light grey 1  -  red 10";
+
 std::string format_number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", value);
@@ -564,7 +575,7 @@ void EditorApp::draw_rigidity_section() {
   ImGui::BeginDisabled(k.empty());
   if (ImGui::Button("Reset##rigidity")) reset_rigidity();
   ImGui::EndDisabled();
-  ImGui::TextDisabled("blue k = 0.1  -  grey 1  -  red 10");
+  ImGui::TextDisabled("%s", kStiffnessLegend);
 }
 
 void EditorApp::draw_ring_radius_section() {
@@ -730,10 +741,17 @@ void EditorApp::draw_groups_section() {
   const bool name_entered = ImGui::InputText("Name", &rename_buffer_, ImGuiInputTextFlags_EnterReturnsTrue);
   note_widget("group.name");
   if (name_entered || ImGui::IsItemDeactivatedAfterEdit()) {
-    if (!rename_buffer_.empty() && rename_buffer_ != g.name) {
+    if (rename_buffer_ != g.name) {
       const std::string old = g.name;
-      ui::rename_group(doc_, a, rename_buffer_);
-      commit("Rename " + old + " to " + rename_buffer_);
+      try {
+        ui::rename_group(doc_, a, rename_buffer_);
+        commit("Rename " + old + " to " + rename_buffer_);
+      } catch (const InvalidInputError& e) {
+        // Said, and the field shows the name the group kept (not the refused text).
+        notice_ = std::string("Not renamed: ") + e.what() + "; the group keeps the name '" + old + "'";
+        notice_time_ = std::chrono::steady_clock::now();
+        rename_buffer_ = old;
+      }
     }
   }
   int role = g.role == HandleRole::anchor ? 0 : 1;
@@ -792,7 +810,7 @@ void EditorApp::draw_transform_section() {
   const double step = snap_.translate_step;
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         "%.4f")) {
+                         coordinate_format(t))) {
     g.translation = Eigen::Vector3d(t[0], t[1], t[2]);
     touch();
   }
@@ -807,7 +825,8 @@ void EditorApp::draw_transform_section() {
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit rotation of " + g.name);
   double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
-  if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr, "%.4f")) {
+  if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
+                         coordinate_format(p))) {
     // Moving the pivot must not move the vertices: compensate the translation.
     const Eigen::Vector3d np(p[0], p[1], p[2]);
     const Eigen::Matrix3d R = g.rotation.normalized().toRotationMatrix();
@@ -933,7 +952,8 @@ void EditorApp::draw_solver_section() {
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", solver_status_text(stats).c_str());
   if (!solving_this_document) {
-    ImGui::Text("%d vertices, nothing to solve", doc_.rest ? doc_.rest->num_vertices() : 0);
+    ImGui::Text("%d vertices%s", doc_.rest ? doc_.rest->num_vertices() : 0,
+                solver_input_error_.empty() ? ", nothing to solve" : "");
   } else {
     ImGui::Text("%d vertices, factor %.0f ms%s", doc_.rest ? doc_.rest->num_vertices() : 0,
                 1000.0 * stats.last_factorization_seconds, stats.last_precompute_reused ? " (reused)" : "");
@@ -1005,9 +1025,15 @@ void EditorApp::draw_view_section() {
   help_marker("Distortion: per-vertex local ARAP energy over the cell's rest energy (0 = rigid),\n"
               "computed off the UI thread a few times a second. Rigidity: the painted stiffness.\n"
               "Ring radius: the r-ring energy's per-vertex r.");
-  if (rigidity_shown() || ring_radius_shown()) {
-    // A brush shows the field it paints, whatever the choice above (which comes back after).
+  // A brush shows the field it paints, whatever the choice above (which comes back after).
+  const bool brush_overrides = (tool_ == Tool::paint && color_view_ != ColorView::stiffness) ||
+                               (tool_ == Tool::ring && color_view_ != ColorView::ring_radius);
+  if (brush_overrides)
     ImGui::TextDisabled("showing %s while its brush is active", rigidity_shown() ? "Rigidity" : "Ring radius");
+  if (rigidity_shown()) {
+    ImGui::TextDisabled("%s", kStiffnessLegend);
+  } else if (ring_radius_shown()) {
+    ImGui::TextDisabled("colour r = 1 .. %d", ring_radius_colour_top_);
   } else if (color_view_ == ColorView::distortion && distortion_valid_) {
     ImGui::TextDisabled("colour 0 .. %.3g (98th pct), max %.3g", distortion_high_, distortion_max_);
   }

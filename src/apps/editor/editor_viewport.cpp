@@ -253,15 +253,24 @@ void EditorApp::handle_shortcuts() {
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift, alt = io.KeyAlt;
 
   if (modal_) {
-    if (key_pressed(GLFW_KEY_X)) modal_->toggle_axis(0);
-    if (key_pressed(GLFW_KEY_Y)) modal_->toggle_axis(1);
-    if (key_pressed(GLFW_KEY_Z)) modal_->toggle_axis(2);
+    // Ctrl only snaps here: Ctrl+Z (undo's habit) cancels the transform; other chords with Ctrl,
+    // Alt or Super are not axis keys or digits.
+    if (ctrl && key_pressed(GLFW_KEY_Z)) {
+      finish_modal(false);
+      return;
+    }
+    const bool plain_key = !ctrl && !alt && !io.KeySuper;
+    if (plain_key && key_pressed(GLFW_KEY_X)) modal_->toggle_axis(0);
+    if (plain_key && key_pressed(GLFW_KEY_Y)) modal_->toggle_axis(1);
+    if (plain_key && key_pressed(GLFW_KEY_Z)) modal_->toggle_axis(2);
     // Blender's numeric input: G X 1.5 Enter moves by exactly 1.5 along X.
-    for (int d = 0; d <= 9; ++d)
-      if (key_pressed(GLFW_KEY_0 + d) || key_pressed(GLFW_KEY_KP_0 + d)) modal_->type_character(static_cast<char>('0' + d));
-    if (key_pressed(GLFW_KEY_PERIOD) || key_pressed(GLFW_KEY_KP_DECIMAL)) modal_->type_character('.');
-    if (key_pressed(GLFW_KEY_MINUS) || key_pressed(GLFW_KEY_KP_SUBTRACT)) modal_->type_character('-');
-    if (key_pressed(GLFW_KEY_BACKSPACE)) modal_->erase_character();
+    if (plain_key) {
+      for (int d = 0; d <= 9; ++d)
+        if (key_pressed(GLFW_KEY_0 + d) || key_pressed(GLFW_KEY_KP_0 + d)) modal_->type_character(static_cast<char>('0' + d));
+      if (key_pressed(GLFW_KEY_PERIOD) || key_pressed(GLFW_KEY_KP_DECIMAL)) modal_->type_character('.');
+      if (key_pressed(GLFW_KEY_MINUS) || key_pressed(GLFW_KEY_KP_SUBTRACT)) modal_->type_character('-');
+      if (key_pressed(GLFW_KEY_BACKSPACE)) modal_->erase_character();
+    }
     if (key_pressed(GLFW_KEY_ESCAPE)) finish_modal(false);
     if (key_pressed(GLFW_KEY_ENTER) || key_pressed(GLFW_KEY_KP_ENTER)) finish_modal(true);
     return;
@@ -539,6 +548,7 @@ void EditorApp::handle_viewport_input() {
 std::string EditorApp::solver_status_text(const LiveStats& stats) const {
   // The solver has nothing until the first handle group: say what to do, not "no mesh". Nothing
   // posted for this document: the live session's stats are still the last document's.
+  if (doc_.rest && !solver_input_error_.empty()) return "not solved: see the solver input error";
   if (doc_.rest && (stats.phase == LivePhase::empty || !posted_mesh_)) return "no handles yet";
   return stats.status.empty() ? to_string(stats.phase) : stats.status;
 }
