@@ -161,7 +161,7 @@ struct Reader {
     if (j.is_number_float()) fail(field, "expected an integer, got " + type_of(j));
     if (j.is_number_unsigned()) {
       const auto u = j.get<std::uint64_t>();
-      if (u > static_cast<std::uint64_t>(hi)) fail(field, j.dump() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      if ((lo > 0 && u < static_cast<std::uint64_t>(lo)) || u > static_cast<std::uint64_t>(hi)) fail(field, j.dump() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return static_cast<long long>(u);
     }
     if (!j.is_number_integer()) fail(field, "expected an integer, got " + type_of(j));
@@ -272,7 +272,7 @@ void parse_solver(const Reader& r, const json& root, Session& s) {
     const std::string name = r.string(*v, "solver.weights");
     s.solver.weights = r.named("solver.weights", [&] { return weight_policy_from_string(name); });
   }
-  if (auto* v = r.find(j, "max_iterations")) s.max_iterations = r.int_value(*v, "solver.max_iterations");
+  if (auto* v = r.find(j, "max_iterations")) s.max_iterations = r.int_value(*v, "solver.max_iterations", 1);
   if (auto* v = r.find(j, "tolerance")) s.tolerance = r.number(*v, "solver.tolerance");
   if (auto* v = r.find(j, "anderson_history")) s.anderson_history = r.int_value(*v, "solver.anderson_history");
   if (auto* v = r.find(j, "sr_alpha")) s.solver.sr_alpha = r.number(*v, "solver.sr_alpha");
@@ -330,7 +330,7 @@ HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index) {
   for (std::size_t k = 0; k < verts.size(); ++k) {
     const std::string field = at + ".vertices[" + std::to_string(k) + "]";
     const json& v = verts[k];
-    if ((v.is_number_integer() && v.get<long long>() < 0))
+    if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < 0)
       r.fail(field, "vertex index " + v.dump() + " is negative");
     // The upper bound is checked by validate_session, with the same message as for a session in memory.
     g.vertices.push_back(static_cast<int>(r.integer(v, field, 0, std::numeric_limits<int>::max())));
@@ -417,6 +417,18 @@ json parse_json_text(std::string_view text, const std::string& source) {
       hint = " (NaN and Infinity are not valid JSON numbers)";
     throw InvalidInputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
                             ": not valid JSON: " + what + hint);
+  } catch (const json::out_of_range& e) {
+    // A number past double's range (1e400): nlohmann names the token but not where it is.
+    std::string what = e.what();
+    const auto open = what.find('\''), close = what.rfind('\'');
+    if (e.id == 406 && open != std::string::npos && close > open) {
+      const std::string token = what.substr(open + 1, close - open - 1);
+      const std::size_t at = text.find(token);
+      const auto [line, column] = line_and_column(text, at == std::string_view::npos ? 0 : at);
+      throw InvalidInputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the number " +
+                              token + " is beyond double's range");
+    }
+    throw InvalidInputError(source + ": not valid JSON: " + what);
   } catch (const json::exception& e) {
     throw InvalidInputError(source + ": not valid JSON: " + std::string(e.what()));
   }
