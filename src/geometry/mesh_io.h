@@ -12,7 +12,8 @@
 //    (writers print the shortest decimal form that reads back exactly);
 //  - declared counts are checked against the bytes left in the file before anything is
 //    reserved, so a lying header (10^9 vertices, 3 present) fails fast in O(file size) memory;
-//  - colours: COFF 0..255 integers (any component > 1) or 0..1 floats; PLY integer types /255.
+//  - colours: COFF integers are 0..255 and floats 0..1 (Geomview's rule; floats above 1 read as
+//    0..255 too); PLY integer types /255.
 // Thread-safety: all functions are reentrant; they share no state.
 #include <filesystem>
 #include <string>
