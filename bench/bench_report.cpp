@@ -339,6 +339,7 @@ nlohmann::json scenario_json(const ScenarioResult& r) {
       j["solve_seconds"] = p.solve_seconds;
       j["warm_local_seconds"] = s.local_seconds;
       j["warm_anderson_seconds"] = s.anderson_seconds;
+      j["per_iteration_without_anderson_seconds"] = s.per_iteration_without_anderson_seconds;
       j["warm_rhs_seconds"] = s.rhs_seconds;
       j["warm_solve_seconds"] = s.solve_seconds;
       j["factor_nonzeros"] = p.factor_nonzeros;

@@ -1,5 +1,6 @@
 #pragma once
-// Reading an input file whole: meshes, constraints files and sessions. Only regular files are
+// Reading an input file whole: meshes, constraints files, sessions, .sel/.def selections and
+// .dmat matrices. Only regular files are
 // read: a FIFO named as an input would block the open (or wait for a writer for ever), and a
 // device such as /dev/zero would fill the memory.
 // Thread-safety: reentrant.
@@ -9,7 +10,8 @@
 namespace arapedit {
 
 /// The file's bytes. \throw IOError "<path>: no such file", "<path>: is a directory",
-/// "<path>: not a regular file (...)", or "<path>: <strerror>".
+/// "<path>: a FIFO, not a file: only regular files are read" (a device, a socket alike),
+/// "<path>: too large to read into memory (...)", or "<path>: <what failed>: <strerror>".
 std::string read_regular_file(const std::filesystem::path& path);
 
 }  // namespace arapedit

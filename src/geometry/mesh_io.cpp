@@ -42,16 +42,14 @@ std::vector<std::string> what_write_mesh_drops(const std::filesystem::path& path
   const bool uvs = mesh.UV.rows() > 0 && mesh.F_uv.rows() == mesh.F.rows();
   const bool normals = mesh.N.rows() > 0 && mesh.F_normal.rows() == mesh.F.rows();
   std::vector<std::string> dropped;
-  if (format == Format::off) {
-    if (uvs) dropped.push_back("texture coordinates (OFF has none)");
-    if (normals) dropped.push_back("normals (OFF has none)");
+  if (format == Format::off) {  // write_off writes OFF or COFF, never NOFF or STOFF
+    if (uvs) dropped.push_back("texture coordinates (the OFF writer keeps none)");
+    if (normals) dropped.push_back("normals (the OFF writer keeps none)");
   } else if (format == Format::ply) {
-    // As write_ply decides: one per vertex, indexed by the faces themselves, or nothing.
-    const auto per_vertex = [&](const auto& values, const Eigen::MatrixX3i& faces) {
-      return values.rows() == mesh.V.rows() && faces == mesh.F;
-    };
-    if (uvs && !per_vertex(mesh.UV, mesh.F_uv)) dropped.push_back("per-corner texture coordinates (PLY keeps one per vertex)");
-    if (normals && !per_vertex(mesh.N, mesh.F_normal)) dropped.push_back("per-corner normals (PLY keeps one per vertex)");
+    if (uvs && !mesh_io_detail::indexed_by_vertex(mesh, mesh.UV, mesh.F_uv))
+      dropped.push_back("per-corner texture coordinates (PLY keeps one per vertex)");
+    if (normals && !mesh_io_detail::indexed_by_vertex(mesh, mesh.N, mesh.F_normal))
+      dropped.push_back("per-corner normals (PLY keeps one per vertex)");
   }
   return dropped;
 }

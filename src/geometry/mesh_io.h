@@ -55,8 +55,8 @@ Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name,
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh);
 
 /// What of `mesh` the format `path` names cannot keep, for a warning before or after the
-/// write: e.g. "texture coordinates (OFF has none)", "per-corner normals (PLY keeps one per
-/// vertex)". Empty when everything is kept (always for OBJ). \throw InvalidInputError for an
+/// write: e.g. "texture coordinates (the OFF writer keeps none)", "per-corner normals (PLY
+/// keeps one per vertex)". Empty when everything is kept (always for OBJ). \throw InvalidInputError for an
 /// unknown extension.
 std::vector<std::string> what_write_mesh_drops(const std::filesystem::path& path, const Mesh& mesh);
 

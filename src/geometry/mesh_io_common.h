@@ -21,6 +21,14 @@ namespace arapedit::mesh_io_detail {
 
 using arapedit::printable;  // geometry/number_parsing.h
 
+/// Whether an attribute's corner indices `faces` are the triangles themselves, one value per
+/// vertex: the only form PLY stores (write_ply keeps it, what_write_mesh_drops says the rest).
+/// (Eigen's == on matrices of different sizes is undefined: the row counts are compared first.)
+template <class Values>
+bool indexed_by_vertex(const Mesh& mesh, const Values& values, const Eigen::MatrixX3i& faces) {
+  return values.rows() == mesh.V.rows() && faces.rows() == mesh.F.rows() && faces == mesh.F;
+}
+
 /// \throw InvalidInputError "<file>:<line>: <what>" (line 0 omits the line).
 [[noreturn]] void fail(const std::string& file, std::size_t line, const std::string& what);
 

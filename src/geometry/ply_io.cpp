@@ -392,9 +392,8 @@ void write_ply(std::FILE* f, const Mesh& mesh, const std::string& file) {
   const Eigen::Index nv = mesh.V.rows();
   const bool colors = mesh.vertex_colors.rows() == nv && nv > 0;
   // Per-vertex attributes only: PLY has no separate UV/normal indexing.
-  // (Eigen's == on matrices of different sizes is undefined: compare the row counts first.)
-  const bool normals = mesh.N.rows() == nv && mesh.F_normal.rows() == mesh.F.rows() && mesh.F_normal == mesh.F;
-  const bool uvs = mesh.UV.rows() == nv && mesh.F_uv.rows() == mesh.F.rows() && mesh.F_uv == mesh.F;
+  const bool normals = indexed_by_vertex(mesh, mesh.N, mesh.F_normal);
+  const bool uvs = indexed_by_vertex(mesh, mesh.UV, mesh.F_uv);
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by arapedit\nelement vertex ";
   append_int(out, nv);
   out += "\nproperty double x\nproperty double y\nproperty double z\n";

@@ -26,6 +26,7 @@
 // rotation, pivot, vertices. Optional (defaults): solver and each of its keys, color, visible,
 // camera.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -157,16 +158,20 @@ struct Reader {
     if (!std::isfinite(v)) fail(field, "is not finite");
     return v;
   }
+  // Worded as validate_session words its ranges, so a value reads the same whichever finds it.
+  [[noreturn]] void out_of_range(const std::string& field, const json& j, long long lo, long long hi) const {
+    fail(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+  }
   long long integer(const json& j, const std::string& field, long long lo, long long hi) const {
     if (j.is_number_float()) fail(field, "expected an integer, got " + type_of(j));
     if (j.is_number_unsigned()) {
       const auto u = j.get<std::uint64_t>();
-      if ((lo > 0 && u < static_cast<std::uint64_t>(lo)) || u > static_cast<std::uint64_t>(hi)) fail(field, j.dump() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      if ((lo > 0 && u < static_cast<std::uint64_t>(lo)) || u > static_cast<std::uint64_t>(hi)) out_of_range(field, j, lo, hi);
       return static_cast<long long>(u);
     }
     if (!j.is_number_integer()) fail(field, "expected an integer, got " + type_of(j));
     const auto v = j.get<long long>();
-    if (v < lo || v > hi) fail(field, j.dump() + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (v < lo || v > hi) out_of_range(field, j, lo, hi);
     return v;
   }
   int int_value(const json& j, const std::string& field, int lo = std::numeric_limits<int>::min(),
@@ -274,9 +279,9 @@ void parse_solver(const Reader& r, const json& root, Session& s) {
   }
   if (auto* v = r.find(j, "max_iterations")) s.max_iterations = r.int_value(*v, "solver.max_iterations", 1);
   if (auto* v = r.find(j, "tolerance")) s.tolerance = r.number(*v, "solver.tolerance");
-  if (auto* v = r.find(j, "anderson_history")) s.anderson_history = r.int_value(*v, "solver.anderson_history");
+  if (auto* v = r.find(j, "anderson_history")) s.anderson_history = r.int_value(*v, "solver.anderson_history", 0, kMaxAndersonHistory);
   if (auto* v = r.find(j, "sr_alpha")) s.solver.sr_alpha = r.number(*v, "solver.sr_alpha");
-  if (auto* v = r.find(j, "ring_radius")) s.solver.ring_radius = r.int_value(*v, "solver.ring_radius");
+  if (auto* v = r.find(j, "ring_radius")) s.solver.ring_radius = r.int_value(*v, "solver.ring_radius", 1, kMaxRingRadius);
   if (auto* v = r.find(j, "material_lambda")) s.solver.material_lambda = r.number(*v, "solver.material_lambda");
   if (auto* v = r.find(j, "vertex_stiffness")) {
     r.array(*v, "solver.vertex_stiffness");
@@ -288,7 +293,8 @@ void parse_solver(const Reader& r, const json& root, Session& s) {
     r.array(*v, "solver.vertex_ring_radius");
     s.solver.vertex_ring_radius.reserve(v->size());
     for (std::size_t i = 0; i < v->size(); ++i)
-      s.solver.vertex_ring_radius.push_back(r.int_value((*v)[i], "solver.vertex_ring_radius[" + std::to_string(i) + "]"));
+      s.solver.vertex_ring_radius.push_back(
+          r.int_value((*v)[i], "solver.vertex_ring_radius[" + std::to_string(i) + "]", 1, kMaxRingRadius));
   }
 }
 
@@ -423,7 +429,13 @@ json parse_json_text(std::string_view text, const std::string& source) {
     const auto open = what.find('\''), close = what.rfind('\'');
     if (e.id == 406 && open != std::string::npos && close > open) {
       const std::string token = what.substr(open + 1, close - open - 1);
-      const std::size_t at = text.find(token);
+      // The token where it stands alone: "0.2e308" holds "2e308" too.
+      const auto part_of_number = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'; };
+      std::size_t at = text.find(token);
+      while (at != std::string_view::npos &&
+             ((at > 0 && part_of_number(text[at - 1])) ||
+              (at + token.size() < text.size() && part_of_number(text[at + token.size()]))))
+        at = text.find(token, at + 1);
       const auto [line, column] = line_and_column(text, at == std::string_view::npos ? 0 : at);
       throw InvalidInputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the number " +
                               token + " is beyond double's range");
@@ -549,9 +561,10 @@ Session load_session(const std::filesystem::path& path, std::vector<std::string>
   const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);
   if (!std::filesystem::is_regular_file(mesh_status))
     throw IOError(path.string() + ": mesh.path: '" + s.mesh_path.string() + "' " +
-                  (!std::filesystem::exists(mesh_status)      ? "does not exist"
-                   : std::filesystem::is_directory(mesh_status) ? "is a folder, not a mesh file"
-                                                                : "is not a regular file") +
+                  (ec && ec != std::errc::no_such_file_or_directory ? "cannot be read (" + ec.message() + ")"
+                   : !std::filesystem::exists(mesh_status)          ? std::string("does not exist")
+                   : std::filesystem::is_directory(mesh_status)     ? std::string("is a directory, not a mesh file")
+                                                                    : std::string("is not a regular file")) +
                   " (paths are relative to the session file's folder)");
   return s;
 }

@@ -171,9 +171,9 @@ struct ArapSolver::Impl {
   std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
   std::vector<int> vertex_of_free;   // reduced row → vertex
   std::vector<char> held;            // held at the initial guess (component without constraint)
-  // Components with free vertices (the others are held, or constrained throughout: a vertex in
-  // no triangle is a component of its own).
-  int moving_components = 0;
+  // The one component with free vertices, or -1 when none or several have (the others are held,
+  // or constrained throughout: a vertex in no triangle is a component of its own).
+  int moving_component = -1;
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
   SparseCholesky cholesky;
   // The global step works in the solve's row order: the RHS is written there and the solution
@@ -485,7 +485,10 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   for (char anchored : component_anchored) unanchored += anchored ? 0 : 1;
   std::vector<char> component_moves(static_cast<std::size_t>(s.num_components), 0);
   for (const int v : s.vertex_of_free) component_moves[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])] = 1;
-  s.moving_components = static_cast<int>(std::count(component_moves.begin(), component_moves.end(), 1));
+  s.moving_component = std::count(component_moves.begin(), component_moves.end(), 1) == 1
+                           ? static_cast<int>(std::find(component_moves.begin(), component_moves.end(), 1) -
+                                              component_moves.begin())
+                           : -1;
   s.report.unconstrained_components = unanchored;
   s.report.held_vertices = held_count;
   s.report.free_vertices = static_cast<int>(s.vertex_of_free.size());
@@ -591,12 +594,20 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   // at rest, or the whole mesh moved): that motion of the mesh is the minimum, E = 0, taken at
   // once. The iteration would only approach it (from a posed start for ever: a relative test
   // does not end a solve whose energy goes to zero; anchors alone had run to the cap). One
-  // component with free vertices only: several may each have a motion of their own. Held
-  // components and lone vertices stay where they are, as the iteration leaves them.
-  const std::optional<RigidTransform3d> rigid =
-      s.moving_components == 1
-          ? rigid_motion_of_targets(s.mesh.V, s.constrained_internal, targets)
-          : std::nullopt;
+  // component with free vertices only: several may each have a motion of their own. Its own
+  // constraints decide the motion (others, on pieces it is not joined to, have no bearing on
+  // it); held components and lone vertices stay where they are, as the iteration leaves them.
+  const std::optional<RigidTransform3d> rigid = [&]() -> std::optional<RigidTransform3d> {
+    if (s.moving_component < 0) return std::nullopt;
+    std::vector<int> own;
+    std::vector<Eigen::Index> rows;
+    for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
+      if (s.component[static_cast<std::size_t>(s.constrained_internal[k])] == s.moving_component) {
+        own.push_back(s.constrained_internal[k]);
+        rows.push_back(static_cast<Eigen::Index>(k));
+      }
+    return rigid_motion_of_targets(s.mesh.V, own, targets(rows, Eigen::all));
+  }();
   if (rigid) {
     for (const int v : s.vertex_of_free)
       X.row(v) = (rigid->rotation * s.mesh.V.row(v).transpose() + rigid->translation).transpose();
@@ -748,13 +759,13 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
         it.accelerated = false;
         anderson->reset();
         accelerated = g_free;
-        scatter_packed(accelerated.data());
         if (keep_state) {  // the plain step's guarantee holds from the state it was built on
           s.rotations.swap(saved_rotations);
           s.bases.swap(saved_bases);
         }
         it.anderson_seconds += seconds_since(start);
         start = Clock::now();
+        scatter_packed(accelerated.data());
         energy = s.local_step(X, s.rotations, s.bases, nullptr, Impl::Start::warm);
         it.local_seconds += seconds_since(start);
       }

@@ -180,7 +180,8 @@ TEST_CASE("PLY round trip keeps per-vertex normals and UVs; OBJ-style seams are 
   CHECK(what_write_mesh_drops(dir / "seam.ply", seam) ==
         std::vector<std::string>{"per-corner texture coordinates (PLY keeps one per vertex)"});
   CHECK(what_write_mesh_drops(dir / "m.off", m) ==
-        std::vector<std::string>{"texture coordinates (OFF has none)", "normals (OFF has none)"});
+        std::vector<std::string>{"texture coordinates (the OFF writer keeps none)",
+                                 "normals (the OFF writer keeps none)"});
   CHECK(what_write_mesh_drops(dir / "seam.obj", seam).empty());
 }
 
@@ -337,6 +338,12 @@ TEST_CASE("OFF variants: counts on the header line, comments, edge counts, face 
   CHECK(mdark.vertex_colors(0, 0) == 1.0 / 255.0);
   CHECK(mdark.vertex_colors(1, 2) == 1.0 / 255.0);
   CHECK(mdark.vertex_colors(1, 0) == 0.0);
+  // Without alpha, nothing above 1: the integer form alone says 0..255.
+  auto ints = write_text(dir, "ints.off", "COFF\n3 1 0\n0 0 0 1 0 0\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2\n");
+  const Mesh mints = read_mesh(ints);
+  REQUIRE(mints.vertex_colors.rows() == 3);
+  CHECK(mints.vertex_colors(0, 0) == 1.0 / 255.0);
+  CHECK(mints.vertex_colors(2, 2) == 1.0 / 255.0);
 
   // Headerless OFF (counts first) and trailing content.
   MeshReadReport re;

@@ -277,7 +277,7 @@ TEST_CASE("session: load refuses a missing session file and a missing mesh") {
                        doctest::Contains(("mesh.path: '" + f.mesh_path.string() + "' does not exist").c_str()), IOError);
   std::filesystem::create_directories(f.mesh_path);  // a folder where the mesh was
   CHECK_THROWS_WITH_AS(load_session(f.dir / "s.json"),
-                       doctest::Contains(("mesh.path: '" + f.mesh_path.string() + "' is a folder").c_str()), IOError);
+                       doctest::Contains(("mesh.path: '" + f.mesh_path.string() + "' is a directory").c_str()), IOError);
 }
 
 TEST_CASE("save -> load -> save is byte-identical for a quaternion a few ulps off unit length") {

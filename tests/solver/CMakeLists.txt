@@ -155,12 +155,14 @@ if(TARGET arapedit)
                          render -o ${solver_cli_out}/never.png)
   solver_cli_usage_error(render_colour_map "--color-map: unknown colour map 'foo'"
                          render ${PROJECT_SOURCE_DIR}/assets/bar.obj --color-map foo -o ${solver_cli_out}/never.png)
-  solver_cli_usage_error(bench_energy "bench: --energy: CGAL has no counterpart of the 'r-ring' energy"
-                         bench --smoke --energy r-ring)
-  solver_cli_usage_error(bench_mesh_alone "bench: --mesh and --constraints go together"
-                         bench --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj --no-peer)
-  solver_cli_usage_error(bench_iterations "--iterations: must be a decimal integer >= 1, got '0'"
-                         bench --smoke --no-peer --iterations 0)
+  if(TARGET arapedit_bench)  # a build without the benchmark has no such options
+    solver_cli_usage_error(bench_energy "bench: --energy: CGAL has no counterpart of the 'r-ring' energy"
+                           bench --smoke --energy r-ring)
+    solver_cli_usage_error(bench_mesh_alone "bench: --mesh and --constraints go together"
+                           bench --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj --no-peer)
+    solver_cli_usage_error(bench_iterations "--iterations: must be a decimal integer >= 1, got '0'"
+                           bench --smoke --no-peer --iterations 0)
+  endif()
   add_test(NAME solver_cli_unknown_subcommand COMMAND arapedit deforn ${PROJECT_SOURCE_DIR}/assets/bar.obj)
   set_tests_properties(solver_cli_unknown_subcommand PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "unknown subcommand 'deforn' \\(deform, render, session, bench\\)")

@@ -74,6 +74,16 @@ TEST_CASE("a rigid motion is taken at once beside a vertex in no triangle and an
   const Eigen::MatrixX3d expected = (bar.V * R.transpose()).rowwise() + t.transpose();
   CHECK((result.positions.topRows(lone) - expected).cwiseAbs().maxCoeff() <= 1e-12);
   CHECK(result.positions.bottomRows(4) == mesh.V.bottomRows(4));
+  // The lone vertex constrained elsewhere: it goes to its target, and the bar's own constraints
+  // alone decide the bar's motion.
+  Constraints with_lone = rigid_constraints(mesh, handles, R, t);
+  with_lone.indices.push_back(lone);
+  with_lone.targets.conservativeResize(with_lone.targets.rows() + 1, 3);
+  with_lone.targets.bottomRows(1) << 1, 2, 3;
+  const SolveResult lone_moved = deform(mesh, with_lone, {}, options);
+  CHECK(lone_moved.iterations == 0);
+  CHECK((lone_moved.positions.topRows(lone) - expected).cwiseAbs().maxCoeff() <= 1e-12);
+  CHECK(lone_moved.positions.row(lone) == Eigen::RowVector3d(1, 2, 3));
 }
 
 TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterations to the cap") {
@@ -104,6 +114,30 @@ TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterati
     CHECK(result.status == SolveStatus::converged);
     CHECK(result.iterations == 0);
     CHECK((result.positions - cactus.V).cwiseAbs().maxCoeff() <= 1e-12 * bounding_box(cactus.V).diagonal());
+  }
+}
+
+TEST_CASE("the iteration's split: Anderson's step is timed apart, and only when it runs") {
+  // Attribution, not speed: without Anderson its column is exactly 0; with it, every iteration
+  // after the first (which has no history yet) spends something there.
+  const Mesh cactus = make_cactus();
+  const Constraints c = make_benchmark_scenario(cactus).constraints;
+  for (const int history : {0, 5}) {
+    CAPTURE(history);
+    SolveOptions options;
+    options.max_iterations = 20;
+    options.relative_tolerance = 0.0;
+    options.anderson_history = history;
+    const SolveResult result = deform(cactus, c, {}, options);
+    REQUIRE(result.history.size() == 20);
+    double summed = 0.0;
+    for (const IterationReport& it : result.history) {
+      CHECK(it.local_seconds > 0.0);
+      if (history == 0) CHECK(it.anderson_seconds == 0.0);
+      if (history > 0) CHECK(it.anderson_seconds > 0.0);
+      summed += it.anderson_seconds;
+    }
+    CHECK(result.anderson_seconds == doctest::Approx(summed));
   }
 }
 

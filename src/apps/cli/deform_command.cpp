@@ -183,7 +183,7 @@ void run_deform(const DeformArguments& args) {
     options.on_iteration = [](const IterationReport& it, const IteratePositions&) {
       std::printf("iteration %3d  energy %.9e  local %.2f ms  anderson %.2f ms  rhs %.2f ms  solve %.2f ms%s\n",
                   it.iteration, it.energy, 1e3 * it.local_seconds, 1e3 * it.anderson_seconds, 1e3 * it.rhs_seconds,
-                  1e3 * it.solve_seconds, it.accelerated ? "  (accelerated)" : "");
+                  1e3 * it.solve_seconds, it.accelerated ? "  (anderson)" : "");
       return true;
     };
   }
@@ -242,8 +242,8 @@ void add_deform_command(CLI::App& app) {
   cmd->add_option("--ring-radius", args->ring_radius, "r-ring cell radius r in [1, 32] (default 2; 1 = spokes)")
       ->check(integer_in(1, kMaxRingRadius));
   cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
-                  "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the bounding-box "
-                  "diagonal (selects --energy r-ring)")
+                  "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the triangles' "
+                  "bounding-box diagonal (selects --energy r-ring)")
       ->check(fraction_in_unit_interval());
   cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
       ->check(integer_in(1, kMaxEstimatedRingRadius));

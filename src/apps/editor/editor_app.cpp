@@ -877,10 +877,10 @@ void EditorApp::sync_solver() {
     start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
   } catch (const std::exception& e) {
     start_pose_.reset();
-    // Said once: every later edit finds the same fault until the group is mended, and the
-    // status line keeps saying it meanwhile.
+    // Said once, when the fault appears: every later edit (a drag, each frame) finds it again,
+    // with other numbers, until the groups are mended; the solver panel shows the newest.
     const std::string message = std::string("Solver input: ") + e.what();
-    if (message != solver_input_error_) report_error(message);
+    if (solver_input_error_.empty()) report_error(message);
     solver_input_error_ = message;
   }
 }

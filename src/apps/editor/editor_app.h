@@ -183,6 +183,7 @@ class EditorApp {
   void estimate_ring_radius();       // starts the estimate on its own thread
   void take_ring_radius_estimate();  // applies a finished estimate (each frame)
   [[nodiscard]] bool rigidity_shown() const;
+  [[nodiscard]] std::string stiffness_legend() const;
   [[nodiscard]] bool ring_radius_shown() const;
   [[nodiscard]] bool painting_tool() const { return tool_ == Tool::paint || tool_ == Tool::ring; }
   [[nodiscard]] ui::BrushFootprint& paint_footprint();
@@ -343,6 +344,8 @@ class EditorApp {
 
   // Colour view
   enum class ColorView { none, distortion, stiffness, ring_radius };
+  /// The field the viewport colours by: the chosen one, or the active brush's.
+  [[nodiscard]] ColorView shown_color_view() const;
   static constexpr int kColorViews = 4;
   static constexpr const char* kColorViewNames[kColorViews] = {"None", "Distortion", "Rigidity", "Ring radius"};
   ColorView color_view_ = ColorView::none;
@@ -352,8 +355,8 @@ class EditorApp {
   std::uint64_t distortion_key_ = 0, distortion_posted_pose_ = ~0ull;
   std::chrono::steady_clock::time_point distortion_posted_at_{};
   double distortion_high_ = 0.0, distortion_max_ = 0.0;
-  int ring_radius_colour_top_ = 2;
-  std::string solver_input_error_;  ///< why the document's groups could not be posted, or empty  // the ring-radius view's top of scale (r = 1 at the bottom)
+  int ring_radius_colour_top_ = 2;  ///< the ring-radius view's top of scale (r = 1 at the bottom)
+  std::string solver_input_error_;  ///< why the document's groups could not be posted, or empty
   bool distortion_valid_ = false;
   bool scalar_uploaded_ = false;       ///< the renderer holds the field for the mode below
   ColorView scalar_mode_ = ColorView::none;

@@ -29,11 +29,16 @@ bool same_cells(const SolverSettings& a, const SolverSettings& b) {
 
 }  // namespace
 
-bool EditorApp::rigidity_shown() const { return color_view_ == ColorView::stiffness || tool_ == Tool::paint; }
-
-bool EditorApp::ring_radius_shown() const {
-  return tool_ == Tool::ring || (color_view_ == ColorView::ring_radius && tool_ != Tool::paint);
+EditorApp::ColorView EditorApp::shown_color_view() const {
+  // A brush shows the field it paints, whatever the choice (which comes back after).
+  if (tool_ == Tool::paint) return ColorView::stiffness;
+  if (tool_ == Tool::ring) return ColorView::ring_radius;
+  return color_view_;
 }
+
+bool EditorApp::rigidity_shown() const { return shown_color_view() == ColorView::stiffness; }
+
+bool EditorApp::ring_radius_shown() const { return shown_color_view() == ColorView::ring_radius; }
 
 ui::BrushFootprint& EditorApp::paint_footprint() {
   return tool_ == Tool::ring ? static_cast<ui::BrushFootprint&>(ring_brush_) : stiffness_brush_;
@@ -41,9 +46,7 @@ ui::BrushFootprint& EditorApp::paint_footprint() {
 
 void EditorApp::update_color_view() {
   if (!doc_.rest) return;
-  const ColorView mode = rigidity_shown()      ? ColorView::stiffness
-                         : ring_radius_shown() ? ColorView::ring_radius
-                                               : color_view_;
+  const ColorView mode = shown_color_view();
   if (scalar_mesh_ != renderer_mesh_) {
     scalar_uploaded_ = false;  // set_mesh cleared the renderer's field
     scalar_mesh_ = renderer_mesh_;

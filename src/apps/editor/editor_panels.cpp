@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <numbers>
@@ -27,15 +28,17 @@ namespace arapedit::editor {
 namespace {
 
 // "%.4f" for the coordinates people type; past a million the digits would run out of the field
-// (a translation of 1e308 printed 309 of them), so those read in six significant ones.
+// (a translation of 1e308 printed 309 of them), so those read in six significant ones, and
+// without ImGui's rounding to the format (which would snap 1234567.8 to 1234570).
 const char* coordinate_format(const double (&v)[3]) {
   for (double x : v)
     if (!(std::abs(x) < 1e6)) return "%.6g";
   return "%.4f";
 }
+ImGuiSliderFlags coordinate_flags(const char* format) {
+  return std::strcmp(format, "%.6g") == 0 ? ImGuiSliderFlags_NoRoundToFormat : ImGuiSliderFlags_None;
+}
 
-// The diverging map's ends and middle (render/color_map.cpp), as stiffness_display_values maps k.
-constexpr const char* kStiffnessLegend = "blue k = 0.1  -  light grey 1  -  red 10";
 
 std::string format_number(double value) {
   char text[32];
@@ -575,7 +578,15 @@ void EditorApp::draw_rigidity_section() {
   ImGui::BeginDisabled(k.empty());
   if (ImGui::Button("Reset##rigidity")) reset_rigidity();
   ImGui::EndDisabled();
-  ImGui::TextDisabled("%s", kStiffnessLegend);
+  ImGui::TextDisabled("%s", stiffness_legend().c_str());
+}
+
+// The diverging map's ends and middle (render/color_map.cpp), as stiffness_display_values maps
+// the brush's range in log k.
+std::string EditorApp::stiffness_legend() const {
+  return "blue k = " + format_number(stiffness_brush_.low) + "  -  light grey " +
+         format_number(std::sqrt(stiffness_brush_.low * stiffness_brush_.high)) + "  -  red " +
+         format_number(stiffness_brush_.high);
 }
 
 void EditorApp::draw_ring_radius_section() {
@@ -810,7 +821,7 @@ void EditorApp::draw_transform_section() {
   const double step = snap_.translate_step;
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         coordinate_format(t))) {
+                         coordinate_format(t), coordinate_flags(coordinate_format(t)))) {
     g.translation = Eigen::Vector3d(t[0], t[1], t[2]);
     touch();
   }
@@ -826,7 +837,7 @@ void EditorApp::draw_transform_section() {
   double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
   if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         coordinate_format(p))) {
+                         coordinate_format(p), coordinate_flags(coordinate_format(p)))) {
     // Moving the pivot must not move the vertices: compensate the translation.
     const Eigen::Vector3d np(p[0], p[1], p[2]);
     const Eigen::Matrix3d R = g.rotation.normalized().toRotationMatrix();
@@ -951,6 +962,11 @@ void EditorApp::draw_solver_section() {
   note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
   ImGui::Text("%s", solver_status_text(stats).c_str());
+  if (!solver_input_error_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.55f, 0.45f, 1.0f));
+    ImGui::TextWrapped("%s", solver_input_error_.c_str());
+    ImGui::PopStyleColor();
+  }
   if (!solving_this_document) {
     ImGui::Text("%d vertices%s", doc_.rest ? doc_.rest->num_vertices() : 0,
                 solver_input_error_.empty() ? ", nothing to solve" : "");
@@ -1025,13 +1041,10 @@ void EditorApp::draw_view_section() {
   help_marker("Distortion: per-vertex local ARAP energy over the cell's rest energy (0 = rigid),\n"
               "computed off the UI thread a few times a second. Rigidity: the painted stiffness.\n"
               "Ring radius: the r-ring energy's per-vertex r.");
-  // A brush shows the field it paints, whatever the choice above (which comes back after).
-  const bool brush_overrides = (tool_ == Tool::paint && color_view_ != ColorView::stiffness) ||
-                               (tool_ == Tool::ring && color_view_ != ColorView::ring_radius);
-  if (brush_overrides)
+  if (shown_color_view() != color_view_)
     ImGui::TextDisabled("showing %s while its brush is active", rigidity_shown() ? "Rigidity" : "Ring radius");
   if (rigidity_shown()) {
-    ImGui::TextDisabled("%s", kStiffnessLegend);
+    ImGui::TextDisabled("%s", stiffness_legend().c_str());
   } else if (ring_radius_shown()) {
     ImGui::TextDisabled("colour r = 1 .. %d", ring_radius_colour_top_);
   } else if (color_view_ == ColorView::distortion && distortion_valid_) {

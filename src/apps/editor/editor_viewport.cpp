@@ -548,7 +548,8 @@ void EditorApp::handle_viewport_input() {
 std::string EditorApp::solver_status_text(const LiveStats& stats) const {
   // The solver has nothing until the first handle group: say what to do, not "no mesh". Nothing
   // posted for this document: the live session's stats are still the last document's.
-  if (doc_.rest && !solver_input_error_.empty()) return "not solved: see the solver input error";
+  if (doc_.rest && !solver_input_error_.empty())
+    return posted_mesh_ ? "showing the groups as they were before the input error" : "not solved: input error";
   if (doc_.rest && (stats.phase == LivePhase::empty || !posted_mesh_)) return "no handles yet";
   return stats.status.empty() ? to_string(stats.phase) : stats.status;
 }

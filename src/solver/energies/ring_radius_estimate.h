@@ -1,7 +1,8 @@
 #pragma once
 // An estimate of the per-vertex r of the r-ring energy (energies/r_ring_cells.h) from a
 // world-space size, so the rigidity scale no longer depends on the mesh resolution: the same
-// fraction of the bounding-box diagonal gives twice the r on a mesh with half the edge length.
+// fraction of the bounding-box diagonal (the triangles' box: a vertex in no triangle is no part
+// of the size) gives twice the r on a mesh with half the edge length.
 //
 // Each vertex's local edge length h_v is the mean edge length of its incident triangles
 // (every triangle's three edges: on a regular grid all triangles are congruent, so h is the
@@ -23,7 +24,7 @@ inline constexpr int kMaxEstimatedRingRadius = kMaxRingRadius;
 
 struct RingRadiusEstimate {
   std::vector<int> radius;     ///< #V values in [1, max_radius], for SolverSettings::vertex_ring_radius
-  double target_length = 0.0;  ///< fraction × bounding-box diagonal (world units)
+  double target_length = 0.0;  ///< fraction × the triangles' bounding-box diagonal (world units)
 };
 
 /// \throw InvalidInputError naming the argument: `fraction` not in (0, 1], `max_radius` not in
