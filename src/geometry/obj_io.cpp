@@ -263,7 +263,7 @@ Mesh read_obj(const std::string& file, std::string& data, MeshReadReport* report
     const std::size_t colored = b.colors.size() / 3;
     if (colored > 0)
       b.warnings.push_back("vertex colours dropped: only " + std::to_string(colored) + " of " +
-                           std::to_string(total.v) + " vertices have them");
+                           std::to_string(total.v) + " vertices " + (colored == 1 ? "has" : "have") + " them");
     b.colors.clear();
   }
   {  // as OFF and PLY do: colours are 0..1, anything outside is clamped and said so

@@ -163,7 +163,12 @@ struct Reader {
     fail(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
   }
   long long integer(const json& j, const std::string& field, long long lo, long long hi) const {
-    if (j.is_number_float()) fail(field, "expected an integer, got " + type_of(j));
+    if (j.is_number_float()) {
+      // Digits past 64 bits reach here as a double: a whole number, only out of range.
+      const double v = j.get<double>();
+      if (std::isfinite(v) && v == std::floor(v) && std::abs(v) >= 9.2e18) out_of_range(field, j, lo, hi);
+      fail(field, "expected an integer, got " + type_of(j));
+    }
     if (j.is_number_unsigned()) {
       const auto u = j.get<std::uint64_t>();
       if ((lo > 0 && u < static_cast<std::uint64_t>(lo)) || u > static_cast<std::uint64_t>(hi)) out_of_range(field, j, lo, hi);
@@ -382,6 +387,31 @@ std::pair<int, int> line_and_column(std::string_view text, std::size_t byte) {
   return {line, column};
 }
 
+// Where `token` stands as a number of its own: outside strings (a name "1e400" is no number),
+// and not inside a longer one ("0.2e308" holds "2e308"). npos when nowhere.
+std::size_t number_position(std::string_view text, std::string_view token) {
+  const auto part_of_number = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
+  };
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;  // the escaped character is part of the string
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      continue;
+    }
+    if (text.compare(i, token.size(), token) == 0 && (i == 0 || !part_of_number(text[i - 1])) &&
+        (i + token.size() == text.size() || !part_of_number(text[i + token.size()])))
+      return i;
+  }
+  return std::string_view::npos;
+}
+
 json parse_json_text(std::string_view text, const std::string& source) {
   // Tracks the keys of every open object so a repeated key is refused rather than silently
   // resolved to whichever copy the parser keeps.
@@ -429,13 +459,7 @@ json parse_json_text(std::string_view text, const std::string& source) {
     const auto open = what.find('\''), close = what.rfind('\'');
     if (e.id == 406 && open != std::string::npos && close > open) {
       const std::string token = what.substr(open + 1, close - open - 1);
-      // The token where it stands alone: "0.2e308" holds "2e308" too.
-      const auto part_of_number = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'; };
-      std::size_t at = text.find(token);
-      while (at != std::string_view::npos &&
-             ((at > 0 && part_of_number(text[at - 1])) ||
-              (at + token.size() < text.size() && part_of_number(text[at + token.size()]))))
-        at = text.find(token, at + 1);
+      const std::size_t at = number_position(text, token);
       const auto [line, column] = line_and_column(text, at == std::string_view::npos ? 0 : at);
       throw InvalidInputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": the number " +
                               token + " is beyond double's range");
@@ -544,6 +568,21 @@ Session parse_session(std::string_view text, const std::string& source, const st
   s.groups.reserve(groups.size());
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
     s.groups.push_back(parse_group(r, groups[gi], gi));
+  // Read as they are (sessions from other tools), but said: messages and the editor's history
+  // name groups by name.
+  for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {
+    const std::string& name = s.groups[gi].name;
+    const std::string at = "groups[" + std::to_string(gi) + "].name";
+    if (name.find_first_not_of(" \t") == std::string::npos) {
+      r.warn(at + ": blank");
+      continue;
+    }
+    for (std::size_t earlier = 0; earlier < gi; ++earlier)
+      if (s.groups[earlier].name == name) {
+        r.warn(at + ": '" + name + "' is also groups[" + std::to_string(earlier) + "]'s name");
+        break;
+      }
+  }
   parse_pose_reference(r, root, session_dir, s);
   parse_camera(r, root, s);
   try {

@@ -171,9 +171,9 @@ struct ArapSolver::Impl {
   std::vector<int> free_of_vertex;   // reduced row, or -1 for constrained/held
   std::vector<int> vertex_of_free;   // reduced row → vertex
   std::vector<char> held;            // held at the initial guess (component without constraint)
-  // The one component with free vertices, or -1 when none or several have (the others are held,
-  // or constrained throughout: a vertex in no triangle is a component of its own).
-  int moving_component = -1;
+  // The components with free vertices (the others are held, or constrained throughout: a
+  // vertex in no triangle is a component of its own).
+  std::vector<int> moving_components;
   Eigen::SparseMatrix<double, Eigen::RowMajor> L_free_fixed;  // free rows × all columns (fixed ones only)
   SparseCholesky cholesky;
   // The global step works in the solve's row order: the RHS is written there and the solution
@@ -485,10 +485,9 @@ void ArapSolver::set_constrained_vertices(const std::vector<int>& indices) {
   for (char anchored : component_anchored) unanchored += anchored ? 0 : 1;
   std::vector<char> component_moves(static_cast<std::size_t>(s.num_components), 0);
   for (const int v : s.vertex_of_free) component_moves[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])] = 1;
-  s.moving_component = std::count(component_moves.begin(), component_moves.end(), 1) == 1
-                           ? static_cast<int>(std::find(component_moves.begin(), component_moves.end(), 1) -
-                                              component_moves.begin())
-                           : -1;
+  s.moving_components.clear();
+  for (std::size_t c = 0; c < component_moves.size(); ++c)
+    if (component_moves[c]) s.moving_components.push_back(static_cast<int>(c));
   s.report.unconstrained_components = unanchored;
   s.report.held_vertices = held_count;
   s.report.free_vertices = static_cast<int>(s.vertex_of_free.size());
@@ -590,28 +589,39 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
   RowPositions X = initial_guess ? rows_to_internal<RowPositions>(*initial_guess, s.order) : RowPositions(s.mesh.V);
   for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
     X.row(s.constrained_internal[k]) = targets.row(static_cast<Eigen::Index>(k));
-  // Targets that one rigid motion puts on the constrained vertices' rest positions (all held
-  // at rest, or the whole mesh moved): that motion of the mesh is the minimum, E = 0, taken at
-  // once. The iteration would only approach it (from a posed start for ever: a relative test
-  // does not end a solve whose energy goes to zero; anchors alone had run to the cap). One
-  // component with free vertices only: several may each have a motion of their own. Its own
-  // constraints decide the motion (others, on pieces it is not joined to, have no bearing on
-  // it); held components and lone vertices stay where they are, as the iteration leaves them.
-  const std::optional<RigidTransform3d> rigid = [&]() -> std::optional<RigidTransform3d> {
-    if (s.moving_component < 0) return std::nullopt;
-    std::vector<int> own;
-    std::vector<Eigen::Index> rows;
-    for (std::size_t k = 0; k < s.constrained_internal.size(); ++k)
-      if (s.component[static_cast<std::size_t>(s.constrained_internal[k])] == s.moving_component) {
-        own.push_back(s.constrained_internal[k]);
-        rows.push_back(static_cast<Eigen::Index>(k));
-      }
-    return rigid_motion_of_targets(s.mesh.V, own, targets(rows, Eigen::all));
+  // Targets that one rigid motion per piece puts on its constrained vertices' rest positions
+  // (all held at rest, or each piece moved as one): those motions are the minimum, E = 0, taken
+  // at once. The iteration would only approach it (from a posed start for ever: a relative test
+  // does not end a solve whose energy goes to zero; anchors alone had run to the cap). Each
+  // piece with free vertices has its own constraints decide its motion (others, on pieces it is
+  // not joined to, have no bearing on it); held pieces and lone vertices stay where they are,
+  // as the iteration leaves them.
+  const bool rigid = [&] {
+    if (s.moving_components.empty()) return false;
+    std::vector<int> slot(static_cast<std::size_t>(s.num_components), -1);
+    for (std::size_t m = 0; m < s.moving_components.size(); ++m)
+      slot[static_cast<std::size_t>(s.moving_components[m])] = static_cast<int>(m);
+    std::vector<std::vector<int>> own(s.moving_components.size());
+    std::vector<std::vector<Eigen::Index>> rows(s.moving_components.size());
+    for (std::size_t k = 0; k < s.constrained_internal.size(); ++k) {
+      const int m = slot[static_cast<std::size_t>(s.component[static_cast<std::size_t>(s.constrained_internal[k])])];
+      if (m < 0) continue;
+      own[static_cast<std::size_t>(m)].push_back(s.constrained_internal[k]);
+      rows[static_cast<std::size_t>(m)].push_back(static_cast<Eigen::Index>(k));
+    }
+    std::vector<RigidTransform3d> motion;
+    for (std::size_t m = 0; m < own.size(); ++m) {
+      const auto fit = rigid_motion_of_targets(s.mesh.V, own[m], targets(rows[m], Eigen::all));
+      if (!fit) return false;
+      motion.push_back(*fit);
+    }
+    for (const int v : s.vertex_of_free) {
+      const RigidTransform3d& t =
+          motion[static_cast<std::size_t>(slot[static_cast<std::size_t>(s.component[static_cast<std::size_t>(v)])])];
+      X.row(v) = (t.rotation * s.mesh.V.row(v).transpose() + t.translation).transpose();
+    }
+    return true;
   }();
-  if (rigid) {
-    for (const int v : s.vertex_of_free)
-      X.row(v) = (rigid->rotation * s.mesh.V.row(v).transpose() + rigid->translation).transpose();
-  }
 
   // The plain variants' iterates go straight into the local step's position pairs, not into
   // X (one pass over the positions fewer per iteration); X's free rows are then brought up to

@@ -1,8 +1,8 @@
 #pragma once
 // Whether some targets are one rigid motion of their vertices' rest positions, and which:
 // the solver's shortcut for constraints that move a mesh rigidly (or hold it at rest), where
-// ARAP's answer is that motion of the piece they hold (the one component with free vertices;
-// held pieces and lone vertices stay) with zero energy and the local/global
+// ARAP's answer is that motion of the piece they hold (each component with free vertices by
+// its own constraints; held pieces and lone vertices stay) with zero energy and the local/global
 // iteration would approach it only linearly (from a posed start, for ever: a relative energy
 // test does not end a solve whose energy goes to zero).
 // Thread-safety: pure function.

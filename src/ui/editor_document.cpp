@@ -131,13 +131,16 @@ void delete_group(EditorDocument& doc, int group) {
   }
 }
 
-void rename_group(EditorDocument& doc, int group, const std::string& name) {
+std::string rename_group(EditorDocument& doc, int group, const std::string& typed) {
   check_group(doc, group);
-  if (name.empty()) throw InvalidInputError("a group needs a name");
+  const std::size_t first = typed.find_first_not_of(" \t"), last = typed.find_last_not_of(" \t");
+  if (first == std::string::npos) throw InvalidInputError("a group needs a name");
+  const std::string name = typed.substr(first, last - first + 1);
   for (std::size_t g = 0; g < doc.session.groups.size(); ++g)
     if (static_cast<int>(g) != group && doc.session.groups[g].name == name)
       throw InvalidInputError("another group is already named '" + name + "'");
   doc.session.groups[static_cast<std::size_t>(group)].name = name;
+  return name;
 }
 
 void set_group_role(EditorDocument& doc, int group, HandleRole role) {

@@ -64,9 +64,10 @@ std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc)
 
 /// \throw InvalidInputError for an index out of range (for all functions taking `group`).
 void delete_group(EditorDocument& doc, int group);
-/// Also refuses an empty name and one another group has (messages and the history name groups
-/// by name: two alike could not be told apart).
-void rename_group(EditorDocument& doc, int group, const std::string& name);
+/// Blanks around `name` are dropped; a name left empty, or one another group has, is refused
+/// (messages and the history name groups by name: two alike could not be told apart).
+/// Returns the name given.
+std::string rename_group(EditorDocument& doc, int group, const std::string& name);
 void set_group_role(EditorDocument& doc, int group, HandleRole role);
 /// Selects exactly the group's vertices and makes it active.
 void select_group(EditorDocument& doc, int group);

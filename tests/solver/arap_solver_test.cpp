@@ -84,6 +84,25 @@ TEST_CASE("a rigid motion is taken at once beside a vertex in no triangle and an
   CHECK(lone_moved.iterations == 0);
   CHECK((lone_moved.positions.topRows(lone) - expected).cwiseAbs().maxCoeff() <= 1e-12);
   CHECK(lone_moved.positions.row(lone) == Eigen::RowVector3d(1, 2, 3));
+
+  // Two bars, each moved by a motion of its own: both motions at once (it had iterated to the
+  // cap, 5e-3 off).
+  Mesh two = bar;
+  const int nb = bar.num_vertices();
+  two.V.conservativeResize(2 * nb, 3);
+  two.V.bottomRows(nb) = bar.V.rowwise() + Eigen::RowVector3d(0, 5, 0);
+  two.F.conservativeResize(2 * bar.F.rows(), 3);
+  two.F.bottomRows(bar.F.rows()) = bar.F.array() + nb;
+  const Eigen::Matrix3d R2 = Eigen::AngleAxisd(-0.9, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+  const Eigen::Vector3d t2(-3.0, 0.5, 1.0);
+  std::vector<int> second;
+  for (int v : handles) second.push_back(v + nb);
+  const Constraints both = concat(rigid_constraints(two, handles, R, t), rigid_constraints(two, second, R2, t2));
+  const SolveResult both_moved = deform(two, both, {}, options);
+  CHECK(both_moved.iterations == 0);
+  CHECK((both_moved.positions.topRows(nb) - expected).cwiseAbs().maxCoeff() <= 1e-12);
+  const Eigen::MatrixX3d expected2 = (two.V.bottomRows(nb) * R2.transpose()).rowwise() + t2.transpose();
+  CHECK((both_moved.positions.bottomRows(nb) - expected2).cwiseAbs().maxCoeff() <= 1e-12);
 }
 
 TEST_CASE("anchors alone, from a posed start: the rest pose at once, not iterations to the cap") {

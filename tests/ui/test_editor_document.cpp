@@ -94,6 +94,10 @@ TEST_CASE("group edits validate their arguments and keep the active group pointi
   CHECK_THROWS_WITH_AS(ui::rename_group(doc, 1, "left"), "another group is already named 'left'", InvalidInputError);
   CHECK(doc.session.groups[1].name != "left");
   ui::rename_group(doc, 0, "left");  // its own name again: nothing to refuse
+  CHECK_THROWS_WITH_AS(ui::rename_group(doc, 1, "   "), "a group needs a name", InvalidInputError);
+  CHECK_THROWS_WITH_AS(ui::rename_group(doc, 1, "left "), "another group is already named 'left'", InvalidInputError);
+  CHECK(ui::rename_group(doc, 1, "  right\t") == "right");
+  CHECK(doc.session.groups[1].name == "right");
   ui::set_group_role(doc, 0, HandleRole::anchor);
   CHECK(doc.session.groups[0].role == HandleRole::anchor);
   select(doc, {0, 1, 2});

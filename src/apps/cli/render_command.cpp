@@ -38,6 +38,7 @@ struct RenderArguments {
   double fov = 30.0;
   bool fov_given = false;  ///< --fov overrides a session camera's field of view
   bool up_given = false;   ///< --up overrides a session camera's up axis
+  bool color_map_given = false;  ///< --color-map given (an empty value is refused, not the default)
   bool from_rest = false;  ///< --deformed solves from rest, not from the session's saved pose
   std::string up = "y";
   bool wireframe = false;
@@ -145,7 +146,7 @@ void run_render(const RenderArguments& args) {
   if (!(args.color_range >= 0.0) || !std::isfinite(args.color_range))
     throw UsageError("render", "--color-range must be a finite value >= 0 (0 = automatic)");
   const ColorMap color_map = [&] {
-    if (args.color_map.empty()) return args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential;
+    if (!args.color_map_given) return args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential;
     try {
       return color_map_from_string(args.color_map);
     } catch (const InvalidInputError& e) {
@@ -302,6 +303,7 @@ void add_render_command(CLI::App& app) {
   cmd->callback([args, cmd] {
     args->fov_given = cmd->count("--fov") > 0;
     args->up_given = cmd->count("--up") > 0;
+    args->color_map_given = cmd->count("--color-map") > 0;
     run_render(*args);
   });
 }

@@ -50,7 +50,8 @@ void check_text_output(const std::string& command, const std::string& output, co
 
 void print_groups(const Session& s) {
   for (const auto& g : s.groups)
-    std::printf("  %-12s %-7s %6zu vertices\n", g.name.c_str(), to_string(g.role), g.vertices.size());
+    std::printf("  %-12s %-7s %s\n", g.name.c_str(), to_string(g.role),
+                count_text(static_cast<long long>(g.vertices.size()), "vertex", "vertices").c_str());
 }
 
 void run_import(const SessionArguments& args) {

@@ -755,8 +755,9 @@ void EditorApp::draw_groups_section() {
     if (rename_buffer_ != g.name) {
       const std::string old = g.name;
       try {
-        ui::rename_group(doc_, a, rename_buffer_);
-        commit("Rename " + old + " to " + rename_buffer_);
+        const std::string given = ui::rename_group(doc_, a, rename_buffer_);
+        rename_buffer_ = given;
+        if (given != old) commit("Rename " + old + " to " + given);
       } catch (const InvalidInputError& e) {
         // Said, and the field shows the name the group kept (not the refused text).
         notice_ = std::string("Not renamed: ") + e.what() + "; the group keeps the name '" + old + "'";

@@ -254,8 +254,8 @@ void EditorApp::handle_shortcuts() {
 
   if (modal_) {
     // Ctrl only snaps here: Ctrl+Z (undo's habit) cancels the transform; other chords with Ctrl,
-    // Alt or Super are not axis keys or digits.
-    if (ctrl && key_pressed(GLFW_KEY_Z)) {
+    // Alt or Super (redo's Ctrl+Shift+Z and Ctrl+Y among them) are not axis keys or digits.
+    if (ctrl && !shift && key_pressed(GLFW_KEY_Z)) {
       finish_modal(false);
       return;
     }

@@ -97,6 +97,11 @@ text("invalid_utf8_name.json", valid.replace('"base"', '"ba\xff\xfese"').encode(
 text("nan_literal.json", valid.replace('"translation": [\n        0,\n        0,\n        0.5', '"translation": [\n        NaN,\n        0,\n        0.5'), "error", "NaN and Infinity are not valid JSON numbers")
 text("infinity_literal.json", valid.replace('"tolerance": 1e-06', '"tolerance": Infinity'), "error", "NaN and Infinity are not valid JSON numbers")
 text("number_overflow.json", valid.replace('"tolerance": 1e-06', '"tolerance": 1e999'), "error", ":14:18: the number 1e999 is beyond double's range")
+# The same digits in a string before it are no number: the position is the number's.
+text("number_overflow_after_string.json",
+     valid.replace('"tolerance": 1e-06', '"tolerance": 1e999')
+          .replace('"format": "arapedit-session",', '"format": "arapedit-session", "note": "1e999 x",'),
+     "error", ":14:18: the number 1e999 is beyond double's range")
 text("duplicate_key.json", valid.replace('"name": "tip",', '"name": "tip",\n      "name": "tip2",'), "error", "key 'name' appears twice")
 text("deep_nesting.json", valid.replace('"format"', '"x": ' + "[" * 200 + "]" * 200 + ',\n  "format"'), "error", "nested deeper than")
 text("top_level_array.json", "[" + valid + "]", "error", "(top level): expected a JSON object, got an array")
@@ -228,6 +233,8 @@ def minimal(s):
     for g in s["groups"]:
         del g["color"]
         del g["visible"]
+mutate("ok_duplicate_group_name.json", setv(["groups", 1, "name"], "base"), "ok", "groups[1].name: 'base' is also groups[0]'s name")
+mutate("ok_blank_group_name.json", setv(["groups", 1, "name"], "   "), "ok", "groups[1].name: blank")
 mutate("ok_minimal.json", minimal, "ok", "-")
 mutate("ok_no_groups.json", setv(["groups"], []), "ok", "-")
 mutate("ok_empty_group.json", setv(["groups", 1, "vertices"], []), "ok", "-")
