@@ -2,6 +2,7 @@
 // `arapedit deform --session S.json -o OUT`
 // (plus energy options; `--ring-radius-auto FRACTION` estimates a per-vertex r-ring radius)
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -160,13 +161,22 @@ void run_deform(const DeformArguments& args) {
     }();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     settings.vertex_ring_radius = e.radius;
-    long long sum = 0;
-    for (int r : e.radius) sum += r;
+    // Over the vertices triangles use: the others' r means nothing.
+    std::vector<char> used(e.radius.size(), 0);
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(mesh.F(f, c))] = 1;
+    long long sum = 0, count = 0;
+    int low = std::numeric_limits<int>::max(), high = 0;
+    for (std::size_t v = 0; v < e.radius.size(); ++v) {
+      if (!used[v]) continue;
+      sum += e.radius[v];
+      ++count;
+      low = std::min(low, e.radius[v]);
+      high = std::max(high, e.radius[v]);
+    }
     std::printf("ring radius estimate: target %.6g (%.4g of the diagonal), r %d..%d, mean %.2f (%.3f s)\n",
-                e.target_length,
-                args.ring_radius_auto, *std::min_element(e.radius.begin(), e.radius.end()),
-                *std::max_element(e.radius.begin(), e.radius.end()),
-                static_cast<double>(sum) / static_cast<double>(e.radius.size()), seconds);
+                e.target_length, args.ring_radius_auto, count > 0 ? low : 0, high,
+                count > 0 ? static_cast<double>(sum) / static_cast<double>(count) : 0.0, seconds);
   }
   if (weights_named) settings.weights = named_weights;
   if (args.given_iterations) options.max_iterations = args.iterations;

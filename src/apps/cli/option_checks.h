@@ -33,8 +33,14 @@ inline CLI::Validator integer_in(int low, int high = std::numeric_limits<int>::m
         const std::size_t digits = text.find_first_of("0123456789");
         const bool leading_zero = digits != std::string::npos && text[digits] == '0' && digits + 1 < text.size() &&
                                   text[digits + 1] >= '0' && text[digits + 1] <= '9';
-        if (end == text.c_str() || *end != '\0' || errno == ERANGE || leading_zero || value < low || value > high)
+        if (end == text.c_str() || *end != '\0' || errno == ERANGE || leading_zero || value < low || value > high) {
+          // A whole number past int's range is too large (or small), not "not >= 1".
+          const bool whole = end != text.c_str() && *end == '\0' && !leading_zero;
+          if (whole && high == std::numeric_limits<int>::max() && (errno == ERANGE || value > high))
+            return "must be a decimal integer in [" + std::to_string(low) + ", " + std::to_string(high) + "], got '" +
+                   text + "'";
           return "must be a decimal integer " + range + ", got '" + text + "'";
+        }
         return {};
       },
       "INT " + range);
