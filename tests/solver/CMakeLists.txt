@@ -115,6 +115,11 @@ if(TARGET arapedit)
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DSESSION=${PROJECT_SOURCE_DIR}/assets/bar.session.json
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full.cmake)
   set_tests_properties(solver_cli_stdout_full PROPERTIES LABELS solver)
+  add_test(NAME solver_cli_stdout_full_no_output
+    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DMESH=${PROJECT_SOURCE_DIR}/assets/bar.obj
+            -DCONSTRAINTS=${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt -DOUTPUT=${solver_cli_out}/stdout_full.obj
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full_output.cmake)
+  set_tests_properties(solver_cli_stdout_full_no_output PROPERTIES LABELS solver)
   # deform never replaces its own input (a copy stands in, so a broken check overwrites nothing
   # the project keeps); a signed integer reads as CLI11 read it.
   file(COPY ${PROJECT_SOURCE_DIR}/assets/bar.obj DESTINATION ${solver_cli_out}/victim)

@@ -223,6 +223,7 @@ void run_deform(const DeformArguments& args) {
   recompute_normals(out);  // the file's describe the rest shape
   for (const std::string& lost : what_write_mesh_drops(args.output, out))
     std::fprintf(stderr, "warning: %s: drops the %s\n", args.output.c_str(), lost.c_str());
+  check_stdout_before_writing(args.output);
   write_mesh(args.output, out);
   std::printf("wrote %s\n", args.output.c_str());
 }

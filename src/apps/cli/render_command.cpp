@@ -257,6 +257,7 @@ void run_render(const RenderArguments& args) {
   const OrbitCamera camera = make_camera(args, frame_points, static_cast<double>(width) / height, up,
                                          session ? session->camera : std::nullopt);
   const Image image = headless.render(camera, width, height, style);
+  check_stdout_before_writing(args.output);
   write_png(args.output, image);
   // Full precision: the printed options reproduce the picture exactly.
   std::printf("wrote %s (%dx%d, %d vertices, --camera %.17g,%.17g,%.17g,%.17g,%.17g,%.17g --fov %.17g%s, %dx MSAA)\n",

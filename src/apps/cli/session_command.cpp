@@ -80,6 +80,7 @@ void run_import(const SessionArguments& args) {
           : import_sel_def(mesh, args.mesh, args.sel,
                            args.def.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.def), &warnings);
   print_warnings(warnings);
+  check_stdout_before_writing(args.output);
   save_session(args.output, session);
   std::printf("wrote %s: %s for %s (%s)\n", args.output.c_str(),
               count_text(static_cast<long long>(session.groups.size()), "group", "groups").c_str(), args.mesh.c_str(),
@@ -95,6 +96,7 @@ void run_export_constraints(const SessionArguments& args) {
                     {args.session, loaded.session.mesh_path.string(),
                      loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
   const Constraints constraints = session_constraints(loaded.session, loaded.mesh.V, args.session);
+  check_stdout_before_writing(args.output);
   write_constraints_file(args.output, constraints);
   std::printf("wrote %s: %s from %s\n", args.output.c_str(),
               count_text(static_cast<long long>(constraints.indices.size()), "constraint", "constraints").c_str(),
