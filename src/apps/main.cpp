@@ -1,8 +1,6 @@
 // arapedit: with a subcommand (deform, render, session, bench) it runs headless; with no
 // arguments or a file path it opens the editor.
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <optional>
@@ -94,12 +92,9 @@ int main(int argc, char** argv) {
     if (argc >= 2 && (is_subcommand(argv[1]) || std::string(argv[1]) == "--help" ||
                       std::string(argv[1]) == "-h")) {
       const int status = run_cli(argc, argv);
-      // The results go to stdout: a write that failed there (a full disk, a closed pipe) is a
-      // failure of the command, not a success with its report lost.
-      errno = 0;  // what fflush sets, not an earlier call's leftover
-      if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        std::fprintf(stderr, "arapedit: error: cannot write the standard output: %s\n",
-                     errno ? std::strerror(errno) : "write error");
+      // A report lost on stdout is a failure of the command, not a success.
+      if (const std::string error = arapedit::cli::stdout_write_error(); !error.empty()) {
+        std::fprintf(stderr, "arapedit: error: %s\n", error.c_str());
         return 1;
       }
       return status;

@@ -2,6 +2,13 @@
 
 namespace arapedit {
 
+std::vector<char> vertices_in_triangles(int num_vertices, const Eigen::MatrixX3i& F) {
+  std::vector<char> used(static_cast<std::size_t>(num_vertices), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(F(f, c))] = 1;
+  return used;
+}
+
 BoundingBox bounding_box(const Eigen::MatrixX3d& V) {
   BoundingBox box;
   if (V.rows() == 0) return box;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 namespace arapedit {
 
@@ -31,6 +32,9 @@ struct BoundingBox {
   [[nodiscard]] double diagonal() const { return (max - min).norm(); }
 };
 BoundingBox bounding_box(const Eigen::MatrixX3d& V);
+/// 1 for each of the num_vertices vertices some triangle of F uses (indices in range), else 0.
+std::vector<char> vertices_in_triangles(int num_vertices, const Eigen::MatrixX3i& F);
+
 /// The box of the vertices the triangles F use (indices in range; all of V when F is empty):
 /// what is drawn, so framing it never shrinks the mesh to a speck beside stray vertices.
 BoundingBox bounding_box_of_faces(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);

@@ -108,9 +108,7 @@ struct ArapSolver::SharedPrecompute {
     report.num_edges = static_cast<int>(weights.w.size());
     report.clamped_weights = weights.clamped;
     report.degenerate_triangles = weights.degenerate_triangles;
-    std::vector<char> referenced(static_cast<std::size_t>(mesh.num_vertices()), 0);
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-      for (int c = 0; c < 3; ++c) referenced[static_cast<std::size_t>(mesh.F(f, c))] = 1;
+    const std::vector<char> referenced = vertices_in_triangles(mesh.num_vertices(), mesh.F);
     report.unreferenced_vertices = static_cast<int>(std::count(referenced.begin(), referenced.end(), 0));
     const std::vector<double> stiffness = values_to_internal(settings.vertex_stiffness);
     switch (settings.energy) {

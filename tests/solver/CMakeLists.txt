@@ -112,13 +112,14 @@ if(TARGET arapedit)
     FAIL_REGULAR_EXPRESSION "converged|iteration cap")
   # Results that cannot reach stdout (a full disk) make the command fail.
   add_test(NAME solver_cli_stdout_full
-    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DSESSION=${PROJECT_SOURCE_DIR}/assets/bar.session.json
+    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit>
+            "-DARGS=session|info|${PROJECT_SOURCE_DIR}/assets/bar.session.json"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full.cmake)
   set_tests_properties(solver_cli_stdout_full PROPERTIES LABELS solver)
   add_test(NAME solver_cli_stdout_full_no_output
-    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DMESH=${PROJECT_SOURCE_DIR}/assets/bar.obj
-            -DCONSTRAINTS=${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt -DOUTPUT=${solver_cli_out}/stdout_full.obj
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full_output.cmake)
+    COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit> -DOUTPUT=${solver_cli_out}/stdout_full.obj
+            "-DARGS=deform|${PROJECT_SOURCE_DIR}/assets/bar.obj|--constraints|${PROJECT_SOURCE_DIR}/assets/bar.constraints.txt|-o|${solver_cli_out}/stdout_full.obj"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_stdout_full.cmake)
   set_tests_properties(solver_cli_stdout_full_no_output PROPERTIES LABELS solver)
   # deform never replaces its own input (a copy stands in, so a broken check overwrites nothing
   # the project keeps); a signed integer reads as CLI11 read it.

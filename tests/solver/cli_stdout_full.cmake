@@ -1,9 +1,22 @@
-# `arapedit session info SESSION` with its stdout on /dev/full must fail (status 1) and say so.
-execute_process(COMMAND ${ARAPEDIT} session info ${SESSION} OUTPUT_FILE /dev/full
-                RESULT_VARIABLE result ERROR_VARIABLE err)
+# `ARAPEDIT ARGS...` (ARGS separated by '|') with its stdout on /dev/full must fail (status 1)
+# and say so: a command whose report was lost is no success. With OUTPUT, the file the command
+# would write must not appear either (the check comes before the write).
+string(REPLACE "|" ";" ARGS "${ARGS}")
+if(OUTPUT)
+  file(REMOVE ${OUTPUT})
+endif()
+execute_process(COMMAND ${ARAPEDIT} ${ARGS} OUTPUT_FILE /dev/full RESULT_VARIABLE result ERROR_VARIABLE err)
 if(NOT result EQUAL 1)
-  message(FATAL_ERROR "session info with stdout on /dev/full exited with '${result}', expected 1:\n${err}")
+  message(FATAL_ERROR "arapedit ${ARGS} with stdout on /dev/full exited with '${result}', expected 1:\n${err}")
 endif()
 if(NOT err MATCHES "arapedit: error: cannot write the standard output")
-  message(FATAL_ERROR "session info with stdout on /dev/full did not say so:\n${err}")
+  message(FATAL_ERROR "arapedit ${ARGS} with stdout on /dev/full did not say so:\n${err}")
+endif()
+if(OUTPUT)
+  if(NOT err MATCHES "; ${OUTPUT} is not written")
+    message(FATAL_ERROR "arapedit ${ARGS} with stdout on /dev/full did not name ${OUTPUT} as not written:\n${err}")
+  endif()
+  if(EXISTS ${OUTPUT})
+    message(FATAL_ERROR "arapedit ${ARGS} with stdout on /dev/full wrote ${OUTPUT} all the same")
+  endif()
 endif()

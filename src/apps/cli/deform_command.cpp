@@ -162,9 +162,7 @@ void run_deform(const DeformArguments& args) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     settings.vertex_ring_radius = e.radius;
     // Over the vertices triangles use: the others' r means nothing.
-    std::vector<char> used(e.radius.size(), 0);
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-      for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(mesh.F(f, c))] = 1;
+    const std::vector<char> used = vertices_in_triangles(mesh.num_vertices(), mesh.F);
     long long sum = 0, count = 0;
     int low = std::numeric_limits<int>::max(), high = 0;
     for (std::size_t v = 0; v < e.radius.size(); ++v) {

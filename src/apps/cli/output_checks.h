@@ -23,14 +23,21 @@ inline void refuse_overwriting_inputs(const std::string& command, const std::str
       throw InvalidInputError(command + ": " + option + " " + output + " is the input " + input + "; name another file");
 }
 
-/// Called just before a command writes its output file: when what it printed so far could not
-/// be written (stdout on a full disk, a closed pipe), the command fails (status 1) before the
-/// file appears, rather than after it. \throw IOError naming the file not written.
-inline void check_stdout_before_writing(const std::string& output) {
+/// Flushes stdout: "" when everything printed so far was written, else why not ("cannot write
+/// the standard output: No space left on device"). The results go to stdout: a write that
+/// failed there (a full disk, a closed pipe) is a failure of the command.
+inline std::string stdout_write_error() {
   errno = 0;  // what fflush sets, not an earlier call's leftover
-  if (std::fflush(stdout) != 0 || std::ferror(stdout))
-    throw IOError(std::string("cannot write the standard output: ") + (errno ? std::strerror(errno) : "write error") +
-                  "; " + output + " is not written");
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return {};
+  return std::string("cannot write the standard output: ") + (errno ? std::strerror(errno) : "write error");
+}
+
+/// Called just before a command writes its output file, so that a lost report fails the
+/// command (status 1) before the file appears, rather than after it. \throw IOError naming
+/// the file not written.
+inline void check_stdout_before_writing(const std::string& output) {
+  if (const std::string error = stdout_write_error(); !error.empty())
+    throw IOError(error + "; " + output + " is not written");
 }
 
 }  // namespace arapedit::cli

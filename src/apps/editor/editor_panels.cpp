@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <numbers>
@@ -30,13 +29,14 @@ namespace {
 // "%.4f" for the coordinates people type; past a million the digits would run out of the field
 // (a translation of 1e308 printed 309 of them), so those read in six significant ones, and
 // without ImGui's rounding to the format (which would snap 1234567.8 to 1234570).
-const char* coordinate_format(const double (&v)[3]) {
+struct CoordinateFormat {
+  const char* format;
+  ImGuiSliderFlags flags;
+};
+CoordinateFormat coordinate_format(const double (&v)[3]) {
   for (double x : v)
-    if (!(std::abs(x) < 1e6)) return "%.6g";
-  return "%.4f";
-}
-ImGuiSliderFlags coordinate_flags(const char* format) {
-  return std::strcmp(format, "%.6g") == 0 ? ImGuiSliderFlags_NoRoundToFormat : ImGuiSliderFlags_None;
+    if (!(std::abs(x) < 1e6)) return {"%.6g", ImGuiSliderFlags_NoRoundToFormat};
+  return {"%.4f", ImGuiSliderFlags_None};
 }
 
 
@@ -821,8 +821,9 @@ void EditorApp::draw_transform_section() {
   double t[3] = {shown(g.translation.x(), 4), shown(g.translation.y(), 4), shown(g.translation.z(), 4)};
   const double step = snap_.translate_step;
   ImGui::SetNextItemWidth(-80);
+  const CoordinateFormat t_format = coordinate_format(t);
   if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         coordinate_format(t), coordinate_flags(coordinate_format(t)))) {
+                         t_format.format, t_format.flags)) {
     g.translation = Eigen::Vector3d(t[0], t[1], t[2]);
     touch();
   }
@@ -837,8 +838,9 @@ void EditorApp::draw_transform_section() {
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit rotation of " + g.name);
   double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
+  const CoordinateFormat p_format = coordinate_format(p);
   if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         coordinate_format(p), coordinate_flags(coordinate_format(p)))) {
+                         p_format.format, p_format.flags)) {
     // Moving the pivot must not move the vertices: compensate the translation.
     const Eigen::Vector3d np(p[0], p[1], p[2]);
     const Eigen::Matrix3d R = g.rotation.normalized().toRotationMatrix();
