@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -27,6 +28,17 @@ namespace arapedit {
 
 using LiveClock = std::chrono::steady_clock;
 
+/// What the caller knows of a start pose's solve (see TargetUpdate::start_pose).
+struct StartPoseSolve {
+  /// The pose is the converged answer to the targets it comes with, under the settings in force
+  /// (an undone state, a session saved converged): it is shown as it is, without iterating, and
+  /// the next targets solve from it. A stateful energy (SR-ARAP's coupled rotations) would not
+  /// confirm it in one iteration from the pose alone and would drift on. Trusted only when its
+  /// constrained rows are the targets.
+  bool converged = false;
+  double energy = std::numeric_limits<double>::quiet_NaN();  ///< its energy, when known (frames show it)
+};
+
 /// New positions for the constrained vertices.
 struct TargetUpdate {
   Eigen::MatrixX3d targets;           ///< K×3, one row per constrained vertex, in the order of
@@ -38,6 +50,7 @@ struct TargetUpdate {
   /// puts back the pose the user saw (ARAP has several minima, and another start can find
   /// another one). Ignored when its row count is not the mesh's.
   std::shared_ptr<const Eigen::MatrixX3d> start_pose;
+  StartPoseSolve start_pose_solve;
 };
 
 /// Anything that needs a new factorization: a new mesh, a new constrained set, new settings.
@@ -55,6 +68,7 @@ struct StructuralChange {
   LiveClock::time_point posted_at{};  ///< set by the mailbox
   /// As TargetUpdate::start_pose, for the first solve on the new structure.
   std::shared_ptr<const Eigen::MatrixX3d> start_pose;
+  StartPoseSolve start_pose_solve;
 };
 
 class LiveMailbox {

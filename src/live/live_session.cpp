@@ -83,6 +83,7 @@ struct LiveSession::Worker {
   bool dirty = false;         // an iterate newer than the last published frame exists
   bool first_pose_shown = false;  // this solve's first global step is on screen already
   bool pose_replaced = false;     // `positions` is not the last solve's: fit rotations afresh
+  std::optional<double> converged_start;  // `positions` was put back converged, with this energy (NaN: unknown)
   std::vector<double> solve_energies;  // energy after each iteration of the current solve
   int last_iteration = 0;
   double last_energy = 0.0;
@@ -156,16 +157,48 @@ struct LiveSession::Worker {
     prepare_drag_preview(update.targets);
     const bool already_previewed = update.post_sequence != 0 && update.post_sequence == previewed_post;
     preview_on_screen = false;
-    start_from(update.start_pose);
+    start_from(update.start_pose, update.start_pose_solve);
     set_targets(std::move(update.targets), update.generation, update.posted_at, !already_previewed);
+    settle_on_converged_start();
   }
 
   // A pose the caller asks the next solve to start from (undo's), if it fits the mesh. The last
   // solve's rotations belong to the pose replaced: the next solve fits its own.
-  void start_from(const std::shared_ptr<const Eigen::MatrixX3d>& pose) {
+  void start_from(const std::shared_ptr<const Eigen::MatrixX3d>& pose, const StartPoseSolve& known) {
     if (!pose || !mesh || pose->rows() != mesh->V.rows()) return;
     positions = *pose;
     pose_replaced = true;
+    converged_start.reset();
+    if (known.converged) converged_start = known.energy;
+  }
+
+  // After set_targets: a pose put back as converged for these targets is the answer, shown as it
+  // is. Solving on from it would move it for a stateful energy (see StartPoseSolve), so undo,
+  // redo and reopening would not come back to the pose that was seen. Its constrained rows must
+  // be the targets (else the claim is about other targets, and the pose is only a start).
+  void settle_on_converged_start() {
+    if (!converged_start) return;
+    const double energy = *converged_start;
+    converged_start.reset();
+    const std::vector<int>& constrained = solver->constrained_vertices();
+    const double tolerance = 1e-9 * mesh_scale;
+    for (std::size_t k = 0; k < constrained.size(); ++k) {
+      if ((positions.row(constrained[k]) - targets.row(static_cast<Eigen::Index>(k))).lpNorm<Eigen::Infinity>() >
+          tolerance)
+        return;
+    }
+    needs_solve = false;
+    in_run = false;
+    solve_energies.clear();
+    last_iteration = 0;
+    if (std::isfinite(energy)) last_energy = energy;
+    publish(positions, 0, energy, true);
+    std::lock_guard lock(s.stats_mutex_);
+    s.stats_.converged = true;
+    s.stats_.iteration = 0;
+    s.stats_.iterations_per_second = 0.0;
+    s.stats_.phase = LivePhase::converged;
+    s.stats_.status = "converged (the pose put back)";
   }
 
   // The second update in a row that moves the same constrained rows starts a drag: from then on
@@ -236,11 +269,15 @@ struct LiveSession::Worker {
     solve_options = change.options;
     solve_options.cancel = nullptr;
     solve_options.on_iteration = nullptr;
-    start_from(change.start_pose);
+    start_from(change.start_pose, change.start_pose_solve);
     if (held_targets) {
       TargetUpdate update = std::move(*held_targets);
       held_targets.reset();
-      start_from(update.start_pose);
+      if (update.start_pose) {
+        start_from(update.start_pose, update.start_pose_solve);
+      } else {
+        converged_start.reset();  // the change's pose answers the change's targets, not these
+      }
       set_targets(std::move(update.targets), update.generation, update.posted_at, true);
     } else if (change.targets.rows() > 0) {
       set_targets(std::move(change.targets), change.generation, change.posted_at, false);
@@ -251,14 +288,17 @@ struct LiveSession::Worker {
       }
       set_targets(std::move(hold), change.generation, change.posted_at, false);
     }
-    std::lock_guard lock(s.stats_mutex_);
-    ++s.stats_.factorizations;
-    s.stats_.last_factorization_seconds = result.seconds;
-    s.stats_.last_precompute_reused = result.reused_precompute;
-    s.stats_.num_vertices = m.num_vertices();
-    s.stats_.structure_id = structure_id;
-    s.stats_.phase = LivePhase::solving;
-    s.stats_.status = "solving";
+    {
+      std::lock_guard lock(s.stats_mutex_);
+      ++s.stats_.factorizations;
+      s.stats_.last_factorization_seconds = result.seconds;
+      s.stats_.last_precompute_reused = result.reused_precompute;
+      s.stats_.num_vertices = m.num_vertices();
+      s.stats_.structure_id = structure_id;
+      s.stats_.phase = LivePhase::solving;
+      s.stats_.status = "solving";
+    }
+    settle_on_converged_start();
   }
 
   void pack(const Eigen::MatrixX3d& X, const Eigen::MatrixX3i& F, LiveFrame& f) {
@@ -489,7 +529,7 @@ void LiveSession::post_structure(StructuralChange change) {
 }
 
 void LiveSession::post_targets(Eigen::MatrixX3d targets, std::uint64_t generation,
-                               std::shared_ptr<const Eigen::MatrixX3d> start_pose) {
+                               std::shared_ptr<const Eigen::MatrixX3d> start_pose, StartPoseSolve start_pose_solve) {
   for (Eigen::Index r = 0; r < targets.rows(); ++r) {
     if (!targets.row(r).allFinite()) {
       throw InvalidInputError("post_targets: targets row " + std::to_string(r) +
@@ -501,6 +541,7 @@ void LiveSession::post_targets(Eigen::MatrixX3d targets, std::uint64_t generatio
   update.targets = std::move(targets);
   update.generation = generation;
   update.start_pose = std::move(start_pose);
+  update.start_pose_solve = start_pose_solve;
   mailbox_.post_targets(std::move(update));
 }
 

@@ -132,10 +132,12 @@ class LiveSession {
 
   /// Posts new targets (K×3, K of the newest posted structure). Latest wins; never blocks on
   /// the worker. `start_pose` (optional, #V×3): solve from it rather than from the current pose
-  /// (see TargetUpdate). \throw InvalidInputError before any structure, for a wrong row count,
-  /// or for non-finite values. Thread-safe.
+  /// (see TargetUpdate), with what is known of its solve (`start_pose_solve`).
+  /// \throw InvalidInputError before any structure, for a wrong row count, or for non-finite
+  /// values. Thread-safe.
   void post_targets(Eigen::MatrixX3d targets, std::uint64_t generation,
-                    std::shared_ptr<const Eigen::MatrixX3d> start_pose = nullptr);
+                    std::shared_ptr<const Eigen::MatrixX3d> start_pose = nullptr,
+                    StartPoseSolve start_pose_solve = {});
 
   /// If a frame newer than the last one taken exists, swaps it into `frame` (the previous
   /// contents of `frame` are recycled) and returns true. Never blocks. One consumer thread.

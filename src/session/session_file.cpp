@@ -1,4 +1,4 @@
-// The session JSON file. Layout (format 1.1), keys always in this order:
+// The session JSON file. Layout (format 1.2), keys always in this order:
 //
 //   {
 //     "format": "arapedit-session",
@@ -10,7 +10,8 @@
 //     "groups": [{"name": ..., "role": "anchor"|"movable", "translation": [x, y, z],
 //                 "rotation": {"w": .., "x": .., "y": .., "z": ..}, "pivot": [x, y, z],
 //                 "color": [r, g, b], "visible": true, "vertices": [i, j, ...]}, ...],
-//     ["pose": {"path": "arm.pose", "hash": "<16 hex digits>"}],
+//     ["pose": {"path": "arm.pose", "hash": "<16 hex digits>",
+//               ["converged": {"session_hash": "<16 hex digits>", ["energy": ..]}]}],
 //     ["camera": {"target": [x, y, z], "yaw_degrees": .., "pitch_degrees": .., "distance": ..,
 //                 "fov_degrees": .., ["up": "z"]}]
 //   }
@@ -18,7 +19,9 @@
 // Format 1.1 adds "pose" (the pose file saved beside the session, session_pose.h) and the
 // camera's "up" ("y" by default, or "z" for meshes modelled Z-up). A file is written as the
 // lowest version that holds what it stores: 1.0 without a pose and a Z-up camera, so earlier
-// builds read those sessions without a warning.
+// builds read those sessions without a warning. Format 1.2 adds the pose's "converged": the
+// pose was the solve's converged answer, for the session whose text (written without its pose
+// and camera) has that FNV-1a hash.
 // Written by hand rather than by json::dump so that short vectors stay on one line and long
 // index lists wrap at a fixed width (small diffs when a group changes). Numbers are formatted by
 // nlohmann's shortest round-trip double printer, so save → load → save is byte-identical.
@@ -55,7 +58,7 @@ using nlohmann::json;
 
 constexpr const char* kFormatName = "arapedit-session";
 constexpr int kMajor = 1;
-constexpr int kMinor = 1;
+constexpr int kMinor = 2;
 constexpr int kMaxDepth = 32;  // the format nests 4 deep; deeper input is hostile, stop early
 
 // ---- Writing ---------------------------------------------------------------------------------
@@ -260,11 +263,28 @@ void parse_pose_reference(const Reader& r, const json& root, const std::filesyst
   const json* pj = r.find(root, "pose");
   if (!pj || pj->is_null()) return;
   r.expect_object(*pj, "pose");
-  r.warn_unknown(*pj, "pose", {"path", "hash"});
+  r.warn_unknown(*pj, "pose", {"path", "hash", "converged"});
   SessionPose pose;
   pose.path = file_path(r, r.require(*pj, "path", "pose"), "pose.path", session_dir);
   pose.hash = r.hash64(r.require(*pj, "hash", "pose"), "pose.hash");
   s.pose = pose;
+}
+
+// The hash "converged" names, read; compared with the session's own once the whole file is read.
+std::optional<std::uint64_t> parse_pose_convergence(const Reader& r, const json& root, Session& s) {
+  const json* pj = r.find(root, "pose");
+  if (!pj || pj->is_null() || !s.pose) return std::nullopt;
+  const json* cj = r.find(*pj, "converged");
+  if (!cj || cj->is_null()) return std::nullopt;
+  r.expect_object(*cj, "pose.converged");
+  r.warn_unknown(*cj, "pose.converged", {"session_hash", "energy"});
+  const std::uint64_t hash =
+      r.hash64(r.require(*cj, "session_hash", "pose.converged"), "pose.converged.session_hash");
+  if (const json* e = r.find(*cj, "energy")) {
+    s.pose->energy = r.number(*e, "pose.converged.energy");
+    if (s.pose->energy < 0.0) r.fail("pose.converged.energy", "must be >= 0, got " + e->dump());
+  }
+  return hash;
 }
 
 void parse_solver(const Reader& r, const json& root, Session& s) {
@@ -475,6 +495,16 @@ json parse_json_text(std::string_view text, const std::string& source) {
 
 }  // namespace
 
+std::uint64_t answered_session_hash(const Session& session, const std::filesystem::path& session_dir) {
+  Session question = session;
+  question.pose.reset();
+  question.camera.reset();
+  const std::string text = session_to_json(question, session_dir);
+  Fnv1a64 h;
+  for (const char c : text) h.add(static_cast<unsigned char>(c), 1);
+  return h.state;
+}
+
 std::string session_to_json(const Session& session, const std::filesystem::path& session_dir) {
   validate_session(session);
   const std::filesystem::path mesh_rel = path_for_file(session.mesh_path, session_dir);
@@ -482,7 +512,9 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   o += "{\n";
   o += "  \"format\": " + quoted(kFormatName) + ",\n";
   // The lowest version that holds what the session stores.
-  const int minor = session.pose || (session.camera && session.camera->z_up) ? 1 : 0;
+  const int minor = session.pose && session.pose->converged                  ? 2
+                    : session.pose || (session.camera && session.camera->z_up) ? 1
+                                                                               : 0;
   o += "  \"version\": \"" + std::to_string(kMajor) + "." + std::to_string(minor) + "\",\n";
   o += "  \"mesh\": {\n";
   o += "    \"path\": " + quoted(mesh_rel.generic_string()) + ",\n";
@@ -529,8 +561,14 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   if (session.pose) {
     o += ",\n  \"pose\": {\n";
     o += "    \"path\": " + quoted(path_for_file(session.pose->path, session_dir).generic_string()) + ",\n";
-    o += "    \"hash\": \"" + hex64(session.pose->hash) + "\"\n";
-    o += "  }";
+    o += "    \"hash\": \"" + hex64(session.pose->hash) + "\"";
+    if (session.pose->converged) {
+      o += ",\n    \"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(session, session_dir)) + "\"";
+      if (std::isfinite(session.pose->energy) && session.pose->energy >= 0.0)
+        o += ", \"energy\": " + number(session.pose->energy);
+      o += "}";
+    }
+    o += "\n  }";
   }
   if (session.camera) {
     const SessionCamera& c = *session.camera;
@@ -584,11 +622,17 @@ Session parse_session(std::string_view text, const std::string& source, const st
       }
   }
   parse_pose_reference(r, root, session_dir, s);
+  const std::optional<std::uint64_t> converged_for = parse_pose_convergence(r, root, s);
   parse_camera(r, root, s);
   try {
     validate_session(s);
   } catch (const InvalidInputError& e) {
     throw InvalidInputError(source + ": " + e.what());
+  }
+  // Not an error when it differs: the file was edited since the save, and the pose is a start.
+  if (converged_for) s.pose->converged = *converged_for == answered_session_hash(s, session_dir);
+  if (!s.pose || !s.pose->converged) {
+    if (s.pose) s.pose->energy = std::numeric_limits<double>::quiet_NaN();
   }
   return s;
 }

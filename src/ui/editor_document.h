@@ -7,6 +7,7 @@
 // Edits validate their arguments and throw InvalidInputError naming the field; a failed edit
 // leaves the document unchanged.
 // Thread-safety: a plain value; the functions are reentrant.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct EditorDocument {
   /// kept). Undo and redo solve from it, so they come back to the pose that was seen: ARAP has
   /// several minima, and a solve from another pose can settle in another one.
   std::shared_ptr<const Eigen::MatrixX3d> pose;
+  /// With `pose`: it was the solve's converged answer to this state (and its energy, NaN when
+  /// unknown), so coming back shows it as it is, without solving on from it.
+  bool pose_converged = false;
+  double pose_energy = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Anderson history of a document the editor starts (a mesh opened without a session). Drags

@@ -149,13 +149,15 @@ bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Cl
 
 void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
                       const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
-                      Clock::time_point now) {
+                      Clock::time_point now, bool pose_converged, double pose_energy) {
   WriteJob job;
   job.session = session;
   job.session.mesh_path = std::filesystem::absolute(copy_mesh ? files_.mesh : session.mesh_path);
   job.rest = rest;
   job.copy_mesh = copy_mesh;
   job.pose = pose;
+  job.pose_converged = pose_converged;
+  job.pose_energy = pose_energy;
   writer_.submit(std::move(job));
   written_pose_ = pose;
   holds_work_ = true;
@@ -182,7 +184,8 @@ Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
         pose_on_disk_ = job.pose;
         pose_on_disk_hash_ = pose_hash(*job.pose);
       }
-      job.session.pose = SessionPose{std::filesystem::absolute(files_.pose), pose_on_disk_hash_};
+      job.session.pose =
+          SessionPose{std::filesystem::absolute(files_.pose), pose_on_disk_hash_, job.pose_converged, job.pose_energy};
     }
     save_session(files_.session, job.session);
     return {};

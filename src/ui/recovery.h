@@ -12,6 +12,7 @@
 // Thread-safety: functions are reentrant; an Autosaver is used by one thread.
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,8 +83,11 @@ class Autosaver {
   /// thread (a 2.7M-vertex pose is 66 MB, its mesh copy 261 MB: the frame does not wait for
   /// them); a newer write replaces one not started; the pose file is rewritten only for
   /// another snapshot object than the one it holds. Failures come back through take_error.
+  /// `pose_converged`: `pose` is the solve's converged answer to `session` (SessionPose::converged),
+  /// with `pose_energy`.
   void write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
-             const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count, Clock::time_point now);
+             const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count, Clock::time_point now,
+             bool pose_converged = false, double pose_energy = std::numeric_limits<double>::quiet_NaN());
   /// Why the last write failed, once (the caller reports it and clears).
   [[nodiscard]] std::optional<std::string> take_error();
   /// Blocks until no write is queued or running (tests; clear and the destructor do it too).
@@ -105,6 +109,8 @@ class Autosaver {
     std::shared_ptr<const Mesh> rest;
     bool copy_mesh = false;                        // the rest mesh is not on disk
     std::shared_ptr<const Eigen::MatrixX3d> pose;  // null or the rest pose: no pose file
+    bool pose_converged = false;
+    double pose_energy = 0.0;
   };
   struct WriteOutcome {
     std::string error;  // empty: written

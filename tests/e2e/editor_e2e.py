@@ -32,9 +32,9 @@ class Failure(Exception):
     pass
 
 
-# Undo and redo restart the solve from the pose kept with the entry: when one iteration confirms
-# it, it stays exactly (drift 0); a solve that goes on settles a few steps away (3e-5 of the
-# cactus's displacement sum), against 3.5% without the kept pose.
+# A pose put back unconverged (a restore of work autosaved mid-solve, say) is where the solve
+# restarts: it settles a few steps away (3e-5 of the cactus's displacement sum), against 3.5%
+# from the wrong start. Poses left converged come back exactly.
 UNDO_POSE_DRIFT = 1e-3
 
 
@@ -354,7 +354,10 @@ def test_edit(exe, out):
         def check_mid_drag():
             mid_drag.update(ed.wait("the simplified surface while dragging", lambda s: s["drawing_simplified"]))
 
-        before_move_pose = ed.settled()["pose"]
+        before_move = ed.settled()
+        before_move_pose = before_move["pose"]
+        if before_move["solver"]["phase"] != "converged":
+            raise Failure(f"the solve before the move ended {before_move['solver']['phase']}, not converged")
         end, before = drag_x_axis(ed, s, name, during=check_mid_drag)
         log(f"mid-drag the editor drew {mid_drag['simplified_faces']} of {mid_drag['faces']} triangles")
         ed.frames(2)
@@ -402,9 +405,10 @@ def test_edit(exe, out):
             f"{drift(redone_pose, posed_pose):.2e})")
         # Without the kept pose the undo's solve, started from the moved pose, had stopped 3.5%
         # away on the cactus (801.4 against 774.1).
-        if drift(undone_pose, before_move_pose) > UNDO_POSE_DRIFT:
+        # Both were left converged: they come back as they were, bit for bit.
+        if undone_pose["hash"] != before_move_pose["hash"]:
             raise Failure("undo came back to another pose than the one before the move")
-        if drift(redone_pose, posed_pose) > UNDO_POSE_DRIFT:
+        if redone_pose["hash"] != posed_pose["hash"]:
             raise Failure("redo came back to another pose than the one it left")
 
         ed.key("ctrl+s")
@@ -426,9 +430,11 @@ def test_edit(exe, out):
         with open(saved) as f:
             saved_json = json.load(f)
         pose_file = os.path.join(work, "cactus.pose")
-        if saved_json.get("version") != "1.1" or saved_json.get("pose", {}).get("path") != "cactus.pose" \
+        if saved_json.get("version") != "1.2" or saved_json.get("pose", {}).get("path") != "cactus.pose" \
                 or not os.path.exists(pose_file):
             raise Failure(f"the pose was not saved beside the session: {saved_json.get('pose')}")
+        if "converged" not in saved_json["pose"]:
+            raise Failure(f"the pose was saved settled but not as converged: {saved_json['pose']}")
 
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
         # same Enter once closed it in the frame it appeared, leaving the failure unseen).
@@ -564,10 +570,10 @@ def test_edit(exe, out):
             f"{s['solver']['iteration']} iterations")
         if drift(s["pose"], redone_pose) > UNDO_POSE_DRIFT:
             raise Failure("the reopened session settled in another pose than the one saved")
-        # Saved converged, the pose is confirmed by one iteration and stays exactly as saved.
-        if s["solver"]["iteration"] <= 1 and s["pose"]["hash"] != saved_json["pose"]["hash"]:
-            raise Failure(f"the reopened session converged in {s['solver']['iteration']} iteration but shows pose "
-                          f"{s['pose']['hash']}, not the saved {saved_json['pose']['hash']}")
+        # Saved converged, the pose is shown as saved, without iterating.
+        if s["solver"]["iteration"] != 0 or s["pose"]["hash"] != saved_json["pose"]["hash"]:
+            raise Failure(f"the reopened session took {s['solver']['iteration']} iterations and shows pose "
+                          f"{s['pose']['hash']}, not the saved {saved_json['pose']['hash']} as it was")
         if s["solver"]["iteration"] > 10:
             raise Failure(f"the reopened session took {s['solver']['iteration']} iterations: did it start from rest?")
         # The same session without its pose, opened over this one with Ctrl+O: a solve from rest,

@@ -447,6 +447,87 @@ TEST_CASE("live session: a start pose replaces the pose the next solve continues
                   InvalidInputError);
 }
 
+TEST_CASE("live session: a start pose put back as converged is shown as it is, without iterating") {
+  // SR-ARAP's coupled rotations are state a pose alone does not give back: solving on from a
+  // converged pose moves it, so undo, redo and reopening would land beside the pose seen.
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  SolveOptions options;
+  options.max_iterations = 200;
+  options.relative_tolerance = 1e-4;
+  LiveSession session;
+  StructuralChange first = bar_structure(bar, bar_targets(bar, 40.0, 1.0), 1, options);
+  first.settings.energy = EnergyVariant::sr_arap;
+  session.post_structure(first);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  LiveFrame frame;
+  REQUIRE(drain_frames(session, frame));
+  REQUIRE(frame.converged);
+  const auto answer = std::make_shared<const Eigen::MatrixX3d>(frame.positions);
+  const double answer_energy = frame.energy;
+  const Eigen::MatrixX3d answer_targets = bar_targets(bar, 40.0, 1.0);
+
+  session.post_targets(bar_targets(bar, -20.0, -0.5), 2);  // elsewhere, as a later edit
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  REQUIRE(drain_frames(session, frame));
+
+  SUBCASE("the control: without the claim the solve goes on from the pose and moves it") {
+    const std::uint64_t before = session.stats().total_iterations;
+    session.post_targets(answer_targets, 3, answer);
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(session.stats().total_iterations > before);
+    CHECK(relative_difference(frame.positions, *answer) > 0.0);
+  }
+  SUBCASE("with it: one converged frame at iteration 0, the very pose, no iteration") {
+    const std::uint64_t before = session.stats().total_iterations;
+    session.post_targets(answer_targets, 3, answer, StartPoseSolve{true, answer_energy});
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 3);
+    CHECK(frame.converged);
+    CHECK(frame.iteration == 0);
+    CHECK(frame.energy == answer_energy);
+    CHECK(frame.positions == *answer);
+    const LiveStats stats = session.stats();
+    CHECK(stats.total_iterations == before);
+    CHECK(stats.phase == LivePhase::converged);
+    CHECK_FALSE(session.take_error());
+
+    // The next targets solve from it.
+    session.post_targets(bar_targets(bar, 45.0, 1.0), 4);
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 4);
+    CHECK(session.stats().total_iterations > before);
+  }
+  SUBCASE("a claim about other targets is not trusted: the pose is only a start") {
+    const std::uint64_t before = session.stats().total_iterations;
+    session.post_targets(bar_targets(bar, 30.0, 1.0), 3, answer, StartPoseSolve{true, answer_energy});
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(session.stats().total_iterations > before);
+    CHECK(frame.converged);
+    CHECK(frame.iteration > 0);
+  }
+  SUBCASE("on a structural change too, with the energy unknown") {
+    StructuralChange change = first;
+    change.generation = 3;
+    change.start_pose = answer;
+    change.start_pose_solve = StartPoseSolve{true, std::numeric_limits<double>::quiet_NaN()};
+    change.options.max_iterations = 150;  // another setting: a new factorization
+    const std::uint64_t before = session.stats().total_iterations;
+    session.post_structure(change);
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 3);
+    CHECK(frame.converged);
+    CHECK(frame.iteration == 0);
+    CHECK(std::isnan(frame.energy));
+    CHECK(frame.positions == *answer);
+    CHECK(session.stats().total_iterations == before);
+  }
+}
+
 TEST_CASE("live session: stop during a factorization returns within a bounded time") {
   const BarCase bar = make_bar_case(20, 3, 6.0);
   std::latch entered(1), release(1);

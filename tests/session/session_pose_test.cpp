@@ -9,6 +9,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "session/fnv1a_hash.h"
 #include "session/session_pose.h"
 #include "session_test_helpers.h"
 
@@ -121,6 +122,61 @@ TEST_CASE("session: a pose reference makes the file format 1.1 and round-trips b
   empty.replace(empty.find("\"bar.pose\""), 10, "\"\"");
   CHECK_THROWS_WITH_AS(parse_session(empty, "s.json", f.dir), doctest::Contains("pose.path: is empty"),
                        InvalidInputError);
+}
+
+TEST_CASE("session: a converged pose is format 1.2 and holds only for the session it answered") {
+  SessionFixture f = make_session_fixture("pose_converged");
+  f.session.pose = SessionPose{f.dir / "bar.pose", 0x0123456789abcdefULL, true, 0.015625};
+  const std::string text = session_to_json(f.session, f.dir);
+  CHECK(text.find("\"version\": \"1.2\"") != std::string::npos);
+  const std::string claim = "\"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(f.session, f.dir)) +
+                            "\", \"energy\": 0.015625}";
+  CHECK(text.find(claim) != std::string::npos);
+  std::vector<std::string> warnings;
+  const Session back = parse_session(text, "s.json", f.dir, &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(back.pose);
+  CHECK(back.pose->converged);
+  CHECK(back.pose->energy == 0.015625);
+  CHECK(session_to_json(back, f.dir) == text);  // byte-identical round trip
+
+  SUBCASE("the camera is not part of the question: a moved view keeps the claim") {
+    Session moved = f.session;
+    moved.camera->yaw_degrees += 10.0;
+    const Session again = parse_session(session_to_json(moved, f.dir), "s.json", f.dir);
+    CHECK(again.pose->converged);
+  }
+  SUBCASE("a group's transform, a setting or a group's vertices edited since: the pose is only a start") {
+    for (int edit = 0; edit < 3; ++edit) {
+      std::string edited = text;
+      const std::string from = edit == 0 ? "\"max_iterations\": " : edit == 1 ? "\"translation\": [" : "\"vertices\": [";
+      const std::size_t at = edit == 2 ? edited.find(from) : edited.rfind(from);  // the root's vertices, the last translation
+      REQUIRE(at != std::string::npos);
+      edited.insert(at + from.size(), edit == 0 ? "1" : edit == 1 ? "0.5, 0, 0], \"was\": [" : "");
+      if (edit == 2) edited.erase(at + from.size(), edited.find(']', at) - at - from.size());  // no vertices
+      std::vector<std::string> edited_warnings;
+      const Session read = parse_session(edited, "s.json", f.dir, &edited_warnings);
+      REQUIRE(read.pose);
+      CAPTURE(edit);
+      CHECK_FALSE(read.pose->converged);
+      CHECK(std::isnan(read.pose->energy));
+      CHECK(session_to_json(read, f.dir).find("\"converged\"") == std::string::npos);
+    }
+  }
+  SUBCASE("not converged: no claim, format 1.1") {
+    Session open = f.session;
+    open.pose->converged = false;
+    const std::string plain = session_to_json(open, f.dir);
+    CHECK(plain.find("\"converged\"") == std::string::npos);
+    CHECK(plain.find("\"version\": \"1.1\"") != std::string::npos);
+  }
+  SUBCASE("an unknown energy is left out") {
+    Session unknown = f.session;
+    unknown.pose->energy = std::numeric_limits<double>::quiet_NaN();
+    const Session read = parse_session(session_to_json(unknown, f.dir), "s.json", f.dir);
+    CHECK(read.pose->converged);
+    CHECK(std::isnan(read.pose->energy));
+  }
 }
 
 TEST_CASE("open_session_with_mesh: takes this save's pose, warns about another and solves from rest") {

@@ -257,12 +257,16 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     // fresh editor: never from the previous document's pose, which the live session would keep
     // for a mesh of the same topology. Undo back to this entry comes back to it too.
     // (The rest pose by the aliasing constructor: it shares the immutable mesh, no copy.)
-    start_pose_ = file.pose && file.pose->rows() == doc_.rest->V.rows()
-                      ? file.pose
-                      : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
+    const bool saved_pose = file.pose && file.pose->rows() == doc_.rest->V.rows();
+    start_pose_.positions = saved_pose ? file.pose : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
+    start_pose_.solve = saved_pose && doc_.session.pose
+                            ? StartPoseSolve{doc_.session.pose->converged, doc_.session.pose->energy}
+                            : StartPoseSolve{};
     {
       ui::EditorDocument opened = doc_;
-      opened.pose = start_pose_;
+      opened.pose = start_pose_.positions;
+      opened.pose_converged = start_pose_.solve.converged;
+      opened.pose_energy = start_pose_.solve.energy;
       history_->amend(std::move(opened));
     }
     if (file.camera) ui::apply_session_camera(*file.camera, camera_);
@@ -331,7 +335,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
   camera_ = OrbitCamera::framing(bounding_box_of_faces(doc_.rest->V, doc_.rest->F), visible_view_aspect(), camera_.up_axis,
                                  OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
-  start_pose_.reset();
+  start_pose_ = {};
   mark_changed();
   history_version_ = doc_version_;
 }
@@ -479,7 +483,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     if (shows_a_pose()) {
       const std::filesystem::path pose_path = pose_path_for(path);
       write_pose_file(pose_path, positions_);
-      session.pose = SessionPose{pose_path, pose_hash(positions_)};
+      session.pose = SessionPose{pose_path, pose_hash(positions_), shows_converged_answer(), converged_energy_};
     }
     save_session(path, session);
     unread_fields_.clear();  // the file written holds none (and Save as moved to another file)
@@ -593,7 +597,11 @@ void EditorApp::finish_restore(OpenedFile& file) {
   commit("Restore recovered work");
   // The solve continues from the pose the recovered work showed (a solve from elsewhere may
   // settle in another of ARAP's minima).
-  if (file.pose && file.pose->rows() == doc_.rest->V.rows()) start_pose_ = file.pose;
+  if (file.pose && file.pose->rows() == doc_.rest->V.rows()) {
+    start_pose_.positions = file.pose;
+    start_pose_.solve = doc_.session.pose ? StartPoseSolve{doc_.session.pose->converged, doc_.session.pose->energy}
+                                          : StartPoseSolve{};
+  }
   notice_ = "Restored unsaved work from " + candidate.modified_at;
   if (!file.warnings.empty()) {  // e.g. a damaged recovery pose: the restore solves from rest
     warnings_ = file.warnings;
@@ -624,7 +632,8 @@ void EditorApp::return_to_current_entry() {
   // An uncommitted change taken back (Esc during a drag): the document is the history's current
   // entry again, and so is the pose the entry kept, not wherever the drag's solve had got to.
   if (history_ && same_groups(doc_.session.groups, history_->current().session.groups)) {
-    start_pose_ = history_->current().pose;
+    const ui::EditorDocument& entry = history_->current();
+    start_pose_ = {entry.pose, {entry.pose_converged, entry.pose_energy}};
     mark_changed();
     history_version_ = doc_version_;
   } else {
@@ -642,6 +651,7 @@ void EditorApp::commit(const std::string& label) {
   if (doc_version_ == history_version_) keep_pose_in_history();  // an edit committed at once
   ui::EditorDocument entry = doc_;
   entry.pose.reset();  // not known until the user leaves the new state
+  entry.pose_converged = false;
   history_->push(label, std::move(entry));
   ++change_count_;
   mark_changed();
@@ -658,7 +668,12 @@ std::shared_ptr<const Eigen::MatrixX3d> EditorApp::pose_snapshot() {
 
 void EditorApp::keep_pose_in_history() {
   if (!history_ || !doc_.rest || positions_.rows() != doc_.rest->V.rows()) return;
-  history_->current_for_annotation().pose = pose_snapshot();
+  {
+    ui::EditorDocument& left = history_->current_for_annotation();
+    left.pose = pose_snapshot();
+    left.pose_converged = shows_converged_answer();
+    left.pose_energy = left.pose_converged ? converged_energy_ : std::numeric_limits<double>::quiet_NaN();
+  }
   // A budget for the kept poses (the 2.7M-vertex armadillo's is 66 MB): those farthest from the
   // current entry go first, and undoing to those solves from the pose on screen, as before.
   constexpr std::size_t kPoseBudgetBytes = std::size_t{256} << 20;
@@ -680,6 +695,7 @@ void EditorApp::keep_pose_in_history() {
     const std::size_t size = static_cast<std::size_t>(state.pose->size()) * sizeof(double);
     if (bytes + size > kPoseBudgetBytes && !kept.empty()) {
       state.pose.reset();
+      state.pose_converged = false;
       continue;
     }
     bytes += size;
@@ -687,7 +703,10 @@ void EditorApp::keep_pose_in_history() {
   }
   // Entries farther than a dropped one may still share a kept pose: drop those whose pose went.
   for (ui::EditorDocument* state : states)
-    if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) state->pose.reset();
+    if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) {
+      state->pose.reset();
+      state->pose_converged = false;
+    }
 }
 
 void EditorApp::undo() {
@@ -704,8 +723,9 @@ void EditorApp::jump_to_history(std::size_t index) {
   if (!history_ || index >= history_->size() || drag_ != Drag::none || modal_) return;
   if (doc_version_ == history_version_) keep_pose_in_history();  // redo comes back to this pose
   doc_ = history_->jump_to(index);
-  start_pose_ = doc_.pose;  // the next post to the solver starts from it
+  start_pose_ = {doc_.pose, {doc_.pose_converged, doc_.pose_energy}};  // the next post to the solver starts from it
   doc_.pose.reset();
+  doc_.pose_converged = false;
   if (doc_.rest != renderer_mesh_) {
     positions_ = doc_.rest->V;
     ++pose_version_;
@@ -821,15 +841,19 @@ void EditorApp::show_rest_positions() {
   }
 }
 
-std::shared_ptr<const Eigen::MatrixX3d> EditorApp::take_start_pose() {
-  std::shared_ptr<const Eigen::MatrixX3d> pose = std::move(start_pose_);
-  start_pose_.reset();
-  if (!pose || !doc_.rest || pose->rows() != doc_.rest->V.rows()) return nullptr;
-  positions_ = *pose;  // shown at once; the solve from it converges in a step or two
+EditorApp::PutBackPose EditorApp::take_start_pose() {
+  PutBackPose pose = std::exchange(start_pose_, {});
+  if (!pose.positions || !doc_.rest || pose.positions->rows() != doc_.rest->V.rows()) return {};
+  positions_ = *pose.positions;  // shown at once; the solve from it converges in a step or two
   ++pose_version_;
   scene_->update_positions(positions_);
   bvh_stale_ = true;
   return pose;
+}
+
+bool EditorApp::shows_converged_answer() const {
+  return converged_pose_version_ == pose_version_ && converged_generation_ == generation_ &&
+         accept_from_generation_ != ~0ull && synced_version_ == doc_version_ && solver_input_error_.empty();
 }
 
 void EditorApp::sync_solver() {
@@ -840,7 +864,7 @@ void EditorApp::sync_solver() {
     solver_input_error_.clear();
     if (c.indices.empty()) {
       // Without handles ARAP's answer is the rest pose: no solve needed.
-      start_pose_.reset();
+      start_pose_ = {};
       accept_from_generation_ = ~0ull;
       posted_mesh_.reset();
       posted_indices_.clear();
@@ -857,7 +881,9 @@ void EditorApp::sync_solver() {
       change.options = session_solve_options(doc_.session);
       change.targets = c.targets;
       change.generation = ++generation_;
-      change.start_pose = take_start_pose();
+      PutBackPose start = take_start_pose();
+      change.start_pose = std::move(start.positions);
+      change.start_pose_solve = start.solve;
       put_back_generation_ = change.start_pose ? generation_ : 0;
       live_->post_structure(std::move(change));
       accept_from_generation_ = generation_;
@@ -867,16 +893,17 @@ void EditorApp::sync_solver() {
       posted_settings_.groups.clear();
       posted_targets_ = c.targets;
     } else if (c.targets.rows() != posted_targets_.rows() || c.targets != posted_targets_) {
-      std::shared_ptr<const Eigen::MatrixX3d> start = take_start_pose();
-      live_->post_targets(c.targets, ++generation_, start);
+      PutBackPose start = take_start_pose();
+      const bool put_back = start.positions != nullptr;
+      live_->post_targets(c.targets, ++generation_, std::move(start.positions), start.solve);
       // Frames of the solve this interrupts would cover the pose just put back.
-      if (start) accept_from_generation_ = generation_;
-      put_back_generation_ = start ? generation_ : 0;
+      if (put_back) accept_from_generation_ = generation_;
+      put_back_generation_ = put_back ? generation_ : 0;
       posted_targets_ = c.targets;
     }
-    start_pose_.reset();  // an undo that moved no target leaves the solver (and pose) alone
+    start_pose_ = {};  // an undo that moved no target leaves the solver (and pose) alone
   } catch (const std::exception& e) {
-    start_pose_.reset();
+    start_pose_ = {};
     // Said once, when the fault appears: every later edit (a drag, each frame) finds it again,
     // with other numbers, until the groups are mended; the solver panel shows the newest.
     const std::string message = std::string("Solver input: ") + e.what();
@@ -901,6 +928,9 @@ void EditorApp::take_solver_frames() {
   if (put_back && frame_.iteration <= 1 && !(frame_.converged && frame_.iteration == 0)) {
     if (!frame_.converged) return;
     put_back_generation_ = 0;
+    converged_pose_version_ = pose_version_;  // the pose put back, confirmed by one iteration
+    converged_generation_ = frame_.generation;
+    converged_energy_ = frame_.energy;
     if (std::isfinite(frame_.energy)) {
       last_iteration_ = frame_.iteration;
       last_energy_ = frame_.energy;
@@ -910,6 +940,11 @@ void EditorApp::take_solver_frames() {
   }
   positions_ = frame_.positions;
   ++pose_version_;
+  if (frame_.converged && !frame_.preview) {
+    converged_pose_version_ = pose_version_;
+    converged_generation_ = frame_.generation;
+    converged_energy_ = frame_.energy;
+  }
   const auto floats = static_cast<std::size_t>(3 * positions_.rows());
   if (frame_.vertices.size() == floats && frame_.normals.size() == floats) {
     scene_->update_packed(frame_.vertices, frame_.normals);  // the worker packed both already
@@ -1085,7 +1120,8 @@ void EditorApp::update() {
           session.camera = ui::to_session_camera(camera_);
           const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
           if (on_disk) session.mesh_path = mesh_file_;
-          autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now);
+          autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now, shows_converged_answer(),
+                            converged_energy_);
         } catch (const std::exception& e) {
           report_error(std::string("Autosave failed: ") + e.what());
           autosaver_->clear(change_count_);  // do not retry every frame

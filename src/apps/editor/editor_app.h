@@ -32,6 +32,7 @@
 #include "apps/editor/scene_renderer.h"
 #include "geometry/mesh.h"
 #include "live/live_frame.h"
+#include "live/live_mailbox.h"
 #include "render/camera.h"
 #include "session/session.h"
 #include "ui/editor_document.h"
@@ -333,14 +334,26 @@ class EditorApp {
   // it; the pose an undo or redo brought back, for the next post to the solver.
   std::shared_ptr<const Eigen::MatrixX3d> pose_snapshot_;
   std::uint64_t pose_snapshot_version_ = 0;
-  std::shared_ptr<const Eigen::MatrixX3d> start_pose_;
+  /// A pose put back (opened, restored, undone) for the next post to the solver, with what is
+  /// known of its solve.
+  struct PutBackPose {
+    std::shared_ptr<const Eigen::MatrixX3d> positions;
+    StartPoseSolve solve;
+  };
+  PutBackPose start_pose_;
+  /// positions_ is the solve's converged answer to generation converged_generation_ while
+  /// pose_version_ is still converged_pose_version_ (every other change of the pose bumps it).
+  std::uint64_t converged_pose_version_ = ~0ull, converged_generation_ = 0;
+  double converged_energy_ = 0.0;
+  /// The pose on screen is the converged answer to the document as it is (groups and settings).
+  [[nodiscard]] bool shows_converged_answer() const;
   std::size_t history_scrolled_to_ = 0, history_scrolled_size_ = 0;  // the history list's scroll
   std::uint64_t history_version_ = 0;  ///< doc_version_ when doc_ last equalled the history's current entry
   void mark_changed();  // touch() without keeping the pose (commits and undo keep it themselves)
   void return_to_current_entry();
   std::shared_ptr<const Eigen::MatrixX3d> pose_snapshot();
   void keep_pose_in_history();
-  std::shared_ptr<const Eigen::MatrixX3d> take_start_pose();
+  PutBackPose take_start_pose();
 
   // Colour view
   enum class ColorView { none, distortion, stiffness, ring_radius };

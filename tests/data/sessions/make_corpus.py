@@ -218,13 +218,28 @@ mutate("camera_distance_negative.json", setv(["camera", "distance"], -3), "error
 mutate("camera_pitch_1000.json", setv(["camera", "pitch_degrees"], 1000), "ok", "camera.pitch_degrees: 1000 is outside [-89, 89]; read as 89")
 mutate("camera_fov_180.json", setv(["camera", "fov_degrees"], 180), "error", "camera.fov_degrees: must be in (0, 180)")
 
+# pose.converged (format 1.2): the claim that the saved pose was the solve's answer.
+def posed(converged):
+    def fn(s):
+        s["version"] = "1.2"
+        s["pose"] = {"path": "tetra.pose", "hash": "0123456789abcdef", "converged": converged}
+    return fn
+mutate("pose_converged_string.json", posed("yes"), "error", "pose.converged: expected an object, got a string")
+mutate("pose_converged_no_hash.json", posed({"energy": 0.5}), "error", "pose.converged.session_hash: missing (required field)")
+mutate("pose_converged_energy_negative.json", posed({"session_hash": "0123456789abcdef", "energy": -1}), "error",
+       "pose.converged.energy: must be >= 0, got -1")
+mutate("pose_converged_energy_string.json", posed({"session_hash": "0123456789abcdef", "energy": "low"}), "error",
+       "pose.converged.energy: expected a number, got a string")
+# Another session's claim (the file was edited since): loads, the pose only a start.
+mutate("ok_pose_converged_other_session.json", posed({"session_hash": "0123456789abcdef", "energy": 0.5}), "ok", "-")
+
 # Loads, with the expected warning.
 def newer_minor(s):
     s["version"] = "1.7"
     s["thumbnail"] = "data:image/png;base64,AAAA"
     s["groups"][1]["falloff"] = {"kind": "smooth", "radius": 0.3}
 text_newer = None
-mutate("ok_newer_minor_unknown_fields.json", newer_minor, "ok", "ignored unknown field 'groups[1].falloff' (the file is format 1.7, this build reads 1.1)")
+mutate("ok_newer_minor_unknown_fields.json", newer_minor, "ok", "ignored unknown field 'groups[1].falloff' (the file is format 1.7, this build reads 1.2)")
 mutate("ok_unknown_field_same_version.json", setv(["groups", 0, "colour"], [1, 0, 0]), "ok", "ignored unknown field 'groups[0].colour' (misspelt?)")
 mutate("ok_unnormalised_quaternion.json", setv(["groups", 1, "rotation"], {"w": 2, "x": 0, "y": 0, "z": 0}), "ok", "groups[1].rotation: quaternion has length 2.0; normalised")
 def minimal(s):
