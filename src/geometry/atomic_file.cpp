@@ -148,6 +148,19 @@ std::filesystem::path final_link_target(const std::filesystem::path& path) {
   return p;
 }
 
+// A file nobody may write (chmod a-w) is kept, as editors keep one: replacing it by rename
+// would succeed (the folder is writable) and silently undo its protection. For another user
+// access() answers as the kernel would for an open; root is refused too when no write bit is set.
+void refuse_write_protected(const std::filesystem::path& requested, const std::filesystem::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  if ((st.st_mode & 0222) != 0 && ::access(path.c_str(), W_OK) == 0) return;
+  char mode[8];
+  std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+  throw IOError(requested.string() + ": is write-protected (mode " + mode +
+                "): not replaced; make it writable or name another file");
+}
+
 }  // namespace
 
 void check_atomic_write_target(const std::filesystem::path& requested) {
@@ -156,6 +169,7 @@ void check_atomic_write_target(const std::filesystem::path& requested) {
   const std::filesystem::path path = final_link_target(requested);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IOError(path.string() + ": is a directory");
+  refuse_write_protected(requested, path);
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
   struct stat st {};
@@ -200,6 +214,7 @@ void write_file_atomically(const std::filesystem::path& requested,
   bool had_old = ::stat(path.c_str(), &old_st) == 0;
   if (had_old) {
     if (S_ISDIR(old_st.st_mode)) throw IOError(requested.string() + ": is a directory");
+    refuse_write_protected(requested, path);
     mode = old_st.st_mode & 07777;
   }
 

@@ -118,6 +118,28 @@ TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   CHECK(slurp(p) == "3");
 }
 
+TEST_CASE("a write-protected file is kept, named with its mode; the check before the work says so too") {
+  auto dir = arapedit::test::scratch_dir("atomic_protected");
+  auto p = dir / "out.obj";
+  arapedit::write_file_atomically(p, "kept");
+  REQUIRE(::chmod(p.c_str(), 0444) == 0);
+  const std::string message = p.string() + ": is write-protected (mode 0444): not replaced; make it writable or name another file";
+  CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(p, "new"), message.c_str(), arapedit::IOError);
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(p), message.c_str(), arapedit::IOError);
+  CHECK(slurp(p) == "kept");
+  // Through a link: the file it names is the one kept.
+  std::filesystem::create_symlink(p, dir / "link.obj");
+  CHECK_THROWS_AS(arapedit::write_file_atomically(dir / "link.obj", "new"), arapedit::IOError);
+  CHECK(slurp(p) == "kept");
+  // No temporary is left behind.
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  CHECK(entries == 2);
+  REQUIRE(::chmod(p.c_str(), 0644) == 0);
+  arapedit::write_file_atomically(p, "new");
+  CHECK(slurp(p) == "new");
+}
+
 TEST_CASE("a dangling symlink is written through, as one to an existing file") {
   auto dir = arapedit::test::scratch_dir("atomic_dangling");
   std::filesystem::create_symlink("made.txt", dir / "link.txt");  // relative, to nothing yet
