@@ -435,6 +435,9 @@ def test_edit(exe, out):
             raise Failure(f"the pose was not saved beside the session: {saved_json.get('pose')}")
         if "converged" not in saved_json["pose"]:
             raise Failure(f"the pose was saved settled but not as converged: {saved_json['pose']}")
+        info = subprocess.run([exe, "session", "info", saved], capture_output=True, text=True).stdout
+        if "saved converged (energy " not in info:
+            raise Failure(f"session info does not say the saved pose is converged:\n{info}")
 
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
         # same Enter once closed it in the frame it appeared, leaving the failure unseen).

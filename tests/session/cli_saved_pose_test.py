@@ -59,6 +59,19 @@ def main():
     out = run(exe, "session", "info", session)
     if "pose: " + os.path.join(work, "cactus.pose") not in out or "matches" not in out:
         sys.exit(f"FAILED: session info does not name the matching pose:\n{out}")
+    # Hand-written without "converged": the editor would solve on from it, and says so.
+    if "not saved converged" not in out:
+        sys.exit(f"FAILED: session info does not say the pose was not saved converged:\n{out}")
+    # A claim about another session (edited since) reads as not converged, without a warning.
+    claimed = text.replace('"hash": "%016x"}' % fnv1a64(values),
+                           '"hash": "%016x", "converged": {"session_hash": "0123456789abcdef"}}' % fnv1a64(values))
+    claimed = claimed.replace('"version": "1.1"', '"version": "1.2"')
+    other = os.path.join(work, "claimed.session.json")
+    with open(other, "w") as f:
+        f.write(claimed.replace('"path": "cactus.pose"', '"path": "' + os.path.join(work, "cactus.pose") + '"'))
+    out = run(exe, "session", "info", other)
+    if "not saved converged" not in out or "warning" in out:
+        sys.exit(f"FAILED: another session's claim was taken, or warned about:\n{out}")
     # The pose file is an input: no output may replace it.
     p = subprocess.run([exe, "session", "export-constraints", session, "-o", os.path.join(work, "cactus.pose")],
                        capture_output=True, text=True)

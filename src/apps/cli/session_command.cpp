@@ -2,6 +2,7 @@
 // `arapedit session import --mesh M --dmat F.dmat -o S.json`
 // `arapedit session export-constraints S.json -o C.txt`
 // `arapedit session info S.json`
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -112,12 +113,26 @@ void run_info(const SessionArguments& args) {
   std::printf("solver: %s energy, %s weights, up to %d iterations, tolerance %g, anderson %d\n",
               to_string(s.solver.energy).c_str(), to_string(s.solver.weights).c_str(), s.max_iterations, s.tolerance,
               s.anderson_history);
-  if (s.pose)
+  if (s.pose) {
     std::printf("pose: %s (hash %s): %s\n", s.pose->path.string().c_str(), hex64(s.pose->hash).c_str(),
                 loaded.pose ? "matches; deform --session and render --deformed start from it"
                             : "not used (see the warning); solves start from rest");
-  else
+    // What the editor does with it on opening.
+    if (loaded.pose && s.pose->converged) {
+      std::string energy;
+      if (std::isfinite(s.pose->energy)) {
+        char text[48];
+        std::snprintf(text, sizeof text, " (energy %.9g)", s.pose->energy);
+        energy = text;
+      }
+      std::printf("      saved converged%s: the editor shows it as it is, without solving on\n", energy.c_str());
+    } else if (loaded.pose) {
+      std::printf("      not saved converged (mid-solve, at the iteration cap, or the session was edited since): "
+                  "the editor solves on from it\n");
+    }
+  } else {
     std::printf("pose: none saved; solves start from rest\n");
+  }
   std::printf("%s:\n", count_text(static_cast<long long>(s.groups.size()), "group", "groups").c_str());
   print_groups(s);
 }
