@@ -34,7 +34,8 @@ struct StartPoseSolve {
   /// (an undone state, a session saved converged): it is shown as it is, without iterating, and
   /// the next targets solve from it. A stateful energy (SR-ARAP's coupled rotations) would not
   /// confirm it in one iteration from the pose alone and would drift on. Trusted only when its
-  /// constrained rows are the targets.
+  /// constrained rows are the targets (a structural change without targets holds the
+  /// constrained vertices where the pose has them: then the claim is taken as it is).
   bool converged = false;
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< its energy, when known (frames show it)
 };

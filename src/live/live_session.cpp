@@ -164,11 +164,12 @@ struct LiveSession::Worker {
 
   // A pose the caller asks the next solve to start from (undo's), if it fits the mesh. The last
   // solve's rotations belong to the pose replaced: the next solve fits its own.
+  // A claim of convergence holds for its own pose only: any later start (or none) drops it.
   void start_from(const std::shared_ptr<const Eigen::MatrixX3d>& pose, const StartPoseSolve& known) {
+    converged_start.reset();
     if (!pose || !mesh || pose->rows() != mesh->V.rows()) return;
     positions = *pose;
     pose_replaced = true;
-    converged_start.reset();
     if (known.converged) converged_start = known.energy;
   }
 
@@ -195,6 +196,7 @@ struct LiveSession::Worker {
     publish(positions, 0, energy, true);
     std::lock_guard lock(s.stats_mutex_);
     s.stats_.converged = true;
+    s.stats_.energy = energy;  // NaN when the claim came without one: not the last solve's
     s.stats_.iteration = 0;
     s.stats_.iterations_per_second = 0.0;
     s.stats_.phase = LivePhase::converged;
@@ -273,11 +275,7 @@ struct LiveSession::Worker {
     if (held_targets) {
       TargetUpdate update = std::move(*held_targets);
       held_targets.reset();
-      if (update.start_pose) {
-        start_from(update.start_pose, update.start_pose_solve);
-      } else {
-        converged_start.reset();  // the change's pose answers the change's targets, not these
-      }
+      start_from(update.start_pose, update.start_pose_solve);  // the change's claim is not about these targets
       set_targets(std::move(update.targets), update.generation, update.posted_at, true);
     } else if (change.targets.rows() > 0) {
       set_targets(std::move(change.targets), change.generation, change.posted_at, false);

@@ -87,9 +87,9 @@ struct SessionPose {
   std::filesystem::path path;  ///< the pose file; resolved and written like mesh_path
   std::uint64_t hash = 0;      ///< pose_hash of its positions: a file that is not this save's is ignored
   /// The pose was the converged answer to this session's groups and settings when saved: the
-  /// editor reopens it as it is, without solving on (see StartPoseSolve). Saved with a hash of
-  /// the session written without its pose and camera; a file edited since (settings, groups,
-  /// mesh) reads as not converged, and the pose is then only where the solve starts.
+  /// editor reopens it as it is, without solving on (see StartPoseSolve). Saved with
+  /// answered_session_hash; a file edited since (settings, groups, mesh, the pose named) reads as
+  /// not converged, and the pose is then only where the solve starts.
   bool converged = false;
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< its energy when converged and known
 };
@@ -148,9 +148,9 @@ void validate_session(const Session& session);
 /// Quaternions are written normalised. \throw InvalidInputError as validate_session.
 std::string session_to_json(const Session& session, const std::filesystem::path& session_dir);
 
-/// FNV-1a 64 of session_to_json(session without its pose and camera): what a pose's
-/// "converged" claim is about (the mesh, the settings and the groups), as a save writes it.
-[[nodiscard]] std::uint64_t answered_session_hash(const Session& session, const std::filesystem::path& session_dir);
+/// What a pose's "converged" claim is about: FNV-1a 64 of the session's text without its
+/// camera and pose, the mesh named by its fingerprint alone (not its path), then the pose's hash.
+[[nodiscard]] std::uint64_t answered_session_hash(const Session& session);
 
 /// Parses session JSON text without touching the file system (the fuzzing entry point).
 /// `source` names the text in messages (usually the file path); the mesh path is resolved

@@ -271,20 +271,29 @@ void parse_pose_reference(const Reader& r, const json& root, const std::filesyst
 }
 
 // The hash "converged" names, read; compared with the session's own once the whole file is read.
+// A damaged claim is dropped with a warning, not the session: the pose stays a start, as a bad
+// pose file costs only a solve.
 std::optional<std::uint64_t> parse_pose_convergence(const Reader& r, const json& root, Session& s) {
   const json* pj = r.find(root, "pose");
   if (!pj || pj->is_null() || !s.pose) return std::nullopt;
   const json* cj = r.find(*pj, "converged");
   if (!cj || cj->is_null()) return std::nullopt;
-  r.expect_object(*cj, "pose.converged");
-  r.warn_unknown(*cj, "pose.converged", {"session_hash", "energy"});
-  const std::uint64_t hash =
-      r.hash64(r.require(*cj, "session_hash", "pose.converged"), "pose.converged.session_hash");
-  if (const json* e = r.find(*cj, "energy")) {
-    s.pose->energy = r.number(*e, "pose.converged.energy");
-    if (s.pose->energy < 0.0) r.fail("pose.converged.energy", "must be >= 0, got " + e->dump());
+  try {
+    r.expect_object(*cj, "pose.converged");
+    r.warn_unknown(*cj, "pose.converged", {"session_hash", "energy"});
+    const std::uint64_t hash =
+        r.hash64(r.require(*cj, "session_hash", "pose.converged"), "pose.converged.session_hash");
+    double energy = std::numeric_limits<double>::quiet_NaN();
+    if (const json* e = r.find(*cj, "energy")) {
+      energy = r.number(*e, "pose.converged.energy");
+      if (energy < 0.0) r.fail("pose.converged.energy", "must be >= 0, got " + e->dump());
+    }
+    s.pose->energy = energy;
+    return hash;
+  } catch (const InvalidInputError& e) {
+    if (r.warnings) r.warnings->push_back(std::string(e.what()) + "; the claim is ignored (the pose is only where the solve starts)");
+    return std::nullopt;
   }
-  return hash;
 }
 
 void parse_solver(const Reader& r, const json& root, Session& s) {
@@ -495,13 +504,18 @@ json parse_json_text(std::string_view text, const std::string& source) {
 
 }  // namespace
 
-std::uint64_t answered_session_hash(const Session& session, const std::filesystem::path& session_dir) {
+std::uint64_t answered_session_hash(const Session& session) {
+  // The mesh by its fingerprint, not by the path's spelling (a folder reached through a link
+  // writes another relative path); the pose by its hash (the claim is about that pose).
   Session question = session;
+  question.mesh_path = "/mesh";
+  const std::uint64_t pose = session.pose ? session.pose->hash : 0;
   question.pose.reset();
   question.camera.reset();
-  const std::string text = session_to_json(question, session_dir);
+  const std::string text = session_to_json(question, "/");
   Fnv1a64 h;
   for (const char c : text) h.add(static_cast<unsigned char>(c), 1);
+  h.add(pose, 8);
   return h.state;
 }
 
@@ -563,7 +577,7 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
     o += "    \"path\": " + quoted(path_for_file(session.pose->path, session_dir).generic_string()) + ",\n";
     o += "    \"hash\": \"" + hex64(session.pose->hash) + "\"";
     if (session.pose->converged) {
-      o += ",\n    \"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(session, session_dir)) + "\"";
+      o += ",\n    \"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(session)) + "\"";
       if (std::isfinite(session.pose->energy) && session.pose->energy >= 0.0)
         o += ", \"energy\": " + number(session.pose->energy);
       o += "}";
@@ -630,7 +644,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
     throw InvalidInputError(source + ": " + e.what());
   }
   // Not an error when it differs: the file was edited since the save, and the pose is a start.
-  if (converged_for) s.pose->converged = *converged_for == answered_session_hash(s, session_dir);
+  if (converged_for) s.pose->converged = *converged_for == answered_session_hash(s);
   if (!s.pose || !s.pose->converged) {
     if (s.pose) s.pose->energy = std::numeric_limits<double>::quiet_NaN();
   }

@@ -658,8 +658,10 @@ def test_recovery(exe, out):
         def autosaved_pose():
             try:
                 with open(recovery) as f:
-                    named = json.load(f).get("pose", {}).get("path")
-                return named == os.path.basename(recovery_pose) and os.path.exists(recovery_pose)
+                    pose = json.load(f).get("pose", {})
+                # The settled pose, kept as the converged answer it is.
+                return pose.get("path") == os.path.basename(recovery_pose) and "converged" in pose \
+                    and os.path.exists(recovery_pose)
             except (OSError, ValueError):
                 return False
 
@@ -721,9 +723,9 @@ def test_recovery(exe, out):
             raise Failure(f"the restore took {s['solver']['iteration']} iterations: did it solve from rest?")
         if drift(s["pose"], settled_pose) > UNDO_POSE_DRIFT:
             raise Failure("the restore settled in another pose than the one on screen before the kill")
-        if s["solver"]["iteration"] <= 1 and s["pose"]["hash"] != settled_pose["hash"]:
-            raise Failure(f"the restore converged in {s['solver']['iteration']} iteration but shows pose "
-                          f"{s['pose']['hash']}, not the one on screen before the kill, {settled_pose['hash']}")
+        if s["solver"]["iteration"] != 0 or s["pose"]["hash"] != settled_pose["hash"]:
+            raise Failure(f"the restore took {s['solver']['iteration']} iterations and shows pose "
+                          f"{s['pose']['hash']}, not the one on screen before the kill, {settled_pose['hash']}, as it was")
 
         # Ctrl+O of a file that cannot be read, its changes given up with "Don't save": the
         # edit must stay on screen as unsaved, its recovery file kept (once it was marked saved
@@ -769,11 +771,78 @@ def test_recovery(exe, out):
         ed.close()
 
 
+def test_sr_arap_put_back(exe, out):
+    """SR-ARAP's coupled rotations are solver state that a pose alone does not give back: undo,
+    redo and reopening must show the pose left converged as it was (iteration 0, the same
+    hash), where solving on from it had moved it."""
+    work = os.path.join(out, "sr-arap")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    shutil.copy(os.path.join(assets, "cactus.obj"), work)
+    with open(os.path.join(assets, "cactus.session.json")) as f:
+        session = json.load(f)
+    session["solver"]["energy"] = "sr-arap"
+    session["solver"]["max_iterations"] = 5000  # converged, not capped: only those are kept as answers
+    path = os.path.join(work, "sr.session.json")
+    with open(path, "w") as f:
+        json.dump(session, f, indent=2)
+    state = os.path.join(work, "state")
+    ed = Editor(exe, work, state, "sr-arap", extra=[path])
+    try:
+        ed.ready()
+        s, name, _ = select_and_make_group(ed, True)
+        s = ed.settled()
+        if s["solver"]["phase"] != "converged":
+            raise Failure(f"the SR-ARAP cactus ended {s['solver']['phase']}, not converged")
+        grouped = s["pose"]
+        drag_x_axis(ed, s, name)
+        s = ed.settled()
+        moved = s["pose"]
+        ed.key("ctrl+z")
+        ed.key("ctrl+shift+z")  # a quick pair: left again before its pose was confirmed
+        ed.key("ctrl+z")
+        s = ed.wait("the drag undone", lambda s: next(g for g in s["groups"] if g["name"] == name)["translation"][0]
+                    < 0.5 and s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "converged")
+        undone = s
+        ed.key("ctrl+shift+z")
+        s = ed.wait("the drag redone", lambda s: next(g for g in s["groups"] if g["name"] == name)["translation"][0]
+                    > 0.5 and s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "converged")
+        redone = s
+        log(f"SR-ARAP: grouped {grouped['hash']}, moved {moved['hash']}; undone {undone['pose']['hash']} after "
+            f"{undone['solver']['iteration']} iterations, redone {redone['pose']['hash']} after "
+            f"{redone['solver']['iteration']}")
+        if undone["pose"]["hash"] != grouped["hash"] or undone["solver"]["iteration"] != 0:
+            raise Failure("undo did not bring the SR-ARAP pose back as it was left")
+        if redone["pose"]["hash"] != moved["hash"] or redone["solver"]["iteration"] != 0:
+            raise Failure("redo did not bring the SR-ARAP pose back as it was left")
+        ed.key("ctrl+s")
+        ed.wait("saved", lambda s: not s["modified"])
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q on the saved SR-ARAP session")
+    finally:
+        ed.close()
+    ed = Editor(exe, work, state, "sr-arap-reopen", extra=[path])
+    try:
+        ed.ready()
+        s = ed.settled()
+        log(f"SR-ARAP reopened: {s['pose']['hash']} after {s['solver']['iteration']} iterations")
+        if s["pose"]["hash"] != moved["hash"] or s["solver"]["iteration"] != 0:
+            raise Failure("the reopened SR-ARAP session does not show the pose saved as it was")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q on the reopened SR-ARAP session")
+    finally:
+        ed.close()
+    log("SR-ARAP put-back test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -789,6 +858,8 @@ def main():
             test_edit(args.arapedit, args.out)
         if args.only in (None, "recovery"):
             test_recovery(args.arapedit, args.out)
+        if args.only in (None, "sr-arap"):
+            test_sr_arap_put_back(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

@@ -29,6 +29,18 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// Posts the bar bent by SR-ARAP (targets 40°, lift 1) and waits for its converged frame.
+StructuralChange post_sr_arap_bar(LiveSession& session, const BarCase& bar, const SolveOptions& options,
+                                  LiveFrame& frame) {
+  StructuralChange first = bar_structure(bar, bar_targets(bar, 40.0, 1.0), 1, options);
+  first.settings.energy = EnergyVariant::sr_arap;
+  session.post_structure(first);
+  REQUIRE(session.wait_until_settled(hang_timeout));
+  REQUIRE(drain_frames(session, frame));
+  REQUIRE(frame.converged);
+  return first;
+}
+
 }  // namespace
 
 TEST_CASE("live session: the converged pose equals the synchronous solve") {
@@ -455,13 +467,8 @@ TEST_CASE("live session: a start pose put back as converged is shown as it is, w
   options.max_iterations = 200;
   options.relative_tolerance = 1e-4;
   LiveSession session;
-  StructuralChange first = bar_structure(bar, bar_targets(bar, 40.0, 1.0), 1, options);
-  first.settings.energy = EnergyVariant::sr_arap;
-  session.post_structure(first);
-  REQUIRE(session.wait_until_settled(hang_timeout));
   LiveFrame frame;
-  REQUIRE(drain_frames(session, frame));
-  REQUIRE(frame.converged);
+  const StructuralChange first = post_sr_arap_bar(session, bar, options, frame);
   const auto answer = std::make_shared<const Eigen::MatrixX3d>(frame.positions);
   const double answer_energy = frame.energy;
   const Eigen::MatrixX3d answer_targets = bar_targets(bar, 40.0, 1.0);
@@ -526,6 +533,53 @@ TEST_CASE("live session: a start pose put back as converged is shown as it is, w
     CHECK(frame.positions == *answer);
     CHECK(session.stats().total_iterations == before);
   }
+}
+
+TEST_CASE("live session: a structural change's claim does not carry over to targets held during its factorization") {
+  const BarCase bar = make_bar_case(24, 3, 8.0);
+  SolveOptions options;
+  options.relative_tolerance = 1e-4;
+  std::atomic<int> jobs{0};
+  std::latch entered(1), release(1);
+  LiveSessionOptions session_options;
+  session_options.factorization_hook_for_testing = [&](std::uint64_t) {
+    if (jobs.fetch_add(1) == 1) {  // the second factorization waits for the test
+      entered.count_down();
+      release.wait();
+    }
+  };
+  LiveSession session(session_options);
+  LiveFrame frame;
+  const StructuralChange first = post_sr_arap_bar(session, bar, options, frame);
+  const auto answer = std::make_shared<const Eigen::MatrixX3d>(frame.positions);
+
+  StructuralChange again = first;  // another iteration cap: a new factorization
+  again.options.max_iterations = 150;
+  again.generation = 2;
+  again.start_pose = answer;
+  again.start_pose_solve = StartPoseSolve{true, frame.energy};
+  session.post_structure(again);
+  entered.wait();
+  SUBCASE("held targets without a pose of their own are solved") {
+    session.post_targets(bar_targets(bar, 45.0, 1.0), 3);
+    release.count_down();
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 3);
+    CHECK(frame.iteration > 0);
+    CHECK(relative_difference(frame.positions, *answer) > 1e-3);
+  }
+  SUBCASE("held targets with their own claimed pose settle on it") {
+    session.post_targets(bar_targets(bar, 40.0, 1.0), 3, answer, StartPoseSolve{true, 0.25});
+    release.count_down();
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 3);
+    CHECK(frame.iteration == 0);
+    CHECK(frame.energy == 0.25);
+    CHECK(frame.positions == *answer);
+  }
+  CHECK_FALSE(session.take_error());
 }
 
 TEST_CASE("live session: stop during a factorization returns within a bounded time") {

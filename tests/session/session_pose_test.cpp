@@ -129,7 +129,7 @@ TEST_CASE("session: a converged pose is format 1.2 and holds only for the sessio
   f.session.pose = SessionPose{f.dir / "bar.pose", 0x0123456789abcdefULL, true, 0.015625};
   const std::string text = session_to_json(f.session, f.dir);
   CHECK(text.find("\"version\": \"1.2\"") != std::string::npos);
-  const std::string claim = "\"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(f.session, f.dir)) +
+  const std::string claim = "\"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(f.session)) +
                             "\", \"energy\": 0.015625}";
   CHECK(text.find(claim) != std::string::npos);
   std::vector<std::string> warnings;
@@ -162,6 +162,31 @@ TEST_CASE("session: a converged pose is format 1.2 and holds only for the sessio
       CHECK(std::isnan(read.pose->energy));
       CHECK(session_to_json(read, f.dir).find("\"converged\"") == std::string::npos);
     }
+  }
+  SUBCASE("the claim is about the mesh, not the path's spelling, and about this pose") {
+    // Saved from another folder (a link to the same one, say): another relative path, same claim.
+    std::string respelled = text;
+    const std::string name = f.mesh_path.filename().string();
+    respelled.replace(respelled.find("\"" + name + "\""), name.size() + 2,
+                      "\"../" + f.dir.filename().string() + "/" + name + "\"");
+    CHECK(parse_session(respelled, "s.json", f.dir).pose->converged);
+    std::string repointed = text;
+    repointed.replace(repointed.find("0123456789abcdef"), 16, "0123456789abcdee");
+    CHECK_FALSE(parse_session(repointed, "s.json", f.dir).pose->converged);
+    std::string other_energy = text;
+    other_energy.replace(other_energy.find("\"spokes-rims\""), 13, "\"sr-arap\"");
+    CHECK_FALSE(parse_session(other_energy, "s.json", f.dir).pose->converged);
+  }
+  SUBCASE("a damaged claim is dropped with a warning, the session kept") {
+    std::string damaged = text;
+    damaged.replace(damaged.find("\"energy\": 0.015625"), 18, "\"energy\": -2");
+    std::vector<std::string> damaged_warnings;
+    const Session read = parse_session(damaged, "s.json", f.dir, &damaged_warnings);
+    REQUIRE(read.pose);
+    CHECK_FALSE(read.pose->converged);
+    REQUIRE(damaged_warnings.size() == 1);
+    CHECK(damaged_warnings[0] ==
+          "s.json: pose.converged.energy: must be >= 0, got -2; the claim is ignored (the pose is only where the solve starts)");
   }
   SUBCASE("not converged: no claim, format 1.1") {
     Session open = f.session;

@@ -851,6 +851,16 @@ EditorApp::PutBackPose EditorApp::take_start_pose() {
   return pose;
 }
 
+void EditorApp::claim_put_back(const StartPoseSolve& solve) {
+  // The pose just put back keeps its claim at once, before the worker's frame confirms it: an
+  // undo or a save in between would otherwise keep it as unconverged (the worker declines only
+  // a claim about other targets, and then solves, replacing the pose).
+  if (!solve.converged) return;
+  converged_pose_version_ = pose_version_;
+  converged_generation_ = generation_;
+  converged_energy_ = solve.energy;
+}
+
 bool EditorApp::shows_converged_answer() const {
   return converged_pose_version_ == pose_version_ && converged_generation_ == generation_ &&
          accept_from_generation_ != ~0ull && synced_version_ == doc_version_ && solver_input_error_.empty();
@@ -885,6 +895,7 @@ void EditorApp::sync_solver() {
       change.start_pose = std::move(start.positions);
       change.start_pose_solve = start.solve;
       put_back_generation_ = change.start_pose ? generation_ : 0;
+      claim_put_back(start.solve);
       live_->post_structure(std::move(change));
       accept_from_generation_ = generation_;
       posted_mesh_ = doc_.rest;
@@ -899,6 +910,7 @@ void EditorApp::sync_solver() {
       // Frames of the solve this interrupts would cover the pose just put back.
       if (put_back) accept_from_generation_ = generation_;
       put_back_generation_ = put_back ? generation_ : 0;
+      if (put_back) claim_put_back(start.solve);
       posted_targets_ = c.targets;
     }
     start_pose_ = {};  // an undo that moved no target leaves the solver (and pose) alone
@@ -977,7 +989,11 @@ void EditorApp::reset_pose() {
 
 void EditorApp::apply_rest_pose() {
   try {
+    // The entry left keeps the pose and its claim as they are now, before the pose becomes the
+    // new rest (commit would take it afterwards, as a pose of unknown standing).
+    if (doc_version_ == history_version_) keep_pose_in_history();
     ui::apply_as_rest_pose(doc_, positions_);
+    history_version_ = ~0ull;
     scene_->set_mesh(*doc_.rest);
     renderer_mesh_ = doc_.rest;
     positions_ = doc_.rest->V;

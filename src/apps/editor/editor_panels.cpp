@@ -953,6 +953,8 @@ void EditorApp::draw_solver_section() {
   const std::vector<float> curve = energy_history_.curve();
   if (!solving_this_document) {
     std::snprintf(overlay, sizeof overlay, "no solve yet");
+  } else if (!std::isfinite(last_energy_)) {  // a pose put back converged, saved without its energy
+    std::snprintf(overlay, sizeof overlay, "E not known  (it %d)", last_iteration_);
   } else if (curve.empty()) {
     std::snprintf(overlay, sizeof overlay, "E = %.4g  (it %d)", last_energy_, last_iteration_);
   } else {

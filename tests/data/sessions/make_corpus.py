@@ -224,12 +224,13 @@ def posed(converged):
         s["version"] = "1.2"
         s["pose"] = {"path": "tetra.pose", "hash": "0123456789abcdef", "converged": converged}
     return fn
-mutate("pose_converged_string.json", posed("yes"), "error", "pose.converged: expected an object, got a string")
-mutate("pose_converged_no_hash.json", posed({"energy": 0.5}), "error", "pose.converged.session_hash: missing (required field)")
-mutate("pose_converged_energy_negative.json", posed({"session_hash": "0123456789abcdef", "energy": -1}), "error",
-       "pose.converged.energy: must be >= 0, got -1")
-mutate("pose_converged_energy_string.json", posed({"session_hash": "0123456789abcdef", "energy": "low"}), "error",
-       "pose.converged.energy: expected a number, got a string")
+# A damaged claim is dropped with a warning; the session loads (the pose is only a start).
+mutate("ok_pose_converged_string.json", posed("yes"), "ok", "pose.converged: expected an object, got a string; the claim is ignored")
+mutate("ok_pose_converged_no_hash.json", posed({"energy": 0.5}), "ok", "pose.converged.session_hash: missing (required field); the claim is ignored")
+mutate("ok_pose_converged_energy_negative.json", posed({"session_hash": "0123456789abcdef", "energy": -1}), "ok",
+       "pose.converged.energy: must be >= 0, got -1; the claim is ignored")
+mutate("ok_pose_converged_energy_string.json", posed({"session_hash": "0123456789abcdef", "energy": "low"}), "ok",
+       "pose.converged.energy: expected a number, got a string; the claim is ignored")
 # Another session's claim (the file was edited since): loads, the pose only a start.
 mutate("ok_pose_converged_other_session.json", posed({"session_hash": "0123456789abcdef", "energy": 0.5}), "ok", "-")
 
