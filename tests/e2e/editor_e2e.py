@@ -818,6 +818,16 @@ def test_sr_arap_put_back(exe, out):
             raise Failure("undo did not bring the SR-ARAP pose back as it was left")
         if redone["pose"]["hash"] != moved["hash"] or redone["solver"]["iteration"] != 0:
             raise Failure("redo did not bring the SR-ARAP pose back as it was left")
+        # Apply as rest pose, undone: the entry it left keeps its pose as the answer it was.
+        ed.click_widget("solver.apply_rest_pose")
+        s = ed.wait("the pose applied as rest", lambda s: s["pose"]["displacement_sum"] < 1e-6)
+        ed.key("ctrl+z")
+        s = ed.wait("the rest pose undone", lambda s: s["pose"]["displacement_sum"] > 1.0
+                    and s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "converged")
+        log(f"SR-ARAP: Apply as rest pose undone: {s['pose']['hash']} after {s['solver']['iteration']} iterations")
+        if s["pose"]["hash"] != moved["hash"] or s["solver"]["iteration"] != 0:
+            raise Failure("undoing Apply as rest pose did not bring the SR-ARAP pose back as it was left")
         ed.key("ctrl+s")
         ed.wait("saved", lambda s: not s["modified"])
         ed.key("ctrl+q")

@@ -991,6 +991,7 @@ void EditorApp::draw_solver_section() {
   note_widget("solver.reset_pose");
   ImGui::SameLine();
   if (ImGui::Button("Apply as rest pose")) apply_rest_pose();
+  note_widget("solver.apply_rest_pose");
   help_marker("Makes the current pose the new rest shape (the mesh is saved with the session).");
 }
 
