@@ -21,6 +21,7 @@ import math
 import os
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -834,6 +835,23 @@ def test_sr_arap_put_back(exe, out):
         ed.expect_exit("Ctrl+Q on the saved SR-ARAP session")
     finally:
         ed.close()
+    # The command line writes the same pose: deform --session does not solve on from it either.
+    out_obj = os.path.join(work, "deformed.obj")
+    run = subprocess.run([exe, "deform", "--session", path, "-o", out_obj], capture_output=True, text=True)
+    if run.returncode != 0 or "written as it is" not in run.stdout:
+        raise Failure(f"deform --session solved on from the SR-ARAP pose saved converged:\n{run.stdout}{run.stderr}")
+    with open(os.path.join(work, "sr.pose"), "rb") as f:
+        f.readline()
+        saved_values = f.read()
+    written = b"".join(struct.pack("<3d", *(float(x) for x in line.split()[1:4]))
+                       for line in open(out_obj) if line.startswith("v "))
+    if written != saved_values:
+        raise Failure("deform --session wrote another pose than the one saved")
+    log("SR-ARAP: deform --session wrote the saved pose bit for bit, without iterating")
+    run = subprocess.run([exe, "render", "--session", path, "--deformed", "-o", os.path.join(work, "deformed.png")],
+                         capture_output=True, text=True)
+    if run.returncode != 0 or "shown as it is" not in run.stdout:
+        raise Failure(f"render --deformed solved on from the SR-ARAP pose saved converged:\n{run.stdout}{run.stderr}")
     ed = Editor(exe, work, state, "sr-arap-reopen", extra=[path])
     try:
         ed.ready()

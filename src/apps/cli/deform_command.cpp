@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -87,6 +88,17 @@ void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const 
                               std::to_string(constraints.indices[k]) + " is " + far);
 }
 
+void write_deformed(const std::string& output, const Mesh& mesh, const Eigen::MatrixX3d& positions) {
+  Mesh out = mesh;
+  out.V = positions;
+  recompute_normals(out);  // the file's describe the rest shape
+  for (const std::string& lost : what_write_mesh_drops(output, out))
+    std::fprintf(stderr, "warning: %s: drops the %s\n", output.c_str(), lost.c_str());
+  check_stdout_before_writing(output);
+  write_mesh(output, out);
+  std::printf("wrote %s\n", output.c_str());
+}
+
 void run_deform(const DeformArguments& args) {
   if (args.session.empty() == args.mesh.empty())
     throw UsageError("deform", "deform: give either MESH with --constraints FILE, or --session S.json");
@@ -127,6 +139,7 @@ void run_deform(const DeformArguments& args) {
   SolverSettings settings;
   SolveOptions options;
   std::optional<Eigen::MatrixX3d> start_pose;  // a session's saved pose: what the editor showed
+  std::optional<double> saved_answer;            // its energy (NaN: unknown) when saved converged
   if (!args.session.empty()) {
     LoadedSession loaded = open_session_with_mesh(args.session);
     for (const auto& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -137,7 +150,10 @@ void run_deform(const DeformArguments& args) {
     constraints = session_constraints(loaded.session, mesh.V, args.session);
     settings = loaded.session.solver;
     options = session_solve_options(loaded.session);
-    if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
+    if (loaded.pose && !args.from_rest) {
+      start_pose = std::move(loaded.pose);
+      if (loaded.session.pose->converged) saved_answer = loaded.session.pose->energy;
+    }
   } else {
     refuse_overwriting_inputs("deform", args.output, {args.mesh, args.constraints});
     MeshReadReport read_report;
@@ -195,6 +211,23 @@ void run_deform(const DeformArguments& args) {
       return true;
     };
   }
+  // A pose saved converged for this very session is its answer (the editor shows it as it is):
+  // written as it is, so the file is what the editor showed. Solving on from it would move it
+  // for SR-ARAP and the material energy, whose per-cell state the pose does not hold. Any
+  // option that changes the question asks for a solve.
+  const bool question_changed = args.given_energy || args.given_weights || args.given_iterations ||
+                                args.given_tolerance || args.given_anderson || args.given_sr_alpha ||
+                                args.given_ring_radius || args.given_ring_radius_auto || args.given_lambda;
+  if (saved_answer && start_pose && !question_changed) {
+    std::printf("start: the session's saved pose, saved converged: written as it is, without iterating "
+                "(--from-rest or a solver option solves)\n");
+    if (std::isfinite(*saved_answer))
+      std::printf("converged (saved) after 0 iterations: energy %.9e\n", *saved_answer);
+    else
+      std::printf("converged (saved) after 0 iterations\n");
+    write_deformed(args.output, mesh, *start_pose);
+    return;
+  }
   PrecomputeReport report;
   std::optional<ArapSolver> built;
   try {
@@ -216,14 +249,7 @@ void run_deform(const DeformArguments& args) {
               result.initial_energy, result.local_seconds, result.anderson_seconds, result.rhs_seconds,
               result.solve_seconds);
 
-  Mesh out = mesh;
-  out.V = result.positions;
-  recompute_normals(out);  // the file's describe the rest shape
-  for (const std::string& lost : what_write_mesh_drops(args.output, out))
-    std::fprintf(stderr, "warning: %s: drops the %s\n", args.output.c_str(), lost.c_str());
-  check_stdout_before_writing(args.output);
-  write_mesh(args.output, out);
-  std::printf("wrote %s\n", args.output.c_str());
+  write_deformed(args.output, mesh, result.positions);
 }
 
 }  // namespace

@@ -160,6 +160,7 @@ void run_render(const RenderArguments& args) {
   Mesh mesh;
   std::optional<Session> session;
   std::optional<Eigen::MatrixX3d> start_pose;  // --deformed starts from the session's saved pose
+  bool saved_converged = false;                // and shows it as it is when it was saved converged
   if (!args.mesh.empty()) {
     MeshReadReport report;
     mesh = read_mesh(args.mesh, &report);
@@ -172,7 +173,10 @@ void run_render(const RenderArguments& args) {
                                loaded.session.pose ? loaded.session.pose->path.string() : std::string()});
     mesh = std::move(loaded.mesh);
     session = std::move(loaded.session);
-    if (loaded.pose && !args.from_rest) start_pose = std::move(loaded.pose);
+    if (loaded.pose && !args.from_rest) {
+      start_pose = std::move(loaded.pose);
+      saved_converged = loaded.session.pose->converged;
+    }
     if (!args.up_given && session->camera && session->camera->z_up) up = UpAxis::z;  // as the editor showed it
   }
 
@@ -184,12 +188,19 @@ void run_render(const RenderArguments& args) {
                               (session->groups.empty() ? std::string(" (the session has no groups)")
                                                        : " (its " + std::to_string(session->groups.size()) +
                                                              " groups are empty)"));
-    if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
-    const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session), nullptr,
-                                      start_pose ? &*start_pose : nullptr);
-    std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
-                result.iterations == 1 ? "" : "s", result.energy);
-    shown = result.positions;
+    if (start_pose && saved_converged) {
+      // The session's answer, as the editor shows it (deform writes it the same way).
+      std::printf("solve: the session's saved pose, saved converged: shown as it is, without iterating "
+                  "(--from-rest solves)\n");
+      shown = *start_pose;
+    } else {
+      if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
+      const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session), nullptr,
+                                        start_pose ? &*start_pose : nullptr);
+      std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
+                  result.iterations == 1 ? "" : "s", result.energy);
+      shown = result.positions;
+    }
   }
 
   HeadlessRenderer headless(args.samples);

@@ -125,7 +125,9 @@ void run_info(const SessionArguments& args) {
         std::snprintf(text, sizeof text, " (energy %.9g)", s.pose->energy);
         energy = text;
       }
-      std::printf("      saved converged%s: the editor shows it as it is, without solving on\n", energy.c_str());
+      std::printf("      saved converged%s: the editor, deform --session and render --deformed show it as it is, "
+                  "without solving on\n",
+                  energy.c_str());
     } else if (loaded.pose) {
       std::printf("      not saved converged (mid-solve, at the iteration cap, or the session was edited since): "
                   "the editor solves on from it\n");
