@@ -866,11 +866,54 @@ def test_sr_arap_put_back(exe, out):
     log("SR-ARAP put-back test passed")
 
 
+def test_history_click_onto_equal_groups(exe, out):
+    """A move and its exact inverse leave the groups as they were but the pose in another of
+    ARAP's minima: a click on an earlier history entry must bring back that entry's pose, though
+    its groups equal the current ones."""
+    work = os.path.join(out, "history-click")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    ed = Editor(exe, work, os.path.join(work, "state"), "history-click",
+                extra=[os.path.join(work, "cactus.session.json")])
+    try:
+        ed.ready()
+        opened = ed.settled()
+        ed.click_widget("group.1")
+        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        y0 = opened["groups"][1]["translation"][1]
+        for amount, y in (("0.25", y0 + 0.25), ("-0.25", y0)):
+            ed.key("g")
+            ed.key("y")
+            xdotool("type", "--delay", "40", "--", amount)
+            ed.key("Return")
+            ed.wait(f"the arm moved by {amount} in y",
+                    lambda s: s["modal"] == "" and abs(s["groups"][1]["translation"][1] - y) < 1e-12
+                    and s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "converged")
+        back = ed.settled()
+        log(f"history click: opened {opened['pose']['hash']}, after the move and its inverse {back['pose']['hash']}")
+        ed.click_widget("history.0")
+        s = ed.wait("the first entry's pose", lambda s: s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "converged" and s["pose"]["hash"] != back["pose"]["hash"], 10.0) \
+            if back["pose"]["hash"] != opened["pose"]["hash"] else ed.settled()
+        log(f"history click: the first entry shows {s['pose']['hash']} after {s['solver']['iteration']} iterations")
+        if s["pose"]["hash"] != opened["pose"]["hash"] or s["solver"]["iteration"] != 0:
+            raise Failure("a click on the first history entry did not bring back its pose")
+        ed.key("ctrl+q")
+        ed.key("Tab")  # the unsaved-changes question, if any, is not this test's
+    finally:
+        ed.close()
+    log("history click test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -888,6 +931,8 @@ def main():
             test_recovery(args.arapedit, args.out)
         if args.only in (None, "sr-arap"):
             test_sr_arap_put_back(args.arapedit, args.out)
+        if args.only in (None, "history-click"):
+            test_history_click_onto_equal_groups(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

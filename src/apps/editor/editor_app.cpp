@@ -861,6 +861,14 @@ void EditorApp::claim_put_back(const StartPoseSolve& solve) {
   converged_energy_ = solve.energy;
 }
 
+bool EditorApp::puts_back_another_pose() const {
+  const std::shared_ptr<const Eigen::MatrixX3d>& pose = start_pose_.positions;
+  if (!pose || !doc_.rest || pose->rows() != doc_.rest->V.rows()) return false;
+  // The snapshot of the pose on screen is shared by the entries left with it: no comparison.
+  if (pose == pose_snapshot_ && pose_snapshot_version_ == pose_version_) return false;
+  return positions_.rows() != pose->rows() || positions_ != *pose;
+}
+
 bool EditorApp::shows_converged_answer() const {
   return converged_pose_version_ == pose_version_ && converged_generation_ == generation_ &&
          accept_from_generation_ != ~0ull && synced_version_ == doc_version_ && solver_input_error_.empty();
@@ -903,7 +911,10 @@ void EditorApp::sync_solver() {
       posted_settings_ = doc_.session;
       posted_settings_.groups.clear();
       posted_targets_ = c.targets;
-    } else if (c.targets.rows() != posted_targets_.rows() || c.targets != posted_targets_) {
+    } else if (c.targets.rows() != posted_targets_.rows() || c.targets != posted_targets_ ||
+               puts_back_another_pose()) {
+      // Also for the same targets when the pose put back is another than the one on screen: a
+      // history click or a restore onto equal groups whose entry kept another of ARAP's minima.
       PutBackPose start = take_start_pose();
       const bool put_back = start.positions != nullptr;
       live_->post_targets(c.targets, ++generation_, std::move(start.positions), start.solve);
@@ -913,7 +924,7 @@ void EditorApp::sync_solver() {
       if (put_back) claim_put_back(start.solve);
       posted_targets_ = c.targets;
     }
-    start_pose_ = {};  // an undo that moved no target leaves the solver (and pose) alone
+    start_pose_ = {};  // an undo that moved no target and kept this very pose leaves the solver alone
   } catch (const std::exception& e) {
     start_pose_ = {};
     // Said once, when the fault appears: every later edit (a drag, each frame) finds it again,

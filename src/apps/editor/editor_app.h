@@ -348,6 +348,8 @@ class EditorApp {
   /// The pose on screen is the converged answer to the document as it is (groups and settings).
   [[nodiscard]] bool shows_converged_answer() const;
   void claim_put_back(const StartPoseSolve& solve);  ///< right after posting a put-back pose
+  /// start_pose_ holds another pose than the one on screen (same targets or not).
+  [[nodiscard]] bool puts_back_another_pose() const;
   std::size_t history_scrolled_to_ = 0, history_scrolled_size_ = 0;  // the history list's scroll
   std::uint64_t history_version_ = 0;  ///< doc_version_ when doc_ last equalled the history's current entry
   void mark_changed();  // touch() without keeping the pose (commits and undo keep it themselves)

@@ -1083,6 +1083,7 @@ void EditorApp::draw_history_section() {
     const bool future = i > history_->index();
     if (future) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     if (ImGui::Selectable(history_->label(i).c_str(), current)) jump = i;
+    note_widget("history." + std::to_string(i));
     if (future) ImGui::PopStyleColor();
     // Keep the current entry in view when it changes (a new edit, undo), not only on opening.
     if (current && (ImGui::IsWindowAppearing() || history_scrolled_to_ != history_->index() ||
