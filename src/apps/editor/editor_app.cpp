@@ -49,6 +49,16 @@ bool same_solver_settings(const Session& a, const Session& b) {
          a.anderson_history == b.anderson_history;
 }
 
+// What a session file says of its saved pose's solve.
+StartPoseSolve saved_pose_solve(const Session& session) {
+  return session.pose ? StartPoseSolve{session.pose->converged, session.pose->energy} : StartPoseSolve{};
+}
+
+void drop_kept_pose(ui::EditorDocument& state) {
+  state.pose.reset();
+  state.pose_converged = false;
+}
+
 bool same_groups(const std::vector<HandleGroup>& a, const std::vector<HandleGroup>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -259,9 +269,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     // (The rest pose by the aliasing constructor: it shares the immutable mesh, no copy.)
     const bool saved_pose = file.pose && file.pose->rows() == doc_.rest->V.rows();
     start_pose_.positions = saved_pose ? file.pose : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
-    start_pose_.solve = saved_pose && doc_.session.pose
-                            ? StartPoseSolve{doc_.session.pose->converged, doc_.session.pose->energy}
-                            : StartPoseSolve{};
+    start_pose_.solve = saved_pose ? saved_pose_solve(doc_.session) : StartPoseSolve{};
     {
       ui::EditorDocument opened = doc_;
       opened.pose = start_pose_.positions;
@@ -599,8 +607,7 @@ void EditorApp::finish_restore(OpenedFile& file) {
   // settle in another of ARAP's minima).
   if (file.pose && file.pose->rows() == doc_.rest->V.rows()) {
     start_pose_.positions = file.pose;
-    start_pose_.solve = doc_.session.pose ? StartPoseSolve{doc_.session.pose->converged, doc_.session.pose->energy}
-                                          : StartPoseSolve{};
+    start_pose_.solve = saved_pose_solve(doc_.session);
   }
   notice_ = "Restored unsaved work from " + candidate.modified_at;
   if (!file.warnings.empty()) {  // e.g. a damaged recovery pose: the restore solves from rest
@@ -632,8 +639,7 @@ void EditorApp::return_to_current_entry() {
   // An uncommitted change taken back (Esc during a drag): the document is the history's current
   // entry again, and so is the pose the entry kept, not wherever the drag's solve had got to.
   if (history_ && same_groups(doc_.session.groups, history_->current().session.groups)) {
-    const ui::EditorDocument& entry = history_->current();
-    start_pose_ = {entry.pose, {entry.pose_converged, entry.pose_energy}};
+    start_pose_ = kept_pose_of(history_->current());
     mark_changed();
     history_version_ = doc_version_;
   } else {
@@ -650,8 +656,7 @@ void EditorApp::mark_changed() {
 void EditorApp::commit(const std::string& label) {
   if (doc_version_ == history_version_) keep_pose_in_history();  // an edit committed at once
   ui::EditorDocument entry = doc_;
-  entry.pose.reset();  // not known until the user leaves the new state
-  entry.pose_converged = false;
+  drop_kept_pose(entry);  // not known until the user leaves the new state
   history_->push(label, std::move(entry));
   ++change_count_;
   mark_changed();
@@ -694,8 +699,7 @@ void EditorApp::keep_pose_in_history() {
     if (std::find(kept.begin(), kept.end(), state.pose.get()) != kept.end()) continue;
     const std::size_t size = static_cast<std::size_t>(state.pose->size()) * sizeof(double);
     if (bytes + size > kPoseBudgetBytes && !kept.empty()) {
-      state.pose.reset();
-      state.pose_converged = false;
+      drop_kept_pose(state);
       continue;
     }
     bytes += size;
@@ -703,10 +707,7 @@ void EditorApp::keep_pose_in_history() {
   }
   // Entries farther than a dropped one may still share a kept pose: drop those whose pose went.
   for (ui::EditorDocument* state : states)
-    if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) {
-      state->pose.reset();
-      state->pose_converged = false;
-    }
+    if (state->pose && std::find(kept.begin(), kept.end(), state->pose.get()) == kept.end()) drop_kept_pose(*state);
 }
 
 void EditorApp::undo() {
@@ -723,9 +724,8 @@ void EditorApp::jump_to_history(std::size_t index) {
   if (!history_ || index >= history_->size() || drag_ != Drag::none || modal_) return;
   if (doc_version_ == history_version_) keep_pose_in_history();  // redo comes back to this pose
   doc_ = history_->jump_to(index);
-  start_pose_ = {doc_.pose, {doc_.pose_converged, doc_.pose_energy}};  // the next post to the solver starts from it
-  doc_.pose.reset();
-  doc_.pose_converged = false;
+  start_pose_ = kept_pose_of(doc_);  // the next post to the solver starts from it
+  drop_kept_pose(doc_);
   if (doc_.rest != renderer_mesh_) {
     positions_ = doc_.rest->V;
     ++pose_version_;
@@ -855,10 +855,17 @@ void EditorApp::claim_put_back(const StartPoseSolve& solve) {
   // The pose just put back keeps its claim at once, before the worker's frame confirms it: an
   // undo or a save in between would otherwise keep it as unconverged (the worker declines only
   // a claim about other targets, and then solves, replacing the pose).
-  if (!solve.converged) return;
+  if (solve.converged) note_converged_pose(generation_, solve.energy);
+}
+
+void EditorApp::note_converged_pose(std::uint64_t generation, double energy) {
   converged_pose_version_ = pose_version_;
-  converged_generation_ = generation_;
-  converged_energy_ = solve.energy;
+  converged_generation_ = generation;
+  converged_energy_ = energy;
+}
+
+EditorApp::PutBackPose EditorApp::kept_pose_of(const ui::EditorDocument& entry) {
+  return {entry.pose, {entry.pose_converged, entry.pose_energy}};
 }
 
 bool EditorApp::puts_back_another_pose() const {
@@ -951,9 +958,7 @@ void EditorApp::take_solver_frames() {
   if (put_back && frame_.iteration <= 1 && !(frame_.converged && frame_.iteration == 0)) {
     if (!frame_.converged) return;
     put_back_generation_ = 0;
-    converged_pose_version_ = pose_version_;  // the pose put back, confirmed by one iteration
-    converged_generation_ = frame_.generation;
-    converged_energy_ = frame_.energy;
+    note_converged_pose(frame_.generation, frame_.energy);  // the pose put back, confirmed by one iteration
     if (std::isfinite(frame_.energy)) {
       last_iteration_ = frame_.iteration;
       last_energy_ = frame_.energy;
@@ -963,11 +968,7 @@ void EditorApp::take_solver_frames() {
   }
   positions_ = frame_.positions;
   ++pose_version_;
-  if (frame_.converged && !frame_.preview) {
-    converged_pose_version_ = pose_version_;
-    converged_generation_ = frame_.generation;
-    converged_energy_ = frame_.energy;
-  }
+  if (frame_.converged && !frame_.preview) note_converged_pose(frame_.generation, frame_.energy);
   const auto floats = static_cast<std::size_t>(3 * positions_.rows());
   if (frame_.vertices.size() == floats && frame_.normals.size() == floats) {
     scene_->update_packed(frame_.vertices, frame_.normals);  // the worker packed both already

@@ -348,6 +348,10 @@ class EditorApp {
   /// The pose on screen is the converged answer to the document as it is (groups and settings).
   [[nodiscard]] bool shows_converged_answer() const;
   void claim_put_back(const StartPoseSolve& solve);  ///< right after posting a put-back pose
+  /// positions_, as they are now, is the converged answer to `generation`.
+  void note_converged_pose(std::uint64_t generation, double energy);
+  /// A history entry's kept pose with its claim, to put back.
+  static PutBackPose kept_pose_of(const ui::EditorDocument& entry);
   /// start_pose_ holds another pose than the one on screen (same targets or not).
   [[nodiscard]] bool puts_back_another_pose() const;
   std::size_t history_scrolled_to_ = 0, history_scrolled_size_ = 0;  // the history list's scroll
