@@ -894,7 +894,11 @@ def test_history_click_onto_equal_groups(exe, out):
                     and s["solver"]["generation"] == s["solver"]["posted_generation"]
                     and s["solver"]["phase"] == "converged")
         back = ed.settled()
-        log(f"history click: opened {opened['pose']['hash']}, after the move and its inverse {back['pose']['hash']}")
+        log(f"history click: opened {opened['pose']['hash']}, after the move and its inverse {back['pose']['hash']}, "
+            f"modified {back['modified']}")
+        # Equal groups, another pose on screen: quitting must ask, or that pose is lost unasked.
+        if back["pose"]["hash"] != opened["pose"]["hash"] and not back["modified"]:
+            raise Failure("a move and its inverse left another pose on screen, and the document reads as unmodified")
         ed.click_widget("history.0")
         s = ed.wait("the first entry's pose", lambda s: s["solver"]["generation"] == s["solver"]["posted_generation"]
                     and s["solver"]["phase"] == "converged" and s["pose"]["hash"] != back["pose"]["hash"], 10.0) \
@@ -902,8 +906,10 @@ def test_history_click_onto_equal_groups(exe, out):
         log(f"history click: the first entry shows {s['pose']['hash']} after {s['solver']['iteration']} iterations")
         if s["pose"]["hash"] != opened["pose"]["hash"] or s["solver"]["iteration"] != 0:
             raise Failure("a click on the first history entry did not bring back its pose")
+        if s["modified"]:
+            raise Failure("back on the opened entry, with its pose, the document still reads as modified")
         ed.key("ctrl+q")
-        ed.key("Tab")  # the unsaved-changes question, if any, is not this test's
+        ed.expect_exit("Ctrl+Q back on the opened entry")
     finally:
         ed.close()
     log("history click test passed")

@@ -85,8 +85,25 @@ LiveSessionOptions live_session_options() {
 
 bool EditorApp::modified() const {
   if (!doc_.rest) return false;
-  return doc_.rest != saved_rest_ || !same_solver_settings(doc_.session, saved_session_) ||
-         !same_groups(doc_.session.groups, saved_session_.groups);
+  if (doc_.rest != saved_rest_ || !same_solver_settings(doc_.session, saved_session_) ||
+      !same_groups(doc_.session.groups, saved_session_.groups))
+    return true;
+  // Only after an edit: a solve going on from a pose saved mid-solve is not the user's change.
+  return history_ && history_->modified() && pose_differs_from_saved();
+}
+
+bool EditorApp::pose_differs_from_saved() const {
+  if (!saved_pose_) return false;
+  if (saved_pose_compared_version_ != pose_version_) {
+    saved_pose_compared_version_ = pose_version_;
+    pose_differs_from_saved_ = positions_.rows() != saved_pose_->rows() || positions_ != *saved_pose_;
+  }
+  return pose_differs_from_saved_;
+}
+
+void EditorApp::set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose) {
+  saved_pose_ = std::move(pose);
+  saved_pose_compared_version_ = ~0ull;
 }
 
 EditorApp::EditorApp(GLFWwindow* window, const GlFunctions& gl, EditorOptions options)
@@ -270,12 +287,14 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     const bool saved_pose = file.pose && file.pose->rows() == doc_.rest->V.rows();
     start_pose_.positions = saved_pose ? file.pose : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
     start_pose_.solve = saved_pose ? saved_pose_solve(doc_.session) : StartPoseSolve{};
+    set_saved_pose(start_pose_.positions);
     {
       ui::EditorDocument opened = doc_;
       opened.pose = start_pose_.positions;
       opened.pose_converged = start_pose_.solve.converged;
       opened.pose_energy = start_pose_.solve.energy;
       history_->amend(std::move(opened));
+      history_->mark_saved();  // the entry still is the file as opened
     }
     if (file.camera) ui::apply_session_camera(*file.camera, camera_);
     if (!request.demo) {
@@ -503,6 +522,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
+    set_saved_pose(session.pose ? pose_snapshot() : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V));
     if (autosaver_) autosaver_->clear(change_count_);
     const bool renamed = !document_path_ || *document_path_ != path;
     document_path_ = path;

@@ -122,7 +122,9 @@ class EditorApp {
   /// A file is being read (or its result waits for the GPU upload of the next frame).
   [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs
-  /// from the file's. Selection and camera changes are undoable but not "unsaved work".
+  /// from the file's, or an edit since the save left equal groups with another pose on screen
+  /// (a move and its exact inverse can settle in another of ARAP's minima). Selection and
+  /// camera changes are undoable but not "unsaved work".
   [[nodiscard]] bool modified() const;
 
  private:
@@ -277,6 +279,13 @@ class EditorApp {
   int derived_subdivisions_ = 0;
   Session saved_session_;                    ///< content as last opened or saved
   std::shared_ptr<const Mesh> saved_rest_;
+  /// The pose the file on disk shows (its saved pose, else the rest pose), and whether the pose
+  /// on screen differs from it, compared once per pose_version_ (a 700k-vertex pose is 16 MB).
+  std::shared_ptr<const Eigen::MatrixX3d> saved_pose_;
+  mutable std::uint64_t saved_pose_compared_version_ = ~0ull;
+  mutable bool pose_differs_from_saved_ = false;
+  [[nodiscard]] bool pose_differs_from_saved() const;
+  void set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose);
   bool is_demo_ = false;
   std::uint64_t doc_version_ = 0, synced_version_ = ~0ull;
   std::uint64_t change_count_ = 0;
