@@ -149,7 +149,8 @@ void validate_session(const Session& session);
 std::string session_to_json(const Session& session, const std::filesystem::path& session_dir);
 
 /// What a pose's "converged" claim is about: FNV-1a 64 of the session's text without its
-/// camera and pose, the mesh named by its fingerprint alone (not its path), then the pose's hash.
+/// camera and pose, the mesh named by its fingerprint alone (not its path), then the pose's hash
+/// and the energy stated (its bits; NaN or negative as one "unknown" value).
 [[nodiscard]] std::uint64_t answered_session_hash(const Session& session);
 
 /// Parses session JSON text without touching the file system (the fuzzing entry point).

@@ -29,6 +29,7 @@
 // rotation, pivot, vertices. Optional (defaults): solver and each of its keys, color, visible,
 // camera.
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -510,12 +511,17 @@ std::uint64_t answered_session_hash(const Session& session) {
   Session question = session;
   question.mesh_path = "/mesh";
   const std::uint64_t pose = session.pose ? session.pose->hash : 0;
+  // And the energy the claim states (written and read back bit for bit): one edited by hand
+  // would be shown as the pose's energy.
+  const double energy = session.pose ? session.pose->energy : std::numeric_limits<double>::quiet_NaN();
+  const std::uint64_t stated = std::isfinite(energy) && energy >= 0.0 ? std::bit_cast<std::uint64_t>(energy) : ~0ull;
   question.pose.reset();
   question.camera.reset();
   const std::string text = session_to_json(question, "/");
   Fnv1a64 h;
   for (const char c : text) h.add(static_cast<unsigned char>(c), 1);
   h.add(pose, 8);
+  h.add(stated, 8);
   return h.state;
 }
 

@@ -177,6 +177,18 @@ TEST_CASE("session: a converged pose is format 1.2 and holds only for the sessio
     other_energy.replace(other_energy.find("\"spokes-rims\""), 13, "\"sr-arap\"");
     CHECK_FALSE(parse_session(other_energy, "s.json", f.dir).pose->converged);
   }
+  SUBCASE("an energy edited since: the claim does not hold, and the number is not shown") {
+    std::string edited = text;
+    edited.replace(edited.find("\"energy\": 0.015625"), 18, "\"energy\": 0.015624");
+    std::vector<std::string> edited_warnings;
+    const Session read = parse_session(edited, "s.json", f.dir, &edited_warnings);
+    CHECK(edited_warnings.empty());
+    CHECK_FALSE(read.pose->converged);
+    CHECK(std::isnan(read.pose->energy));
+    std::string dropped = text;  // the energy left out where one was stated
+    dropped.replace(dropped.find(", \"energy\": 0.015625"), 20, "");
+    CHECK_FALSE(parse_session(dropped, "s.json", f.dir).pose->converged);
+  }
   SUBCASE("a damaged claim is dropped with a warning, the session kept") {
     std::string damaged = text;
     damaged.replace(damaged.find("\"energy\": 0.015625"), 18, "\"energy\": -2");
