@@ -142,9 +142,10 @@ bool Autosaver::due(std::uint64_t change_count, Clock::time_point now) const {
   return now - since >= interval_;
 }
 
-bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const {
-  return !locked_elsewhere_ && holds_work_ && saved_count_ == seen_count_ && pose != written_pose_ &&
-         now - last_write_ >= interval_;
+bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now,
+                         bool pose_converged) const {
+  return !locked_elsewhere_ && holds_work_ && saved_count_ == seen_count_ &&
+         (pose != written_pose_ || (pose_converged && !written_converged_)) && now - last_write_ >= interval_;
 }
 
 void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
@@ -160,6 +161,7 @@ void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>&
   job.pose_energy = pose_energy;
   writer_.submit(std::move(job));
   written_pose_ = pose;
+  written_converged_ = pose_converged;
   holds_work_ = true;
   saved_count_ = change_count;
   last_write_ = now;

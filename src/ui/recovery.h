@@ -73,8 +73,11 @@ class Autosaver {
   [[nodiscard]] bool due(std::uint64_t change_count, Clock::time_point now) const;
   /// True when the work is written already but `pose` — a snapshot of the pose on screen, a new
   /// object whenever the pose changed — is not the one written with it, and the interval has
-  /// passed since: a write that came mid-solve is followed by one of the settled pose.
-  [[nodiscard]] bool pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now) const;
+  /// passed since: a write that came mid-solve is followed by one of the settled pose. Also when
+  /// the same pose is now known to be converged (`pose_converged`) and was written without the
+  /// claim (a pose put back, written before the worker confirmed it): a restore shows it as it is.
+  [[nodiscard]] bool pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Clock::time_point now,
+                              bool pose_converged = false) const;
   /// Queues a write of the session (and, with `copy_mesh`, of the `rest` mesh once per mesh
   /// object, when it is not on disk: then the session's mesh path points at the copy), with
   /// `pose` beside it unless it is the rest pose (or null), which the session then names: a
@@ -124,6 +127,7 @@ class Autosaver {
   Clock::time_point first_change_{};
   Clock::time_point last_write_{};
   std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot the last write had
+  bool written_converged_ = false;                        // and its claim
   int writes_ = 0;
   bool holds_work_ = false;  // the files hold this document's work (written, not cleared since)
   int lock_fd_ = -1;

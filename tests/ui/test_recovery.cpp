@@ -62,6 +62,17 @@ TEST_CASE("the autosave keeps the pose beside the session, and once more when th
   const LoadedSession loaded = open_session_with_mesh(files.session);
   REQUIRE(loaded.pose);
   CHECK(loaded.pose->isApprox(*settled));
+  CHECK_FALSE(loaded.session.pose->converged);
+  // The same pose, now known converged (a pose put back, confirmed after the write): its claim is due.
+  CHECK_FALSE(saver.pose_due(settled, now, false));
+  CHECK(saver.pose_due(settled, now, true));
+  saver.write(doc.session, doc.mesh, true, settled, 1, now, true, 0.25);
+  REQUIRE(saver.wait_written(kWait));
+  CHECK_FALSE(saver.pose_due(settled, now, true));
+  const LoadedSession claimed = open_session_with_mesh(files.session);
+  REQUIRE(claimed.session.pose);
+  CHECK(claimed.session.pose->converged);
+  CHECK(claimed.session.pose->energy == 0.25);
   // Back at rest: no pose is named (a restore solves from rest, which is where it was).
   const auto rest = std::make_shared<const Eigen::MatrixX3d>(doc.mesh->V);
   CHECK(saver.pose_due(rest, now));

@@ -1154,13 +1154,14 @@ void EditorApp::update() {
     if (modified()) {
       autosaver_->note_change(change_count_, now);
       // Besides each change: the pose once the solve has settled, when the last write came
-      // while it was still moving (a restore then continues from what was on screen).
+      // while it was still moving (a restore then continues from what was on screen), or its
+      // claim once the pose is known converged.
       bool due = autosaver_->due(change_count_, now);
       if (!due && autosaver_->writes() > 0) {
         const LiveStats stats = live_->stats();
         const bool settled = (stats.phase == LivePhase::converged || stats.phase == LivePhase::capped) &&
                              stats.generation == generation_;
-        due = settled && autosaver_->pose_due(pose_snapshot(), now);
+        due = settled && autosaver_->pose_due(pose_snapshot(), now, shows_converged_answer());
       }
       if (due) {
         try {
