@@ -48,6 +48,7 @@
 #include "geometry/errors.h"
 #include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
+#include "geometry/text_blanks.h"
 #include "session/fnv1a_hash.h"
 #include "session/session.h"
 #include "session/session_pose.h"
@@ -631,7 +632,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
   for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {
     const std::string& name = s.groups[gi].name;
     const std::string at = "groups[" + std::to_string(gi) + "].name";
-    if (name.find_first_not_of(" \t") == std::string::npos) {
+    if (trim_blanks(name).empty()) {
       r.warn(at + ": blank");
       continue;
     }

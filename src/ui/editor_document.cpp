@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 
 #include "geometry/errors.h"
+#include "geometry/text_blanks.h"
 
 namespace arapedit::ui {
 
@@ -133,9 +134,8 @@ void delete_group(EditorDocument& doc, int group) {
 
 std::string rename_group(EditorDocument& doc, int group, const std::string& typed) {
   check_group(doc, group);
-  const std::size_t first = typed.find_first_not_of(" \t"), last = typed.find_last_not_of(" \t");
-  if (first == std::string::npos) throw InvalidInputError("a group needs a name");
-  const std::string name = typed.substr(first, last - first + 1);
+  const std::string name(trim_blanks(typed));
+  if (name.empty()) throw InvalidInputError("a group needs a name");
   for (std::size_t g = 0; g < doc.session.groups.size(); ++g)
     if (static_cast<int>(g) != group && doc.session.groups[g].name == name)
       throw InvalidInputError("another group is already named '" + name + "'");

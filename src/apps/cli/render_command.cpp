@@ -18,6 +18,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/number_parsing.h"
+#include "geometry/text_blanks.h"
 #include "geometry/mesh_io.h"
 #include "render/camera.h"
 #include "render/headless_renderer.h"
@@ -76,8 +77,7 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     // Blanks around an item are fine ("30, 20"), as std::stod took them.
-    const std::size_t first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
-    const std::string number = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
+    const std::string number(trim_blanks(item));
     double v = 0.0;
     if (parse_double(number, v) != NumberStatus::ok)
       throw UsageError("render", std::string(option) + " '" + text + "': " + quoted_token(item) + " is not a finite number");
