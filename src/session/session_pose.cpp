@@ -114,6 +114,10 @@ Eigen::MatrixX3d parse_pose(std::string_view bytes, const std::string& source, i
   return positions;
 }
 
+bool is_saved_pose(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& rest) {
+  return positions.rows() == rest.rows() && positions != rest && positions.allFinite();
+}
+
 Eigen::MatrixX3d read_pose_file(const std::filesystem::path& path, int vertex_count, std::uint64_t hash) {
   const std::string source = path.string();
   std::error_code ec;

@@ -28,6 +28,10 @@ namespace arapedit {
 /// The pose file beside a session: "arm.session.json" → "arm.pose", "pose.json" → "pose.pose".
 [[nodiscard]] std::filesystem::path pose_path_for(const std::filesystem::path& session_path);
 
+/// A pose worth a file beside its session: one finite row per rest vertex, not the rest
+/// positions themselves (a session at rest names no pose, and reopening starts from rest).
+[[nodiscard]] bool is_saved_pose(const Eigen::MatrixX3d& positions, const Eigen::MatrixX3d& rest);
+
 /// Writes atomically (temporary file, fsync, rename). \throw InvalidInputError for non-finite
 /// positions; IOError when the write fails (the previous file stays).
 void write_pose_file(const std::filesystem::path& path, const Eigen::MatrixX3d& positions);

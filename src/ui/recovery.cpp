@@ -177,8 +177,7 @@ Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
     }
     // The pose before the session that names it, as a save does; none for the rest pose.
     job.session.pose.reset();
-    const bool posed = job.pose && job.rest && job.pose->rows() == job.rest->V.rows() && *job.pose != job.rest->V &&
-                       job.pose->allFinite();
+    const bool posed = job.pose && job.rest && is_saved_pose(*job.pose, job.rest->V);
     if (posed) {
       if (job.pose != pose_on_disk_ || !std::filesystem::exists(files_.pose)) {
         pose_on_disk_.reset();  // until the new one is whole

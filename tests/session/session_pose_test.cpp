@@ -51,6 +51,17 @@ TEST_CASE("pose file: written and read back bit for bit; the name follows the se
   CHECK(pose_hash(X) != pose_hash(f.mesh.V));
 }
 
+TEST_CASE("is_saved_pose: a finite pose of the mesh's size other than its rest positions") {
+  SessionFixture f = make_session_fixture("pose_worth_saving");
+  const Eigen::MatrixX3d X = bent(f.mesh.V);
+  CHECK(is_saved_pose(X, f.mesh.V));
+  CHECK_FALSE(is_saved_pose(f.mesh.V, f.mesh.V));  // at rest: no pose file, reopening starts there
+  CHECK_FALSE(is_saved_pose(X.topRows(X.rows() - 1), f.mesh.V));
+  Eigen::MatrixX3d broken = X;
+  broken(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(is_saved_pose(broken, f.mesh.V));
+}
+
 TEST_CASE("pose file: every kind of damage is refused, naming the file") {
   SessionFixture f = make_session_fixture("pose_damage");
   const Eigen::MatrixX3d X = bent(f.mesh.V);

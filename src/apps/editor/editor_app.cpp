@@ -436,7 +436,7 @@ void EditorApp::save(bool save_as) {
 }
 
 bool EditorApp::shows_a_pose() const {
-  return doc_.rest && positions_.rows() == doc_.rest->V.rows() && positions_ != doc_.rest->V && positions_.allFinite();
+  return doc_.rest && is_saved_pose(positions_, doc_.rest->V);
 }
 
 std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std::filesystem::path& path_in) const {
