@@ -11,8 +11,10 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   recovery: make an edit, wait for the autosave (session and pose), kill -9 the editor, start it
             again, restore the recovery file, check the edit and its pose are back, quit without
             saving (recovery files removed).
+  sr-arap, history-click: poses left converged come back exactly (see their docstrings).
+  cap-one:  a session with an iteration cap of 1 and a saved pose shows the solve's iterate.
 
-Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only edit|recovery]
+Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only PART]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
 """
 import argparse
@@ -915,11 +917,58 @@ def test_history_click_onto_equal_groups(exe, out):
     log("history click test passed")
 
 
+def fnv1a64(data):
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def test_iteration_cap_of_one(exe, out):
+    """A pose put back is kept when one iteration from it ends the solve converged; a cap of 1
+    ends it there unconverged, and that iterate is the solve's answer: it must be shown, not the
+    pose put back (the solver would go on from a pose nobody sees)."""
+    work = os.path.join(out, "cap-one")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    session = os.path.join(work, "cactus.session.json")
+    # A saved pose three iterations from rest, not claimed converged: a start to solve on from.
+    posed = os.path.join(work, "three.obj")
+    subprocess.run([exe, "deform", "--session", session, "--iterations", "3", "-o", posed],
+                   check=True, capture_output=True)
+    vertices = [tuple(float(x) for x in line.split()[1:4]) for line in open(posed) if line.startswith("v ")]
+    values = b"".join(struct.pack("<3d", *v) for v in vertices)
+    with open(os.path.join(work, "cactus.pose"), "wb") as f:
+        f.write(f"arapedit-pose 1 {len(vertices)}\n".encode() + values)
+    saved = f"{fnv1a64(values):016x}"
+    with open(session) as f:
+        text = f.read()
+    text = text.replace('"version": "1.0"', '"version": "1.1"').replace('"max_iterations": 200', '"max_iterations": 1')
+    text = text.replace('\n  "groups": [', f'\n  "pose": {{"path": "cactus.pose", "hash": "{saved}"}},\n  "groups": [', 1)
+    with open(session, "w") as f:
+        f.write(text)
+    ed = Editor(exe, work, os.path.join(work, "state"), "cap-one", extra=[session])
+    try:
+        ed.ready()
+        s = ed.settled()
+        log(f"cap one: saved {saved}, shown {s['pose']['hash']}, {s['solver']['phase']} at iteration {s['solver']['iteration']}")
+        if s["solver"]["phase"] != "capped" or s["solver"]["iteration"] != 1 or s["pose"]["hash"] == saved:
+            raise Failure("with an iteration cap of 1 the editor does not show the solve's iterate")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q after opening")
+    finally:
+        ed.close()
+    log("iteration cap of one test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -939,6 +988,8 @@ def main():
             test_sr_arap_put_back(args.arapedit, args.out)
         if args.only in (None, "history-click"):
             test_history_click_onto_equal_groups(args.arapedit, args.out)
+        if args.only in (None, "cap-one"):
+            test_iteration_cap_of_one(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

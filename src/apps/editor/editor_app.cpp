@@ -975,7 +975,9 @@ void EditorApp::take_solver_frames() {
   // its frames from the second iteration; one answered without iterating (rigid targets: the
   // motion, found at once) shows its answer.
   const bool put_back = frame_.generation == put_back_generation_;
-  if (put_back && frame_.iteration <= 1 && !(frame_.converged && frame_.iteration == 0)) {
+  // An iteration cap of 1 ends the solve at its first frame: shown, or the solver's iterate never is.
+  const bool capped_here = !frame_.converged && frame_.iteration >= posted_settings_.max_iterations;
+  if (put_back && frame_.iteration <= 1 && !(frame_.converged && frame_.iteration == 0) && !capped_here) {
     if (!frame_.converged) return;
     put_back_generation_ = 0;
     note_converged_pose(frame_.generation, frame_.energy);  // the pose put back, confirmed by one iteration
