@@ -651,7 +651,13 @@ Session parse_session(std::string_view text, const std::string& source, const st
     throw InvalidInputError(source + ": " + e.what());
   }
   // Not an error when it differs: the file was edited since the save, and the pose is a start.
-  if (converged_for) s.pose->converged = *converged_for == answered_session_hash(s);
+  // Said, though: a claim that no longer holds reads otherwise like a pose saved mid-solve.
+  if (converged_for) {
+    s.pose->converged = *converged_for == answered_session_hash(s);
+    if (!s.pose->converged)
+      r.warn("pose.converged: the session was edited since its pose was saved converged (its settings, groups, mesh "
+             "or the energy stated); the claim is ignored (the pose is only where the solve starts)");
+  }
   if (!s.pose || !s.pose->converged) {
     if (s.pose) s.pose->energy = std::numeric_limits<double>::quiet_NaN();
   }

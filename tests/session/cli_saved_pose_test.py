@@ -62,7 +62,7 @@ def main():
     # Hand-written without "converged": the editor would solve on from it, and says so.
     if "not saved converged" not in out:
         sys.exit(f"FAILED: session info does not say the pose was not saved converged:\n{out}")
-    # A claim about another session (edited since) reads as not converged, without a warning.
+    # A claim about another session (edited since) reads as not converged, and says why.
     claimed = text.replace('"hash": "%016x"}' % fnv1a64(values),
                            '"hash": "%016x", "converged": {"session_hash": "0123456789abcdef"}}' % fnv1a64(values))
     claimed = claimed.replace('"version": "1.1"', '"version": "1.2"')
@@ -70,8 +70,8 @@ def main():
     with open(other, "w") as f:
         f.write(claimed.replace('"path": "cactus.pose"', '"path": "' + os.path.join(work, "cactus.pose") + '"'))
     out = run(exe, "session", "info", other)
-    if "not saved converged" not in out or "warning" in out:
-        sys.exit(f"FAILED: another session's claim was taken, or warned about:\n{out}")
+    if "not saved converged" not in out or "pose.converged: the session was edited since" not in out:
+        sys.exit(f"FAILED: another session's claim was taken, or dropped without a word:\n{out}")
     # The pose file is an input: no output may replace it.
     p = subprocess.run([exe, "session", "export-constraints", session, "-o", os.path.join(work, "cactus.pose")],
                        capture_output=True, text=True)

@@ -193,7 +193,10 @@ TEST_CASE("session: a converged pose is format 1.2 and holds only for the sessio
     edited.replace(edited.find("\"energy\": 0.015625"), 18, "\"energy\": 0.015624");
     std::vector<std::string> edited_warnings;
     const Session read = parse_session(edited, "s.json", f.dir, &edited_warnings);
-    CHECK(edited_warnings.empty());
+    REQUIRE(edited_warnings.size() == 1);
+    CHECK(edited_warnings[0] ==
+          "s.json: pose.converged: the session was edited since its pose was saved converged (its settings, groups, "
+          "mesh or the energy stated); the claim is ignored (the pose is only where the solve starts)");
     CHECK_FALSE(read.pose->converged);
     CHECK(std::isnan(read.pose->energy));
     std::string dropped = text;  // the energy left out where one was stated

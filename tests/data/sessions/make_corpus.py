@@ -231,8 +231,9 @@ mutate("ok_pose_converged_energy_negative.json", posed({"session_hash": "0123456
        "pose.converged.energy: must be >= 0, got -1; the claim is ignored")
 mutate("ok_pose_converged_energy_string.json", posed({"session_hash": "0123456789abcdef", "energy": "low"}), "ok",
        "pose.converged.energy: expected a number, got a string; the claim is ignored")
-# Another session's claim (the file was edited since): loads, the pose only a start.
-mutate("ok_pose_converged_other_session.json", posed({"session_hash": "0123456789abcdef", "energy": 0.5}), "ok", "-")
+# Another session's claim (the file was edited since): loads, said, the pose only a start.
+mutate("ok_pose_converged_other_session.json", posed({"session_hash": "0123456789abcdef", "energy": 0.5}), "ok",
+       "pose.converged: the session was edited since its pose was saved converged")
 
 # Loads, with the expected warning.
 def newer_minor(s):
