@@ -12,6 +12,7 @@
 #include "geometry/vertex_normals.h"
 #include "live/thread_priority.h"
 #include "solver/affine_drag_response.h"
+#include "solver/claimed_answer.h"
 #include "solver/parallel_for.h"
 
 namespace arapedit {
@@ -181,13 +182,7 @@ struct LiveSession::Worker {
     if (!converged_start) return;
     const double energy = *converged_start;
     converged_start.reset();
-    const std::vector<int>& constrained = solver->constrained_vertices();
-    const double tolerance = 1e-9 * mesh_scale;
-    for (std::size_t k = 0; k < constrained.size(); ++k) {
-      if ((positions.row(constrained[k]) - targets.row(static_cast<Eigen::Index>(k))).lpNorm<Eigen::Infinity>() >
-          tolerance)
-        return;
-    }
+    if (first_unmet_target(positions, solver->constrained_vertices(), targets, mesh_scale) >= 0) return;
     needs_solve = false;
     in_run = false;
     solve_energies.clear();

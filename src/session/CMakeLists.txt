@@ -6,6 +6,7 @@ add_library(arapedit_session
   session_model.cpp
   session_file.cpp
   session_pose.cpp
+  saved_claim.cpp
   sel_def_import.cpp
   dmat_import.cpp
 )

@@ -14,6 +14,7 @@ add_library(arapedit_solver
   anderson_acceleration.cpp
   affine_drag_response.cpp
   rigid_motion_fit.cpp
+  claimed_answer.cpp
   arap_solver.cpp
   benchmark_scenario.cpp
   energies/vertex_adjacency.cpp

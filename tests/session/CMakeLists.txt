@@ -3,7 +3,7 @@
 # files, and deformations driven by sessions.
 arapedit_add_test(session_tests
   SOURCES session_file_test.cpp session_validation_test.cpp session_corpus_test.cpp
-          session_import_test.cpp session_deform_test.cpp session_pose_test.cpp
+          session_import_test.cpp session_deform_test.cpp session_pose_test.cpp saved_claim_test.cpp
   LIBS arapedit_session
   LABELS session)
 # Own binary: allocation_counter.cpp replaces operator new to bound what the readers allocate on hostile input.

@@ -14,6 +14,7 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/option_checks.h"
 #include "apps/cli/output_checks.h"
+#include "session/saved_claim.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "geometry/mesh_normals.h"
@@ -219,14 +220,20 @@ void run_deform(const DeformArguments& args) {
                                 args.given_tolerance || args.given_anderson || args.given_sr_alpha ||
                                 args.given_ring_radius || args.given_ring_radius_auto || args.given_lambda;
   if (saved_answer && start_pose && !question_changed) {
-    std::printf("start: the session's saved pose, saved converged: written as it is, without iterating "
-                "(--from-rest or a solver option solves)\n");
-    if (std::isfinite(*saved_answer))
-      std::printf("converged (saved) after 0 iterations: energy %.9e\n", *saved_answer);
-    else
-      std::printf("converged (saved) after 0 iterations\n");
-    write_deformed(args.output, mesh, *start_pose);
-    return;
+    if (const std::string problem = saved_claim_problem(mesh, settings, constraints, *start_pose, *saved_answer);
+        !problem.empty()) {
+      std::fprintf(stderr, "warning: %s: %s; the claim is ignored (solving on from the pose)\n", args.session.c_str(),
+                   problem.c_str());
+    } else {
+      std::printf("start: the session's saved pose, saved converged: written as it is, without iterating "
+                  "(--from-rest or a solver option solves)\n");
+      if (std::isfinite(*saved_answer))
+        std::printf("converged (saved) after 0 iterations: energy %.9e\n", *saved_answer);
+      else
+        std::printf("converged (saved) after 0 iterations\n");
+      write_deformed(args.output, mesh, *start_pose);
+      return;
+    }
   }
   PrecomputeReport report;
   std::optional<ArapSolver> built;

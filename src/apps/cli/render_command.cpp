@@ -15,6 +15,7 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/option_checks.h"
 #include "apps/cli/output_checks.h"
+#include "session/saved_claim.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/number_parsing.h"
@@ -188,6 +189,15 @@ void run_render(const RenderArguments& args) {
                               (session->groups.empty() ? std::string(" (the session has no groups)")
                                                        : " (its " + std::to_string(session->groups.size()) +
                                                              " groups are empty)"));
+    if (start_pose && saved_converged) {
+      const std::string problem =
+          saved_claim_problem(mesh, session->solver, constraints, *start_pose, session->pose->energy);
+      if (!problem.empty()) {
+        std::fprintf(stderr, "warning: %s: %s; the claim is ignored (solving on from the pose)\n",
+                     args.session.c_str(), problem.c_str());
+        saved_converged = false;
+      }
+    }
     if (start_pose && saved_converged) {
       // The session's answer, as the editor shows it (deform writes it the same way).
       std::printf("solve: the session's saved pose, saved converged: shown as it is, without iterating "

@@ -12,6 +12,7 @@
 
 #include "apps/cli/commands.h"
 #include "apps/cli/output_checks.h"
+#include "session/saved_claim.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/number_parsing.h"
@@ -118,7 +119,21 @@ void run_info(const SessionArguments& args) {
                 loaded.pose ? "matches; deform --session and render --deformed start from it"
                             : "not used (see the warning); solves start from rest");
     // What the editor does with it on opening.
-    if (loaded.pose && s.pose->converged) {
+    // Checked as deform and render check it; a session they refuse cannot hold an answer.
+    const std::string claim_problem = [&]() -> std::string {
+      if (!loaded.pose || !s.pose->converged) return {};
+      try {
+        return saved_claim_problem(loaded.mesh, s.solver, session_constraints(s, loaded.mesh.V, args.session),
+                                   *loaded.pose, s.pose->energy);
+      } catch (const InvalidInputError& e) {
+        return std::string("it cannot be checked (") + e.what() + ")";
+      }
+    }();
+    if (!claim_problem.empty()) {
+      std::printf("      claimed converged, but %s: the claim is ignored; deform --session and render --deformed "
+                  "solve on from it\n",
+                  claim_problem.c_str());
+    } else if (loaded.pose && s.pose->converged) {
       std::string energy;
       if (std::isfinite(s.pose->energy)) {
         char text[48];

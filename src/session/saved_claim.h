@@ -1,0 +1,23 @@
+#pragma once
+// `deform --session` and `render --deformed` take a pose saved converged as the session's answer
+// and write or show it as it is (`session info` says whether they will). A file can claim that
+// wrongly (forged, or made by another tool that copied the hash's recipe): the claim is believed
+// only when the pose meets the session's targets and its energy is the one stated
+// (solver/claimed_answer.h).
+#include <string>
+
+#include <Eigen/Core>
+
+#include "geometry/mesh.h"
+#include "solver/arap_solver.h"
+
+namespace arapedit {
+
+/// Empty when the claim holds, else what is wrong, naming the session's field
+/// ("pose.converged: vertex 12 of the saved pose is 0.25 from its target"). `energy` NaN: none
+/// stated (only the targets are checked). Builds a solver for the energy (no factorization).
+/// \throw as ArapSolver's constructor (an invalid mesh or settings).
+std::string saved_claim_problem(const Mesh& mesh, const SolverSettings& settings, const Constraints& constraints,
+                                const Eigen::MatrixX3d& pose, double energy);
+
+}  // namespace arapedit

@@ -1,0 +1,69 @@
+#include <doctest/doctest.h>
+
+#include "session/saved_claim.h"
+#include "session/session.h"
+#include "session_test_helpers.h"
+#include "solver/claimed_answer.h"
+
+using namespace arapedit;
+using namespace arapedit::test;
+
+namespace {
+
+struct Answer {
+  Constraints constraints;
+  Eigen::MatrixX3d pose;
+  double energy = 0.0;
+};
+
+Answer solved(const SessionFixture& f, EnergyVariant energy, int anderson_history = 0) {
+  Session s = f.session;
+  s.solver.energy = energy;
+  s.anderson_history = anderson_history;
+  Answer a;
+  a.constraints = session_constraints(s, f.mesh.V);
+  SolveOptions options = session_solve_options(s);
+  options.max_iterations = 2000;
+  const SolveResult r = deform(f.mesh, a.constraints, s.solver, options);
+  REQUIRE(r.status == SolveStatus::converged);
+  a.pose = r.positions;
+  a.energy = r.energy;
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("a saved claim holds for the solve's own answer, every energy") {
+  const SessionFixture f = make_session_fixture("claim_answer");
+  for (const EnergyVariant e : {EnergyVariant::spokes, EnergyVariant::spokes_rims, EnergyVariant::sr_arap,
+                                EnergyVariant::r_ring, EnergyVariant::material}) {
+    CAPTURE(to_string(e));
+    SolverSettings settings = f.session.solver;
+    settings.energy = e;
+    const Answer a = solved(f, e);
+    CHECK(saved_claim_problem(f.mesh, settings, a.constraints, a.pose, a.energy).empty());
+    // The editor's documents solve with Anderson's extrapolation: its answers hold as well.
+    const Answer accelerated = solved(f, e, 5);
+    CHECK(saved_claim_problem(f.mesh, settings, accelerated.constraints, accelerated.pose, accelerated.energy).empty());
+    CHECK(saved_claim_problem(f.mesh, settings, a.constraints, a.pose, std::numeric_limits<double>::quiet_NaN()).empty());
+  }
+}
+
+TEST_CASE("a saved claim is not believed for a pose off its targets, or for another energy") {
+  const SessionFixture f = make_session_fixture("claim_forged");
+  const Answer a = solved(f, f.session.solver.energy);
+  // The rest pose claimed as the answer: the tip's targets are far from it.
+  const std::string rest = saved_claim_problem(f.mesh, f.session.solver, a.constraints, f.mesh.V, a.energy);
+  CHECK(rest.starts_with("pose.converged: vertex "));
+  CHECK(rest.find("of the saved pose is") != std::string::npos);
+  // The answer with another energy stated, lower or higher.
+  const std::string low = saved_claim_problem(f.mesh, f.session.solver, a.constraints, a.pose, 0.5 * a.energy);
+  CHECK(low.starts_with("pose.converged.energy: the pose's energy is "));
+  CHECK_FALSE(saved_claim_problem(f.mesh, f.session.solver, a.constraints, a.pose, 1.01 * a.energy).empty());
+  // One constrained row moved by more than 1e-9 of the mesh's size.
+  Eigen::MatrixX3d nudged = a.pose;
+  nudged(a.constraints.indices.back(), 1) += 1e-7;
+  CHECK(first_unmet_target(nudged, a.constraints.indices, a.constraints.targets, 4.3) ==
+        static_cast<int>(a.constraints.indices.size()) - 1);
+  CHECK(first_unmet_target(a.pose, a.constraints.indices, a.constraints.targets, 4.3) == -1);
+}
