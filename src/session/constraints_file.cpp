@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
@@ -17,12 +19,17 @@
 namespace arapedit {
 namespace {
 
-// Splits a line into whitespace-separated tokens, dropping a trailing '#' comment.
-std::vector<std::string> tokens_of(const std::string& line) {
-  std::string content = line.substr(0, line.find('#'));
-  std::istringstream in(content);
-  std::vector<std::string> out;
-  for (std::string token; in >> token;) out.push_back(token);
+// The whitespace-separated tokens of a line, up to a '#' comment: views into the file's text,
+// at most `most` + 1 (a line with more is wrong, however long: it is not split further).
+std::vector<std::string_view> tokens_of(std::string_view line, std::size_t most) {
+  line = line.substr(0, line.find('#'));
+  std::vector<std::string_view> out;
+  constexpr std::string_view kBlanks = " \t\r\v\f";
+  for (std::size_t i = line.find_first_not_of(kBlanks); i != std::string_view::npos && out.size() <= most;) {
+    const std::size_t end = std::min(line.find_first_of(kBlanks, i), line.size());
+    out.push_back(line.substr(i, end - i));
+    i = line.find_first_not_of(kBlanks, end);
+  }
   return out;
 }
 
@@ -30,14 +37,14 @@ std::vector<std::string> tokens_of(const std::string& line) {
   throw InvalidInputError(path.string() + ":" + std::to_string(line) + ": " + what);
 }
 
-long long parse_integer(const std::string& token, const std::filesystem::path& path, int line,
+long long parse_integer(std::string_view token, const std::filesystem::path& path, int line,
                         const char* field) {
   std::int64_t value = 0;
   if (!parse_int(token, value)) fail(path, line, std::string(field) + " " + quoted_token(token) + " is not an integer");
   return value;
 }
 
-double parse_coordinate(const std::string& token, const std::filesystem::path& path, int line) {
+double parse_coordinate(std::string_view token, const std::filesystem::path& path, int line) {
   double value = 0;
   switch (parse_double(token, value)) {
     case NumberStatus::ok: return value;
@@ -50,18 +57,22 @@ double parse_coordinate(const std::string& token, const std::filesystem::path& p
 }  // namespace
 
 Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
-  std::istringstream in(read_regular_file(path));
-
-  std::string line;
+  // Lines are views into the file's text: a huge file is held once, not copied line by line.
+  const std::string text = read_regular_file(path);
+  std::string_view rest = text;
   int line_number = 0;
   long long count = -1;
   Constraints result;
   std::unordered_set<int> seen;
-  while (std::getline(in, line)) {
+  while (!rest.empty()) {
+    const std::size_t newline = rest.find('\n');
+    std::string_view line = rest.substr(0, newline);
+    rest = newline == std::string_view::npos ? std::string_view() : rest.substr(newline + 1);
     ++line_number;
     // A UTF-8 byte-order mark (Windows editors add one) is not part of the count.
-    if (line_number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
-    std::vector<std::string> tokens = tokens_of(line);
+    if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
+    if (line.find('\0') != std::string_view::npos) fail(path, line_number, "NUL byte: this is binary data, not a constraints file");
+    const std::vector<std::string_view> tokens = tokens_of(line, 4);
     if (tokens.empty()) continue;
     if (count < 0) {
       if (tokens.size() != 1) fail(path, line_number, "expected the constraint count K alone on the first line");

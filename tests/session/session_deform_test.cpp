@@ -137,3 +137,23 @@ TEST_CASE("constraints files read numbers as the mesh readers do: decimal, whole
   CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains(":2: coordinate '1e999' is not finite"),
                        InvalidInputError);
 }
+
+TEST_CASE("constraints files: blanks, comments, carriage returns and binary data, each named by line") {
+  const auto dir = scratch_dir("constraints_lines");
+  write_bytes(dir / "c.txt", "# targets\r\n\n  2  # two\r\n0\t1 2 3\r\n\n5 0.5 0 0 # last\n\n");
+  const Constraints c = read_constraints_file(dir / "c.txt", 8);
+  CHECK(c.indices == std::vector<int>{0, 5});
+  CHECK(c.targets(0, 2) == 3.0);
+  write_bytes(dir / "c.txt", std::string("1\n0 1 2 3\n\0\0\0", 14));
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains("c.txt:3: NUL byte"),
+                       InvalidInputError);
+  write_bytes(dir / "c.txt", "1\n0 1 2 3 4 5 6 7 8 9\n");
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains("c.txt:2: expected 'vertex_index x y z'"),
+                       InvalidInputError);
+  write_bytes(dir / "c.txt", "1 2\n");
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains("c.txt:1: expected the constraint count"),
+                       InvalidInputError);
+  write_bytes(dir / "c.txt", "2\n0 1 2 3");  // no newline at the end, one line short
+  CHECK_THROWS_WITH_AS(read_constraints_file(dir / "c.txt", 8), doctest::Contains("c.txt:2: truncated: declared 2"),
+                       InvalidInputError);
+}
