@@ -13,6 +13,8 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
             saving (recovery files removed).
   sr-arap, history-click: poses left converged come back exactly (see their docstrings).
   cap-one:  a session with an iteration cap of 1 and a saved pose shows the solve's iterate.
+  unsaved-pose: a save made mid-solve leaves unsaved work once the solve moves on; the demo
+            is not modified by activating a group.
 
 Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only PART]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
@@ -964,11 +966,75 @@ def test_iteration_cap_of_one(exe, out):
     log("iteration cap of one test passed")
 
 
+def test_unsaved_pose(exe, out):
+    """The pose on screen is unsaved work when the file would not bring it back: a save made while
+    the solve was still running (reopening solves from the pose written, and may settle
+    elsewhere). A document whose file holds no pose (the demo) is not modified by selecting or
+    activating a group: the solve's first answer is what reopening shows."""
+    work = os.path.join(out, "unsaved-pose")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    ed = Editor(exe, work, os.path.join(work, "state"), "unsaved-pose-demo")
+    try:
+        ed.ready()
+        ed.settled()
+        ed.click_widget("group.1")
+        s = ed.wait("the group active", lambda s: s["active_group"] == 1)
+        if s["modified"]:
+            raise Failure("activating a group of the demo marked it modified")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q on the demo after activating a group")
+    finally:
+        ed.close()
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    session = os.path.join(work, "cactus.session.json")
+    with open(session) as f:
+        text = f.read()
+    # A slow solve (a tight tolerance), so the save lands while it runs.
+    text = text.replace('"tolerance": 0.0001', '"tolerance": 1e-13').replace('"max_iterations": 200', '"max_iterations": 20000')
+    with open(session, "w") as f:
+        f.write(text)
+    ed = Editor(exe, work, os.path.join(work, "state"), "unsaved-pose", extra=[session])
+    try:
+        ed.ready()
+        opened = ed.settled()
+        ed.click_widget("group.1")
+        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        ed.key("g")
+        ed.key("y")
+        xdotool("type", "--delay", "40", "--", "0.25")
+        ed.key("Return")
+        ed.key("ctrl+s")
+        ed.wait("the save", lambda s: s["saves"] >= 1)
+        s = ed.settled()
+        with open(os.path.join(work, "cactus.pose"), "rb") as f:
+            data = f.read()
+        values = data[data.index(b"\n") + 1:]
+        written = f"{fnv1a64(values):016x}"
+        log(f"unsaved pose: saved {written}, settled at {s['pose']['hash']} after {s['solver']['iteration']} iterations, "
+            f"modified {s['modified']}")
+        if written == s["pose"]["hash"]:
+            raise Failure("the save came after the solve had settled: this test needs a slower solve")
+        if not s["modified"]:
+            raise Failure("the solve went on after a save, and the document reads as unmodified")
+        ed.key("ctrl+s")
+        s = ed.wait("the second save", lambda s: s["saves"] >= 2)
+        if s["modified"]:
+            raise Failure("saved again once settled, the document still reads as modified")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q after saving the settled pose")
+    finally:
+        ed.close()
+    log("unsaved pose test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -990,6 +1056,8 @@ def main():
             test_history_click_onto_equal_groups(args.arapedit, args.out)
         if args.only in (None, "cap-one"):
             test_iteration_cap_of_one(args.arapedit, args.out)
+        if args.only in (None, "unsaved-pose"):
+            test_unsaved_pose(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

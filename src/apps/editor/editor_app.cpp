@@ -83,17 +83,26 @@ LiveSessionOptions live_session_options() {
 
 }  // namespace
 
+bool EditorApp::content_modified() const {
+  return doc_.rest != saved_rest_ || !same_solver_settings(doc_.session, saved_session_) ||
+         !same_groups(doc_.session.groups, saved_session_.groups);
+}
+
 bool EditorApp::modified() const {
   if (!doc_.rest) return false;
-  if (doc_.rest != saved_rest_ || !same_solver_settings(doc_.session, saved_session_) ||
-      !same_groups(doc_.session.groups, saved_session_.groups))
-    return true;
-  // Only after an edit: a solve going on from a pose saved mid-solve is not the user's change.
-  return history_ && history_->modified() && pose_differs_from_saved();
+  if (content_modified()) return true;
+  // The same groups with another pose: after an edit (a move and its exact inverse), or after a
+  // save the solve went on from (reopening would solve from the pose written, elsewhere).
+  return pose_differs_from_saved() && (saved_pose_written_ || (history_ && history_->modified()));
+}
+
+void EditorApp::take_reference_pose() {
+  // The solve's first answer to the file as opened is what reopening it shows again.
+  if (!saved_pose_ && doc_.rest && !content_modified()) set_saved_pose(pose_snapshot(), false);
 }
 
 bool EditorApp::pose_differs_from_saved() const {
-  if (!saved_pose_) return false;
+  if (!saved_pose_) return true;  // edited before the file's own answer was known: cannot tell
   if (saved_pose_compared_version_ != pose_version_) {
     saved_pose_compared_version_ = pose_version_;
     pose_differs_from_saved_ = positions_.rows() != saved_pose_->rows() || positions_ != *saved_pose_;
@@ -101,8 +110,9 @@ bool EditorApp::pose_differs_from_saved() const {
   return pose_differs_from_saved_;
 }
 
-void EditorApp::set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose) {
+void EditorApp::set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose, bool written) {
   saved_pose_ = std::move(pose);
+  saved_pose_written_ = written;
   saved_pose_compared_version_ = ~0ull;
 }
 
@@ -287,7 +297,8 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     const bool saved_pose = file.pose && file.pose->rows() == doc_.rest->V.rows();
     start_pose_.positions = saved_pose ? file.pose : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V);
     start_pose_.solve = saved_pose ? saved_pose_solve(doc_.session) : StartPoseSolve{};
-    set_saved_pose(start_pose_.positions);
+    // A pose saved converged is shown as it is; otherwise the first answer the solve gives is.
+    set_saved_pose(start_pose_.solve.converged ? start_pose_.positions : nullptr, false);
     {
       ui::EditorDocument opened = doc_;
       opened.pose = start_pose_.positions;
@@ -522,7 +533,8 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
-    set_saved_pose(session.pose ? pose_snapshot() : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V));
+    set_saved_pose(session.pose ? pose_snapshot() : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V),
+                   true);
     if (autosaver_) autosaver_->clear(change_count_);
     const bool renamed = !document_path_ || *document_path_ != path;
     document_path_ = path;
@@ -882,6 +894,7 @@ void EditorApp::note_converged_pose(std::uint64_t generation, double energy) {
   converged_pose_version_ = pose_version_;
   converged_generation_ = generation;
   converged_energy_ = energy;
+  if (generation == generation_) take_reference_pose();
 }
 
 EditorApp::PutBackPose EditorApp::kept_pose_of(const ui::EditorDocument& entry) {
@@ -914,6 +927,7 @@ void EditorApp::sync_solver() {
       posted_mesh_.reset();
       posted_indices_.clear();
       show_rest_positions();
+      take_reference_pose();  // the rest pose is the answer
       return;
     }
     const bool structural = posted_mesh_ != doc_.rest || c.indices != posted_indices_ ||
@@ -1121,6 +1135,13 @@ void EditorApp::update() {
   take_bvh();
   sync_simplified_surface();
   take_solver_frames();
+  if (!saved_pose_ && live_) {
+    // A first solve stopped by the iteration cap answers the file too (reopening stops there again).
+    const LiveStats stats = live_->stats();
+    if (stats.phase == LivePhase::capped && stats.generation == generation_ && stats.frames_published == frame_.sequence &&
+        frame_.generation == generation_)
+      take_reference_pose();
+  }
 
   draw_menu_bar();
   if (show_left_) draw_left_panel();

@@ -279,13 +279,18 @@ class EditorApp {
   int derived_subdivisions_ = 0;
   Session saved_session_;                    ///< content as last opened or saved
   std::shared_ptr<const Mesh> saved_rest_;
-  /// The pose the file on disk shows (its saved pose, else the rest pose), and whether the pose
-  /// on screen differs from it, compared once per pose_version_ (a 700k-vertex pose is 16 MB).
+  /// The pose the file on disk stands for: the pose a save wrote (`saved_pose_written_`), else
+  /// the one it was opened with when saved converged, else the solve's first answer to it (null
+  /// until known). Whether the pose on screen differs is compared once per pose_version_ (a
+  /// 700k-vertex pose is 16 MB).
   std::shared_ptr<const Eigen::MatrixX3d> saved_pose_;
+  bool saved_pose_written_ = false;
   mutable std::uint64_t saved_pose_compared_version_ = ~0ull;
   mutable bool pose_differs_from_saved_ = false;
+  [[nodiscard]] bool content_modified() const;  ///< groups, settings or rest mesh other than the file's
   [[nodiscard]] bool pose_differs_from_saved() const;
-  void set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose);
+  void set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose, bool written);
+  void take_reference_pose();
   bool is_demo_ = false;
   std::uint64_t doc_version_ = 0, synced_version_ = ~0ull;
   std::uint64_t change_count_ = 0;
