@@ -48,8 +48,23 @@ int report_usage_error(const CLI::App& app, const CLI::ParseError& error) {
   }
   std::string message = error.what();
   const std::vector<std::string> unexpected = command->remaining();
-  if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && !unexpected.empty())
+  const bool lacks_subcommand = !command->get_subcommands({}).empty() && message.find("subcommand") != std::string::npos;
+  if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && lacks_subcommand) {
+    std::string names;
+    for (const CLI::App* sub : command->get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    message = (unexpected.empty() ? "a subcommand is needed" : "unknown subcommand '" + unexpected.front() + "'") +
+              " (" + invocation + " takes " + names + ")";
+  } else if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && !unexpected.empty()) {
     message = "unknown option or extra argument '" + unexpected.front() + "' (" + message + ")";
+  } else if (dynamic_cast<const CLI::ExtrasError*>(&error) != nullptr && !unexpected.empty()) {
+    // CLI11 lists them last first; the first one given is the one to name.
+    message = "unknown option or extra argument '" + unexpected.front() + "'" +
+              (unexpected.size() > 1 ? " (and " + std::to_string(unexpected.size() - 1) + " more after it)" : "");
+  } else if (const auto at_most = message.find(": At Most 1 required but received ");
+             dynamic_cast<const CLI::ArgumentMismatch*>(&error) != nullptr && at_most != std::string::npos) {
+    const std::string times = message.substr(at_most + 34);
+    message = message.substr(0, at_most) + ": given " + times + " times; it takes one value";
+  }
   std::fprintf(stderr, "arapedit: error: %s\nRun '%s --help' for the options.\n", message.c_str(), invocation.c_str());
   return 2;
 }

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "geometry/errors.h"
+#include "geometry/file_reading.h"
 
 namespace arapedit {
 namespace {
@@ -153,7 +154,12 @@ std::filesystem::path final_link_target(const std::filesystem::path& path) {
 // access() answers as the kernel would for an open; root is refused too when no write bit is set.
 void refuse_write_protected(const std::filesystem::path& requested, const std::filesystem::path& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  if (::stat(path.c_str(), &st) != 0 || S_ISDIR(st.st_mode)) return;
+  // A FIFO or a device named as the output would be replaced by a file without a word (the
+  // rename takes its name): another program reading the FIFO, say, would lose it.
+  if (!S_ISREG(st.st_mode))
+    throw IOError(requested.string() + ": " + special_file_kind(st.st_mode) +
+                  ", not a regular file: not replaced; name a file");
   if ((st.st_mode & 0222) != 0 && ::access(path.c_str(), W_OK) == 0) return;
   char mode[8];
   std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));

@@ -29,14 +29,14 @@ class FileDescriptor {
   int fd_;
 };
 
-std::string kind_of(mode_t mode) {
+}  // namespace
+
+std::string special_file_kind(unsigned mode) {
   if (S_ISFIFO(mode)) return "a FIFO";
   if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
   if (S_ISSOCK(mode)) return "a socket";
   return "a special file";
 }
-
-}  // namespace
 
 std::string read_regular_file(const std::filesystem::path& path) {
   const std::string name = path.string();
@@ -50,7 +50,7 @@ std::string read_regular_file(const std::filesystem::path& path) {
   struct stat st {};
   if (::fstat(fd.get(), &st) != 0) throw IOError(name + ": cannot stat: " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw IOError(name + ": is a directory");
-  if (!S_ISREG(st.st_mode)) throw IOError(name + ": " + kind_of(st.st_mode) + ", not a file: only regular files are read");
+  if (!S_ISREG(st.st_mode)) throw IOError(name + ": " + special_file_kind(st.st_mode) + ", not a file: only regular files are read");
   // A regular file reads as it would have without the flag (blocking), on every file system.
   const int flags = ::fcntl(fd.get(), F_GETFL);
   if (flags >= 0) (void)::fcntl(fd.get(), F_SETFL, flags & ~O_NONBLOCK);

@@ -14,4 +14,8 @@ namespace arapedit {
 /// "<path>: too large to read into memory (...)", or "<path>: <what failed>: <strerror>".
 std::string read_regular_file(const std::filesystem::path& path);
 
+/// "a FIFO", "a device", "a socket" or "a special file", for a stat mode that is neither a
+/// regular file nor a directory (inputs and outputs name what is in the way).
+std::string special_file_kind(unsigned mode);
+
 }  // namespace arapedit

@@ -118,6 +118,17 @@ TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   CHECK(slurp(p) == "3");
 }
 
+TEST_CASE("a FIFO named as the output is kept, not replaced by a file") {
+  auto dir = arapedit::test::scratch_dir("atomic_fifo");
+  auto p = dir / "out.obj";
+  std::filesystem::remove(p);
+  REQUIRE(::mkfifo(p.c_str(), 0600) == 0);
+  const std::string message = p.string() + ": a FIFO, not a regular file: not replaced; name a file";
+  CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(p), message.c_str(), arapedit::IOError);
+  CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(p, "new"), message.c_str(), arapedit::IOError);
+  CHECK(std::filesystem::is_fifo(p));
+}
+
 TEST_CASE("a write-protected file is kept, named with its mode; the check before the work says so too") {
   auto dir = arapedit::test::scratch_dir("atomic_protected");
   auto p = dir / "out.obj";

@@ -95,7 +95,8 @@ if(TARGET arapedit)
   solver_cli_refuses(option_of_other_energy "--lambda applies to --energy material only; the energy is spokes"
                      --lambda 3 -o ${solver_cli_out}/never.obj)
   solver_cli_refuses(energy_name "--energy: unknown energy 'SPOKES'" --energy SPOKES -o ${solver_cli_out}/never.obj)
-  solver_cli_refuses(output_format "never.stl: unknown mesh format '.stl'" -o ${solver_cli_out}/never.stl)
+  solver_cli_refuses(output_format "never.stl: deform writes a mesh: name the output \\*.obj, \\*.off or \\*.ply"
+                     -o ${solver_cli_out}/never.stl)
   solver_cli_refuses(output_folder "does not exist" -o ${solver_cli_out}/no-such-folder/never.obj)
   solver_cli_refuses(ring_radius_both "--ring-radius and --ring-radius-auto exclude each other"
                      --ring-radius 3 --ring-radius-auto 0.05 -o ${solver_cli_out}/never.obj)
@@ -151,7 +152,14 @@ if(TARGET arapedit)
   solver_cli_usage_error(missing_output "--output is required" deform ${PROJECT_SOURCE_DIR}/assets/bar.obj)
   solver_cli_usage_error(bad_value "--iterations: must be a decimal integer >= 0, got 'abc'"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --iterations abc -o ${solver_cli_out}/never.obj)
-  solver_cli_usage_error(no_session_subcommand "unknown option or extra argument 'bogus'" session bogus)
+  solver_cli_usage_error(no_session_subcommand
+                         "unknown subcommand 'bogus' \\(arapedit session takes import, export-constraints, info\\)"
+                         session bogus)
+  solver_cli_usage_error(extra_arguments "unknown option or extra argument '--ouput' \\(and 1 more after it\\)"
+                         deform ${PROJECT_SOURCE_DIR}/assets/bar.obj -o ${solver_cli_out}/never.obj --ouput x.obj)
+  solver_cli_usage_error(option_twice "--iterations: given 2 times; it takes one value"
+                         deform ${PROJECT_SOURCE_DIR}/assets/bar.obj -o ${solver_cli_out}/never.obj
+                         --iterations 5 --iterations 7)
   # Found after parsing, the same: options that exclude each other, a required combination.
   solver_cli_usage_error(option_of_other_energy "deform: --lambda applies to --energy material only"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj

@@ -113,6 +113,9 @@ void run_deform(const DeformArguments& args) {
                             "vertex, or an estimate per vertex)");
   if (args.given_ring_radius_max && !args.given_ring_radius_auto)
     throw UsageError("deform", "deform: --ring-radius-max bounds --ring-radius-auto's estimate; give both");
+  const std::vector<std::string>& mesh_extensions = supported_mesh_extensions();
+  if (std::find(mesh_extensions.begin(), mesh_extensions.end(), lower_case_extension(args.output)) == mesh_extensions.end())
+    throw UsageError("deform", args.output + ": deform writes a mesh: name the output *.obj, *.off or *.ply");
   check_mesh_output_path(args.output);  // before the solve it would waste
   // Named values too, before any file is read.
   const bool energy_named = args.given_energy || args.session.empty();
