@@ -29,7 +29,7 @@ struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
   [[nodiscard]] Eigen::Vector3d center() const { return 0.5 * (min + max); }
-  [[nodiscard]] double diagonal() const { return (max - min).norm(); }
+  [[nodiscard]] double diagonal() const { return (max - min).stableNorm(); }
 };
 BoundingBox bounding_box(const Eigen::MatrixX3d& V);
 /// 1 for each of the num_vertices vertices some triangle of F uses (indices in range), else 0.

@@ -254,6 +254,12 @@ TEST_CASE("a mesh at a scale whose weights leave double's range is refused, one 
   large.V *= 1e50;
   CHECK_THROWS_WITH_AS(ArapSolver{huge}, doctest::Contains("outside [1e-60, 1e60]"), InvalidInputError);
   CHECK_THROWS_WITH_AS(ArapSolver{tiny}, doctest::Contains("rescale the mesh"), InvalidInputError);
+  // Smaller still: the diagonal's square underflows, and it had read as 0, a mesh of coincident
+  // vertices, accepted.
+  Mesh tinier = bar;
+  tinier.V *= 1e-200;
+  CHECK_THROWS_WITH_AS(ArapSolver{tinier}, doctest::Contains("(4.24264e-200) is outside [1e-60, 1e60]"), InvalidInputError);
+  CHECK(bounding_box(tinier.V).diagonal() > 0.0);
   Mesh stray = bar;  // an unreferenced vertex far away is no weight's business
   stray.V.conservativeResize(bar.V.rows() + 1, 3);
   stray.V.row(bar.V.rows()) << 1e61, 0, 0;
