@@ -77,11 +77,14 @@ std::size_t check_pose_header(std::string_view bytes, const std::string& source,
     throw InvalidInputError(source + ":1: the header line has no end");
   if (bytes.substr(0, end_of_line + 1) != expected_header) {
     const std::string_view count = bytes.substr(kMagic.size(), end_of_line - kMagic.size());
-    const bool digits = !count.empty() && count.find_first_not_of("0123456789") == std::string_view::npos;
+    // The writer's form only: digits, no leading zero ("0674" is not 674 written another way).
+    const bool digits = !count.empty() && count.find_first_not_of("0123456789") == std::string_view::npos &&
+                        (count.size() == 1 || count[0] != '0');
     throw InvalidInputError(source + ":1: " +
                             (digits ? "the pose is for " + std::string(count) + " vertices, the mesh has " +
                                           std::to_string(vertex_count)
-                                    : std::string("the vertex count is not a decimal number")));
+                                    : "the vertex count '" + std::string(count) +
+                                          "' is not a decimal number as the editor writes it (digits, no leading zero)"));
   }
   return expected_header.size();
 }

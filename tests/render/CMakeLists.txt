@@ -46,7 +46,9 @@ if(TARGET arapedit)
   arapedit_render_cli_fails(framebuffer_too_big "cannot make a 16384x16384 image with 4 samples per pixel.*try fewer samples"
                             ${tetra} --size 16384x16384 --samples 4)
   arapedit_render_cli_fails(bad_camera "'nope' is not a finite number" ${tetra} --camera 10,nope)
-  arapedit_render_cli_fails(fov_nan "--fov must be within" ${tetra} --fov nan)
+  arapedit_render_cli_fails(fov_nan "--fov must be within \\(0, 180\\) degrees, got nan" ${tetra} --fov nan)
+  arapedit_render_cli_fails(color_map_alone "--color-map colours the surface with --color distortion or stiffness"
+                            ${tetra} --color-map rainbow)
   arapedit_render_cli_fails(camera_arity "expected YAW,PITCH" ${tetra} --camera 1,2,3,4)
   arapedit_render_cli_fails(handles_need_session "need --session" ${tetra} --show-handles)
   arapedit_render_cli_fails(mesh_and_session "not both" ${tetra} --session ${tetra})

@@ -81,6 +81,9 @@ TEST_CASE("pose file: every kind of damage is refused, naming the file") {
   std::string other_count = good;
   other_count.replace(16, std::to_string(n).size(), std::string(std::to_string(n).size(), '9'));
   refused(other_count, "the pose is for");
+  std::string leading_zero = good;  // the right count, written as the editor never writes it
+  leading_zero.insert(16, "0");
+  refused(leading_zero, "the vertex count '0" + std::to_string(n) + "' is not a decimal number as the editor writes it");
   std::string nan = good;
   const double q = std::numeric_limits<double>::quiet_NaN();
   const std::size_t first_value = good.find('\n') + 1;

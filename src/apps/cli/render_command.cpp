@@ -41,6 +41,7 @@ struct RenderArguments {
   bool fov_given = false;  ///< --fov overrides a session camera's field of view
   bool up_given = false;   ///< --up overrides a session camera's up axis
   bool color_map_given = false;  ///< --color-map given (an empty value is refused, not the default)
+  bool color_range_given = false;
   bool from_rest = false;  ///< --deformed solves from rest, not from the session's saved pose
   std::string up = "y";
   bool wireframe = false;
@@ -130,7 +131,11 @@ void run_render(const RenderArguments& args) {
   if (args.from_rest && !args.deformed) throw UsageError("render", "render: --from-rest needs --deformed");
   if (args.session.empty() && (args.show_handles || args.deformed))
     throw UsageError("render", "render: --show-handles and --deformed need --session S.json");
-  if (!(args.fov > 0.0 && args.fov < 180.0)) throw UsageError("render", "--fov must be within (0, 180) degrees");
+  if (!(args.fov > 0.0 && args.fov < 180.0)) {
+    char got[48];
+    std::snprintf(got, sizeof got, "%g", args.fov);
+    throw UsageError("render", std::string("--fov must be within (0, 180) degrees, got ") + got);
+  }
   {  // the output's mistakes before the mesh loads and the picture is drawn
     const std::string ext = lower_case_extension(args.output);
     std::error_code ec;
@@ -154,6 +159,13 @@ void run_render(const RenderArguments& args) {
       throw UsageError("render", std::string("--color-map: ") + e.what());
     }
   }();
+  // Options of a colouring not asked for would be ignored: named instead.
+  if (args.color == "none" && (args.color_map_given || args.color_range_given))
+    throw UsageError("render", std::string("render: ") + (args.color_map_given ? "--color-map" : "--color-range") +
+                                   " colours the surface with --color distortion or stiffness; give --color too");
+  if (args.color == "stiffness" && args.color_range_given)
+    throw UsageError("render", "render: --color-range sets where --color distortion's scale ends; stiffness has its "
+                               "fixed log scale 0.1..10");
   int width = 0, height = 0;
   parse_size(args.size, width, height);
   UpAxis up = args.up == "z" ? UpAxis::z : UpAxis::y;
@@ -326,6 +338,7 @@ void add_render_command(CLI::App& app) {
     args->fov_given = cmd->count("--fov") > 0;
     args->up_given = cmd->count("--up") > 0;
     args->color_map_given = cmd->count("--color-map") > 0;
+    args->color_range_given = cmd->count("--color-range") > 0;
     run_render(*args);
   });
 }
