@@ -15,6 +15,7 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   cap-one:  a session with an iteration cap of 1 and a saved pose shows the solve's iterate.
   unsaved-pose: a save made mid-solve leaves unsaved work once the solve moves on; the demo
             is not modified by activating a group.
+  stop-signal: SIGTERM quits without asking, removing the lock or keeping the unsaved work.
 
 Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only PART]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
@@ -1030,11 +1031,70 @@ def test_unsaved_pose(exe, out):
     log("unsaved pose test passed")
 
 
+def test_stop_signal(exe, out):
+    """`kill` (SIGTERM) ends the editor without a question: with nothing unsaved its recovery lock
+    goes; with an unsaved move, the move is written to the recovery file first, at once (not
+    after the autosave's interval), and the next start offers it."""
+    work = os.path.join(out, "stop-signal")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    session = os.path.join(work, "cactus.session.json")
+    state = os.path.join(work, "state")
+    recovery_dir = os.path.join(state, "recovery")
+
+    def leftovers():
+        return sorted(os.listdir(recovery_dir)) if os.path.isdir(recovery_dir) else []
+
+    ed = Editor(exe, work, state, "stop-clean", extra=[session])
+    try:
+        ed.ready()
+        ed.settled()
+        ed.proc.send_signal(signal.SIGTERM)
+        ed.expect_exit("SIGTERM with nothing unsaved")
+    finally:
+        ed.close()
+    if leftovers():
+        raise Failure(f"SIGTERM with nothing unsaved left recovery files behind: {leftovers()}")
+    ed = Editor(exe, work, state, "stop-unsaved", extra=[session, "--autosave-seconds", "600"])
+    try:
+        ed.ready()
+        opened = ed.settled()
+        ed.click_widget("group.1")
+        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        ed.key("g")
+        ed.key("y")
+        xdotool("type", "--delay", "40", "--", "0.25")
+        ed.key("Return")
+        moved = ed.wait("the move", lambda s: s["modal"] == "" and s["modified"])
+        y = moved["groups"][1]["translation"][1]
+        ed.proc.send_signal(signal.SIGTERM)
+        ed.expect_exit("SIGTERM with an unsaved move")
+    finally:
+        ed.close()
+    files = [f for f in leftovers() if f.endswith(".session.json")]
+    if len(files) != 1:
+        raise Failure(f"SIGTERM with an unsaved move kept no recovery session: {leftovers()}")
+    with open(os.path.join(recovery_dir, files[0])) as f:
+        kept = json.load(f)
+    if abs(kept["groups"][1]["translation"][1] - y) > 1e-12 or y == opened["groups"][1]["translation"][1]:
+        raise Failure(f"the recovery file does not hold the move: {kept['groups'][1]['translation']} against y {y}")
+    ed = Editor(exe, work, state, "stop-again", extra=[session])
+    try:
+        ed.wait("the recovery prompt", lambda s: s["recovery_offered"] and s["modal"] == "recovery", 30.0)
+        log("stop signal: the unsaved move was kept and is offered on the next start")
+    finally:
+        ed.close()
+    log("stop signal test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "stop-signal"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1058,6 +1118,8 @@ def main():
             test_iteration_cap_of_one(args.arapedit, args.out)
         if args.only in (None, "unsaved-pose"):
             test_unsaved_pose(args.arapedit, args.out)
+        if args.only in (None, "stop-signal"):
+            test_stop_signal(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

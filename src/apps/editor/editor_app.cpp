@@ -1103,6 +1103,36 @@ void EditorApp::clear_autosave() {
   if (autosaver_ && !recovery_unresolved_) autosaver_->clear(change_count_);
 }
 
+void EditorApp::write_autosave(std::chrono::steady_clock::time_point now) {
+  try {
+    Session session = doc_.session;
+    session.camera = ui::to_session_camera(camera_);
+    const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
+    if (on_disk) session.mesh_path = mesh_file_;
+    autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now, shows_converged_answer(),
+                      converged_energy_);
+  } catch (const std::exception& e) {
+    report_error(std::string("Autosave failed: ") + e.what());
+    autosaver_->clear(change_count_);  // do not retry every frame
+  }
+}
+
+void EditorApp::quit_on_signal(const char* signal_name) {
+  // Ended from outside (a logout, `kill`): nobody can answer a question. Unsaved work goes into
+  // the recovery files, written now and waited for; with none, they and the lock are removed.
+  std::fprintf(stderr, "arapedit: %s: quitting%s\n", signal_name,
+               modified() && autosaver_ && !recovery_unresolved_ ? "; the unsaved work is kept for recovery" : "");
+  if (autosaver_ && doc_.rest && !recovery_unresolved_) {
+    if (modified()) {
+      write_autosave(std::chrono::steady_clock::now());
+      (void)autosaver_->wait_written(std::chrono::seconds(30));
+    } else {
+      clear_autosave();
+    }
+  }
+  quit_confirmed_ = true;
+}
+
 void EditorApp::request_quit() {
   if (modified()) {
     pending_ = Pending::quit;
@@ -1186,19 +1216,7 @@ void EditorApp::update() {
                              stats.generation == generation_;
         due = settled && autosaver_->pose_due(pose_snapshot(), now, shows_converged_answer());
       }
-      if (due) {
-        try {
-          Session session = doc_.session;
-          session.camera = ui::to_session_camera(camera_);
-          const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
-          if (on_disk) session.mesh_path = mesh_file_;
-          autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now, shows_converged_answer(),
-                            converged_energy_);
-        } catch (const std::exception& e) {
-          report_error(std::string("Autosave failed: ") + e.what());
-          autosaver_->clear(change_count_);  // do not retry every frame
-        }
-      }
+      if (due) write_autosave(now);
     }
   }
 

@@ -94,6 +94,8 @@ class EditorApp {
   /// The user asked to close the window (title bar, Ctrl+Q): prompts when there are unsaved
   /// changes. The loop ends when quit_confirmed().
   void request_quit();
+  /// SIGTERM, SIGINT or SIGHUP: quits without asking, unsaved work kept in the recovery files.
+  void quit_on_signal(const char* signal_name);
   void clear_autosave();
   /// The pose on screen is not the rest pose (a save writes it beside the session).
   [[nodiscard]] bool shows_a_pose() const;
@@ -253,6 +255,8 @@ class EditorApp {
   void note_widget(const std::string& name);
   void write_debug_status();
   void report_error(const std::string& message);
+  /// Queues a recovery write of the document as it is now (session, pose, mesh copy if needed).
+  void write_autosave(std::chrono::steady_clock::time_point now);
 
   // Window and GL
   GLFWwindow* window_;

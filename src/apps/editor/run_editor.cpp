@@ -2,6 +2,8 @@
 // skip while iconified → new frame → panels and input → scene → ImGui → swap.
 #include "apps/editor/run_editor.h"
 
+#include <signal.h>
+
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
@@ -10,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +35,23 @@
 namespace arapedit::editor {
 
 namespace {
+
+// The signal that asked the editor to end (SIGTERM, SIGINT, SIGHUP), 0 for none. The handler only
+// records it; the frame loop, which wakes at least every 2 s, quits.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
+
+void install_stop_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = record_stop_signal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal_number : {SIGTERM, SIGINT, SIGHUP}) ::sigaction(signal_number, &action, nullptr);
+}
+
+const char* stop_signal_name(int signal_number) {
+  return signal_number == SIGTERM ? "SIGTERM" : signal_number == SIGINT ? "SIGINT" : "SIGHUP";
+}
 
 struct LaunchOptions {
   EditorOptions editor;
@@ -235,7 +255,12 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       const auto min_frame = std::chrono::microseconds(1000000 / 60);
       int quiet_frames = 0;
       double last_frame_seconds = 0.0;  // update to swap, without the wait for events
+      install_stop_signal_handlers();
       while (!app->quit_confirmed()) {
+        if (g_stop_signal != 0) {
+          app->quit_on_signal(stop_signal_name(g_stop_signal));
+          break;
+        }
         const auto frame_start = Clock::now();
         // Poll while anything moves; otherwise sleep until input (near 0% CPU at rest), waking
         // when a timer the app shows or runs is due (EditorApp::idle_wait_seconds).
