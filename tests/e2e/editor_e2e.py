@@ -16,6 +16,7 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   unsaved-pose: a save made mid-solve leaves unsaved work once the solve moves on; the demo
             is not modified by activating a group.
   stop-signal: SIGTERM quits without asking, removing the lock or keeping the unsaved work.
+  typing:   Ctrl+A and a name typed after it, reaching the editor in one batch, all kept.
 
 Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only PART]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
@@ -1090,11 +1091,44 @@ def test_stop_signal(exe, out):
     log("stop signal test passed")
 
 
+def test_typing_after_quick_select_all(exe, out):
+    """Ctrl+A and the name typed after it, arriving in one frame (a slow frame on a big mesh or
+    a busy machine): every character lands. The editor is stopped (SIGSTOP) while the keys are
+    sent, so they all reach it in one batch. Before, the characters that came with Ctrl's held
+    release were dropped as shortcuts ("id_after.obj" for "mid_after.obj")."""
+    work = os.path.join(out, "typing")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, name), work)
+    ed = Editor(exe, work, os.path.join(work, "state"), "typing", extra=[os.path.join(work, "cactus.session.json")])
+    try:
+        ed.ready()
+        ed.settled()
+        for trial in range(3):
+            ed.key("ctrl+e")
+            ed.wait("the export dialog", lambda s: s["modal"] != "" and s.get("dialog_file_name") is not None)
+            ed.frames(3)
+            ed.proc.send_signal(signal.SIGSTOP)
+            try:
+                xdotool("key", "ctrl+a", "type", "--delay", "1", "mid_after.obj")
+            finally:
+                ed.proc.send_signal(signal.SIGCONT)
+            s = ed.wait("the name typed", lambda s: s.get("dialog_file_name") == "mid_after.obj", 10.0)
+            ed.key("Escape")
+            ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        log("typing: Ctrl+A and a name in one batch, three times: every character kept")
+    finally:
+        ed.close()
+    log("typing test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "stop-signal"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "stop-signal", "typing"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1120,6 +1154,8 @@ def main():
             test_unsaved_pose(args.arapedit, args.out)
         if args.only in (None, "stop-signal"):
             test_stop_signal(args.arapedit, args.out)
+        if args.only in (None, "typing"):
+            test_typing_after_quick_select_all(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

@@ -10,9 +10,13 @@ namespace arapedit::editor {
 
 namespace {
 
+// A key press or release, or a typed character (`codepoint`, then key is −1). A character waits
+// while a modifier's release is held back: typed right after a quick Ctrl+A, it would land in
+// the frame that still sees Ctrl down, and the text field would drop it as a shortcut.
 struct KeyEvent {
   GLFWwindow* window;
   int key, scancode, action, mods;
+  unsigned int codepoint = 0;
 };
 
 // Keys pressed and released (passed on) since the last frame, and the events held back from it.
@@ -32,7 +36,25 @@ GLFWcursorposfun g_previous_cursor_callback = nullptr;
 
 bool contains(const std::vector<int>& keys, int key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); }
 
+bool is_modifier(int key) {
+  return key == GLFW_KEY_LEFT_CONTROL || key == GLFW_KEY_RIGHT_CONTROL || key == GLFW_KEY_LEFT_ALT ||
+         key == GLFW_KEY_RIGHT_ALT || key == GLFW_KEY_LEFT_SUPER || key == GLFW_KEY_RIGHT_SUPER;
+}
+
+bool modifier_release_held() {
+  return std::any_of(g_held.begin(), g_held.end(),
+                     [](const KeyEvent& e) { return e.key >= 0 && e.action == GLFW_RELEASE && is_modifier(e.key); });
+}
+
 void deliver(const KeyEvent& e) {
+  if (e.key < 0) {  // a character
+    if (modifier_release_held()) {
+      g_held.push_back(e);
+    } else {
+      ImGui_ImplGlfw_CharCallback(e.window, e.codepoint);
+    }
+    return;
+  }
   // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
   // read as Ctrl+S, nor "1.5" as "15."); a release while a press is unseen (the key itself, or a
   // modifier let go after it); a second press of a key already released since the last frame.
@@ -49,6 +71,10 @@ void deliver(const KeyEvent& e) {
 
 void key_callback(GLFWwindow* window, int key, int scancode, int action, int mods) {
   deliver({window, key, scancode, action, mods});
+}
+
+void char_callback(GLFWwindow* window, unsigned int codepoint) {
+  deliver({window, -1, 0, GLFW_PRESS, 0, codepoint});
 }
 
 void cursor_callback(GLFWwindow* window, double x, double y) {
@@ -72,6 +98,7 @@ void mouse_button_callback(GLFWwindow* window, int button, int action, int mods)
 
 void install_quick_input_events(GLFWwindow* window) {
   glfwSetKeyCallback(window, key_callback);
+  glfwSetCharCallback(window, char_callback);
   glfwSetMouseButtonCallback(window, mouse_button_callback);
   g_previous_cursor_callback = glfwSetCursorPosCallback(window, cursor_callback);
 }
