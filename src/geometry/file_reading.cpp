@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <new>
@@ -38,7 +39,30 @@ std::string special_file_kind(unsigned mode) {
   return "a special file";
 }
 
-std::string read_regular_file(const std::filesystem::path& path) {
+std::string read_regular_file(const std::filesystem::path& path) { return read_regular_file(path, {}); }
+
+void refuse_binary_start(std::string_view first_bytes, const std::string& name,
+                         const std::function<void(std::string_view text)>& parse) {
+  const std::size_t nul = first_bytes.find('\0');
+  if (nul == std::string_view::npos) return;
+  const auto nul_line = 1 + std::count(first_bytes.begin(), first_bytes.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  const std::size_t end_of_line = first_bytes.find('\n', nul);
+  try {
+    parse(first_bytes.substr(0, end_of_line == std::string_view::npos ? first_bytes.size() : end_of_line + 1));
+  } catch (const InvalidInputError& e) {
+    // Past that line the cut text's own end would speak (a truncated file), not the file's.
+    const std::string_view message = e.what();
+    const std::string prefix = name + ":";
+    if (!message.starts_with(prefix)) return;
+    long long line = 0;
+    for (std::size_t i = prefix.size(); i < message.size() && message[i] >= '0' && message[i] <= '9'; ++i)
+      line = std::min<long long>(10 * line + (message[i] - '0'), 1LL << 40);
+    if (line >= 1 && line <= nul_line) throw;
+  }
+}
+
+std::string read_regular_file(const std::filesystem::path& path,
+                              const std::function<void(std::string_view first_bytes)>& check_start) {
   const std::string name = path.string();
   // O_NONBLOCK: opening a FIFO must not wait for a writer before fstat can refuse it.
   const FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
@@ -54,6 +78,15 @@ std::string read_regular_file(const std::filesystem::path& path) {
   // A regular file reads as it would have without the flag (blocking), on every file system.
   const int flags = ::fcntl(fd.get(), F_GETFL);
   if (flags >= 0) (void)::fcntl(fd.get(), F_SETFL, flags & ~O_NONBLOCK);
+  if (check_start) {
+    char head[1 << 16];
+    ssize_t n = 0;
+    do {
+      n = ::pread(fd.get(), head, sizeof(head), 0);
+    } while (n < 0 && errno == EINTR);
+    if (n < 0) throw IOError(name + ": read failed: " + std::strerror(errno));
+    check_start(std::string_view(head, static_cast<std::size_t>(n)));
+  }
   try {
     std::string data;
     // The size is a hint only (/proc files report 0): read until EOF.

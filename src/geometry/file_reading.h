@@ -5,7 +5,9 @@
 // device such as /dev/zero would fill the memory.
 // Thread-safety: reentrant.
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 
 namespace arapedit {
 
@@ -13,6 +15,20 @@ namespace arapedit {
 /// "<path>: a FIFO, not a file: only regular files are read" (a device, a socket alike),
 /// "<path>: too large to read into memory (...)", or "<path>: <what failed>: <strerror>".
 std::string read_regular_file(const std::filesystem::path& path);
+
+/// The same, but `check_start` sees the file's first bytes (up to 64 KiB) before the rest is
+/// read and may throw: a 5 GB file of binary junk named as a text input is refused at once,
+/// not after reading it whole (38 s and 5.3 GB for an OBJ in a review).
+std::string read_regular_file(const std::filesystem::path& path,
+                              const std::function<void(std::string_view first_bytes)>& check_start);
+
+/// For check_start of a text format (none here has a NUL byte): when `first_bytes` hold one,
+/// runs the format's own `parse` on them, up to the end of that byte's line, and lets its
+/// InvalidInputError through when it names that line or an earlier one ("<name>:<line>:..."):
+/// the message the whole file would get, without reading it. Otherwise returns (the whole file
+/// is read and parsed as usual).
+void refuse_binary_start(std::string_view first_bytes, const std::string& name,
+                         const std::function<void(std::string_view text)>& parse);
 
 /// "a FIFO", "a device", "a socket" or "a special file", for a stat mode that is neither a
 /// regular file nor a directory (inputs and outputs name what is in the way).

@@ -60,8 +60,14 @@ const std::vector<std::string>& supported_mesh_extensions() {
 }
 
 Mesh read_mesh(const std::filesystem::path& path, MeshReadReport* report) {
-  format_of(path);  // an unknown extension is reported before the file is even opened
-  return read_mesh_from_buffer(read_regular_file(path), path, report);
+  const Format format = format_of(path);  // an unknown extension is reported before the file is even opened
+  // Junk is refused from its first bytes, before a huge file is read whole. (A binary PLY's data
+  // follows its header: only the header is text.)
+  const auto check_start = [&](std::string_view head) {
+    refuse_binary_start(format == Format::ply ? head.substr(0, head.find("end_header")) : head, path.string(),
+                        [&](std::string_view text) { (void)read_mesh_from_buffer(std::string(text), path, nullptr); });
+  };
+  return read_mesh_from_buffer(read_regular_file(path, check_start), path, report);
 }
 
 Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name_path, MeshReadReport* report) {

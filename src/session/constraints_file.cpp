@@ -54,11 +54,8 @@ double parse_coordinate(std::string_view token, const std::filesystem::path& pat
   fail(path, line, "coordinate " + quoted_token(token) + " is not a number");
 }
 
-}  // namespace
-
-Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
-  // Lines are views into the file's text: a huge file is held once, not copied line by line.
-  const std::string text = read_regular_file(path);
+// Lines are views into the file's text: a huge file is held once, not copied line by line.
+Constraints parse_constraints(std::string_view text, const std::filesystem::path& path, int num_vertices) {
   std::string_view rest = text;
   int line_number = 0;
   long long count = -1;
@@ -104,6 +101,16 @@ Constraints read_constraints_file(const std::filesystem::path& path, int num_ver
     fail(path, line_number, "truncated: declared " + std::to_string(count) + " constraints, found " +
                                 std::to_string(result.indices.size()));
   return result;
+}
+
+}  // namespace
+
+Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
+  const std::string text = read_regular_file(path, [&](std::string_view head) {
+    refuse_binary_start(head, path.string(),
+                        [&](std::string_view start) { (void)parse_constraints(start, path, num_vertices); });
+  });
+  return parse_constraints(text, path, num_vertices);
 }
 
 void write_constraints_file(const std::filesystem::path& path, const Constraints& constraints) {

@@ -226,3 +226,31 @@ TEST_CASE("read_mesh_from_buffer (the fuzzers' entry point) agrees with read_mes
   }
   CHECK(compared >= 40);
 }
+
+TEST_CASE("a huge file of binary junk named as a text mesh is refused from its first bytes, not read whole") {
+  const auto dir = arapedit::test::scratch_dir("junk_start");
+  for (const char* name : {"junk.obj", "junk.off", "junk.ply"}) {
+    CAPTURE(name);
+    const auto path = dir / name;
+    {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      out.seekp((std::streamoff{256} << 20) - 1);  // 256 MiB, sparse: all NUL bytes
+      out.put('\0');
+    }
+    arapedit::test::AllocationPeak peak;
+    const std::string at_line_1 = path.string() + ":1: ";
+    CHECK_THROWS_WITH_AS(arapedit::read_mesh(path), doctest::Contains(at_line_1.c_str()), arapedit::InvalidInputError);
+    // The first 64 KiB and what their parse takes, not the 256 MiB a whole read would hold.
+    if (arapedit::test::kCountsAllocations) CHECK(peak.bytes() < std::size_t{8} << 20);
+    // The message is the whole file's parse's: the same as from the bytes in memory.
+    std::string bytes(std::size_t{1} << 16, '\0');
+    try {
+      (void)arapedit::read_mesh_from_buffer(bytes, path);
+      FAIL("the junk was read as a mesh");
+    } catch (const arapedit::InvalidInputError& from_buffer) {
+      const std::string expected = from_buffer.what();
+      CHECK_THROWS_WITH_AS(arapedit::read_mesh(path), expected.c_str(), arapedit::InvalidInputError);
+    }
+    std::filesystem::remove(path);
+  }
+}
