@@ -2,6 +2,8 @@
 // A triangle mesh as the solver and the renderer see it, plus the attributes a round trip
 // through OBJ must keep. Vertex order is exactly the file's order: sessions and constraint
 // files refer to vertices by index.
+#include <limits>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
@@ -25,11 +27,19 @@ struct Mesh {
 };
 
 /// Axis-aligned bounding box of V. An empty mesh gives min = max = 0.
+/// ‖d‖, without the squares' underflow or overflow: a box 1e-200 across is not 0 long, nor one
+/// 1e200 across infinite. Where the plain norm is fine (every real mesh) it is that norm, bit
+/// for bit, so scenarios built from it do not move.
+[[nodiscard]] inline double diagonal_length(const Eigen::Vector3d& d) {
+  const double plain = d.norm();
+  return (plain > 0.0 && plain < std::numeric_limits<double>::infinity()) || d.isZero() ? plain : d.stableNorm();
+}
+
 struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
   [[nodiscard]] Eigen::Vector3d center() const { return 0.5 * (min + max); }
-  [[nodiscard]] double diagonal() const { return (max - min).stableNorm(); }
+  [[nodiscard]] double diagonal() const { return diagonal_length(max - min); }
 };
 BoundingBox bounding_box(const Eigen::MatrixX3d& V);
 /// 1 for each of the num_vertices vertices some triangle of F uses (indices in range), else 0.

@@ -254,7 +254,7 @@ struct LiveSession::Worker {
     drag.reset();
     last_changed_rows.clear();
     preview_on_screen = false;
-    mesh_scale = std::max((m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).stableNorm(), 1e-300);
+    mesh_scale = std::max(diagonal_length((m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).transpose()), 1e-300);
     // Continue from the current pose when the vertex set is the same; otherwise from rest.
     const bool same_vertex_set =
         mesh && positions.rows() == m.V.rows() && mesh->F.rows() == m.F.rows() &&

@@ -388,7 +388,7 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
         low = low.cwiseMin(rest.V.row(rest.F(f, c)).transpose());
         high = high.cwiseMax(rest.V.row(rest.F(f, c)).transpose());
       }
-    const double diagonal = rest.F.rows() > 0 ? (high - low).stableNorm() : 0.0;
+    const double diagonal = rest.F.rows() > 0 ? diagonal_length(high - low) : 0.0;
     if (diagonal > 0.0 && (!(diagonal >= 1e-60) || !(diagonal <= 1e60))) {
       const std::string size = std::isfinite(diagonal) ? number_text(diagonal) : "beyond double's range";
       throw InvalidInputError("mesh: its bounding box's diagonal (" + size +
