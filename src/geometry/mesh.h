@@ -32,7 +32,7 @@ struct Mesh {
 /// for bit, so scenarios built from it do not move.
 [[nodiscard]] inline double diagonal_length(const Eigen::Vector3d& d) {
   const double plain = d.norm();
-  return (plain > 0.0 && plain < std::numeric_limits<double>::infinity()) || d.isZero() ? plain : d.stableNorm();
+  return (plain > 0.0 && plain < std::numeric_limits<double>::infinity()) || (d.array() == 0.0).all() ? plain : d.stableNorm();
 }
 
 struct BoundingBox {

@@ -150,8 +150,9 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
 
 /// What a pose's "converged" claim is about: FNV-1a 64 of the session's text without its
 /// camera and pose, the mesh named by its fingerprint alone (not its path), then the pose's hash
-/// and the energy stated (its bits; NaN or negative as one "unknown" value).
-[[nodiscard]] std::uint64_t answered_session_hash(const Session& session);
+/// and (format 1.3; `with_energy` false for 1.2's claims) the energy stated (its bits; NaN or
+/// negative as one "unknown" value).
+[[nodiscard]] std::uint64_t answered_session_hash(const Session& session, bool with_energy = true);
 
 /// Parses session JSON text without touching the file system (the fuzzing entry point).
 /// `source` names the text in messages (usually the file path); the mesh path is resolved

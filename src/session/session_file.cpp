@@ -60,7 +60,7 @@ using nlohmann::json;
 
 constexpr const char* kFormatName = "arapedit-session";
 constexpr int kMajor = 1;
-constexpr int kMinor = 2;
+constexpr int kMinor = 3;
 constexpr int kMaxDepth = 32;  // the format nests 4 deep; deeper input is hostile, stop early
 
 // ---- Writing ---------------------------------------------------------------------------------
@@ -506,7 +506,7 @@ json parse_json_text(std::string_view text, const std::string& source) {
 
 }  // namespace
 
-std::uint64_t answered_session_hash(const Session& session) {
+std::uint64_t answered_session_hash(const Session& session, bool with_energy) {
   // The mesh by its fingerprint, not by the path's spelling (a folder reached through a link
   // writes another relative path); the pose by its hash (the claim is about that pose).
   Session question = session;
@@ -522,7 +522,7 @@ std::uint64_t answered_session_hash(const Session& session) {
   Fnv1a64 h;
   for (const char c : text) h.add(static_cast<unsigned char>(c), 1);
   h.add(pose, 8);
-  h.add(stated, 8);
+  if (with_energy) h.add(stated, 8);  // from format 1.3 on
   return h.state;
 }
 
@@ -533,7 +533,7 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
   o += "{\n";
   o += "  \"format\": " + quoted(kFormatName) + ",\n";
   // The lowest version that holds what the session stores.
-  const int minor = session.pose && session.pose->converged                  ? 2
+  const int minor = session.pose && session.pose->converged                  ? 3
                     : session.pose || (session.camera && session.camera->z_up) ? 1
                                                                                : 0;
   o += "  \"version\": \"" + std::to_string(kMajor) + "." + std::to_string(minor) + "\",\n";
@@ -658,7 +658,9 @@ Session parse_session(std::string_view text, const std::string& source, const st
   // Not an error when it differs: the file was edited since the save, and the pose is a start.
   // Said, though: a claim that no longer holds reads otherwise like a pose saved mid-solve.
   if (converged_for) {
-    s.pose->converged = *converged_for == answered_session_hash(s);
+    // Format 1.2's claims were hashed without their energy (deform, render and the editor check
+    // a stated energy against the pose's anyway).
+    s.pose->converged = *converged_for == answered_session_hash(s, /*with_energy=*/r.file_minor >= 3);
     if (!s.pose->converged)
       r.warn("pose.converged: the session was edited since its pose was saved converged (its settings, groups, mesh "
              "or the energy stated); the claim is ignored (the pose is only where the solve starts)");

@@ -151,6 +151,7 @@ bool Autosaver::pose_due(const std::shared_ptr<const Eigen::MatrixX3d>& pose, Cl
 void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
                       const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count,
                       Clock::time_point now, bool pose_converged, double pose_energy) {
+  if (locked_elsewhere_) return;  // the files are another editor's live work
   WriteJob job;
   job.session = session;
   job.session.mesh_path = std::filesystem::absolute(copy_mesh ? files_.mesh : session.mesh_path);

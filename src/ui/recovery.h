@@ -86,6 +86,7 @@ class Autosaver {
   /// thread (a 2.7M-vertex pose is 66 MB, its mesh copy 261 MB: the frame does not wait for
   /// them); a newer write replaces one not started; the pose file is rewritten only for
   /// another snapshot object than the one it holds. Failures come back through take_error.
+  /// Does nothing while another editor holds the lock (locked_by_another_editor).
   /// `pose_converged`: `pose` is the solve's converged answer to `session` (SessionPose::converged),
   /// with `pose_energy`.
   void write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,

@@ -437,7 +437,7 @@ def test_edit(exe, out):
         with open(saved) as f:
             saved_json = json.load(f)
         pose_file = os.path.join(work, "cactus.pose")
-        if saved_json.get("version") != "1.2" or saved_json.get("pose", {}).get("path") != "cactus.pose" \
+        if saved_json.get("version") != "1.3" or saved_json.get("pose", {}).get("path") != "cactus.pose" \
                 or not os.path.exists(pose_file):
             raise Failure(f"the pose was not saved beside the session: {saved_json.get('pose')}")
         if "converged" not in saved_json["pose"]:

@@ -224,7 +224,7 @@ TEST_CASE("session: versions") {
     const Session s = parse_session(t, "new.json", f.dir, &warnings);
     CHECK(s.groups.size() == f.session.groups.size());
     REQUIRE(warnings.size() == 2);
-    CHECK(warnings[0] == "new.json: ignored unknown field 'layers' (the file is format 1.4, this build reads 1.2)");
+    CHECK(warnings[0] == "new.json: ignored unknown field 'layers' (the file is format 1.4, this build reads 1.3)");
     CHECK(warnings[1].find("'groups[0].falloff'") != std::string::npos);
   }
   SUBCASE("another major version is refused") {

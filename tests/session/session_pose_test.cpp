@@ -138,11 +138,11 @@ TEST_CASE("session: a pose reference makes the file format 1.1 and round-trips b
                        InvalidInputError);
 }
 
-TEST_CASE("session: a converged pose is format 1.2 and holds only for the session it answered") {
+TEST_CASE("session: a converged pose is format 1.3 and holds only for the session it answered") {
   SessionFixture f = make_session_fixture("pose_converged");
   f.session.pose = SessionPose{f.dir / "bar.pose", 0x0123456789abcdefULL, true, 0.015625};
   const std::string text = session_to_json(f.session, f.dir);
-  CHECK(text.find("\"version\": \"1.2\"") != std::string::npos);
+  CHECK(text.find("\"version\": \"1.3\"") != std::string::npos);
   const std::string claim = "\"converged\": {\"session_hash\": \"" + hex64(answered_session_hash(f.session)) +
                             "\", \"energy\": 0.015625}";
   CHECK(text.find(claim) != std::string::npos);
@@ -190,6 +190,21 @@ TEST_CASE("session: a converged pose is format 1.2 and holds only for the sessio
     std::string other_energy = text;
     other_energy.replace(other_energy.find("\"spokes-rims\""), 13, "\"sr-arap\"");
     CHECK_FALSE(parse_session(other_energy, "s.json", f.dir).pose->converged);
+  }
+  SUBCASE("format 1.2's claims, hashed without their energy, still hold") {
+    std::string older = text;
+    older.replace(older.find("\"version\": \"1.3\""), 16, "\"version\": \"1.2\"");
+    const std::string old_hash = hex64(answered_session_hash(f.session, /*with_energy=*/false));
+    older.replace(older.find(hex64(answered_session_hash(f.session))), 16, old_hash);
+    std::vector<std::string> older_warnings;
+    const Session read = parse_session(older, "s.json", f.dir, &older_warnings);
+    CHECK(older_warnings.empty());
+    CHECK(read.pose->converged);
+    CHECK(read.pose->energy == 0.015625);
+    // A 1.3 file with a 1.2 hash is another session's claim.
+    std::string mixed = text;
+    mixed.replace(mixed.find(hex64(answered_session_hash(f.session))), 16, old_hash);
+    CHECK_FALSE(parse_session(mixed, "s.json", f.dir).pose->converged);
   }
   SUBCASE("an energy edited since: the claim does not hold, and the number is not shown") {
     std::string edited = text;

@@ -93,7 +93,7 @@ bool EditorApp::modified() const {
   if (content_modified()) return true;
   // The same groups with another pose: after an edit (a move and its exact inverse), or after a
   // save the solve went on from (reopening would solve from the pose written, elsewhere).
-  return pose_differs_from_saved() && (saved_pose_written_ || (history_ && history_->modified()));
+  return (saved_pose_written_ || (history_ && history_->modified())) && pose_differs_from_saved();
 }
 
 void EditorApp::take_reference_pose() {
@@ -102,7 +102,9 @@ void EditorApp::take_reference_pose() {
 }
 
 bool EditorApp::pose_differs_from_saved() const {
-  if (!saved_pose_) return true;  // edited before the file's own answer was known: cannot tell
+  // Edited before the file's own answer was known (a selection during the first solve, or a
+  // solve that fails): nothing to tell the pose by, and the groups are the file's.
+  if (!saved_pose_) return false;
   if (saved_pose_compared_version_ != pose_version_) {
     saved_pose_compared_version_ = pose_version_;
     pose_differs_from_saved_ = positions_.rows() != saved_pose_->rows() || positions_ != *saved_pose_;
@@ -533,8 +535,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
-    set_saved_pose(session.pose ? pose_snapshot() : std::shared_ptr<const Eigen::MatrixX3d>(doc_.rest, &doc_.rest->V),
-                   true);
+    set_saved_pose(pose_snapshot(), true);  // what was on screen (the rest pose when no pose was written)
     if (autosaver_) autosaver_->clear(change_count_);
     const bool renamed = !document_path_ || *document_path_ != path;
     document_path_ = path;
@@ -1120,16 +1121,30 @@ void EditorApp::write_autosave(std::chrono::steady_clock::time_point now) {
 void EditorApp::quit_on_signal(const char* signal_name) {
   // Ended from outside (a logout, `kill`): nobody can answer a question. Unsaved work goes into
   // the recovery files, written now and waited for; with none, they and the lock are removed.
-  std::fprintf(stderr, "arapedit: %s: quitting%s\n", signal_name,
-               modified() && autosaver_ && !recovery_unresolved_ ? "; the unsaved work is kept for recovery" : "");
-  if (autosaver_ && doc_.rest && !recovery_unresolved_) {
+  // Files another window holds, or a crash's not yet answered, are left alone.
+  std::string kept;
+  if (autosaver_ && doc_.rest && !recovery_unresolved_ && !autosaver_->locked_by_another_editor()) {
     if (modified()) {
-      write_autosave(std::chrono::steady_clock::now());
-      (void)autosaver_->wait_written(std::chrono::seconds(30));
+      try {
+        Session session = doc_.session;
+        session.camera = ui::to_session_camera(camera_);
+        const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
+        if (on_disk) session.mesh_path = mesh_file_;
+        autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, std::chrono::steady_clock::now(),
+                          shows_converged_answer(), converged_energy_);
+        const bool written = autosaver_->wait_written(std::chrono::seconds(30));
+        const std::optional<std::string> failed = autosaver_->take_error();
+        kept = failed ? "; the unsaved work could not be kept: " + *failed
+                      : written ? "; the unsaved work is kept for recovery (" + autosaver_->files().session.string() + ")"
+                                : "; the recovery write did not finish in 30 s";
+      } catch (const std::exception& e) {
+        kept = std::string("; the unsaved work could not be kept: ") + e.what();  // the older recovery files stay
+      }
     } else {
       clear_autosave();
     }
   }
+  std::fprintf(stderr, "arapedit: %s: quitting%s\n", signal_name, kept.c_str());
   quit_confirmed_ = true;
 }
 

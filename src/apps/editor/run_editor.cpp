@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -37,14 +38,18 @@ namespace arapedit::editor {
 namespace {
 
 // The signal that asked the editor to end (SIGTERM, SIGINT, SIGHUP), 0 for none. The handler only
-// records it; the frame loop, which wakes at least every 2 s, quits.
-volatile std::sig_atomic_t g_stop_signal = 0;
+// records it (a lock-free atomic: safe in a handler, on whichever thread it runs); the frame loop,
+// which wakes at least every 2 s, quits. One-shot (SA_RESETHAND): a second signal ends the
+// process at once, should the quit itself hang (a huge file's reader cannot be interrupted).
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
+extern "C" void record_stop_signal(int signal_number) { g_stop_signal.store(signal_number, std::memory_order_relaxed); }
 
 void install_stop_signal_handlers() {
   struct sigaction action {};
   action.sa_handler = record_stop_signal;
+  action.sa_flags = SA_RESETHAND;
   sigemptyset(&action.sa_mask);
   for (const int signal_number : {SIGTERM, SIGINT, SIGHUP}) ::sigaction(signal_number, &action, nullptr);
 }
@@ -257,8 +262,8 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       double last_frame_seconds = 0.0;  // update to swap, without the wait for events
       install_stop_signal_handlers();
       while (!app->quit_confirmed()) {
-        if (g_stop_signal != 0) {
-          app->quit_on_signal(stop_signal_name(g_stop_signal));
+        if (const int stop = g_stop_signal.load(std::memory_order_relaxed); stop != 0) {
+          app->quit_on_signal(stop_signal_name(stop));
           break;
         }
         const auto frame_start = Clock::now();

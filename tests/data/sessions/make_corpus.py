@@ -241,7 +241,7 @@ def newer_minor(s):
     s["thumbnail"] = "data:image/png;base64,AAAA"
     s["groups"][1]["falloff"] = {"kind": "smooth", "radius": 0.3}
 text_newer = None
-mutate("ok_newer_minor_unknown_fields.json", newer_minor, "ok", "ignored unknown field 'groups[1].falloff' (the file is format 1.7, this build reads 1.2)")
+mutate("ok_newer_minor_unknown_fields.json", newer_minor, "ok", "ignored unknown field 'groups[1].falloff' (the file is format 1.7, this build reads 1.3)")
 mutate("ok_unknown_field_same_version.json", setv(["groups", 0, "colour"], [1, 0, 0]), "ok", "ignored unknown field 'groups[0].colour' (misspelt?)")
 mutate("ok_unnormalised_quaternion.json", setv(["groups", 1, "rotation"], {"w": 2, "x": 0, "y": 0, "z": 0}), "ok", "groups[1].rotation: quaternion has length 2.0; normalised")
 def minimal(s):
