@@ -41,24 +41,11 @@ std::string special_file_kind(unsigned mode) {
 
 std::string read_regular_file(const std::filesystem::path& path) { return read_regular_file(path, {}); }
 
-void refuse_binary_start(std::string_view first_bytes, const std::string& name,
-                         const std::function<void(std::string_view text)>& parse) {
-  const std::size_t nul = first_bytes.find('\0');
+void refuse_nul_bytes(std::string_view text, const std::string& name, const std::string& what) {
+  const std::size_t nul = text.find('\0');
   if (nul == std::string_view::npos) return;
-  const auto nul_line = 1 + std::count(first_bytes.begin(), first_bytes.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
-  const std::size_t end_of_line = first_bytes.find('\n', nul);
-  try {
-    parse(first_bytes.substr(0, end_of_line == std::string_view::npos ? first_bytes.size() : end_of_line + 1));
-  } catch (const InvalidInputError& e) {
-    // Past that line the cut text's own end would speak (a truncated file), not the file's.
-    const std::string_view message = e.what();
-    const std::string prefix = name + ":";
-    if (!message.starts_with(prefix)) return;
-    long long line = 0;
-    for (std::size_t i = prefix.size(); i < message.size() && message[i] >= '0' && message[i] <= '9'; ++i)
-      line = std::min<long long>(10 * line + (message[i] - '0'), 1LL << 40);
-    if (line >= 1 && line <= nul_line) throw;
-  }
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  throw InvalidInputError(name + ":" + std::to_string(line) + ": NUL byte: this is binary data, not " + what);
 }
 
 std::string read_regular_file(const std::filesystem::path& path,

@@ -22,13 +22,11 @@ std::string read_regular_file(const std::filesystem::path& path);
 std::string read_regular_file(const std::filesystem::path& path,
                               const std::function<void(std::string_view first_bytes)>& check_start);
 
-/// For check_start of a text format (none here has a NUL byte): when `first_bytes` hold one,
-/// runs the format's own `parse` on them, up to the end of that byte's line, and lets its
-/// InvalidInputError through when it names that line or an earlier one ("<name>:<line>:..."):
-/// the message the whole file would get, without reading it. Otherwise returns (the whole file
-/// is read and parsed as usual).
-void refuse_binary_start(std::string_view first_bytes, const std::string& name,
-                         const std::function<void(std::string_view text)>& parse);
+/// Text formats here have no NUL byte: their readers call this on the whole text, and on its
+/// first bytes from check_start, so both refuse junk with the same message.
+/// \throw InvalidInputError "<name>:<line>: NUL byte: this is binary data, not <what>" for the
+/// first NUL byte of `text`.
+void refuse_nul_bytes(std::string_view text, const std::string& name, const std::string& what);
 
 /// "a FIFO", "a device", "a socket" or "a special file", for a stat mode that is neither a
 /// regular file nor a directory (inputs and outputs name what is in the way).

@@ -28,7 +28,17 @@ Format format_of(const std::filesystem::path& path) {
                           "' (supported: " + supported + ")");
 }
 
+// The text of each format (a binary PLY's data follows its header) holds no NUL byte.
+void refuse_nul_bytes_of(Format format, std::string_view data, const std::string& name) {
+  switch (format) {
+    case Format::obj: return refuse_nul_bytes(data, name, "an OBJ text file");
+    case Format::off: return refuse_nul_bytes(data, name, "an OFF text file");
+    case Format::ply: return refuse_nul_bytes(data.substr(0, data.find("end_header")), name, "a PLY header");
+  }
+}
+
 }  // namespace
+
 
 void check_mesh_output_path(const std::filesystem::path& path) {
   std::error_code ec;
@@ -63,10 +73,7 @@ Mesh read_mesh(const std::filesystem::path& path, MeshReadReport* report) {
   const Format format = format_of(path);  // an unknown extension is reported before the file is even opened
   // Junk is refused from its first bytes, before a huge file is read whole. (A binary PLY's data
   // follows its header: only the header is text.)
-  const auto check_start = [&](std::string_view head) {
-    refuse_binary_start(format == Format::ply ? head.substr(0, head.find("end_header")) : head, path.string(),
-                        [&](std::string_view text) { (void)read_mesh_from_buffer(std::string(text), path, nullptr); });
-  };
+  const auto check_start = [&](std::string_view head) { refuse_nul_bytes_of(format, head, path.string()); };
   return read_mesh_from_buffer(read_regular_file(path, check_start), path, report);
 }
 
@@ -75,6 +82,7 @@ Mesh read_mesh_from_buffer(std::string data, const std::filesystem::path& name_p
   const std::string name = name_path.string();
   // A UTF-8 byte-order mark (Windows editors add one) would hide the first keyword.
   if (data.size() >= 3 && data.compare(0, 3, "\xEF\xBB\xBF") == 0) data.erase(0, 3);
+  refuse_nul_bytes_of(format, data, name);
   switch (format) {
     case Format::obj: return mesh_io_detail::read_obj(name, data, report);
     case Format::off: return mesh_io_detail::read_off(name, data, report);

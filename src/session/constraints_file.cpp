@@ -56,6 +56,7 @@ double parse_coordinate(std::string_view token, const std::filesystem::path& pat
 
 // Lines are views into the file's text: a huge file is held once, not copied line by line.
 Constraints parse_constraints(std::string_view text, const std::filesystem::path& path, int num_vertices) {
+  refuse_nul_bytes(text, path.string(), "a constraints file");  // comments included
   std::string_view rest = text;
   int line_number = 0;
   long long count = -1;
@@ -68,7 +69,6 @@ Constraints parse_constraints(std::string_view text, const std::filesystem::path
     ++line_number;
     // A UTF-8 byte-order mark (Windows editors add one) is not part of the count.
     if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
-    if (line.find('\0') != std::string_view::npos) fail(path, line_number, "NUL byte: this is binary data, not a constraints file");
     const std::vector<std::string_view> tokens = tokens_of(line, 4);
     if (tokens.empty()) continue;
     if (count < 0) {
@@ -106,10 +106,8 @@ Constraints parse_constraints(std::string_view text, const std::filesystem::path
 }  // namespace
 
 Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
-  const std::string text = read_regular_file(path, [&](std::string_view head) {
-    refuse_binary_start(head, path.string(),
-                        [&](std::string_view start) { (void)parse_constraints(start, path, num_vertices); });
-  });
+  const std::string text = read_regular_file(
+      path, [&](std::string_view head) { refuse_nul_bytes(head, path.string(), "a constraints file"); });
   return parse_constraints(text, path, num_vertices);
 }
 

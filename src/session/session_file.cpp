@@ -608,10 +608,7 @@ std::string session_to_json(const Session& session, const std::filesystem::path&
 Session parse_session(std::string_view text, const std::string& source, const std::filesystem::path& session_dir,
                       std::vector<std::string>* warnings) {
   // JSON text has no NUL byte; the JSON parser reads one as the end of the input, and says so.
-  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
-    throw InvalidInputError(source + ":" + std::to_string(line) + ": NUL byte: this is binary data, not a session (JSON text)");
-  }
+  refuse_nul_bytes(text, source, "a session (JSON text)");
   const json root = parse_json_text(text, source);
   Reader r{source, warnings};
   if (!root.is_object()) r.fail("(top level)", "expected a JSON object, got " + type_of(root));
@@ -672,11 +669,8 @@ Session parse_session(std::string_view text, const std::string& source, const st
 }
 
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  const std::string text = read_regular_file(path, [&](std::string_view head) {
-    refuse_binary_start(head, path.string(), [&](std::string_view start) {
-      (void)parse_session(std::string(start), path.string(), path.parent_path(), nullptr);
-    });
-  });
+  const std::string text = read_regular_file(
+      path, [&](std::string_view head) { refuse_nul_bytes(head, path.string(), "a session (JSON text)"); });
   Session s = parse_session(text, path.string(), path.parent_path(), warnings);
   std::error_code ec;
   const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);

@@ -254,3 +254,26 @@ TEST_CASE("a huge file of binary junk named as a text mesh is refused from its f
     std::filesystem::remove(path);
   }
 }
+
+TEST_CASE("a NUL byte anywhere in a text mesh, comments included, is refused naming its line, before or past 64 KiB") {
+  const auto dir = arapedit::test::scratch_dir("nul_anywhere");
+  const std::string tetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n";
+  for (const std::size_t padding : {std::size_t{0}, std::size_t{65530}, std::size_t{70000}}) {
+    CAPTURE(padding);
+    // Comment lines first (the NUL's line then crosses 64 KiB for the middle case), then the NUL in a comment.
+    std::string text = "OFF\n";
+    for (std::size_t i = 0; i < padding / 10; ++i) text += "# padding\n";
+    const auto nul_line = 1 + std::count(text.begin(), text.end(), '\n');
+    text += "# comment " + std::string(1, '\0') + " here\n" + tetra.substr(4);
+    const auto path = dir / "t.off";
+    { std::ofstream(path, std::ios::binary) << text; }
+    const std::string expected =
+        path.string() + ":" + std::to_string(nul_line) + ": NUL byte: this is binary data, not an OFF text file";
+    CHECK_THROWS_WITH_AS(arapedit::read_mesh(path), expected.c_str(), arapedit::InvalidInputError);
+    CHECK_THROWS_WITH_AS(arapedit::read_mesh_from_buffer(text, path), expected.c_str(), arapedit::InvalidInputError);
+  }
+  // Without it the same file reads.
+  const auto path = dir / "ok.off";
+  { std::ofstream(path, std::ios::binary) << tetra; }
+  CHECK(arapedit::read_mesh(path).num_vertices() == 4);
+}

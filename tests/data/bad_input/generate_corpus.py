@@ -81,7 +81,7 @@ case("off_only_comments.off", "# OFF\n# 3 1 0\n", "InvalidInputError", "no OFF h
 case("off_bad_header.off", "OOF\n3 1 0\n", "InvalidInputError", ":1: not an OFF file: expected a header like OFF, COFF, NOFF or STOFF, found 'OOF'")
 case("off_4off.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n", "InvalidInputError", ":1: '4OFF' (4D or n-dimensional vertices) is not supported")
 case("off_binary_keyword.off", "OFF BINARY\n", "InvalidInputError", ":1: binary OFF is not supported")
-case("off_binary_garbage.off", garbage, "InvalidInputError", "not an OFF file")
+case("off_binary_garbage.off", garbage, "InvalidInputError", "NUL byte: this is binary data, not an OFF text file")
 case("off_declared_1e9_vertices.off", OFF_TRI.replace("3 1 0", "1000000000 1 0") + "3 0 1 2\n", "InvalidInputError", ":2: truncated: the header declares 1000000000 vertices and 1 faces, but only 26 bytes follow")
 case("off_declared_1e9_faces.off", OFF_TRI.replace("3 1 0", "3 1000000000 0") + "3 0 1 2\n", "InvalidInputError", ":2: truncated: the header declares 3 vertices and 1000000000 faces")
 case("off_declared_int_max_plus.off", "OFF\n2147483648 1 0\n", "InvalidInputError", ":2: header declares more than 2^31-1 vertices or faces")
