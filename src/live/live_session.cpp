@@ -183,6 +183,8 @@ struct LiveSession::Worker {
     const double energy = *converged_start;
     converged_start.reset();
     if (first_unmet_target(positions, solver->constrained_vertices(), targets, mesh_scale) >= 0) return;
+    // A stated energy must be the pose's (a session's claim is checked as deform checks it).
+    if (std::isfinite(energy) && !claimed_energy_problem(*solver, positions, energy).empty()) return;
     needs_solve = false;
     in_run = false;
     solve_energies.clear();

@@ -18,9 +18,11 @@ std::string saved_claim_problem(const Mesh& mesh, const SolverSettings& settings
                   constraints.indices[at], off);
     return text;
   }
-  if (!std::isfinite(energy)) return {};
+  // Without an energy a pose that meets its targets but was never solved (a vertex thrown
+  // anywhere) could pass: such a claim is not believed.
+  if (!std::isfinite(energy)) return "pose.converged: states no energy to check the pose by";
   const ArapSolver solver(mesh, settings);
-  const std::string problem = claimed_energy_problem(solver, pose, energy, scale);
+  const std::string problem = claimed_energy_problem(solver, pose, energy);
   return problem.empty() ? problem : "pose.converged.energy: " + problem;
 }
 

@@ -15,7 +15,8 @@ namespace arapedit {
 
 /// Empty when the claim holds, else what is wrong, naming the session's field
 /// ("pose.converged: vertex 12 of the saved pose is 0.25 from its target"). `energy` NaN: none
-/// stated (only the targets are checked). Builds a solver for the energy (no factorization).
+/// stated, and then the claim is not believed either (nothing to check the pose by). Builds a
+/// solver for the energy (no factorization).
 /// \throw as ArapSolver's constructor (an invalid mesh or settings).
 std::string saved_claim_problem(const Mesh& mesh, const SolverSettings& settings, const Constraints& constraints,
                                 const Eigen::MatrixX3d& pose, double energy);

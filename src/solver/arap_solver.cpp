@@ -823,6 +823,8 @@ void check_positions(const Eigen::MatrixX3d& positions, int n, const char* what)
 }
 }  // namespace
 
+double ArapSolver::zero_energy() const { return 1e-14 * std::max(impl_->energy_scale, 1e-300); }
+
 double ArapSolver::energy(const Eigen::MatrixX3d& positions) const {
   check_positions(positions, impl_->mesh.num_vertices(), "energy");
   std::vector<Eigen::Matrix3d> R, basis;

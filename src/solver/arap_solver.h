@@ -122,6 +122,9 @@ class ArapSolver {
   /// differ from the solver's warm-started figure by a little either way).
   /// \throw InvalidInputError for a wrong row count or non-finite positions.
   [[nodiscard]] double energy(const Eigen::MatrixX3d& positions) const;
+  /// Energies at or below this are zero to the solver (1e-14 × the cells' summed rest
+  /// energies): a rigid motion of the rest pose, up to rounding.
+  [[nodiscard]] double zero_energy() const;
   /// Per-vertex (per-cell: every variant has one cell per vertex) energy contributions; they
   /// sum to energy(positions). sr-arap gives each vertex half of each rotation-coupling term it
   /// is in. \throw as energy.

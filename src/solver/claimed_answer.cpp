@@ -18,8 +18,7 @@ int first_unmet_target(const Eigen::MatrixX3d& pose, const std::vector<int>& ind
   return -1;
 }
 
-std::string claimed_energy_problem(const ArapSolver& solver, const Eigen::MatrixX3d& pose, double claimed,
-                                   double mesh_scale) {
+std::string claimed_energy_problem(const ArapSolver& solver, const Eigen::MatrixX3d& pose, double claimed) {
   const double actual = solver.energy(pose);
   double below = 1e-6, above = 1e-6;  // how far the pose's energy may lie below / above the claim, relative
   switch (solver.settings().energy) {
@@ -33,7 +32,7 @@ std::string claimed_energy_problem(const ArapSolver& solver, const Eigen::Matrix
       break;
   }
   // Energies of a pose a rigid motion away from rest are rounding noise: an absolute floor.
-  const double floor = 1e-20 * mesh_scale * mesh_scale * static_cast<double>(pose.rows());
+  const double floor = solver.zero_energy();
   if (claimed >= 0.0 && actual >= claimed * (1.0 - below) - floor && actual <= claimed * (1.0 + above) + floor) return {};
   char text[128];
   std::snprintf(text, sizeof text, "the pose's energy is %.9g, not the %.9g stated", actual, claimed);

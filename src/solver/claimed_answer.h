@@ -24,10 +24,10 @@ class ArapSolver;
 /// it with, else what differs ("the pose's energy is E, not the C stated"). The energy query
 /// relaxes sr-arap's coupled rotations further than the solve's last iterate had them, so for
 /// sr-arap it may lie below the claim by up to 5%; the material energy's per-cell maps may sit
-/// in another local minimum (0.1% either way); the others agree to 1e-6. Below 1e-20 ×
-/// `mesh_scale`² a vertex, energies are rounding noise (a rigid motion's) and agree.
+/// in another local minimum (0.1% either way); the others agree to 1e-6. Energies within the
+/// solver's zero_energy() of each other are rounding noise (a rigid motion's) and agree.
 /// \throw as energy.
 [[nodiscard]] std::string claimed_energy_problem(const ArapSolver& solver, const Eigen::MatrixX3d& pose,
-                                                 double claimed, double mesh_scale);
+                                                 double claimed);
 
 }  // namespace arapedit

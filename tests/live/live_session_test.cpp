@@ -552,6 +552,7 @@ TEST_CASE("live session: a structural change's claim does not carry over to targ
   LiveFrame frame;
   const StructuralChange first = post_sr_arap_bar(session, bar, options, frame);
   const auto answer = std::make_shared<const Eigen::MatrixX3d>(frame.positions);
+  const double answer_energy = frame.energy;  // a claim's energy must be the pose's to be believed
 
   StructuralChange again = first;  // another iteration cap: a new factorization
   again.options.max_iterations = 150;
@@ -570,14 +571,22 @@ TEST_CASE("live session: a structural change's claim does not carry over to targ
     CHECK(relative_difference(frame.positions, *answer) > 1e-3);
   }
   SUBCASE("held targets with their own claimed pose settle on it") {
-    session.post_targets(bar_targets(bar, 40.0, 1.0), 3, answer, StartPoseSolve{true, 0.25});
+    session.post_targets(bar_targets(bar, 40.0, 1.0), 3, answer, StartPoseSolve{true, answer_energy});
     release.count_down();
     REQUIRE(session.wait_until_settled(hang_timeout));
     REQUIRE(drain_frames(session, frame));
     CHECK(frame.generation == 3);
     CHECK(frame.iteration == 0);
-    CHECK(frame.energy == 0.25);
+    CHECK(frame.energy == answer_energy);
     CHECK(frame.positions == *answer);
+  }
+  SUBCASE("held targets with their own pose claimed at another energy are solved from it") {
+    session.post_targets(bar_targets(bar, 40.0, 1.0), 3, answer, StartPoseSolve{true, 0.5 * answer_energy});
+    release.count_down();
+    REQUIRE(session.wait_until_settled(hang_timeout));
+    REQUIRE(drain_frames(session, frame));
+    CHECK(frame.generation == 3);
+    CHECK(frame.iteration > 0);
   }
   CHECK_FALSE(session.take_error());
 }

@@ -45,7 +45,9 @@ TEST_CASE("a saved claim holds for the solve's own answer, every energy") {
     // The editor's documents solve with Anderson's extrapolation: its answers hold as well.
     const Answer accelerated = solved(f, e, 5);
     CHECK(saved_claim_problem(f.mesh, settings, accelerated.constraints, accelerated.pose, accelerated.energy).empty());
-    CHECK(saved_claim_problem(f.mesh, settings, a.constraints, a.pose, std::numeric_limits<double>::quiet_NaN()).empty());
+    // No energy stated: nothing to check the pose by, not believed.
+    CHECK(saved_claim_problem(f.mesh, settings, a.constraints, a.pose, std::numeric_limits<double>::quiet_NaN()) ==
+          "pose.converged: states no energy to check the pose by");
   }
 }
 
@@ -66,4 +68,26 @@ TEST_CASE("a saved claim is not believed for a pose off its targets, or for anot
   CHECK(first_unmet_target(nudged, a.constraints.indices, a.constraints.targets, 4.3) ==
         static_cast<int>(a.constraints.indices.size()) - 1);
   CHECK(first_unmet_target(a.pose, a.constraints.indices, a.constraints.targets, 4.3) == -1);
+}
+
+TEST_CASE("a saved claim holds for a rigid motion of the rest pose, whose energy is rounding noise") {
+  SessionFixture f = make_session_fixture("claim_rigid");
+  // Every group moved by the same translation: the answer is the mesh moved, energy ~0.
+  for (HandleGroup& g : f.session.groups) {
+    g.role = HandleRole::movable;  // anchors stay at rest whatever their transform
+    g.translation = Eigen::Vector3d(0.5, -0.25, 2.0);
+    g.rotation = Eigen::Quaterniond::Identity();
+  }
+  const Constraints c = session_constraints(f.session, f.mesh.V);
+  Eigen::MatrixX3d moved = f.mesh.V;
+  moved.rowwise() += Eigen::RowVector3d(0.5, -0.25, 2.0);
+  const std::string rigid = saved_claim_problem(f.mesh, f.session.solver, c, moved, 0.0);
+  CHECK_MESSAGE(rigid.empty(), rigid);
+  // A vertex thrown far away with no energy stated is not taken for an answer.
+  Eigen::MatrixX3d thrown = moved;
+  int free_vertex = 0;
+  while (std::find(c.indices.begin(), c.indices.end(), free_vertex) != c.indices.end()) ++free_vertex;
+  thrown(free_vertex, 1) += 50.0;
+  CHECK_FALSE(saved_claim_problem(f.mesh, f.session.solver, c, thrown, 0.0).empty());
+  CHECK_FALSE(saved_claim_problem(f.mesh, f.session.solver, c, thrown, std::numeric_limits<double>::quiet_NaN()).empty());
 }

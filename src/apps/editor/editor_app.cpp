@@ -51,7 +51,9 @@ bool same_solver_settings(const Session& a, const Session& b) {
 
 // What a session file says of its saved pose's solve.
 StartPoseSolve saved_pose_solve(const Session& session) {
-  return session.pose ? StartPoseSolve{session.pose->converged, session.pose->energy} : StartPoseSolve{};
+  // A file's claim without an energy has nothing to be checked by (deform and render solve on too).
+  return session.pose ? StartPoseSolve{session.pose->converged && std::isfinite(session.pose->energy), session.pose->energy}
+                      : StartPoseSolve{};
 }
 
 void drop_kept_pose(ui::EditorDocument& state) {
