@@ -52,7 +52,10 @@ int report_usage_error(const CLI::App& app, const CLI::ParseError& error) {
   if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && lacks_subcommand) {
     std::string names;
     for (const CLI::App* sub : command->get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
-    message = (unexpected.empty() ? "a subcommand is needed" : "unknown subcommand '" + unexpected.front() + "'") +
+    const std::string given = unexpected.empty() ? std::string() : unexpected.front();
+    message = (given.empty()           ? std::string("a subcommand is needed")
+               : given.starts_with("-") ? "unknown option '" + given + "', and a subcommand is needed"
+                                        : "unknown subcommand '" + given + "'") +
               " (" + invocation + " takes " + names + ")";
   } else if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && !unexpected.empty()) {
     message = "unknown option or extra argument '" + unexpected.front() + "' (" + message + ")";

@@ -160,9 +160,12 @@ void run_render(const RenderArguments& args) {
     }
   }();
   // Options of a colouring not asked for would be ignored: named instead.
-  if (args.color == "none" && (args.color_map_given || args.color_range_given))
-    throw UsageError("render", std::string("render: ") + (args.color_map_given ? "--color-map" : "--color-range") +
-                                   " colours the surface with --color distortion or stiffness; give --color too");
+  if (args.color == "none" && args.color_map_given)
+    throw UsageError("render", "render: --color-map colours the surface with --color distortion or stiffness; give "
+                               "--color too");
+  if (args.color == "none" && args.color_range_given)
+    throw UsageError("render", "render: --color-range sets where --color distortion's scale ends; give --color "
+                               "distortion too");
   if (args.color == "stiffness" && args.color_range_given)
     throw UsageError("render", "render: --color-range sets where --color distortion's scale ends; stiffness has its "
                                "fixed log scale 0.1..10");
