@@ -101,6 +101,17 @@ def changed_pixels(a_path, b_path, box, threshold=40):
     return count
 
 
+def cactus_session_folder(out, name):
+    """A fresh folder OUT/NAME holding copies of the project's cactus mesh and session."""
+    work = os.path.join(out, name)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
+    for file_name in ("cactus.obj", "cactus.session.json"):
+        shutil.copy(os.path.join(assets, file_name), work)
+    return work
+
+
 class Editor:
     def __init__(self, exe, workdir, state_dir, name, extra=()):
         self.status_path = os.path.join(workdir, f"{name}.status.json")
@@ -239,6 +250,15 @@ class Editor:
     def park_mouse(self):
         """Over the status bar: no hover ring in the 3D view."""
         self.move((SCREEN[0] / 2, SCREEN[1] - 8))
+
+    def move_arm_along_y(self, amount):
+        """Activates the cactus's arm group (group 1) and moves it by G, Y, the typed amount, Enter."""
+        self.click_widget("group.1")
+        self.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        self.key("g")
+        self.key("y")
+        xdotool("type", "--delay", "40", "--", amount)
+        self.key("Return")
 
     def close(self):
         if self.proc.poll() is None:
@@ -876,12 +896,7 @@ def test_history_click_onto_equal_groups(exe, out):
     """A move and its exact inverse leave the groups as they were but the pose in another of
     ARAP's minima: a click on an earlier history entry must bring back that entry's pose, though
     its groups equal the current ones."""
-    work = os.path.join(out, "history-click")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
-    for name in ("cactus.obj", "cactus.session.json"):
-        shutil.copy(os.path.join(assets, name), work)
+    work = cactus_session_folder(out, "history-click")
     ed = Editor(exe, work, os.path.join(work, "state"), "history-click",
                 extra=[os.path.join(work, "cactus.session.json")])
     try:
@@ -932,12 +947,7 @@ def test_iteration_cap_of_one(exe, out):
     """A pose put back is kept when one iteration from it ends the solve converged; a cap of 1
     ends it there unconverged, and that iterate is the solve's answer: it must be shown, not the
     pose put back (the solver would go on from a pose nobody sees)."""
-    work = os.path.join(out, "cap-one")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
-    for name in ("cactus.obj", "cactus.session.json"):
-        shutil.copy(os.path.join(assets, name), work)
+    work = cactus_session_folder(out, "cap-one")
     session = os.path.join(work, "cactus.session.json")
     # A saved pose three iterations from rest, not claimed converged: a start to solve on from.
     posed = os.path.join(work, "three.obj")
@@ -973,9 +983,7 @@ def test_unsaved_pose(exe, out):
     the solve was still running (reopening solves from the pose written, and may settle
     elsewhere). A document whose file holds no pose (the demo) is not modified by selecting or
     activating a group: the solve's first answer is what reopening shows."""
-    work = os.path.join(out, "unsaved-pose")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
+    work = cactus_session_folder(out, "unsaved-pose")
     ed = Editor(exe, work, os.path.join(work, "state"), "unsaved-pose-demo")
     try:
         ed.ready()
@@ -988,9 +996,6 @@ def test_unsaved_pose(exe, out):
         ed.expect_exit("Ctrl+Q on the demo after activating a group")
     finally:
         ed.close()
-    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
-    for name in ("cactus.obj", "cactus.session.json"):
-        shutil.copy(os.path.join(assets, name), work)
     session = os.path.join(work, "cactus.session.json")
     with open(session) as f:
         text = f.read()
@@ -1002,12 +1007,7 @@ def test_unsaved_pose(exe, out):
     try:
         ed.ready()
         opened = ed.settled()
-        ed.click_widget("group.1")
-        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
-        ed.key("g")
-        ed.key("y")
-        xdotool("type", "--delay", "40", "--", "0.25")
-        ed.key("Return")
+        ed.move_arm_along_y("0.25")
         ed.key("ctrl+s")
         ed.wait("the save", lambda s: s["saves"] >= 1)
         s = ed.settled()
@@ -1036,12 +1036,7 @@ def test_stop_signal(exe, out):
     """`kill` (SIGTERM) ends the editor without a question: with nothing unsaved its recovery lock
     goes; with an unsaved move, the move is written to the recovery file first, at once (not
     after the autosave's interval), and the next start offers it."""
-    work = os.path.join(out, "stop-signal")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
-    for name in ("cactus.obj", "cactus.session.json"):
-        shutil.copy(os.path.join(assets, name), work)
+    work = cactus_session_folder(out, "stop-signal")
     session = os.path.join(work, "cactus.session.json")
     state = os.path.join(work, "state")
     recovery_dir = os.path.join(state, "recovery")
@@ -1063,12 +1058,7 @@ def test_stop_signal(exe, out):
     try:
         ed.ready()
         opened = ed.settled()
-        ed.click_widget("group.1")
-        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
-        ed.key("g")
-        ed.key("y")
-        xdotool("type", "--delay", "40", "--", "0.25")
-        ed.key("Return")
+        ed.move_arm_along_y("0.25")
         moved = ed.wait("the move", lambda s: s["modal"] == "" and s["modified"])
         y = moved["groups"][1]["translation"][1]
         ed.proc.send_signal(signal.SIGTERM)
@@ -1096,12 +1086,7 @@ def test_typing_after_quick_select_all(exe, out):
     a busy machine): every character lands. The editor is stopped (SIGSTOP) while the keys are
     sent, so they all reach it in one batch. Before, the characters that came with Ctrl's held
     release were dropped as shortcuts ("id_after.obj" for "mid_after.obj")."""
-    work = os.path.join(out, "typing")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    assets = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets")
-    for name in ("cactus.obj", "cactus.session.json"):
-        shutil.copy(os.path.join(assets, name), work)
+    work = cactus_session_folder(out, "typing")
     ed = Editor(exe, work, os.path.join(work, "state"), "typing", extra=[os.path.join(work, "cactus.session.json")])
     try:
         ed.ready()
