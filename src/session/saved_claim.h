@@ -21,4 +21,10 @@ namespace arapedit {
 std::string saved_claim_problem(const Mesh& mesh, const SolverSettings& settings, const Constraints& constraints,
                                 const Eigen::MatrixX3d& pose, double energy);
 
+/// The warning for a claim saved_claim_problem refused, as the commands print it:
+/// "<session>: <problem>; the claim is ignored (solving on from the pose)".
+inline std::string ignored_claim_warning(const std::string& session_path, const std::string& problem) {
+  return session_path + ": " + problem + "; the claim is ignored (solving on from the pose)";
+}
+
 }  // namespace arapedit

@@ -225,8 +225,7 @@ void run_deform(const DeformArguments& args) {
   if (saved_answer && start_pose && !question_changed) {
     if (const std::string problem = saved_claim_problem(mesh, settings, constraints, *start_pose, *saved_answer);
         !problem.empty()) {
-      std::fprintf(stderr, "warning: %s: %s; the claim is ignored (solving on from the pose)\n", args.session.c_str(),
-                   problem.c_str());
+      std::fprintf(stderr, "warning: %s\n", ignored_claim_warning(args.session, problem).c_str());
     } else {
       std::printf("start: the session's saved pose, saved converged: written as it is, without iterating "
                   "(--from-rest or a solver option solves)\n");

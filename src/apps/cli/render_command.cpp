@@ -208,8 +208,7 @@ void run_render(const RenderArguments& args) {
       const std::string problem =
           saved_claim_problem(mesh, session->solver, constraints, *start_pose, session->pose->energy);
       if (!problem.empty()) {
-        std::fprintf(stderr, "warning: %s: %s; the claim is ignored (solving on from the pose)\n",
-                     args.session.c_str(), problem.c_str());
+        std::fprintf(stderr, "warning: %s\n", ignored_claim_warning(args.session, problem).c_str());
         saved_converged = false;
       }
     }

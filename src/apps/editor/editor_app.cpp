@@ -1106,14 +1106,18 @@ void EditorApp::clear_autosave() {
   if (autosaver_ && !recovery_unresolved_) autosaver_->clear(change_count_);
 }
 
+void EditorApp::queue_recovery_write(std::chrono::steady_clock::time_point now) {
+  Session session = doc_.session;
+  session.camera = ui::to_session_camera(camera_);
+  const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
+  if (on_disk) session.mesh_path = mesh_file_;
+  autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now, shows_converged_answer(),
+                    converged_energy_);
+}
+
 void EditorApp::write_autosave(std::chrono::steady_clock::time_point now) {
   try {
-    Session session = doc_.session;
-    session.camera = ui::to_session_camera(camera_);
-    const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
-    if (on_disk) session.mesh_path = mesh_file_;
-    autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, now, shows_converged_answer(),
-                      converged_energy_);
+    queue_recovery_write(now);
   } catch (const std::exception& e) {
     report_error(std::string("Autosave failed: ") + e.what());
     autosaver_->clear(change_count_);  // do not retry every frame
@@ -1128,12 +1132,7 @@ void EditorApp::quit_on_signal(const char* signal_name) {
   if (autosaver_ && doc_.rest && !recovery_unresolved_ && !autosaver_->locked_by_another_editor()) {
     if (modified()) {
       try {
-        Session session = doc_.session;
-        session.camera = ui::to_session_camera(camera_);
-        const bool on_disk = mesh_on_disk_ && mesh_on_disk_ == doc_.rest;
-        if (on_disk) session.mesh_path = mesh_file_;
-        autosaver_->write(session, doc_.rest, !on_disk, pose_snapshot(), change_count_, std::chrono::steady_clock::now(),
-                          shows_converged_answer(), converged_energy_);
+        queue_recovery_write(std::chrono::steady_clock::now());
         const bool written = autosaver_->wait_written(std::chrono::seconds(30));
         const std::optional<std::string> failed = autosaver_->take_error();
         kept = failed ? "; the unsaved work could not be kept: " + *failed

@@ -256,6 +256,9 @@ class EditorApp {
   void write_debug_status();
   void report_error(const std::string& message);
   /// Queues a recovery write of the document as it is now (session, pose, mesh copy if needed).
+  /// \throw as Autosaver::write.
+  void queue_recovery_write(std::chrono::steady_clock::time_point now);
+  /// queue_recovery_write for the periodic autosave: a failure is reported and the files cleared.
   void write_autosave(std::chrono::steady_clock::time_point now);
 
   // Window and GL
