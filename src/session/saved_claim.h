@@ -15,8 +15,13 @@ namespace arapedit {
 
 /// Empty when the claim holds, else what is wrong, naming the session's field
 /// ("pose.converged: vertex 12 of the saved pose is 0.25 from its target"). `energy` NaN: none
-/// stated, and then the claim is not believed either (nothing to check the pose by). Builds a
-/// solver for the energy (no factorization).
+/// stated, and then the claim is not believed either (nothing to check the pose by). `solver`
+/// is the session's (its mesh and settings; the constrained set does not matter): a command
+/// that solves when the claim fails reuses it instead of paying the precompute twice.
+std::string saved_claim_problem(const ArapSolver& solver, const Constraints& constraints,
+                                const Eigen::MatrixX3d& pose, double energy);
+
+/// The same with a solver built for the check (no factorization).
 /// \throw as ArapSolver's constructor (an invalid mesh or settings).
 std::string saved_claim_problem(const Mesh& mesh, const SolverSettings& settings, const Constraints& constraints,
                                 const Eigen::MatrixX3d& pose, double energy);

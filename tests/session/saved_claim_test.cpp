@@ -62,6 +62,20 @@ TEST_CASE("a saved claim is not believed for a pose off its targets, or for anot
   const std::string low = saved_claim_problem(f.mesh, f.session.solver, a.constraints, a.pose, 0.5 * a.energy);
   CHECK(low.starts_with("pose.converged.energy: the pose's energy is "));
   CHECK_FALSE(saved_claim_problem(f.mesh, f.session.solver, a.constraints, a.pose, 1.01 * a.energy).empty());
+  // The caller's solver (deform and render solve with it when the claim fails) judges alike,
+  // and solving with it afterwards gives the answer again.
+  ArapSolver shared(f.mesh, f.session.solver);
+  CHECK(saved_claim_problem(shared, a.constraints, a.pose, 0.5 * a.energy) == low);
+  CHECK(saved_claim_problem(shared, a.constraints, f.mesh.V, a.energy) == rest);
+  CHECK(saved_claim_problem(shared, a.constraints, a.pose, a.energy).empty());
+  shared.set_constrained_vertices(a.constraints.indices);
+  Session plain = f.session;
+  plain.anderson_history = 0;  // as solved() ran it
+  SolveOptions options = session_solve_options(plain);
+  options.max_iterations = 2000;
+  const SolveResult again = shared.solve(a.constraints.targets, nullptr, options);
+  CHECK((again.positions - a.pose).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(saved_claim_problem(shared, a.constraints, a.pose, a.energy).empty());
   // One constrained row moved by more than 1e-9 of the mesh's size.
   Eigen::MatrixX3d nudged = a.pose;
   nudged(a.constraints.indices.back(), 1) += 1e-7;

@@ -222,8 +222,19 @@ void run_deform(const DeformArguments& args) {
   const bool question_changed = args.given_energy || args.given_weights || args.given_iterations ||
                                 args.given_tolerance || args.given_anderson || args.given_sr_alpha ||
                                 args.given_ring_radius || args.given_ring_radius_auto || args.given_lambda;
+  std::optional<ArapSolver> built;
+  try {
+    built.emplace(mesh, settings);
+  } catch (const InvalidInputError& e) {
+    // The solver names the mesh "mesh": here it has a file name.
+    const std::string message = e.what();
+    const std::string file = args.session.empty() ? args.mesh : args.session + " (its mesh)";
+    throw InvalidInputError(message.starts_with("mesh: ") ? file + ": " + message.substr(6) : message);
+  }
+  ArapSolver& solver = *built;
+  // The claim's energy check and a solve, when the claim fails, share the one precompute.
   if (saved_answer && start_pose && !question_changed) {
-    if (const std::string problem = saved_claim_problem(mesh, settings, constraints, *start_pose, *saved_answer);
+    if (const std::string problem = saved_claim_problem(solver, constraints, *start_pose, *saved_answer);
         !problem.empty()) {
       std::fprintf(stderr, "warning: %s\n", ignored_claim_warning(args.session, problem).c_str());
     } else {
@@ -237,20 +248,8 @@ void run_deform(const DeformArguments& args) {
       return;
     }
   }
-  PrecomputeReport report;
-  std::optional<ArapSolver> built;
-  try {
-    built.emplace(mesh, settings);
-  } catch (const InvalidInputError& e) {
-    // The solver names the mesh "mesh": here it has a file name.
-    const std::string message = e.what();
-    const std::string file = args.session.empty() ? args.mesh : args.session + " (its mesh)";
-    throw InvalidInputError(message.starts_with("mesh: ") ? file + ": " + message.substr(6) : message);
-  }
-  ArapSolver& solver = *built;
   solver.set_constrained_vertices(constraints.indices);
-  report = solver.report();
-  print_precompute(report);
+  print_precompute(solver.report());
   if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
   const SolveResult result = solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, options);
   std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, anderson %.3f s, rhs %.3f s, solve %.3f s\n",

@@ -196,6 +196,12 @@ void run_render(const RenderArguments& args) {
     if (!args.up_given && session->camera && session->camera->z_up) up = UpAxis::z;  // as the editor showed it
   }
 
+  // One precompute serves the claim's check, the solve and the distortion colours.
+  std::optional<ArapSolver> built;
+  const auto session_solver = [&]() -> ArapSolver& {
+    if (!built) built.emplace(mesh, session->solver);
+    return *built;
+  };
   Eigen::MatrixX3d shown = mesh.V;
   if (args.deformed) {
     const Constraints constraints = session_constraints(*session, mesh.V, args.session);
@@ -206,7 +212,7 @@ void run_render(const RenderArguments& args) {
                                                              " groups are empty)"));
     if (start_pose && saved_converged) {
       const std::string problem =
-          saved_claim_problem(mesh, session->solver, constraints, *start_pose, session->pose->energy);
+          saved_claim_problem(session_solver(), constraints, *start_pose, session->pose->energy);
       if (!problem.empty()) {
         std::fprintf(stderr, "warning: %s\n", ignored_claim_warning(args.session, problem).c_str());
         saved_converged = false;
@@ -219,8 +225,10 @@ void run_render(const RenderArguments& args) {
       shown = *start_pose;
     } else {
       if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
-      const SolveResult result = deform(mesh, constraints, session->solver, session_solve_options(*session), nullptr,
-                                        start_pose ? &*start_pose : nullptr);
+      ArapSolver& solver = session_solver();
+      solver.set_constrained_vertices(constraints.indices);
+      const SolveResult result =
+          solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, session_solve_options(*session));
       std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
                   result.iterations == 1 ? "" : "s", result.energy);
       shown = result.positions;
@@ -247,8 +255,7 @@ void run_render(const RenderArguments& args) {
   if (args.color == "distortion") {
     // Per-vertex local energy over the cell's rest energy, with the session's energy variant:
     // 0 where the pose is rigid, ≈ squared relative stretch elsewhere.
-    ArapSolver solver(mesh, session->solver);
-    const Eigen::VectorXd distortion = solver.vertex_distortion(shown);
+    const Eigen::VectorXd distortion = session_solver().vertex_distortion(shown);
     const double high = args.color_range > 0.0 ? args.color_range : robust_upper(distortion);
     renderer.set_scalar_field(distortion, 0.0, high);
     std::printf("distortion: max %.4g, mean %.4g, colour range [0, %.4g]%s\n", distortion.maxCoeff(),
