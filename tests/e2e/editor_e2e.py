@@ -15,6 +15,7 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   cap-one:  a session with an iteration cap of 1 and a saved pose shows the solve's iterate.
   unsaved-pose: a save made mid-solve leaves unsaved work once the solve moves on; the demo
             is not modified by activating a group.
+  first-answer: a move and its inverse during the opened file's first solve leave unsaved work.
   stop-signal: SIGTERM quits without asking, removing the lock or keeping the unsaved work.
   typing:   Ctrl+A and a name typed after it, reaching the editor in one batch, all kept.
 
@@ -978,6 +979,18 @@ def test_iteration_cap_of_one(exe, out):
     log("iteration cap of one test passed")
 
 
+def slow_solve_session(work):
+    """Gives WORK's cactus session a tight tolerance (1e-13, up to 20000 iterations): a solve
+    that runs for seconds, so edits land while it runs. Returns the session's path."""
+    session = os.path.join(work, "cactus.session.json")
+    with open(session) as f:
+        text = f.read()
+    text = text.replace('"tolerance": 0.0001', '"tolerance": 1e-13').replace('"max_iterations": 200', '"max_iterations": 20000')
+    with open(session, "w") as f:
+        f.write(text)
+    return session
+
+
 def test_unsaved_pose(exe, out):
     """The pose on screen is unsaved work when the file would not bring it back: a save made while
     the solve was still running (reopening solves from the pose written, and may settle
@@ -996,13 +1009,8 @@ def test_unsaved_pose(exe, out):
         ed.expect_exit("Ctrl+Q on the demo after activating a group")
     finally:
         ed.close()
-    session = os.path.join(work, "cactus.session.json")
-    with open(session) as f:
-        text = f.read()
-    # A slow solve (a tight tolerance), so the save lands while it runs.
-    text = text.replace('"tolerance": 0.0001', '"tolerance": 1e-13').replace('"max_iterations": 200', '"max_iterations": 20000')
-    with open(session, "w") as f:
-        f.write(text)
+    # A slow solve, so the save lands while it runs.
+    session = slow_solve_session(work)
     ed = Editor(exe, work, os.path.join(work, "state"), "unsaved-pose", extra=[session])
     try:
         ed.ready()
@@ -1030,6 +1038,39 @@ def test_unsaved_pose(exe, out):
     finally:
         ed.close()
     log("unsaved pose test passed")
+
+
+def test_edit_before_first_answer(exe, out):
+    """A move and its exact inverse made while the opened file's first solve runs: the solve
+    then settles from the moved iterate, not from the file's pose, so the pose on screen is not
+    what reopening shows; the document must read as modified until undone back."""
+    work = cactus_session_folder(out, "first-answer")
+    session = slow_solve_session(work)
+    ed = Editor(exe, work, os.path.join(work, "state"), "first-answer", extra=[session])
+    try:
+        s = ed.ready()
+        y0 = s["groups"][1]["translation"][1]
+        for amount in ("0.25", "-0.25"):
+            ed.move_arm_along_y(amount)
+        s = ed.wait("the move and its inverse", lambda s: s["modal"] == "" and s["history_index"] >= 2
+                    and abs(s["groups"][1]["translation"][1] - y0) < 1e-12)
+        if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
+            raise Failure("the first solve ended before the edits: this test needs a slower solve")
+        s = ed.settled()
+        log(f"first answer: after the move and its inverse during the first solve, modified {s['modified']}")
+        if not s["modified"]:
+            raise Failure("a move and its inverse made during the first solve read as unmodified")
+        for _ in range(s["history_index"]):
+            ed.key("ctrl+z")
+        ed.wait("back on the opened entry", lambda s: s["history_index"] == 0)
+        s = ed.settled()
+        if s["modified"]:
+            raise Failure("undone back to the opened entry, the document still reads as modified")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q back on the opened entry")
+    finally:
+        ed.close()
+    log("edit before the first answer test passed")
 
 
 def test_stop_signal(exe, out):
@@ -1113,7 +1154,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "stop-signal", "typing"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1137,6 +1178,8 @@ def main():
             test_iteration_cap_of_one(args.arapedit, args.out)
         if args.only in (None, "unsaved-pose"):
             test_unsaved_pose(args.arapedit, args.out)
+        if args.only in (None, "first-answer"):
+            test_edit_before_first_answer(args.arapedit, args.out)
         if args.only in (None, "stop-signal"):
             test_stop_signal(args.arapedit, args.out)
         if args.only in (None, "typing"):

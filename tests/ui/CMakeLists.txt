@@ -31,7 +31,7 @@ if(TARGET arapedit AND ARAPEDIT_XVFB AND ARAPEDIT_XDOTOOL AND ARAPEDIT_IMPORT AN
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/with_xvfb.py --screen 1600x1000x24 --
             ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/editor_e2e.py
             --arapedit $<TARGET_FILE:arapedit> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e)
-  set_tests_properties(editor_e2e PROPERTIES LABELS "e2e;ui" TIMEOUT 240)
+  set_tests_properties(editor_e2e PROPERTIES LABELS "e2e;ui" TIMEOUT 420)
 else()
   message(STATUS "arapedit: editor_e2e skipped (needs Xvfb, xdotool, ImageMagick import, python3)")
 endif()

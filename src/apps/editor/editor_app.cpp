@@ -100,13 +100,14 @@ bool EditorApp::modified() const {
 
 void EditorApp::take_reference_pose() {
   // The solve's first answer to the file as opened is what reopening it shows again.
-  if (!saved_pose_ && doc_.rest && !content_modified()) set_saved_pose(pose_snapshot(), false);
+  if (!saved_pose_ && !answer_left_file_ && doc_.rest && !content_modified()) set_saved_pose(pose_snapshot(), false);
 }
 
 bool EditorApp::pose_differs_from_saved() const {
   // Edited before the file's own answer was known (a selection during the first solve, or a
-  // solve that fails): nothing to tell the pose by, and the groups are the file's.
-  if (!saved_pose_) return false;
+  // solve that fails): nothing to tell the pose by, and the groups are the file's; unless
+  // targets moved away meanwhile, and the pose on screen was solved from theirs.
+  if (!saved_pose_) return answer_left_file_;
   if (saved_pose_compared_version_ != pose_version_) {
     saved_pose_compared_version_ = pose_version_;
     pose_differs_from_saved_ = positions_.rows() != saved_pose_->rows() || positions_ != *saved_pose_;
@@ -117,6 +118,7 @@ bool EditorApp::pose_differs_from_saved() const {
 void EditorApp::set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose, bool written) {
   saved_pose_ = std::move(pose);
   saved_pose_written_ = written;
+  if (saved_pose_) answer_left_file_ = false;
   saved_pose_compared_version_ = ~0ull;
 }
 
@@ -355,6 +357,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   }
   saved_session_ = doc_.session;
   saved_rest_ = doc_.rest;
+  answer_left_file_ = false;
   positions_ = doc_.rest->V;
   ++pose_version_;
   const auto upload_start = std::chrono::steady_clock::now();
@@ -920,6 +923,9 @@ bool EditorApp::shows_converged_answer() const {
 void EditorApp::sync_solver() {
   if (!doc_.rest || synced_version_ == doc_version_) return;
   synced_version_ = doc_version_;
+  // Back at the file's own entry (an undo): its pose is put back and solved from again.
+  if (!history_ || !history_->modified()) answer_left_file_ = false;
+  const std::uint64_t generation_before = generation_;
   try {
     const Constraints c = session_constraints(doc_.session, doc_.rest->V);
     solver_input_error_.clear();
@@ -969,6 +975,7 @@ void EditorApp::sync_solver() {
       posted_targets_ = c.targets;
     }
     start_pose_ = {};  // an undo that moved no target and kept this very pose leaves the solver alone
+    if (generation_ != generation_before && !saved_pose_ && history_ && history_->modified()) answer_left_file_ = true;
   } catch (const std::exception& e) {
     start_pose_ = {};
     // Said once, when the fault appears: every later edit (a drag, each frame) finds it again,

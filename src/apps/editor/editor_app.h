@@ -294,6 +294,10 @@ class EditorApp {
   bool saved_pose_written_ = false;
   mutable std::uint64_t saved_pose_compared_version_ = ~0ull;
   mutable bool pose_differs_from_saved_ = false;
+  /// Targets were posted away from the file's before its answer was known (a move and its exact
+  /// inverse during the first solve): the pose on screen no longer comes from the file's, so
+  /// it is no reference, and the document reads as modified until a save or an undo back.
+  bool answer_left_file_ = false;
   [[nodiscard]] bool content_modified() const;  ///< groups, settings or rest mesh other than the file's
   [[nodiscard]] bool pose_differs_from_saved() const;
   void set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose, bool written);

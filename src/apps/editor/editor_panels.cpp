@@ -1355,6 +1355,7 @@ void EditorApp::write_debug_status() {
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
     j["history"] = history_ ? history_->size() : 0;
+    j["history_index"] = history_ ? history_->index() : 0;  // the entry on screen
     add_open_status(j);
     {
       // Frame time split (ms): mean and worst over the last 120 frames drawn.
