@@ -113,18 +113,31 @@ Eigen::SparseMatrix<double> ArapCells::system_matrix() const {
     row[cursor[a]] = e.b, value[cursor[a]++] = -e.w;
     row[cursor[b]] = e.a, value[cursor[b]++] = -e.w;
   }
-  // Sort each column by row (a one-ring's worth: insertion sort), merge duplicates, and move
-  // it down to where the previous merged column ended.
+  // Sort each column by row, merge duplicates, and move it down to where the previous merged
+  // column ended. A one-ring's worth takes an insertion sort; the long columns of large r-ring
+  // cells (15,000 terms at r = 32 on the cactus: 77 s by insertion) a stable sort. Both are
+  // stable, so duplicates are summed in the same order either way.
   int* outer = L.outerIndexPtr();
   int out = 0;
+  std::vector<std::pair<int, double>> long_column;
   for (std::size_t col = 0; col < n; ++col) {
     const int first = begin[col], last = begin[col + 1];
-    for (int i = first + 1; i < last; ++i) {
-      const int r = row[i];
-      const double x = value[i];
-      int k = i;
-      for (; k > first && row[k - 1] > r; --k) row[k] = row[k - 1], value[k] = value[k - 1];
-      row[k] = r, value[k] = x;
+    if (last - first > 64) {
+      long_column.clear();
+      for (int i = first; i < last; ++i) long_column.emplace_back(row[i], value[i]);
+      std::stable_sort(long_column.begin(), long_column.end(),
+                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (int i = first; i < last; ++i)
+        row[i] = long_column[static_cast<std::size_t>(i - first)].first,
+        value[i] = long_column[static_cast<std::size_t>(i - first)].second;
+    } else {
+      for (int i = first + 1; i < last; ++i) {
+        const int r = row[i];
+        const double x = value[i];
+        int k = i;
+        for (; k > first && row[k - 1] > r; --k) row[k] = row[k - 1], value[k] = value[k - 1];
+        row[k] = r, value[k] = x;
+      }
     }
     outer[col] = out;
     for (int i = first; i < last;) {

@@ -54,10 +54,14 @@ Eigen::MatrixX3d random_rest(int num_vertices, unsigned seed) {
 }  // namespace
 
 TEST_CASE("the system matrix is Σ w (δ_a − δ_b)(δ_a − δ_b)ᵀ over the cells' edges, sorted and merged") {
+  // 60 cells give columns of a one-ring's length (~15 terms, sorted by insertion); 2,000 give
+  // columns of hundreds, as large r-ring cells do (sorted by a stable sort).
+  for (const int num_cells : {60, 2000})
   for (unsigned seed = 1; seed <= 20; ++seed) {
+    CAPTURE(num_cells);
     const int n = 40;
-    const CellEdgeList lists = random_cells(n, 60, seed);
-    const ArapCells cells = make_cells(random_rest(n, seed), 60, lists);
+    const CellEdgeList lists = random_cells(n, num_cells, seed);
+    const ArapCells cells = make_cells(random_rest(n, seed), num_cells, lists);
     std::vector<Eigen::Triplet<double>> terms;
     for (const auto& cell : lists)
       for (const auto& [ab, w] : cell) {
@@ -72,7 +76,9 @@ TEST_CASE("the system matrix is Σ w (δ_a − δ_b)(δ_a − δ_b)ᵀ over the 
     const Eigen::SparseMatrix<double> L = cells.system_matrix();
     REQUIRE(L.isCompressed());
     CHECK(L.nonZeros() == expected.nonZeros());
-    CHECK((Eigen::MatrixXd(L) - Eigen::MatrixXd(expected)).cwiseAbs().maxCoeff() <= 1e-14);
+    // To rounding: the two sum a column's duplicates in different orders.
+    const double scale = Eigen::MatrixXd(expected).cwiseAbs().maxCoeff();
+    CHECK((Eigen::MatrixXd(L) - Eigen::MatrixXd(expected)).cwiseAbs().maxCoeff() <= 1e-14 * scale);
     for (int col = 0; col < n; ++col)  // strictly increasing rows: merged and sorted
       for (int p = L.outerIndexPtr()[col] + 1; p < L.outerIndexPtr()[col + 1]; ++p)
         CHECK(L.innerIndexPtr()[p - 1] < L.innerIndexPtr()[p]);

@@ -27,13 +27,13 @@ ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int r
   }
   const VertexAdjacency adj = vertex_adjacency(n, weights);
 
-  using Entry = std::pair<std::pair<int, int>, double>;
-  std::vector<std::vector<Entry>> cell_edges(static_cast<std::size_t>(n));
+  // Straight into the flat lists make_cells reads: large radii hold tens of millions of edges.
+  CellEdgeLists lists;
+  lists.cell_begin.reserve(static_cast<std::size_t>(n) + 1);
   // Stamps instead of clearing: edge_seen[e] == i means e is already in cell i.
   std::vector<int> edge_seen(weights.w.size(), -1);
   RingWalker rings(adj.begin, adj.neighbor);
   std::vector<int> ring;
-  long long total = 0;
   for (int i = 0; i < n; ++i) {
     const int r = vertex_radius.empty() ? radius : vertex_radius[static_cast<std::size_t>(i)];
     const double k = stiffness.empty() ? 1.0 : stiffness[static_cast<std::size_t>(i)];
@@ -42,22 +42,21 @@ ArapCells build_r_ring_cells(const Mesh& mesh, const EdgeWeights& weights, int r
     ring.assign(1, i);
     for (int depth = 1; depth < r && rings.advance(); ++depth)
       ring.insert(ring.end(), rings.ring().begin(), rings.ring().end());
-    auto& list = cell_edges[static_cast<std::size_t>(i)];
     for (int v : ring)
       for (int s = adj.begin[static_cast<std::size_t>(v)]; s < adj.begin[static_cast<std::size_t>(v) + 1]; ++s) {
         const int e = adj.edge[static_cast<std::size_t>(s)];
         if (edge_seen[static_cast<std::size_t>(e)] == i) continue;
         edge_seen[static_cast<std::size_t>(e)] = i;
         // Oriented from the ring vertex met first: for r = 1 these are exactly the spokes (i, j).
-        list.push_back({{v, adj.neighbor[static_cast<std::size_t>(s)]}, weights.w[static_cast<std::size_t>(e)] * k});
+        lists.add(v, adj.neighbor[static_cast<std::size_t>(s)], weights.w[static_cast<std::size_t>(e)] * k);
       }
-    total += static_cast<long long>(list.size());
-    if (total > kMaxRingCellEdges)
+    lists.end_cell();
+    if (static_cast<long long>(lists.a.size()) > kMaxRingCellEdges)
       throw InvalidInputError("r-ring cells would hold more than " + std::to_string(kMaxRingCellEdges) +
                               " edges (radius " + std::to_string(r) + " where the count passed it" +
                               "): lower the ring radius (--ring-radius, or the session's solver.ring_radius / vertex_ring_radius)");
   }
-  return make_cells(mesh.V, n, cell_edges);
+  return make_cells(mesh.V, lists);
 }
 
 }  // namespace arapedit
