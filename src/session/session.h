@@ -71,12 +71,18 @@ std::string describe(const MeshFingerprint& fingerprint);
 
 /// The editor's orbit camera as plain numbers (the session layer knows nothing of rendering).
 /// Angles in degrees.
+/// The vertical fields of view a camera takes, in degrees (session files, `render --fov`): near
+/// 180° framing runs away (the view's edge tends to a tangent at infinity), below 1° a mesh
+/// fills the picture only from thousands of its sizes away.
+inline constexpr double kMinFovDegrees = 1.0;
+inline constexpr double kMaxFovDegrees = 170.0;
+
 struct SessionCamera {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< the point orbited
   double yaw_degrees = 0.0;
   double pitch_degrees = 0.0;
   double distance = 1.0;      ///< > 0, from target to eye
-  double fov_degrees = 45.0;  ///< vertical field of view, in (0, 180)
+  double fov_degrees = 45.0;  ///< vertical field of view, in [kMinFovDegrees, kMaxFovDegrees]
   bool z_up = false;          ///< the world's up axis is +z (meshes modelled Z-up), else +y
 };
 
@@ -174,6 +180,11 @@ Session load_session(const std::filesystem::path& path, std::vector<std::string>
 /// Save → load → save gives byte-identical files.
 /// \throw InvalidInputError as validate_session; IOError when the write fails.
 void save_session(const std::filesystem::path& path, const Session& session);
+
+/// Throws what save_session would for a session it refuses ("PATH: not saved: FIELD: ..."),
+/// writing nothing: a save that writes a mesh or pose beside the session checks first, so a
+/// refused session leaves no files of its own behind.
+void check_session_savable(const std::filesystem::path& path, const Session& session);
 
 struct LoadedSession {
   Session session;

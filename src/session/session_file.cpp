@@ -401,6 +401,13 @@ void parse_camera(const Reader& r, const json& root, Session& s) {
   c.yaw_degrees = std::isfinite(c.yaw_degrees) ? std::remainder(c.yaw_degrees, 360.0) : c.yaw_degrees;
   c.distance = r.number(r.require(*cj, "distance", "camera"), "camera.distance");
   c.fov_degrees = r.number(r.require(*cj, "fov_degrees", "camera"), "camera.fov_degrees");
+  // Within (0, 180) but outside the range cameras take: read clamped, as the pitch.
+  if (c.fov_degrees > 0.0 && c.fov_degrees < 180.0 && (c.fov_degrees < kMinFovDegrees || c.fov_degrees > kMaxFovDegrees)) {
+    const double clamped = std::clamp(c.fov_degrees, kMinFovDegrees, kMaxFovDegrees);
+    r.warn("camera.fov_degrees: " + exact_number_text(c.fov_degrees) + " is outside [" + number_text(kMinFovDegrees) +
+           ", " + number_text(kMaxFovDegrees) + "]; read as " + number_text(clamped));
+    c.fov_degrees = clamped;
+  }
   if (const json* up = r.find(*cj, "up"); up && !up->is_null()) {  // null: the default, like a missing camera
     const std::string axis = r.string(*up, "camera.up");
     if (axis != "y" && axis != "z")
@@ -682,6 +689,14 @@ Session load_session(const std::filesystem::path& path, std::vector<std::string>
                                                                     : std::string("is not a regular file")) +
                   " (paths are relative to the session file's folder)");
   return s;
+}
+
+void check_session_savable(const std::filesystem::path& path, const Session& session) {
+  try {
+    validate_session(session);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(path.string() + ": not saved: " + e.what());
+  }
 }
 
 void save_session(const std::filesystem::path& path, const Session& session) {

@@ -171,13 +171,16 @@ void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>&
 
 Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
   try {
+    // A session that cannot be saved (a setting out of range) leaves the files as they were:
+    // the last recovery stays restorable.
+    job.session.pose.reset();
+    check_session_savable(files_.session, job.session);
     std::filesystem::create_directories(files_.session.parent_path());
     if (job.copy_mesh && (copied_mesh_ != job.rest.get() || !std::filesystem::exists(files_.mesh))) {
       write_mesh(files_.mesh, *job.rest);
       copied_mesh_ = job.rest.get();
     }
     // The pose before the session that names it, as a save does; none for the rest pose.
-    job.session.pose.reset();
     const bool posed = job.pose && job.rest && is_saved_pose(*job.pose, job.rest->V);
     if (posed) {
       if (job.pose != pose_on_disk_ || !std::filesystem::exists(files_.pose)) {

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <memory>
 
 #include "geometry/procedural_shapes.h"
@@ -28,6 +30,11 @@ struct Document {
 };
 
 constexpr std::chrono::seconds kWait(60);
+
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::shared_ptr<const Eigen::MatrixX3d> posed(const Mesh& mesh, double shift) {
   auto pose = std::make_shared<Eigen::MatrixX3d>(mesh.V);
@@ -148,4 +155,32 @@ TEST_CASE("an autosave that fails says why, from its helper thread") {
   REQUIRE(error);
   CHECK(error->find("not-a-folder") != std::string::npos);
   CHECK_FALSE(saver.take_error());  // once
+}
+
+TEST_CASE("an autosave of a session that cannot be saved leaves the last recovery files as they were") {
+  const auto dir = test::scratch_dir("recovery_refused_session");
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir, "demo", "cactus-demo");
+  Document doc;
+  ui::Autosaver saver(files, std::chrono::milliseconds(0));
+  const auto now = ui::Autosaver::Clock::now();
+  saver.note_change(1, now);
+  saver.write(doc.session, doc.mesh, true, posed(*doc.mesh, 0.1), 1, now);
+  REQUIRE(saver.wait_written(kWait));
+  REQUIRE_FALSE(saver.take_error());
+  REQUIRE(std::filesystem::exists(files.session));
+  REQUIRE(std::filesystem::exists(files.pose));
+  const auto session_bytes = file_bytes(files.session), pose_bytes = file_bytes(files.pose);
+  // A tolerance typed as 1e400 reads as infinity: the session is refused, and nothing of the
+  // last good recovery (session, pose) is replaced or removed.
+  Session refused = doc.session;
+  refused.tolerance = std::numeric_limits<double>::infinity();
+  saver.note_change(2, now);
+  saver.write(refused, doc.mesh, true, posed(*doc.mesh, 0.2), 2, now);
+  REQUIRE(saver.wait_written(kWait));
+  const std::optional<std::string> error = saver.take_error();
+  REQUIRE(error);
+  CHECK(error->find("not saved: solver.tolerance") != std::string::npos);
+  CHECK(file_bytes(files.session) == session_bytes);
+  CHECK(file_bytes(files.pose) == pose_bytes);
+  CHECK_FALSE(saver.due(2, now));  // counted as done: the next change tries again, not every frame
 }

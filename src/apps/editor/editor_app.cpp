@@ -313,7 +313,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       history_->amend(std::move(opened));
       history_->mark_saved();  // the entry still is the file as opened
     }
-    if (file.camera) ui::apply_session_camera(*file.camera, camera_);
+    if (file.camera) apply_file_camera(*file.camera);
     if (!request.demo) {
       recent_.add(request.path);
       try {
@@ -383,6 +383,18 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   start_pose_ = {};
   mark_changed();
   history_version_ = doc_version_;
+}
+
+void EditorApp::apply_file_camera(const SessionCamera& saved) {
+  OrbitCamera candidate = camera_;
+  ui::apply_session_camera(saved, candidate);
+  // A camera a million mesh sizes off (a hand-edited or damaged file) would show an empty view.
+  if (const std::string problem = camera_reach_problem(candidate, bounding_box_of_faces(doc_.rest->V, doc_.rest->F));
+      !problem.empty()) {
+    warnings_.push_back("camera: " + problem + "; the view frames the mesh instead");
+    return;
+  }
+  camera_ = candidate;
 }
 
 void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_reference) {
@@ -509,6 +521,8 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
   try {
     const std::filesystem::path path = std::filesystem::absolute(path_in);
     Session session = doc_.session;
+    session.pose.reset();
+    check_session_savable(path, session);  // before the mesh or pose beside it is written
     std::optional<std::filesystem::path> mesh_written;
     if (!(mesh_on_disk_ && mesh_on_disk_ == doc_.rest)) {
       // The rest mesh exists only in memory (demo, subdivided, or a new rest pose): store it
@@ -639,7 +653,7 @@ void EditorApp::finish_restore(OpenedFile& file) {
     renderer_mesh_ = doc_.rest;
     bvh_stale_ = true;
   }
-  if (file.camera) ui::apply_session_camera(*file.camera, camera_);
+  if (file.camera) apply_file_camera(*file.camera);
   commit("Restore recovered work");
   // The solve continues from the pose the recovered work showed (a solve from elsewhere may
   // settle in another of ARAP's minima).
@@ -1126,9 +1140,17 @@ void EditorApp::write_autosave(std::chrono::steady_clock::time_point now) {
   try {
     queue_recovery_write(now);
   } catch (const std::exception& e) {
-    report_error(std::string("Autosave failed: ") + e.what());
-    autosaver_->clear(change_count_);  // do not retry every frame
+    // Not cleared: the last recovery written stays on disk, and the next change tries again.
+    report_autosave_failure(e.what());
+    autosaver_->forget(change_count_);
   }
+}
+
+void EditorApp::report_autosave_failure(const std::string& why) {
+  // Said once per cause: a pose still moving would bring the same refusal every few seconds.
+  if (why == last_autosave_failure_) return;
+  last_autosave_failure_ = why;
+  report_error("Autosave failed: " + why);
 }
 
 void EditorApp::quit_on_signal(const char* signal_name) {
@@ -1224,8 +1246,9 @@ void EditorApp::update() {
   if (autosaver_ && history_ && !recovery_unresolved_) {
     // The files are written on the autosaver's helper: a failure comes back a frame or more later.
     if (const std::optional<std::string> failed = autosaver_->take_error()) {
-      report_error("Autosave failed: " + *failed);
-      autosaver_->clear(change_count_);  // do not retry every frame
+      // Not cleared: the last recovery written stays on disk (a crash can still restore it);
+      // the write is counted as done, so the next change, not the next frame, tries again.
+      report_autosave_failure(*failed);
     }
     if (modified()) {
       autosaver_->note_change(change_count_, now);

@@ -121,6 +121,10 @@ class EditorApp {
   [[nodiscard]] double idle_wait_seconds() const;
   /// Width over height of the 3D view between the side panels, for framing.
   [[nodiscard]] double visible_view_aspect() const;
+  /// A session's camera, unless it would show nothing of the mesh (then kept framed, warned).
+  void apply_file_camera(const SessionCamera& saved);
+  void report_autosave_failure(const std::string& why);
+  std::string last_autosave_failure_;  ///< the last one reported (each cause is said once)
   /// A file is being read (or its result waits for the GPU upload of the next frame).
   [[nodiscard]] bool loading() const { return opener_.busy() || pending_install_.has_value(); }
   /// Unsaved changes: the session content (groups, transforms, settings, rest mesh) differs

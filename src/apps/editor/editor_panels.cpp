@@ -930,7 +930,7 @@ void EditorApp::draw_solver_section() {
   double tolerance = s.tolerance;
   ImGui::SetNextItemWidth(150);
   if (ImGui::InputDouble("Tolerance", &tolerance, 0.0, 0.0, "%.1e", ImGuiInputTextFlags_EnterReturnsTrue) &&
-      tolerance >= 0.0 && tolerance != s.tolerance) {
+      tolerance >= 0.0 && std::isfinite(tolerance) && tolerance != s.tolerance) {  // 1e400 reads as inf
     s.tolerance = tolerance;
     commit("Tolerance");
   }
