@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -194,6 +195,25 @@ void OrbitCamera::pan(double dx_pixels, double dy_pixels, int width, int height)
   // World size of one pixel at the target's depth.
   const double per_pixel = 2.0 * distance * std::tan(0.5 * radians(fov_y_degrees)) / height;
   target += per_pixel * (-dx_pixels * right() + dy_pixels * up());
+}
+
+std::string camera_reach_problem(const OrbitCamera& camera, const BoundingBox& drawn) {
+  constexpr double kReach = 1e6;  // mesh sizes
+  const double size = drawn.diagonal();
+  if (!(size > 0.0)) return {};
+  char text[200];
+  if (!(camera.distance <= kReach * size) || !(camera.distance >= size / kReach)) {
+    std::snprintf(text, sizeof text, "distance %.6g is outside [1e-6, 1e6] times the mesh's size (%.6g)",
+                  camera.distance, size);
+    return text;
+  }
+  const double off = diagonal_length(camera.target - drawn.center());  // no overflow for a target at 1e300
+  if (!(off <= kReach * size)) {
+    std::snprintf(text, sizeof text, "target is %.6g from the mesh's centre, over a million times its size (%.6g)", off,
+                  size);
+    return text;
+  }
+  return {};
 }
 
 }  // namespace arapedit

@@ -9,6 +9,8 @@
 // y down, pixel centres at half-integers. Matrices follow OpenGL: clip = P · V · world, NDC z
 // in [−1, 1].
 // Thread-safety: a plain value type; const members are safe to call concurrently.
+#include <string>
+
 #include <Eigen/Core>
 
 #include "geometry/mesh.h"
@@ -89,5 +91,10 @@ Eigen::Matrix4d look_at_matrix(const Eigen::Vector3d& eye, const Eigen::Vector3d
                                const Eigen::Vector3d& up);
 /// OpenGL perspective projection; fov_y in radians.
 Eigen::Matrix4d perspective_matrix(double fov_y, double aspect, double near_plane, double far_plane);
+
+/// Empty when `camera` looks at `drawn` (the box of what is drawn) from where it can be seen,
+/// else what is wrong ("distance 1e+300 is outside [1e-6, 1e6] times the mesh's size (10.1)"):
+/// a camera a million mesh sizes off, or a millionth of one, shows nothing of it.
+std::string camera_reach_problem(const OrbitCamera& camera, const BoundingBox& drawn);
 
 }  // namespace arapedit

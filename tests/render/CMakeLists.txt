@@ -42,11 +42,13 @@ if(TARGET arapedit)
   endfunction()
   arapedit_render_cli_fails(missing_mesh "no_such_mesh.obj" ${CMAKE_CURRENT_BINARY_DIR}/no_such_mesh.obj)
   arapedit_render_cli_fails(bad_size "--size '12by7'" ${tetra} --size 12by7)
-  arapedit_render_cli_fails(huge_size "each in 1..16384" ${tetra} --size 20000x10)
-  arapedit_render_cli_fails(framebuffer_too_big "cannot make a 16384x16384 image with 4 samples per pixel.*try fewer samples"
-                            ${tetra} --size 16384x16384 --samples 4)
+  arapedit_render_cli_fails(huge_size "each in 1..8192" ${tetra} --size 8193x10)
   arapedit_render_cli_fails(bad_camera "'nope' is not a finite number" ${tetra} --camera 10,nope)
-  arapedit_render_cli_fails(fov_nan "--fov must be within \\(0, 180\\) degrees, got nan" ${tetra} --fov nan)
+  arapedit_render_cli_fails(fov_nan "--fov: must be a finite number in \\[1, 170\\], got 'nan'" ${tetra} --fov nan)
+  arapedit_render_cli_fails(fov_near_180 "--fov: must be a finite number in \\[1, 170\\], got '179.9999'" ${tetra} --fov 179.9999)
+  arapedit_render_cli_fails(camera_far "--camera '0,0,1e300': distance 1e\\+300 is outside \\[1e-6, 1e6\\] times the mesh's size"
+                            ${tetra} --camera 0,0,1e300)
+  arapedit_render_cli_fails(camera_target_far "target is 1e\\+300 from the mesh's centre" ${tetra} --camera 0,0,1,1e300,0,0)
   arapedit_render_cli_fails(color_map_alone "--color-map colours the surface with --color distortion or stiffness"
                             ${tetra} --color-map rainbow)
   arapedit_render_cli_fails(camera_arity "expected YAW,PITCH" ${tetra} --camera 1,2,3,4)

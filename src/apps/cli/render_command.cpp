@@ -70,8 +70,11 @@ void parse_size(const std::string& text, int& width, int& height) {
       ok = false;
     }
   }
-  if (!ok || width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw UsageError("render", "--size '" + text + "': expected WIDTHxHEIGHT, each in 1..16384 (e.g. 1280x800)");
+  // 8192 a side is 67 megapixels, drawn in ~10 s; 16384 took 77 s and 7 GB on llvmpipe.
+  constexpr int kMaxSide = 8192;
+  if (!ok || width < 1 || height < 1 || width > kMaxSide || height > kMaxSide)
+    throw UsageError("render", "--size '" + text + "': expected WIDTHxHEIGHT, each in 1.." + std::to_string(kMaxSide) +
+                                   " (e.g. 1280x800)");
 }
 
 std::vector<double> parse_numbers(const std::string& text, const char* option) {
@@ -88,23 +91,69 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
   return values;
 }
 
+/// The coordinates the renderer is given. GL draws in float, whose range and precision a mesh
+/// 1e-20 or 1e20 across leaves (nothing drawn, lighting lost): such a mesh is divided by a
+/// power of ten that brings it to [1, 10) across (ten, so the ground grid's decimal spacing
+/// keeps meaning mesh units), and one far from the origin for its size (a float could not tell
+/// its vertices apart) is moved to it as well. A mesh of ordinary size and place is given as it
+/// is: drawn bit for bit as before, its printed camera exact.
+struct RenderFrame {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+  std::vector<char> drawn;  ///< per vertex: used by a triangle (the others are not drawn: put at 0)
+
+  [[nodiscard]] Eigen::MatrixX3d to_frame(const Eigen::MatrixX3d& world) const {
+    Eigen::MatrixX3d p = (world.rowwise() - origin.transpose()) / scale;
+    for (Eigen::Index v = 0; v < p.rows(); ++v)
+      if (!drawn[static_cast<std::size_t>(v)]) p.row(v).setZero();
+    return p;
+  }
+  [[nodiscard]] Eigen::Vector3d point_to_frame(const Eigen::Vector3d& world) const { return (world - origin) / scale; }
+  [[nodiscard]] Eigen::Vector3d point_to_world(const Eigen::Vector3d& p) const { return p * scale + origin; }
+};
+
+RenderFrame render_frame(const Mesh& mesh, const Eigen::MatrixX3d& shown) {
+  RenderFrame frame;
+  frame.drawn = vertices_in_triangles(mesh.num_vertices(), mesh.F);
+  if (mesh.F.rows() == 0) return frame;
+  const BoundingBox rest = bounding_box_of_faces(mesh.V, mesh.F), posed = bounding_box_of_faces(shown, mesh.F);
+  BoundingBox box;
+  box.min = rest.min.cwiseMin(posed.min);
+  box.max = rest.max.cwiseMax(posed.max);
+  const double size = box.diagonal();
+  if (!std::isfinite(size) || !(size > 0.0)) return frame;
+  if (size < 1e-4 || size > 1e6) frame.scale = std::pow(10.0, std::floor(std::log10(size)));
+  if (box.center().cwiseAbs().maxCoeff() > 1e3 * size) frame.origin = box.center();
+  return frame;
+}
+
 /// --camera YAW,PITCH[,DISTANCE[,TX,TY,TZ]]: angles in degrees; distance and target in mesh
-/// units; what is left out comes from framing the mesh.
+/// units (converted into `frame`'s); what is left out comes from framing the mesh.
 OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& frame_points, double aspect, UpAxis up,
-                        const std::optional<SessionCamera>& session_camera) {
+                        const std::optional<SessionCamera>& session_camera, const RenderFrame& frame) {
   OrbitCamera camera;
   camera.up_axis = up;
   camera.yaw_degrees = OrbitCamera::kDefaultYaw;
   camera.pitch_degrees = OrbitCamera::kDefaultPitch;
   camera.fov_y_degrees = args.fov;
   camera.frame_points(frame_points, aspect);
+  const BoundingBox drawn = bounding_box(frame_points);
   if (args.camera.empty()) {
     if (session_camera) {
-      camera.target = session_camera->target;
-      camera.yaw_degrees = session_camera->yaw_degrees;
-      camera.pitch_degrees = session_camera->pitch_degrees;
-      camera.distance = session_camera->distance;
-      if (!args.fov_given) camera.fov_y_degrees = session_camera->fov_degrees;
+      OrbitCamera saved = camera;
+      saved.target = frame.point_to_frame(session_camera->target);
+      saved.yaw_degrees = session_camera->yaw_degrees;
+      saved.pitch_degrees = session_camera->pitch_degrees;
+      saved.distance = session_camera->distance / frame.scale;
+      if (!args.fov_given) saved.fov_y_degrees = session_camera->fov_degrees;
+      if (const std::string problem = camera_reach_problem(saved, drawn); !problem.empty()) {
+        std::fprintf(stderr, "warning: %s: camera: %s; the mesh is framed instead\n", args.session.c_str(),
+                     problem.c_str());
+        camera.fov_y_degrees = saved.fov_y_degrees;
+        camera.frame_points(frame_points, aspect);
+      } else {
+        camera = saved;
+      }
     }
     return camera;
   }
@@ -118,9 +167,20 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
   camera.frame_points(frame_points, aspect);  // target and distance for the new angles
   if (v.size() >= 3) {
     if (!(v[2] > 0.0)) throw UsageError("render", "--camera: distance must be positive");
-    camera.distance = v[2];
+    camera.distance = v[2] / frame.scale;
   }
-  if (v.size() == 6) camera.target = Eigen::Vector3d(v[3], v[4], v[5]);
+  if (v.size() == 6) camera.target = frame.point_to_frame(Eigen::Vector3d(v[3], v[4], v[5]));
+  if (const std::string problem = camera_reach_problem(camera, drawn); !problem.empty()) {
+    // In the user's units, as they typed them.
+    OrbitCamera world = camera;
+    world.distance *= frame.scale;
+    world.target = frame.point_to_world(camera.target);
+    BoundingBox world_drawn;
+    world_drawn.min = frame.point_to_world(drawn.min);
+    world_drawn.max = frame.point_to_world(drawn.max);
+    throw UsageError("render", "--camera '" + args.camera + "': " + camera_reach_problem(world, world_drawn) +
+                                   " (nothing of the mesh would be seen)");
+  }
   return camera;
 }
 
@@ -131,11 +191,6 @@ void run_render(const RenderArguments& args) {
   if (args.from_rest && !args.deformed) throw UsageError("render", "render: --from-rest needs --deformed");
   if (args.session.empty() && (args.show_handles || args.deformed))
     throw UsageError("render", "render: --show-handles and --deformed need --session S.json");
-  if (!(args.fov > 0.0 && args.fov < 180.0)) {
-    char got[48];
-    std::snprintf(got, sizeof got, "%g", args.fov);
-    throw UsageError("render", std::string("--fov must be within (0, 180) degrees, got ") + got);
-  }
   {  // the output's mistakes before the mesh loads and the picture is drawn
     const std::string ext = lower_case_extension(args.output);
     std::error_code ec;
@@ -149,8 +204,6 @@ void run_render(const RenderArguments& args) {
     throw UsageError("render", "--color '" + args.color + "': expected none, distortion or stiffness");
   if (args.color != "none" && args.session.empty())
     throw UsageError("render", "render: --color " + args.color + " needs --session S.json");
-  if (!(args.color_range >= 0.0) || !std::isfinite(args.color_range))
-    throw UsageError("render", "--color-range must be a finite value >= 0 (0 = automatic)");
   const ColorMap color_map = [&] {
     if (!args.color_map_given) return args.color == "stiffness" ? ColorMap::diverging : ColorMap::sequential;
     try {
@@ -235,10 +288,11 @@ void run_render(const RenderArguments& args) {
     }
   }
 
+  const RenderFrame frame = render_frame(mesh, shown);
   HeadlessRenderer headless(args.samples);
   Renderer& renderer = headless.renderer();
-  renderer.set_mesh(mesh.V, mesh.F);  // rest pose: the ground plane stays under it
-  if (args.deformed) renderer.update_positions(shown);
+  renderer.set_mesh(frame.to_frame(mesh.V), mesh.F);  // rest pose: the ground plane stays under it
+  if (args.deformed) renderer.update_positions(frame.to_frame(shown));
 
   if (args.show_handles) {
     std::vector<HandleMarker> markers;
@@ -284,27 +338,26 @@ void run_render(const RenderArguments& args) {
   // With --deformed, frame rest and pose together: the same camera then suits both shots.
   // Only vertices a triangle uses count: a stray unreferenced one is not drawn, and framing it
   // could shrink the mesh to a speck.
-  std::vector<char> drawn(static_cast<std::size_t>(mesh.num_vertices()), 0);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) drawn[static_cast<std::size_t>(mesh.F(f, c))] = 1;
   std::vector<Eigen::Index> framed;
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-    if (drawn[static_cast<std::size_t>(v)]) framed.push_back(v);
+    if (frame.drawn[static_cast<std::size_t>(v)]) framed.push_back(v);
   Eigen::MatrixX3d frame_points(static_cast<Eigen::Index>(framed.size()) * (args.deformed ? 2 : 1), 3);
   for (std::size_t k = 0; k < framed.size(); ++k) {
-    frame_points.row(static_cast<Eigen::Index>(k)) = shown.row(framed[k]);
+    frame_points.row(static_cast<Eigen::Index>(k)) = frame.point_to_frame(shown.row(framed[k]).transpose());
     if (args.deformed)
-      frame_points.row(static_cast<Eigen::Index>(framed.size() + k)) = mesh.V.row(framed[k]);
+      frame_points.row(static_cast<Eigen::Index>(framed.size() + k)) =
+          frame.point_to_frame(mesh.V.row(framed[k]).transpose());
   }
   const OrbitCamera camera = make_camera(args, frame_points, static_cast<double>(width) / height, up,
-                                         session ? session->camera : std::nullopt);
+                                         session ? session->camera : std::nullopt, frame);
   const Image image = headless.render(camera, width, height, style);
   check_stdout_before_writing(args.output);
   write_png(args.output, image);
   // Full precision: the printed options reproduce the picture exactly.
+  const Eigen::Vector3d world_target = frame.point_to_world(camera.target);
   std::printf("wrote %s (%dx%d, %d vertices, --camera %.17g,%.17g,%.17g,%.17g,%.17g,%.17g --fov %.17g%s, %dx MSAA)\n",
               args.output.c_str(), width, height, mesh.num_vertices(), camera.yaw_degrees, camera.pitch_degrees,
-              camera.distance, camera.target.x(), camera.target.y(), camera.target.z(), camera.fov_y_degrees,
+              camera.distance * frame.scale, world_target.x(), world_target.y(), world_target.z(), camera.fov_y_degrees,
               up == UpAxis::z ? " --up z" : "", std::max(headless.samples(), 1));
 }
 
@@ -323,7 +376,10 @@ void add_render_command(CLI::App& app) {
                   "view from +Z for y-up; pitch = elevation), distance and target in mesh units. Omitted parts "
                   "frame the mesh; default: the session's camera, else a 3/4 view (35,20). The command prints "
                   "the camera it used, to reuse for a matching shot");
-  cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 30, or the session camera's)");
+  // Beyond 170° the framing runs away (the view's edge is a tangent to infinity).
+  cmd->add_option("--fov", args->fov,
+                  "Vertical field of view in degrees, in [1, 170] (default 30, or the session camera's)")
+      ->check(finite_number_in(kMinFovDegrees, false, kMaxFovDegrees));
   cmd->add_flag("--from-rest", args->from_rest,
                 "With --deformed: solve from the rest pose, not from the pose the session was saved with");
   cmd->add_option("--up", args->up, "World up axis: y (default; a session's camera may say z) or z");
@@ -340,7 +396,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--color-map", args->color_map,
                   "sequential, rainbow or diverging (default: sequential for distortion, diverging for stiffness)");
   cmd->add_option("--color-range", args->color_range,
-                  "Distortion value shown as the last colour (default 0 = the 98th percentile of the mesh)");
+                  "Distortion value shown as the last colour (default 0 = the 98th percentile of the mesh)")
+      ->check(finite_number_in(0.0, false));
   cmd->add_option("--samples", args->samples, "MSAA samples (default 8; clamped to what OSMesa offers; 0 = off)")
       ->check(integer_in(0, 64));
   cmd->callback([args, cmd] {

@@ -217,6 +217,7 @@ mutate("camera_missing_target.json", delete(["camera", "target"]), "error", "cam
 mutate("camera_distance_negative.json", setv(["camera", "distance"], -3), "error", "camera.distance: must be a finite number > 0")
 mutate("camera_pitch_1000.json", setv(["camera", "pitch_degrees"], 1000), "ok", "camera.pitch_degrees: 1000 is outside [-89, 89]; read as 89")
 mutate("camera_fov_180.json", setv(["camera", "fov_degrees"], 180), "error", "camera.fov_degrees: must be in (0, 180)")
+mutate("camera_fov_175.json", setv(["camera", "fov_degrees"], 175), "ok", "camera.fov_degrees: 175 is outside [1, 170]; read as 170")
 
 # pose.converged (format 1.2): the claim that the saved pose was the solve's answer.
 def posed(converged):
