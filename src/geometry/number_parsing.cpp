@@ -39,6 +39,13 @@ bool parse_int(std::string_view token, std::int64_t& out) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+std::string integer_refusal(std::string_view token) {
+  std::string_view digits = token;
+  if (!digits.empty() && (digits.front() == '+' || digits.front() == '-')) digits.remove_prefix(1);
+  const bool whole = !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+  return whole ? "is an integer too large for any index" : "is not an integer";
+}
+
 std::string printable(std::string_view token) {
   static const char* hex = "0123456789abcdef";
   std::string out;

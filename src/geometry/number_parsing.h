@@ -18,6 +18,10 @@ NumberStatus parse_double(std::string_view token, double& out);
 /// Parses the whole token as a decimal integer (leading '+' accepted).
 bool parse_int(std::string_view token, std::int64_t& out);
 
+/// Why parse_int refused `token`, for a message after the token: "is not an integer", or
+/// "is an integer too large for any index" for one past 64 bits.
+std::string integer_refusal(std::string_view token);
+
 /// A token as error messages quote it: non-printable and non-ASCII bytes become \xNN (so a NUL
 /// cannot cut the message short, nor broken UTF-8 garble the terminal), long tokens are cut at
 /// 40 bytes.

@@ -40,7 +40,8 @@ std::vector<std::string_view> tokens_of(std::string_view line, std::size_t most)
 long long parse_integer(std::string_view token, const std::filesystem::path& path, int line,
                         const char* field) {
   std::int64_t value = 0;
-  if (!parse_int(token, value)) fail(path, line, std::string(field) + " " + quoted_token(token) + " is not an integer");
+  if (!parse_int(token, value))
+    fail(path, line, std::string(field) + " " + quoted_token(token) + " " + integer_refusal(token));
   return value;
 }
 

@@ -51,7 +51,8 @@ long long header_integer(const std::string& path, Cursor& c, const char* what) {
   if (token.empty()) fail(path, std::to_string(c.line), std::string("header: missing ") + what + " (expected 'cols rows')");
   std::int64_t v = 0;
   if (!parse_int(token, v))
-    fail(path, std::to_string(c.line), std::string("header: ") + what + " " + quoted_token(token) + " is not an integer");
+    fail(path, std::to_string(c.line),
+         std::string("header: ") + what + " " + quoted_token(token) + " " + integer_refusal(token));
   if (v < 0) fail(path, std::to_string(c.line), std::string("header: ") + what + " " + token + " is negative");
   return v;
 }
@@ -89,6 +90,8 @@ DmatMatrix parse_dmat(std::string_view text, const std::string& path) {
   if (text.empty()) fail(path, "", "empty file (expected a 'cols rows' header)");
 
   Cursor c{text};
+  // A UTF-8 byte-order mark, as the other text formats take it (an editor on Windows adds one).
+  if (text.starts_with("\xEF\xBB\xBF")) c.pos = 3;
   DmatMatrix m;
   read_header(path, c, m.cols, m.rows);
   if (m.cols == 0 && m.rows == 0 && c.pos < text.size()) {
@@ -146,9 +149,12 @@ Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_pa
   std::map<long long, std::vector<int>> groups;  // ordered: groups come out by ascending id
   for (std::size_t v = 0; v < m.values.size(); ++v) {
     const double id = m.values[v];
-    if (id != std::floor(id) || id < -1.0 || id > 2147483647.0)
+    if (id != std::floor(id) || id < -1.0)
       fail(dmat_path, "", "vertex " + std::to_string(v) + ": group id " + number_text(id, 17) +
                               " is not an integer >= -1 (-1 = free)");
+    if (id > 2147483647.0)
+      fail(dmat_path, "", "vertex " + std::to_string(v) + ": group id " + number_text(id, 17) +
+                              " is above 2147483647, the largest group id");
     if (id >= 0.0) groups[static_cast<long long>(id)].push_back(static_cast<int>(v));
   }
   if (warnings && groups.empty()) warnings->push_back(dmat_path + ": no vertex is selected (all ids are -1)");

@@ -59,6 +59,10 @@ if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
     COMMAND arapedit session export-constraints ${cli_out}/cactus.session.json -o ${cli_out}/constraints.obj)
   set_tests_properties(session_cli_export_refuses_mesh_extension PROPERTIES LABELS session
     FIXTURES_REQUIRED session_cli PASS_REGULAR_EXPRESSION "has a mesh's extension")
+  add_test(NAME session_cli_export_refuses_other_extension
+    COMMAND arapedit session export-constraints ${cli_out}/cactus.session.json -o ${cli_out}/other.session.json)
+  set_tests_properties(session_cli_export_refuses_other_extension PROPERTIES LABELS session
+    FIXTURES_REQUIRED session_cli PASS_REGULAR_EXPRESSION "a constraints file is text: name it \\*.txt")
   add_test(NAME session_cli_refuses_sel_with_dmat
     COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
             --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel --dmat ${ARAPEDIT_SHARED_MESHES}/decimated-knight-selection.dmat

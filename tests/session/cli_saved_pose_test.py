@@ -72,10 +72,14 @@ def main():
     out = run(exe, "session", "info", other)
     if "not saved converged" not in out or "pose.converged: the session was edited since" not in out:
         sys.exit(f"FAILED: another session's claim was taken, or dropped without a word:\n{out}")
-    # The pose file is an input: no output may replace it.
+    # The pose file is an input: no output may replace it (export-constraints writes *.txt only).
+    with open(os.path.join(work, "cactus.pose"), "rb") as f:
+        pose_bytes = f.read()
     p = subprocess.run([exe, "session", "export-constraints", session, "-o", os.path.join(work, "cactus.pose")],
                        capture_output=True, text=True)
-    if p.returncode == 0 or "is the input" not in p.stderr:
+    with open(os.path.join(work, "cactus.pose"), "rb") as f:
+        kept = f.read() == pose_bytes
+    if p.returncode == 0 or "name it *.txt" not in p.stderr or not kept:
         sys.exit(f"FAILED: export-constraints over the session's pose file was not refused:\n{p.stdout}{p.stderr}")
 
     out = run(exe, "deform", "--session", session, "-o", posed)

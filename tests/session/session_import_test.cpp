@@ -247,6 +247,14 @@ TEST_CASE("import .dmat: broken files are refused without allocating what they d
   CHECK(import_dmat_selection(mesh, "m.obj", f).groups.size() == 2);
   write_bytes(f, "8 1\n-1 0 0 1 -1 -1 1 -1\n");  // a row vector is accepted too
   CHECK(import_dmat_selection(mesh, "m.obj", f).groups.size() == 2);
+  write_bytes(f, "\xEF\xBB\xBF" "1 8\n-1 0 0 1 -1 -1 1 -1\n");  // a UTF-8 byte-order mark, as the other formats
+  CHECK(import_dmat_selection(mesh, "m.obj", f).groups.size() == 2);
+  write_bytes(f, "99999999999999999999999 8\n");
+  CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains("column count '99999999999999999999999' is an integer too large"),
+                       InvalidInputError);
+  write_bytes(f, "1 8\n-1 0 0 99999999999 -1 -1 1 -1\n");
+  CHECK_THROWS_WITH_AS(import_dmat_selection(mesh, "m.obj", f), doctest::Contains("is above 2147483647, the largest group id"),
+                       InvalidInputError);
 
   write_bytes(f, "");
   CHECK_THROWS_WITH_AS(read_dmat_file(f), doctest::Contains("empty file"), InvalidInputError);

@@ -47,12 +47,33 @@ void check_text_output(const std::string& command, const std::string& output, co
   if (command == "session import" && ext != ".json")
     throw UsageError(command, command + ": -o " + output + ": a session is JSON: name it *.json (the editor opens "
                             "sessions by that extension)");
+  // A constraints file is text: over a session, a pose or a picture it would destroy it.
+  if (command == "session export-constraints" && ext != ".txt")
+    throw UsageError(command, command + ": -o " + output + ": a constraints file is text: name it *.txt (deform -c "
+                            "reads it)");
   check_atomic_write_target(output);
+}
+
+// A name as the terminal should show it: control characters (an escape sequence, a bell, a NUL
+// that would end the text) as \xNN, the rest (UTF-8 included) as it is.
+std::string terminal_text(const std::string& name) {
+  std::string out;
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+      out += escaped;
+    } else {
+      out += ch;
+    }
+  }
+  return out;
 }
 
 void print_groups(const Session& s) {
   for (const auto& g : s.groups)
-    std::printf("  %-12s %-7s %s\n", g.name.c_str(), to_string(g.role),
+    std::printf("  %-12s %-7s %s\n", terminal_text(g.name).c_str(), to_string(g.role),
                 count_text(static_cast<long long>(g.vertices.size()), "vertex", "vertices").c_str());
 }
 
