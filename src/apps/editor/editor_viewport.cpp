@@ -201,7 +201,14 @@ void EditorApp::frame_view(bool selection_only) {
 void EditorApp::start_modal(ui::ModalKind kind) {
   const int g = gizmo_group();
   if (g < 0) {
-    notice_ = "G / R move the active movable group: make or pick one first";
+    // Say what stops it: a hidden active group is easy to forget (the gizmo hides with it).
+    const int a = doc_.active_group;
+    const bool hidden_movable = a >= 0 && a < static_cast<int>(doc_.session.groups.size()) &&
+                                doc_.session.groups[static_cast<std::size_t>(a)].role == HandleRole::movable &&
+                                !doc_.session.groups[static_cast<std::size_t>(a)].visible;
+    notice_ = hidden_movable ? "G / R: the active group '" + doc_.session.groups[static_cast<std::size_t>(a)].name +
+                                   "' is hidden: click its 'show' in the Groups panel to move it"
+                             : "G / R move the active movable group: make or pick one first";
     notice_time_ = std::chrono::steady_clock::now();
     return;
   }
