@@ -17,7 +17,14 @@ namespace {
 
 std::string format(const char* fmt, double v) { return format_double(fmt, v); }
 
-std::string energy_text(double e) { return format("%.6g", e); }
+// NaN where an energy has no meaning (CGAL's weights on a mesh of collinear triangles).
+std::string energy_text(double e) { return std::isfinite(e) ? format("%.6g", e) : "n/a"; }
+
+// Both zero (a rigid answer) or either not finite: no ratio to print, not "-nan".
+std::string energy_ratio_text(double a, double c) {
+  const double q = a / c;
+  return std::isfinite(q) ? format("%.4f", q) : "";
+}
 
 /// "123" or, when the run ended before meeting the criterion, "> N".
 std::string iterations_text(int reached, int ran) {
@@ -39,6 +46,7 @@ Ratio ratio_of(double a, bool a_exact, double c, bool c_exact, double target) {
   Ratio r;
   if (!(c > 0.0) || !(a >= 0.0)) return r;
   const double q = a / c;
+  if (!std::isfinite(q)) return r;
   const std::string goal = target > 0.0 ? "target <= " + format("%.3g", target) : "";
   if (a_exact && c_exact) {
     r.text = format("%.3g", q);
@@ -251,10 +259,10 @@ void print_scenario(std::FILE* out, const ScenarioResult& r) {
   row(out, "time to within 0.1% of best E", A((a_best ? "" : "> ") + seconds_text(sa.time_to_best)),
       C((c_best ? "" : "> ") + seconds_text(sc.time_to_best)), q.text);
   row(out, "final energy (ArapSolver::energy)", A(energy_text(sa.energy)), C(energy_text(sc.energy)),
-      a.ok && c_ok ? format("%.4f", sa.energy / sc.energy) : "");
+      a.ok && c_ok ? energy_ratio_text(sa.energy, sc.energy) : "");
   row(out, "final energy (CGAL's weights)", A(energy_text(sa.energy_cgal_weights)),
       C(energy_text(sc.energy_cgal_weights)),
-      a.ok && c_ok ? format("%.4f", sa.energy_cgal_weights / sc.energy_cgal_weights) : "");
+      a.ok && c_ok ? energy_ratio_text(sa.energy_cgal_weights, sc.energy_cgal_weights) : "");
   row(out, "max edge strain |e'|/|e| - 1", A(format("%.4f", sa.max_edge_strain)), C(format("%.4f", sc.max_edge_strain)));
   q = {};
   if (a.ok && c_ok) q = ratio_of(static_cast<double>(a.peak_bytes), true, static_cast<double>(r.cgal->peak_bytes), true, 1.0);

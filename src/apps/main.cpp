@@ -92,6 +92,8 @@ int run_cli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {  // an exit code only (bench peer-process said why already)
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     return report_usage_error(app, e);
   } catch (const arapedit::cli::UsageError& e) {
