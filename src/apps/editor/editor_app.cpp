@@ -1081,11 +1081,13 @@ void EditorApp::apply_rest_pose() {
 // Frame
 
 double EditorApp::frames_per_second() const {
-  // Intervals longer than 200 ms are idle waits for input, not frames anyone watched.
+  // Intervals longer than 200 ms are idle waits for input, not frames anyone watched, unless
+  // the frame spent them working: a 690k-vertex mesh's 2 s frames must read as 0.5 fps.
   float total = 0.0f;
   int count = 0;
-  for (float ms : frame_ms_) {
-    if (ms > 0.0f && ms < 200.0f) {
+  for (std::size_t i = 0; i < frame_ms_.size(); ++i) {
+    const float ms = frame_ms_[i];
+    if (ms > 0.0f && (ms < 200.0f || frame_busy_[i])) {
       total += ms;
       ++count;
     }
@@ -1193,8 +1195,13 @@ void EditorApp::drop_files(const std::vector<std::filesystem::path>& paths) {
 
 void EditorApp::update() {
   const auto now = std::chrono::steady_clock::now();
-  frame_ms_[frame_index_++ % frame_ms_.size()] =
-      std::chrono::duration<float, std::milli>(now - last_frame_time_).count();
+  {
+    const float interval = std::chrono::duration<float, std::milli>(now - last_frame_time_).count();
+    const auto& last = phase_ms_[(phase_index_ + phase_ms_.size() - 1) % phase_ms_.size()];
+    const float work = last[0] + last[1] + last[2] + last[3];
+    frame_busy_[frame_index_ % frame_ms_.size()] = phase_index_ > 0 && work >= 0.5f * interval;
+    frame_ms_[frame_index_++ % frame_ms_.size()] = interval;
+  }
   last_frame_time_ = now;
   ++frames_;
   widgets_.clear();

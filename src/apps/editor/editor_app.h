@@ -520,6 +520,9 @@ class EditorApp {
 
   // Timing and status
   std::array<float, 120> frame_ms_{};
+  /// Per interval of frame_ms_: the frame before it spent most of it working (drawing, not
+  /// waiting for input), so a long one is a slow frame, not an idle wait.
+  std::array<bool, 120> frame_busy_{};
   std::array<std::array<float, 4>, 120> phase_ms_{};  ///< update, scene, imgui, swap per frame
   std::size_t phase_index_ = 0;
   std::size_t frame_index_ = 0;

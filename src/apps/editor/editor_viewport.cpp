@@ -747,7 +747,7 @@ void EditorApp::draw_overlays() {
     const auto stats = live_->stats();
     char rate[32];
     if (fps > 0) {
-      std::snprintf(rate, sizeof rate, "%.0f fps", fps);
+      std::snprintf(rate, sizeof rate, "%.*f fps", fps < 10.0 ? 1 : 0, fps);  // a slow mesh reads 0.5, not 0
     } else {
       std::snprintf(rate, sizeof rate, "idle");
     }
