@@ -1046,6 +1046,27 @@ def test_edit_before_first_answer(exe, out):
     what reopening shows; the document must read as modified until undone back."""
     work = cactus_session_folder(out, "first-answer")
     session = slow_solve_session(work)
+    # Selections and an undo between them during the first solve: the undo puts back the pose
+    # its entry kept, an older iterate, and re-posts the file's own targets. No change.
+    ed = Editor(exe, work, os.path.join(work, "state"), "first-answer-select", extra=[session])
+    try:
+        s = ed.ready()
+        ed.click(s["probe"]["pixel"])
+        ed.wait("the vertex selected", lambda s: s["selected"] == 1)
+        ed.key("a")
+        ed.wait("all selected", lambda s: s["selected"] == s["vertices"])
+        ed.key("ctrl+z")
+        s = ed.wait("back to the one vertex", lambda s: s["selected"] == 1 and s["history_index"] == 1)
+        if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
+            raise Failure("the first solve ended before the selection: this test needs a slower solve")
+        s = ed.settled()
+        log(f"first answer: after a selection and its undo during the first solve, modified {s['modified']}")
+        if s["modified"]:
+            raise Failure("a selection and its undo during the first solve read as a change")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q after a selection undone")
+    finally:
+        ed.close()
     ed = Editor(exe, work, os.path.join(work, "state"), "first-answer", extra=[session])
     try:
         s = ed.ready()

@@ -358,6 +358,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   saved_session_ = doc_.session;
   saved_rest_ = doc_.rest;
   answer_left_file_ = false;
+  file_targets_.resize(0, 3);
   positions_ = doc_.rest->V;
   ++pose_version_;
   const auto upload_start = std::chrono::steady_clock::now();
@@ -388,16 +389,18 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
 void EditorApp::apply_file_camera(const SessionCamera& saved) {
   OrbitCamera candidate = camera_;
   ui::apply_session_camera(saved, candidate);
-  // A camera a million mesh sizes off (a hand-edited or damaged file) would show an empty view.
-  if (const std::string problem = camera_reach_problem(candidate, bounding_box_of_faces(doc_.rest->V, doc_.rest->F));
-      !problem.empty()) {
+  // A camera a million mesh sizes off (a hand-edited or damaged file) would show an empty view:
+  // its up axis and field of view are kept, the view frames the mesh (as `render` does).
+  const BoundingBox box = bounding_box_of_faces(positions_, doc_.rest->F);
+  if (const std::string problem = camera_reach_problem(candidate, box); !problem.empty()) {
     warnings_.push_back("camera: " + problem + "; the view frames the mesh instead");
-    return;
+    candidate.frame(box, visible_view_aspect(), 0.7);
   }
   camera_ = candidate;
 }
 
 void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_reference) {
+  last_autosave_failure_.clear();  // a new document's autosave failures are said again
   const std::string name = document_path_     ? session_stem(*document_path_)
                            : is_demo_           ? std::string("cactus-demo")
                            : !mesh_file_.empty() ? mesh_file_.stem().string()
@@ -521,6 +524,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
   try {
     const std::filesystem::path path = std::filesystem::absolute(path_in);
     Session session = doc_.session;
+    session.camera = ui::to_session_camera(camera_);
     session.pose.reset();
     check_session_savable(path, session);  // before the mesh or pose beside it is written
     std::optional<std::filesystem::path> mesh_written;
@@ -534,7 +538,6 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
       mesh_written = mesh_path;
     }
     session.mesh_path = std::filesystem::absolute(mesh_file_);
-    session.camera = ui::to_session_camera(camera_);
     // The pose on screen beside it, so reopening shows it again rather than a solve from rest,
     // which may settle in another of ARAP's minima. Written first: a crash before the session's
     // rename leaves the old session, which then finds another save's pose and solves from rest.
@@ -546,6 +549,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     }
     save_session(path, session);
     unread_fields_.clear();  // the file written holds none (and Save as moved to another file)
+    last_autosave_failure_.clear();  // saved: a later autosave failure is news again
     doc_.session.pose = session.pose;
     doc_.session.mesh_path = session.mesh_path;
     ui::EditorDocument saved = doc_;
@@ -653,7 +657,8 @@ void EditorApp::finish_restore(OpenedFile& file) {
     renderer_mesh_ = doc_.rest;
     bvh_stale_ = true;
   }
-  if (file.camera) apply_file_camera(*file.camera);
+  warnings_ = file.warnings;  // e.g. a damaged recovery pose: the restore solves from rest
+  if (file.camera) apply_file_camera(*file.camera);  // may add its own
   commit("Restore recovered work");
   // The solve continues from the pose the recovered work showed (a solve from elsewhere may
   // settle in another of ARAP's minima).
@@ -662,8 +667,7 @@ void EditorApp::finish_restore(OpenedFile& file) {
     start_pose_.solve = saved_pose_solve(doc_.session);
   }
   notice_ = "Restored unsaved work from " + candidate.modified_at;
-  if (!file.warnings.empty()) {  // e.g. a damaged recovery pose: the restore solves from rest
-    warnings_ = file.warnings;
+  if (!warnings_.empty()) {
     notice_ += ", with " + std::to_string(warnings_.size()) + (warnings_.size() == 1 ? " warning" : " warnings") +
                ": " + warnings_.front();
   }
@@ -938,8 +942,8 @@ void EditorApp::sync_solver() {
   if (!doc_.rest || synced_version_ == doc_version_) return;
   synced_version_ = doc_version_;
   // Back at the file's own entry (an undo): its pose is put back and solved from again.
-  if (!history_ || !history_->modified()) answer_left_file_ = false;
-  const std::uint64_t generation_before = generation_;
+  const bool at_file_entry = !history_ || !history_->modified();
+  if (at_file_entry) answer_left_file_ = false;
   try {
     const Constraints c = session_constraints(doc_.session, doc_.rest->V);
     solver_input_error_.clear();
@@ -989,7 +993,11 @@ void EditorApp::sync_solver() {
       posted_targets_ = c.targets;
     }
     start_pose_ = {};  // an undo that moved no target and kept this very pose leaves the solver alone
-    if (generation_ != generation_before && !saved_pose_ && history_ && history_->modified()) answer_left_file_ = true;
+    // Only targets other than the file's count: a selection's undo re-posts the same ones.
+    if (at_file_entry)
+      file_targets_ = c.targets;
+    else if (!saved_pose_ && (c.targets.rows() != file_targets_.rows() || c.targets != file_targets_))
+      answer_left_file_ = true;
   } catch (const std::exception& e) {
     start_pose_ = {};
     // Said once, when the fault appears: every later edit (a drag, each frame) finds it again,

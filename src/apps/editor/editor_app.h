@@ -302,6 +302,7 @@ class EditorApp {
   /// inverse during the first solve): the pose on screen no longer comes from the file's, so
   /// it is no reference, and the document reads as modified until a save or an undo back.
   bool answer_left_file_ = false;
+  Eigen::MatrixX3d file_targets_;  ///< the targets posted while at the file's own entry
   [[nodiscard]] bool content_modified() const;  ///< groups, settings or rest mesh other than the file's
   [[nodiscard]] bool pose_differs_from_saved() const;
   void set_saved_pose(std::shared_ptr<const Eigen::MatrixX3d> pose, bool written);
