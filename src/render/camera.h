@@ -92,9 +92,11 @@ Eigen::Matrix4d look_at_matrix(const Eigen::Vector3d& eye, const Eigen::Vector3d
 /// OpenGL perspective projection; fov_y in radians.
 Eigen::Matrix4d perspective_matrix(double fov_y, double aspect, double near_plane, double far_plane);
 
-/// Empty when `camera` looks at `drawn` (the box of what is drawn) from where it can be seen,
-/// else what is wrong ("distance 1e+300 is outside [1e-6, 1e6] times the mesh's size (10.1)"):
-/// a camera a million mesh sizes off, or a millionth of one, shows nothing of it.
+/// Empty when `camera` is within reach of `drawn` (the box of what is drawn): its distance
+/// within [1e-6, 1e6] times the box's diagonal and its target within 1e6 diagonals of the box's
+/// centre; else what is wrong ("distance 1e+300 is outside [1e-6, 1e6] times the mesh's size
+/// (10.1)"). Such a camera (a damaged or hand-edited file) shows nothing of the mesh, or a
+/// speck. Not a visibility test: a camera within reach may still look away.
 std::string camera_reach_problem(const OrbitCamera& camera, const BoundingBox& drawn);
 
 }  // namespace arapedit

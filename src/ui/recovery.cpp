@@ -172,7 +172,9 @@ void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>&
 Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
   try {
     // A session that cannot be saved (a setting out of range) leaves the files as they were:
-    // the last recovery stays restorable.
+    // the last recovery stays restorable. (An I/O failure part-way, a full disk, can leave a
+    // mesh copy or pose newer than the session: its restore then names the mismatch, or
+    // solves from rest, where removing the files had left nothing.)
     job.session.pose.reset();
     check_session_savable(files_.session, job.session);
     std::filesystem::create_directories(files_.session.parent_path());

@@ -32,6 +32,13 @@ if(TARGET arapedit)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
   set_tests_properties(arapedit_render_cli_writes_png arapedit_render_cli_session_deformed
                        arapedit_render_cli_distortion PROPERTIES LABELS render)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME arapedit_render_cli_scale
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_scale_test.py $<TARGET_FILE:arapedit>
+              ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/scale)
+    set_tests_properties(arapedit_render_cli_scale PROPERTIES LABELS render)
+  endif()
   # arapedit_render_cli_fails(NAME "EXPECTED MESSAGE REGEX" ARG...)
   function(arapedit_render_cli_fails name expect)
     string(REPLACE ";" "|" args "${ARGN}")  # a list cannot cross the command line

@@ -102,10 +102,16 @@ struct RenderFrame {
   double scale = 1.0;
   std::vector<char> drawn;  ///< per vertex: used by a triangle (the others are not drawn: put at 0)
 
+  Eigen::Vector3d drawn_center = Eigen::Vector3d::Zero();  ///< of the drawn vertices, in frame units
+
   [[nodiscard]] Eigen::MatrixX3d to_frame(const Eigen::MatrixX3d& world) const {
     Eigen::MatrixX3d p = (world.rowwise() - origin.transpose()) / scale;
+    // A vertex no triangle uses is not drawn; one a float cannot hold (1e200 away) would refuse
+    // the picture, and is put at the drawn mesh's centre instead (where it moves no bounds).
+    constexpr double kFloatSafe = 1e30;
     for (Eigen::Index v = 0; v < p.rows(); ++v)
-      if (!drawn[static_cast<std::size_t>(v)]) p.row(v).setZero();
+      if (!drawn[static_cast<std::size_t>(v)] && !(p.row(v).cwiseAbs().maxCoeff() <= kFloatSafe))
+        p.row(v) = drawn_center.transpose();
     return p;
   }
   [[nodiscard]] Eigen::Vector3d point_to_frame(const Eigen::Vector3d& world) const { return (world - origin) / scale; }
@@ -121,10 +127,23 @@ RenderFrame render_frame(const Mesh& mesh, const Eigen::MatrixX3d& shown) {
   box.min = rest.min.cwiseMin(posed.min);
   box.max = rest.max.cwiseMax(posed.max);
   const double size = box.diagonal();
-  if (!std::isfinite(size) || !(size > 0.0)) return frame;
-  if (size < 1e-4 || size > 1e6) frame.scale = std::pow(10.0, std::floor(std::log10(size)));
-  if (box.center().cwiseAbs().maxCoeff() > 1e3 * size) frame.origin = box.center();
+  if (std::isfinite(size) && size > 0.0) {
+    if (size < 1e-4 || size > 1e6) frame.scale = std::pow(10.0, std::floor(std::log10(size)));
+    if (box.center().cwiseAbs().maxCoeff() > 1e3 * size) frame.origin = box.center();
+  }
+  frame.drawn_center = frame.point_to_frame(box.center());
   return frame;
+}
+
+/// camera_reach_problem's words for a camera and box in frame units, in the user's (world) units.
+std::string world_reach_problem(const OrbitCamera& camera, const BoundingBox& drawn, const RenderFrame& frame) {
+  OrbitCamera world = camera;
+  world.distance *= frame.scale;
+  world.target = frame.point_to_world(camera.target);
+  BoundingBox world_drawn;
+  world_drawn.min = frame.point_to_world(drawn.min);
+  world_drawn.max = frame.point_to_world(drawn.max);
+  return camera_reach_problem(world, world_drawn);
 }
 
 /// --camera YAW,PITCH[,DISTANCE[,TX,TY,TZ]]: angles in degrees; distance and target in mesh
@@ -146,9 +165,9 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
       saved.pitch_degrees = session_camera->pitch_degrees;
       saved.distance = session_camera->distance / frame.scale;
       if (!args.fov_given) saved.fov_y_degrees = session_camera->fov_degrees;
-      if (const std::string problem = camera_reach_problem(saved, drawn); !problem.empty()) {
+      if (!camera_reach_problem(saved, drawn).empty()) {
         std::fprintf(stderr, "warning: %s: camera: %s; the mesh is framed instead\n", args.session.c_str(),
-                     problem.c_str());
+                     world_reach_problem(saved, drawn, frame).c_str());
         camera.fov_y_degrees = saved.fov_y_degrees;
         camera.frame_points(frame_points, aspect);
       } else {
@@ -170,17 +189,9 @@ OrbitCamera make_camera(const RenderArguments& args, const Eigen::MatrixX3d& fra
     camera.distance = v[2] / frame.scale;
   }
   if (v.size() == 6) camera.target = frame.point_to_frame(Eigen::Vector3d(v[3], v[4], v[5]));
-  if (const std::string problem = camera_reach_problem(camera, drawn); !problem.empty()) {
-    // In the user's units, as they typed them.
-    OrbitCamera world = camera;
-    world.distance *= frame.scale;
-    world.target = frame.point_to_world(camera.target);
-    BoundingBox world_drawn;
-    world_drawn.min = frame.point_to_world(drawn.min);
-    world_drawn.max = frame.point_to_world(drawn.max);
-    throw UsageError("render", "--camera '" + args.camera + "': " + camera_reach_problem(world, world_drawn) +
+  if (!camera_reach_problem(camera, drawn).empty())
+    throw UsageError("render", "--camera '" + args.camera + "': " + world_reach_problem(camera, drawn, frame) +
                                    " (nothing of the mesh would be seen)");
-  }
   return camera;
 }
 
