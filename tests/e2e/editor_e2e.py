@@ -991,6 +991,70 @@ def slow_solve_session(work):
     return session
 
 
+def read_obj_triangles(path):
+    vertices, faces = [], []
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if fields and fields[0] == "v":
+                vertices.append(tuple(float(x) for x in fields[1:4]))
+            elif fields and fields[0] == "f":
+                faces.append(tuple(int(x.split("/")[0]) - 1 for x in fields[1:4]))
+    return vertices, faces
+
+
+def subdivide_midpoint(vertices, faces):
+    """One midpoint split (each triangle into four). The old vertices keep their indices, so a
+    session's handle groups still name the same points."""
+    vertices = list(vertices)
+    midpoint = {}
+
+    def middle(a, b):
+        key = (min(a, b), max(a, b))
+        if key not in midpoint:
+            midpoint[key] = len(vertices)
+            vertices.append(tuple((p + q) / 2 for p, q in zip(vertices[a], vertices[b])))
+        return midpoint[key]
+
+    out = []
+    for a, b, c in faces:
+        ab, bc, ca = middle(a, b), middle(b, c), middle(c, a)
+        out += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+    return vertices, out
+
+
+def mesh_fingerprint_hash(vertices, faces):
+    """The session file's mesh hash (src/session/mesh_fingerprint.cpp): FNV-1a over the counts,
+    the coordinates' bits and the indices, little-endian."""
+    data = struct.pack("<QQ", len(vertices), len(faces))
+    data += struct.pack(f"<{3 * len(vertices)}d", *(x for v in vertices for x in v))
+    data += struct.pack(f"<{3 * len(faces)}I", *(i for f in faces for i in f))
+    return f"{fnv1a64(data):016x}"
+
+
+def slow_first_solve_session(work, levels=2, cap=1500):
+    """WORK's cactus session on the cactus split LEVELS times (41k vertices at 2), solving to a
+    tolerance of 1e-13 or CAP iterations: a first solve of many seconds on any machine, so that
+    edits made after the window opens land while it runs (the 2.6k-vertex cactus's solve
+    ends in a fraction of a second). Returns the session's path."""
+    vertices, faces = read_obj_triangles(os.path.join(work, "cactus.obj"))
+    for _ in range(levels):
+        vertices, faces = subdivide_midpoint(vertices, faces)
+    with open(os.path.join(work, "cactus-fine.obj"), "w") as f:
+        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in vertices)
+        f.writelines(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces)
+    session = os.path.join(work, "cactus-fine.session.json")
+    with open(os.path.join(work, "cactus.session.json")) as f:
+        data = json.load(f)
+    data["mesh"] = {"path": "cactus-fine.obj", "vertex_count": len(vertices), "face_count": len(faces),
+                    "hash": mesh_fingerprint_hash(vertices, faces)}
+    data["solver"]["tolerance"] = 1e-13
+    data["solver"]["max_iterations"] = cap
+    with open(session, "w") as f:
+        json.dump(data, f, indent=2)
+    return session
+
+
 def test_unsaved_pose(exe, out):
     """The pose on screen is unsaved work when the file would not bring it back: a save made while
     the solve was still running (reopening solves from the pose written, and may settle
@@ -1045,7 +1109,7 @@ def test_edit_before_first_answer(exe, out):
     then settles from the moved iterate, not from the file's pose, so the pose on screen is not
     what reopening shows; the document must read as modified until undone back."""
     work = cactus_session_folder(out, "first-answer")
-    session = slow_solve_session(work)
+    session = slow_first_solve_session(work)
     # Selections and an undo between them during the first solve: the undo puts back the pose
     # its entry kept, an older iterate, and re-posts the file's own targets. No change.
     ed = Editor(exe, work, os.path.join(work, "state"), "first-answer-select", extra=[session])
