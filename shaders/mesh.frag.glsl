@@ -9,6 +9,9 @@ in FragmentData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
+#ifdef TINT
+  vec4 tint;  // a dense handle set's colour, alpha 0 elsewhere (mesh.vert.glsl)
+#endif
 #ifndef DIRECT
   noperspective vec3 edge_distance;
   flat vec3 face_normal;
@@ -24,6 +27,7 @@ uniform vec3 u_back_color;      // sRGB
 uniform int u_use_scalar;
 uniform vec3 u_colormap[8];     // sRGB keys at equal spacing
 uniform int u_colormap_size;
+uniform float u_tint_strength;  // how far a tinted vertex's albedo goes towards its tint
 
 out vec4 frag_color;
 
@@ -57,6 +61,9 @@ void main() {
 
   vec3 base_srgb = u_use_scalar != 0 ? colormap(f_in.scalar) : u_front_color;
   if (!front) base_srgb = u_use_scalar != 0 ? base_srgb * 0.55 : u_back_color;
+#ifdef TINT
+  base_srgb = mix(base_srgb, f_in.tint.rgb, f_in.tint.a * u_tint_strength);
+#endif
   vec3 albedo = to_linear(base_srgb);
 
   const vec3 key_dir = normalize(vec3(-0.45, 0.65, 0.62));

@@ -5,8 +5,9 @@
 // reallocates while the vertex count is unchanged.
 //
 // Vertex attributes: 0 position (vec3), 1 normal (vec3), 2 scalar (float, optional),
-// 3 handle colour (RGBA8 normalised), 4 handle radius in pixels (float). The triangle VAO
-// uses 0–2; the handle VAO draws GL_POINTS through an index list of handle vertices and shares
+// 3 handle colour (RGBA8 normalised), 4 handle radius in pixels (float), 5 surface tint (RGBA8
+// normalised, optional: dense handle sets shade the surface instead of drawing discs). The
+// triangle VAO uses 0–2 and 5; the handle VAO draws GL_POINTS through an index list of handle vertices and shares
 // the position buffer (so moving the mesh moves its handles with no extra upload).
 // \throw GLError (debug builds) naming the failing upload.
 // Thread-safety: GL thread only.
@@ -46,6 +47,10 @@ class MeshBuffers {
   /// #V floats; the buffer is allocated on first use, then updated in place.
   void upload_scalars(std::span<const float> scalars);
   void disable_scalars();
+  /// #V RGBA8 tints (alpha 0 = none), like upload_scalars: allocated on first use, then updated
+  /// in place over the vertex range [first, first + count).
+  void upload_tint(std::span<const std::uint8_t> tint_rgba, int first, int count);
+  void disable_tint();
   /// Writes handle colour/radius for vertices [first, first + count) from full #V-sized
   /// arrays (RGBA8 and floats), and replaces the list of handle vertices drawn.
   void upload_handles(std::span<const std::uint8_t> colors_rgba, std::span<const float> radii, int first,
@@ -68,11 +73,13 @@ class MeshBuffers {
 
   const GlFunctions& gl_;
   GLuint triangle_vao_ = 0, handle_vao_ = 0;
-  GLuint position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, handle_color_vbo_ = 0, handle_radius_vbo_ = 0;
+  GLuint position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, handle_color_vbo_ = 0, handle_radius_vbo_ = 0,
+         tint_vbo_ = 0;
   GLuint triangle_ebo_ = 0, simplified_ebo_ = 0, handle_ebo_ = 0;
   int num_vertices_ = 0, num_triangles_ = 0, num_simplified_triangles_ = 0, num_handles_ = 0;
   int handle_capacity_ = 0;
   bool scalar_allocated_ = false, handle_attributes_allocated_ = false, scalars_enabled_ = false;
+  bool tint_allocated_ = false, tint_enabled_ = false;
   Stats stats_;
 };
 

@@ -1,8 +1,10 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -14,12 +16,15 @@
 namespace arapedit {
 
 struct Renderer::Programs {
-  ShaderProgram background, backdrop_copy, surface, surface_direct, grid, shadow, handles;
+  ShaderProgram background, backdrop_copy, surface, surface_direct, surface_tint, surface_direct_tint, grid, shadow,
+      handles;
   explicit Programs(const GlFunctions& gl)
       : background(gl, "fullscreen.vert.glsl", "", "background.frag.glsl"),
         backdrop_copy(gl, "fullscreen.vert.glsl", "", "backdrop_copy.frag.glsl"),
         surface(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl"),
         surface_direct(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT"}),
+        surface_tint(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl", {"TINT"}),
+        surface_direct_tint(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT", "TINT"}),
         grid(gl, "fullscreen.vert.glsl", "", "grid.frag.glsl"),
         shadow(gl, "shadow.vert.glsl", "", "shadow.frag.glsl"),
         handles(gl, "handles.vert.glsl", "", "handles.frag.glsl") {}
@@ -85,8 +90,13 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   normals_.assign(static_cast<std::size_t>(V.rows()) * 3, 0.0f);
   handle_colors_.assign(static_cast<std::size_t>(V.rows()) * 4, 0);
   handle_radii_.assign(static_cast<std::size_t>(V.rows()), 0.0f);
+  handle_roles_.assign(static_cast<std::size_t>(V.rows()), -1);
+  tint_colors_.assign(static_cast<std::size_t>(V.rows()) * 4, 0);
   handles_.clear();
   handle_indices_.clear();
+  marked_.clear();
+  tinted_.clear();
+  handle_style_applied_ = false;
   scalars_.clear();
   has_scalars_ = false;
   rest_bounds_ = bounding_box_of_faces(V, F);
@@ -170,8 +180,9 @@ void Renderer::set_handles(std::span<const HandleMarker> markers) {
 
 void Renderer::apply_handle_style(const HandleStyle& style) {
   if (handle_style_applied_ && applied_handle_style_ == style) return;
+  for (std::uint32_t v : marked_) handle_roles_[v] = -1;
+  marked_.clear();
   int first = buffers_.num_vertices(), last = -1;
-  handle_indices_.clear();
   for (const auto& m : handles_) {
     const bool highlight = m.role == MarkerRole::selected || m.role == MarkerRole::hovered;
     const Rgb& c = m.color && !highlight ? *m.color : role_color(style, m.role);
@@ -181,16 +192,48 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
     rgba[2] = to_byte(c[2]);
     rgba[3] = 255;
     handle_radii_[static_cast<std::size_t>(m.vertex)] = role_radius(style, m.role);
+    // A vertex listed twice is drawn once, with its last role (written last here).
+    handle_roles_[static_cast<std::size_t>(m.vertex)] = static_cast<std::int8_t>(m.role);
+    marked_.push_back(static_cast<std::uint32_t>(m.vertex));
     first = std::min(first, m.vertex);
     last = std::max(last, m.vertex);
   }
-  // A vertex listed twice is drawn once, with its last role (written last above).
-  std::vector<std::uint32_t>& idx = handle_indices_;
-  for (const auto& m : handles_) idx.push_back(static_cast<std::uint32_t>(m.vertex));
-  std::sort(idx.begin(), idx.end());
-  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  std::sort(marked_.begin(), marked_.end());
+  marked_.erase(std::unique(marked_.begin(), marked_.end()), marked_.end());
+  std::array<int, 4> per_role{};
+  for (std::uint32_t v : marked_) ++per_role[static_cast<std::size_t>(handle_roles_[v])];
+  std::array<bool, 4> dense{};
+  for (std::size_t r = 0; r < dense.size(); ++r) dense[r] = per_role[r] > style.max_discs_per_role;
+
+  handle_indices_.clear();
+  std::vector<std::uint32_t> tinted;
+  for (std::uint32_t v : marked_) {
+    const bool tint = dense[static_cast<std::size_t>(handle_roles_[v])];
+    (tint ? tinted : handle_indices_).push_back(v);
+  }
   const int count = last >= first ? last - first + 1 : 0;
-  buffers_.upload_handles(handle_colors_, handle_radii_, count > 0 ? first : 0, count, handle_indices_);
+  if (!handle_indices_.empty() || buffers_.num_handles() > 0)  // no buffers for a mesh that never had discs
+    buffers_.upload_handles(handle_colors_, handle_radii_, count > 0 ? first : 0, count, handle_indices_);
+
+  if (!tinted.empty() || !tinted_.empty()) {
+    // Only the vertices whose tint changes are rewritten, and only their span is uploaded.
+    std::uint32_t low = std::numeric_limits<std::uint32_t>::max(), high = 0;
+    auto touch = [&](std::uint32_t v) {
+      low = std::min(low, v);
+      high = std::max(high, v);
+    };
+    for (std::uint32_t v : tinted_) {
+      std::fill_n(tint_colors_.data() + 4 * static_cast<std::size_t>(v), 4, std::uint8_t{0});
+      touch(v);
+    }
+    for (std::uint32_t v : tinted) {
+      std::copy_n(handle_colors_.data() + 4 * static_cast<std::size_t>(v), 4,
+                  tint_colors_.data() + 4 * static_cast<std::size_t>(v));
+      touch(v);
+    }
+    buffers_.upload_tint(tint_colors_, static_cast<int>(low), static_cast<int>(high - low + 1));
+    tinted_.swap(tinted);
+  }
   applied_handle_style_ = style;
   handle_style_applied_ = true;
 }
@@ -282,10 +325,11 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   // outward-oriented mesh shows none from outside, and skipping them nearly halves llvmpipe's
   // surface cost.
   const bool cull = style.cull_hidden_back_faces && closed_outward_;
+  if (style.show_handles) apply_handle_style(style.handles);  // before the surface: it may tint it
   if (cull) gl_.Enable(GL_CULL_FACE);
   draw_surface(view_f, projection_f, width, height, style);
   if (cull) gl_.Disable(GL_CULL_FACE);
-  if (style.show_handles && !handles_.empty()) draw_handles(camera, view_f, projection_f, height, style);
+  if (style.show_handles && buffers_.num_handles() > 0) draw_handles(camera, view_f, projection_f, height, style);
 
   gl_.DepthMask(GL_TRUE);
   gl_.DepthFunc(GL_LESS);
@@ -390,8 +434,11 @@ void Renderer::draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& 
   // The geometry stage is only needed for flat shading (face normals) and the wireframe
   // (edge distances); skipping it otherwise roughly halves llvmpipe's surface cost.
   const bool direct = !style.flat_shading && !style.wireframe;
-  const auto& p = direct ? programs_->surface_direct : programs_->surface;
+  const bool tint = style.show_handles && !tinted_.empty();
+  const auto& p = tint ? (direct ? programs_->surface_direct_tint : programs_->surface_tint)
+                       : (direct ? programs_->surface_direct : programs_->surface);
   p.use();
+  if (tint) p.set("u_tint_strength", style.handles.tint_strength);
   p.set("u_view", view);
   p.set("u_projection", projection);
   p.set("u_viewport_size", Eigen::Vector2f(static_cast<float>(width), static_cast<float>(height)));
@@ -444,7 +491,6 @@ void Renderer::draw_shadow(const ShadowUniforms& u) {
 
 void Renderer::draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,
                             int height, const RenderStyle& style) {
-  apply_handle_style(style.handles);
   const auto& p = programs_->handles;
   p.use();
   p.set("u_view", view);

@@ -94,6 +94,10 @@ class Renderer {
   /// RenderStyle::cull_hidden_back_faces), and how often the backdrop cache was redrawn.
   [[nodiscard]] bool culls_back_faces() const { return closed_outward_; }
   [[nodiscard]] int backdrop_redraws() const { return backdrop_.redraws(); }
+  /// After a draw with show_handles: handle vertices drawn as discs, and those whose role is
+  /// too dense for discs (HandleStyle::max_discs_per_role) and tint the surface instead.
+  [[nodiscard]] int disc_count() const { return buffers_.num_handles(); }
+  [[nodiscard]] int tinted_count() const { return static_cast<int>(tinted_.size()); }
   /// Wall-clock seconds of the last update_positions: normals+packing, and the GL upload calls.
   [[nodiscard]] double last_normals_seconds() const { return last_normals_seconds_; }
   [[nodiscard]] double last_upload_seconds() const { return last_upload_seconds_; }
@@ -129,7 +133,11 @@ class Renderer {
   std::vector<HandleMarker> handles_;
   std::vector<std::uint8_t> handle_colors_;  // #V×4, only entries of current handles matter
   std::vector<float> handle_radii_;
-  std::vector<std::uint32_t> handle_indices_;
+  std::vector<std::uint32_t> handle_indices_;  // the vertices drawn as discs
+  std::vector<std::int8_t> handle_roles_;      // #V: each marked vertex's last role, -1 elsewhere
+  std::vector<std::uint32_t> marked_;          // the vertices with a role, sorted
+  std::vector<std::uint8_t> tint_colors_;      // #V×4: dense roles' vertices, alpha 0 elsewhere
+  std::vector<std::uint32_t> tinted_;          // the vertices tint_colors_ colours, sorted
   HandleStyle applied_handle_style_;
   bool handle_style_applied_ = false;
   std::vector<float> scalars_;

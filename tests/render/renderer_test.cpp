@@ -74,6 +74,64 @@ TEST_CASE("handles and scalar fields allocate once, then update in place; a new 
   CHECK(r.num_vertices() == bigger.num_vertices());
 }
 
+TEST_CASE("a role with more vertices than max_discs_per_role tints the surface instead of drawing discs") {
+  HeadlessRenderer headless(0);
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
+  RenderStyle style = test::plain_style();
+  style.handles.max_discs_per_role = 100;
+  const Image plain = headless.render(camera, 64, 64, style);
+
+  // The lower half of the cactus anchored (far more than 100 vertices), one vertex hovered.
+  const double middle = 0.5 * (cactus.V.col(1).minCoeff() + cactus.V.col(1).maxCoeff());
+  std::vector<HandleMarker> markers;
+  for (int v = 0; v < cactus.num_vertices(); ++v)
+    if (cactus.V(v, 1) < middle) markers.push_back({v, MarkerRole::anchor, {}});
+  const int anchors = static_cast<int>(markers.size());
+  REQUIRE(anchors > 100);
+  markers.push_back({markers.front().vertex, MarkerRole::hovered, {}});  // its last role wins
+  int upper = 0;
+  while (cactus.V(upper, 1) < middle) ++upper;
+  markers.push_back({upper, MarkerRole::hovered, {}});
+  r.set_handles(markers);
+  const Image tinted = headless.render(camera, 64, 64, style);
+  CHECK(r.tinted_count() == anchors - 1);  // the re-listed vertex is hovered, not an anchor
+  CHECK(r.disc_count() == 2);              // only the hovered ones are discs
+  // The anchored half turns red: more red than green where the surface was grey.
+  int redder = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const std::uint8_t* a = plain.pixel(x, y);
+      const std::uint8_t* b = tinted.pixel(x, y);
+      if (b[0] > a[0] + 20 && b[1] + 20 < a[1]) ++redder;
+    }
+  MESSAGE(redder << " of 4096 pixels tinted red");
+  CHECK(redder > 60);  // 122 here; no pixel without the tint
+
+  // Under the budget again: discs, and no pixel keeps the tint once the handles are gone.
+  style.handles.max_discs_per_role = 100000;
+  (void)headless.render(camera, 64, 64, style);
+  CHECK(r.tinted_count() == 0);
+  CHECK(r.disc_count() == anchors + 1);
+  style.handles.max_discs_per_role = 100;
+  (void)headless.render(camera, 64, 64, style);
+  CHECK(r.tinted_count() == anchors - 1);
+  r.set_handles({});
+  const Image cleared = headless.render(camera, 64, 64, style);
+  CHECK(r.tinted_count() == 0);
+  CHECK(r.disc_count() == 0);
+  CHECK(cleared.rgba == plain.rgba);
+  // Flat shading and the wireframe (the geometry stage) tint too.
+  r.set_handles(markers);
+  style.wireframe = true;
+  const Image wire_plain_markers = headless.render(camera, 64, 64, style);
+  r.set_handles({});
+  const Image wire_plain = headless.render(camera, 64, 64, style);
+  CHECK(wire_plain_markers.rgba != wire_plain.rgba);
+}
+
 TEST_CASE("bad input is refused with InvalidInputError, leaving the renderer usable") {
   HeadlessRenderer headless(0);
   Renderer& r = headless.renderer();
