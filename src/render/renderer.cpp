@@ -193,13 +193,12 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
     rgba[3] = 255;
     handle_radii_[static_cast<std::size_t>(m.vertex)] = role_radius(style, m.role);
     // A vertex listed twice is drawn once, with its last role (written last here).
-    handle_roles_[static_cast<std::size_t>(m.vertex)] = static_cast<std::int8_t>(m.role);
-    marked_.push_back(static_cast<std::uint32_t>(m.vertex));
+    std::int8_t& role = handle_roles_[static_cast<std::size_t>(m.vertex)];
+    if (role < 0) marked_.push_back(static_cast<std::uint32_t>(m.vertex));
+    role = static_cast<std::int8_t>(m.role);
     first = std::min(first, m.vertex);
     last = std::max(last, m.vertex);
   }
-  std::sort(marked_.begin(), marked_.end());
-  marked_.erase(std::unique(marked_.begin(), marked_.end()), marked_.end());
   std::array<int, 4> per_role{};
   for (std::uint32_t v : marked_) ++per_role[static_cast<std::size_t>(handle_roles_[v])];
   std::array<bool, 4> dense{};

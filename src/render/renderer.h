@@ -135,9 +135,9 @@ class Renderer {
   std::vector<float> handle_radii_;
   std::vector<std::uint32_t> handle_indices_;  // the vertices drawn as discs
   std::vector<std::int8_t> handle_roles_;      // #V: each marked vertex's last role, -1 elsewhere
-  std::vector<std::uint32_t> marked_;          // the vertices with a role, sorted
+  std::vector<std::uint32_t> marked_;          // the vertices with a role, each once
   std::vector<std::uint8_t> tint_colors_;      // #V×4: dense roles' vertices, alpha 0 elsewhere
-  std::vector<std::uint32_t> tinted_;          // the vertices tint_colors_ colours, sorted
+  std::vector<std::uint32_t> tinted_;          // the vertices tint_colors_ colours
   HandleStyle applied_handle_style_;
   bool handle_style_applied_ = false;
   std::vector<float> scalars_;
