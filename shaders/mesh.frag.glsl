@@ -62,7 +62,8 @@ void main() {
   vec3 base_srgb = u_use_scalar != 0 ? colormap(f_in.scalar) : u_front_color;
   if (!front) base_srgb = u_use_scalar != 0 ? base_srgb * 0.55 : u_back_color;
 #ifdef TINT
-  base_srgb = mix(base_srgb, f_in.tint.rgb, f_in.tint.a * u_tint_strength);
+  // Untinted corners carry (0,0,0,0): un-premultiply, or a region's rim would darken.
+  base_srgb = mix(base_srgb, f_in.tint.rgb / max(f_in.tint.a, 1e-6), f_in.tint.a * u_tint_strength);
 #endif
   vec3 albedo = to_linear(base_srgb);
 

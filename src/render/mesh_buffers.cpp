@@ -106,10 +106,11 @@ void MeshBuffers::set_topology(const Eigen::MatrixX3i& F, int num_vertices) {
     // Per-vertex extras are sized lazily for the new count.
     scalar_allocated_ = false;
     handle_attributes_allocated_ = false;
-    tint_allocated_ = false;
     disable_scalars();
-    disable_tint();
   }
+  // A new mesh's tint starts empty even with the same vertex count: the next upload writes all of it.
+  tint_allocated_ = false;
+  disable_tint();
   num_vertices_ = num_vertices;
   num_handles_ = 0;
   num_simplified_triangles_ = 0;

@@ -170,10 +170,16 @@ void Renderer::upload_positions(const Eigen::MatrixX3d& V) {
 
 void Renderer::set_handles(std::span<const HandleMarker> markers) {
   const int nv = buffers_.num_vertices();
-  for (const auto& m : markers)
+  for (const auto& m : markers) {
     if (m.vertex < 0 || m.vertex >= nv)
       throw InvalidInputError("Renderer::set_handles: vertex " + std::to_string(m.vertex) + " is outside [0, " +
                               std::to_string(nv) + ")");
+    if (static_cast<int>(m.role) < 0 || static_cast<int>(m.role) > static_cast<int>(MarkerRole::hovered))
+      throw InvalidInputError("Renderer::set_handles: vertex " + std::to_string(m.vertex) + " has no marker role (" +
+                              std::to_string(static_cast<int>(m.role)) + ")");
+  }
+  // The editor re-sets its markers on every frame of a drag: an unchanged list costs a compare.
+  if (std::equal(markers.begin(), markers.end(), handles_.begin(), handles_.end())) return;
   handles_.assign(markers.begin(), markers.end());
   handle_style_applied_ = false;  // colours are (re)computed and uploaded at the next draw
 }
@@ -182,7 +188,6 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
   if (handle_style_applied_ && applied_handle_style_ == style) return;
   for (std::uint32_t v : marked_) handle_roles_[v] = -1;
   marked_.clear();
-  int first = buffers_.num_vertices(), last = -1;
   for (const auto& m : handles_) {
     const bool highlight = m.role == MarkerRole::selected || m.role == MarkerRole::hovered;
     const Rgb& c = m.color && !highlight ? *m.color : role_color(style, m.role);
@@ -196,19 +201,39 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
     std::int8_t& role = handle_roles_[static_cast<std::size_t>(m.vertex)];
     if (role < 0) marked_.push_back(static_cast<std::uint32_t>(m.vertex));
     role = static_cast<std::int8_t>(m.role);
-    first = std::min(first, m.vertex);
-    last = std::max(last, m.vertex);
   }
   std::array<int, 4> per_role{};
   for (std::uint32_t v : marked_) ++per_role[static_cast<std::size_t>(handle_roles_[v])];
   std::array<bool, 4> dense{};
   for (std::size_t r = 0; r < dense.size(); ++r) dense[r] = per_role[r] > style.max_discs_per_role;
 
+  // A dense role tints only the triangles all of whose corners have it: a vertex of that role
+  // on no such triangle (a lone pin, a one-vertex-wide line) would tint nothing visible, so it
+  // stays a disc.
+  std::vector<std::uint8_t> in_region;
+  if (std::find(dense.begin(), dense.end(), true) != dense.end()) {
+    in_region.assign(handle_roles_.size(), 0);
+    for (Eigen::Index f = 0; f < faces_.rows(); ++f) {
+      const int a = faces_(f, 0), b = faces_(f, 1), c = faces_(f, 2);
+      const std::int8_t r = handle_roles_[static_cast<std::size_t>(a)];
+      if (r < 0 || !dense[static_cast<std::size_t>(r)] || handle_roles_[static_cast<std::size_t>(b)] != r ||
+          handle_roles_[static_cast<std::size_t>(c)] != r)
+        continue;
+      in_region[static_cast<std::size_t>(a)] = in_region[static_cast<std::size_t>(b)] =
+          in_region[static_cast<std::size_t>(c)] = 1;
+    }
+  }
   handle_indices_.clear();
   std::vector<std::uint32_t> tinted;
+  int first = buffers_.num_vertices(), last = -1;  // the discs' span, for their colours and radii
   for (std::uint32_t v : marked_) {
-    const bool tint = dense[static_cast<std::size_t>(handle_roles_[v])];
-    (tint ? tinted : handle_indices_).push_back(v);
+    if (!in_region.empty() && in_region[v]) {
+      tinted.push_back(v);
+    } else {
+      handle_indices_.push_back(v);
+      first = std::min(first, static_cast<int>(v));
+      last = std::max(last, static_cast<int>(v));
+    }
   }
   const int count = last >= first ? last - first + 1 : 0;
   if (!handle_indices_.empty() || buffers_.num_handles() > 0)  // no buffers for a mesh that never had discs

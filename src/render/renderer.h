@@ -38,6 +38,7 @@ struct HandleMarker {
   int vertex = 0;
   MarkerRole role = MarkerRole::anchor;
   std::optional<Rgb> color;
+  bool operator==(const HandleMarker&) const = default;
 };
 
 class Renderer {

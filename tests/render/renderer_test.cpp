@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "geometry/errors.h"
@@ -74,6 +75,15 @@ TEST_CASE("handles and scalar fields allocate once, then update in place; a new 
   CHECK(r.num_vertices() == bigger.num_vertices());
 }
 
+namespace {
+std::vector<HandleMarker> anchors_where(const Mesh& mesh, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+  std::vector<HandleMarker> markers;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (inside(mesh.V.row(v).transpose())) markers.push_back({v, MarkerRole::anchor, {}});
+  return markers;
+}
+}  // namespace
+
 TEST_CASE("a role with more vertices than max_discs_per_role tints the surface instead of drawing discs") {
   HeadlessRenderer headless(0);
   Renderer& r = headless.renderer();
@@ -84,17 +94,25 @@ TEST_CASE("a role with more vertices than max_discs_per_role tints the surface i
   style.handles.max_discs_per_role = 100;
   const Image plain = headless.render(camera, 64, 64, style);
 
-  // The lower half of the cactus anchored (far more than 100 vertices), one vertex hovered.
-  const double middle = 0.5 * (cactus.V.col(1).minCoeff() + cactus.V.col(1).maxCoeff());
-  std::vector<HandleMarker> markers;
-  for (int v = 0; v < cactus.num_vertices(); ++v)
-    if (cactus.V(v, 1) < middle) markers.push_back({v, MarkerRole::anchor, {}});
+  const double low = cactus.V.col(1).minCoeff(), high = cactus.V.col(1).maxCoeff();
+  const double middle = 0.5 * (low + high);
+  // The upper 30% anchored: set B, drawn first on a fresh renderer.
+  const std::vector<HandleMarker> upper = anchors_where(cactus, [&](const Eigen::Vector3d& p) {
+    return p.y() > low + 0.7 * (high - low);
+  });
+  REQUIRE(upper.size() > 100);
+  r.set_handles(upper);
+  const Image upper_fresh = headless.render(camera, 64, 64, style);
+  CHECK(r.disc_count() == 0);
+
+  // The lower half anchored (far more than 100 vertices), and one vertex hovered.
+  std::vector<HandleMarker> markers = anchors_where(cactus, [&](const Eigen::Vector3d& p) { return p.y() < middle; });
   const int anchors = static_cast<int>(markers.size());
   REQUIRE(anchors > 100);
+  int upper_vertex = 0;
+  while (cactus.V(upper_vertex, 1) < middle) ++upper_vertex;
   markers.push_back({markers.front().vertex, MarkerRole::hovered, {}});  // its last role wins
-  int upper = 0;
-  while (cactus.V(upper, 1) < middle) ++upper;
-  markers.push_back({upper, MarkerRole::hovered, {}});
+  markers.push_back({upper_vertex, MarkerRole::hovered, {}});
   r.set_handles(markers);
   const Image tinted = headless.render(camera, 64, 64, style);
   CHECK(r.tinted_count() == anchors - 1);  // the re-listed vertex is hovered, not an anchor
@@ -110,26 +128,79 @@ TEST_CASE("a role with more vertices than max_discs_per_role tints the surface i
   MESSAGE(redder << " of 4096 pixels tinted red");
   CHECK(redder > 60);  // 122 here; no pixel without the tint
 
-  // Under the budget again: discs, and no pixel keeps the tint once the handles are gone.
+  // Another dense set after it: the first leaves nothing behind, and none after a new mesh of
+  // the same vertex count either (there the old set covers every vertex, the new one only the
+  // upper half of the indices, so its upload's span misses the rest).
+  r.set_handles(upper);
+  CHECK(headless.render(camera, 64, 64, style).rgba == upper_fresh.rgba);
+  std::vector<HandleMarker> every, later_half;
+  for (int v = 0; v < cactus.num_vertices(); ++v) {
+    every.push_back({v, MarkerRole::anchor, {}});
+    if (2 * v >= cactus.num_vertices()) later_half.push_back({v, MarkerRole::anchor, {}});
+  }
+  r.set_mesh(cactus);
+  r.set_handles(later_half);
+  const Image later_half_fresh = headless.render(camera, 64, 64, style);
+  r.set_handles(every);
+  (void)headless.render(camera, 64, 64, style);
+  r.set_mesh(cactus);
+  r.set_handles(later_half);
+  CHECK(headless.render(camera, 64, 64, style).rgba == later_half_fresh.rgba);
+  CHECK(later_half_fresh.rgba != plain.rgba);
+  r.set_handles(markers);
+  (void)headless.render(camera, 64, 64, style);
+
+  // Under the budget again: discs only.
   style.handles.max_discs_per_role = 100000;
   (void)headless.render(camera, 64, 64, style);
   CHECK(r.tinted_count() == 0);
   CHECK(r.disc_count() == anchors + 1);
   style.handles.max_discs_per_role = 100;
-  (void)headless.render(camera, 64, 64, style);
-  CHECK(r.tinted_count() == anchors - 1);
   r.set_handles({});
-  const Image cleared = headless.render(camera, 64, 64, style);
-  CHECK(r.tinted_count() == 0);
+  CHECK(headless.render(camera, 64, 64, style).rgba == plain.rgba);
   CHECK(r.disc_count() == 0);
-  CHECK(cleared.rgba == plain.rgba);
-  // Flat shading and the wireframe (the geometry stage) tint too.
-  r.set_handles(markers);
+
+  // The geometry stage (wireframe) passes the tint on too.
   style.wireframe = true;
-  const Image wire_plain_markers = headless.render(camera, 64, 64, style);
-  r.set_handles({});
   const Image wire_plain = headless.render(camera, 64, 64, style);
-  CHECK(wire_plain_markers.rgba != wire_plain.rgba);
+  r.set_handles(upper);
+  CHECK(headless.render(camera, 64, 64, style).rgba != wire_plain.rgba);
+  CHECK(r.disc_count() == 0);
+}
+
+TEST_CASE("a dense role's lone vertices stay discs, and a tint of the surface's own colour changes nothing") {
+  HeadlessRenderer headless(0);
+  Renderer& r = headless.renderer();
+  const Mesh cactus = make_cactus();
+  r.set_mesh(cactus);
+  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
+  RenderStyle style = test::plain_style();
+  style.handles.max_discs_per_role = 100;
+  const double middle = 0.5 * (cactus.V.col(1).minCoeff() + cactus.V.col(1).maxCoeff());
+  std::vector<HandleMarker> markers = anchors_where(cactus, [&](const Eigen::Vector3d& p) { return p.y() < middle; });
+  const int anchors = static_cast<int>(markers.size());
+  int pin = 0;  // a vertex of the top, none of whose neighbours is an anchor
+  for (int v = 0; v < cactus.num_vertices(); ++v)
+    if (cactus.V(v, 1) > cactus.V(pin, 1)) pin = v;
+  markers.push_back({pin, MarkerRole::anchor, {}});
+  r.set_handles(markers);
+  (void)headless.render(camera, 64, 64, style);
+  CHECK(r.disc_count() == 1);
+  CHECK(r.tinted_count() == anchors);
+
+  // Tinting with the surface's own colour at full strength leaves the picture as it was (no
+  // dark rim where the tint fades out): only the 8-bit rounding of the colour differs.
+  style.show_handles = false;
+  const Image plain = headless.render(camera, 64, 64, style);
+  style.show_handles = true;
+  style.handles.anchor = style.surface_color;
+  style.handles.tint_strength = 1.0f;
+  markers.pop_back();
+  r.set_handles(markers);
+  const Image same = headless.render(camera, 64, 64, style);
+  int worst = 0;
+  for (std::size_t i = 0; i < same.rgba.size(); ++i) worst = std::max(worst, std::abs(same.rgba[i] - plain.rgba[i]));
+  CHECK(worst <= 3);
 }
 
 TEST_CASE("bad input is refused with InvalidInputError, leaving the renderer usable") {
