@@ -62,8 +62,11 @@ void main() {
   vec3 base_srgb = u_use_scalar != 0 ? colormap(f_in.scalar) : u_front_color;
   if (!front) base_srgb = u_use_scalar != 0 ? base_srgb * 0.55 : u_back_color;
 #ifdef TINT
-  // Untinted corners carry (0,0,0,0): un-premultiply, or a region's rim would darken.
-  base_srgb = mix(base_srgb, f_in.tint.rgb / max(f_in.tint.a, 1e-6), f_in.tint.a * u_tint_strength);
+  // Untinted corners carry (0,0,0,0), so the interpolated tint is premultiplied: blend it as
+  // such, mix(base, rgb / a, a·s) without the division (which multisampling's samples just
+  // outside a triangle turned into white specks along a region's rim) and without clamping
+  // (rgb = a·colour holds for extrapolated weights too, clamped channels do not).
+  base_srgb = base_srgb * (1.0 - u_tint_strength * f_in.tint.a) + u_tint_strength * f_in.tint.rgb;
 #endif
   vec3 albedo = to_linear(base_srgb);
 

@@ -207,29 +207,26 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
   std::array<bool, 4> dense{};
   for (std::size_t r = 0; r < dense.size(); ++r) dense[r] = per_role[r] > style.max_discs_per_role;
 
-  // A dense role tints only the triangles all of whose corners have it: a vertex of that role
-  // on no such triangle (a lone pin, a one-vertex-wide line) would tint nothing visible, so it
-  // stays a disc.
-  std::vector<std::uint8_t> in_region;
-  if (std::find(dense.begin(), dense.end(), true) != dense.end()) {
-    in_region.assign(handle_roles_.size(), 0);
+  // Every role tints the triangles all of whose corners have it; a role of at most
+  // max_discs_per_role vertices also draws them as discs over its tint, a denser one only its
+  // vertices on no such triangle (a lone pin, a one-vertex-wide line), which tint nothing
+  // visible. Crossing the limit then takes the discs away from a region already tinted.
+  std::vector<std::uint8_t> in_region(handle_roles_.size(), 0);
+  if (!marked_.empty())
     for (Eigen::Index f = 0; f < faces_.rows(); ++f) {
       const int a = faces_(f, 0), b = faces_(f, 1), c = faces_(f, 2);
       const std::int8_t r = handle_roles_[static_cast<std::size_t>(a)];
-      if (r < 0 || !dense[static_cast<std::size_t>(r)] || handle_roles_[static_cast<std::size_t>(b)] != r ||
-          handle_roles_[static_cast<std::size_t>(c)] != r)
+      if (r < 0 || handle_roles_[static_cast<std::size_t>(b)] != r || handle_roles_[static_cast<std::size_t>(c)] != r)
         continue;
       in_region[static_cast<std::size_t>(a)] = in_region[static_cast<std::size_t>(b)] =
           in_region[static_cast<std::size_t>(c)] = 1;
     }
-  }
   handle_indices_.clear();
   std::vector<std::uint32_t> tinted;
   int first = buffers_.num_vertices(), last = -1;  // the discs' span, for their colours and radii
   for (std::uint32_t v : marked_) {
-    if (!in_region.empty() && in_region[v]) {
-      tinted.push_back(v);
-    } else {
+    if (in_region[v]) tinted.push_back(v);
+    if (!in_region[v] || !dense[static_cast<std::size_t>(handle_roles_[v])]) {
       handle_indices_.push_back(v);
       first = std::min(first, static_cast<int>(v));
       last = std::max(last, static_cast<int>(v));

@@ -84,7 +84,7 @@ std::vector<HandleMarker> anchors_where(const Mesh& mesh, const std::function<bo
 }
 }  // namespace
 
-TEST_CASE("a role with more vertices than max_discs_per_role tints the surface instead of drawing discs") {
+TEST_CASE("handle regions tint the surface; a role with more vertices than max_discs_per_role draws no discs on them") {
   HeadlessRenderer headless(0);
   Renderer& r = headless.renderer();
   const Mesh cactus = make_cactus();
@@ -150,10 +150,10 @@ TEST_CASE("a role with more vertices than max_discs_per_role tints the surface i
   r.set_handles(markers);
   (void)headless.render(camera, 64, 64, style);
 
-  // Under the budget again: discs only.
+  // Under the budget again: discs over the same tint, so crossing the limit only takes them away.
   style.handles.max_discs_per_role = 100000;
   (void)headless.render(camera, 64, 64, style);
-  CHECK(r.tinted_count() == 0);
+  CHECK(r.tinted_count() == anchors - 1);
   CHECK(r.disc_count() == anchors + 1);
   style.handles.max_discs_per_role = 100;
   r.set_handles({});
@@ -169,7 +169,7 @@ TEST_CASE("a role with more vertices than max_discs_per_role tints the surface i
 }
 
 TEST_CASE("a dense role's lone vertices stay discs, and a tint of the surface's own colour changes nothing") {
-  HeadlessRenderer headless(0);
+  HeadlessRenderer headless(4);  // multisampled: samples outside a triangle extrapolate its tint
   Renderer& r = headless.renderer();
   const Mesh cactus = make_cactus();
   r.set_mesh(cactus);
