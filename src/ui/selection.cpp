@@ -83,6 +83,17 @@ std::vector<int> vertices_in_circle(const Eigen::MatrixX3d& V, const ScreenView&
   });
 }
 
+std::vector<int> vertices_in_stroke(const Eigen::MatrixX3d& V, const ScreenView& view, const Eigen::Vector2d& from,
+                                    const Eigen::Vector2d& to, double radius, const VertexVisibility* visibility) {
+  const double r2 = radius * radius;
+  const Eigen::Vector2d along = to - from;
+  const double length2 = along.squaredNorm();
+  return vertices_in_region(V, view, visibility, [&](const Eigen::Vector2d& px) {
+    const double t = length2 > 0.0 ? std::clamp((px - from).dot(along) / length2, 0.0, 1.0) : 0.0;
+    return (px - (from + t * along)).squaredNorm() <= r2;
+  });
+}
+
 std::vector<int> vertices_in_box(const Eigen::MatrixX3d& V, const ScreenView& view,
                                  const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                  const VertexVisibility* visibility) {

@@ -52,6 +52,12 @@ std::vector<int> vertices_in_circle(const Eigen::MatrixX3d& V, const ScreenView&
                                     const Eigen::Vector2d& center, double radius,
                                     const VertexVisibility* visibility);
 
+/// Vertices projecting within `radius` pixels of the segment from `from` to `to`: the brush
+/// swept along the mouse's path since the last frame, so a fast stroke on a slow frame (a big
+/// mesh) leaves no gaps between its circles. `from == to` is vertices_in_circle.
+std::vector<int> vertices_in_stroke(const Eigen::MatrixX3d& V, const ScreenView& view, const Eigen::Vector2d& from,
+                                    const Eigen::Vector2d& to, double radius, const VertexVisibility* visibility);
+
 /// Vertices projecting into the axis-aligned rectangle spanned by corners a and b (any order).
 std::vector<int> vertices_in_box(const Eigen::MatrixX3d& V, const ScreenView& view,
                                  const Eigen::Vector2d& a, const Eigen::Vector2d& b,

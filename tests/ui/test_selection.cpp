@@ -49,6 +49,12 @@ TEST_CASE("brush and box pick the vertices projecting into them") {
   for (int v : circle) {
     CHECK(std::hypot(V(v, 0), V(v, 1)) <= 0.101);
   }
+  // A stroke from (200, 200) to (300, 200): the circle swept along y = 0, x in [0, 0.5], so
+  // the grid points of rows y = -0.1, 0, 0.1 (20 px off the segment) from x = -0.1 to 0.6.
+  const auto stroke = ui::vertices_in_stroke(V, view, {200, 200}, {300, 200}, 25.0, nullptr);
+  CHECK(stroke.size() == 3 * 6 + 2);  // rows ±0.1 and 0 over x = 0 … 0.5, plus (-0.1, 0) and (0.6, 0)
+  for (int v : stroke) CHECK(std::abs(V(v, 1)) <= 0.101);
+  CHECK(ui::vertices_in_stroke(V, view, {200, 200}, {200, 200}, 25.0, nullptr) == circle);
   const auto box = ui::vertices_in_box(V, view, {395, 395}, {295, 295}, nullptr);
   CHECK(box.size() == 25);  // |x|, |y| in [0.475, 0.975]: 0.5 ... 0.9: 5 × 5 grid points
   CHECK(std::is_sorted(box.begin(), box.end()));

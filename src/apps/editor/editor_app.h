@@ -484,6 +484,7 @@ class EditorApp {
   bool visible_only_ = true;
   ui::SelectionOp brush_op_ = ui::SelectionOp::add;
   bool brush_changed_ = false;
+  Eigen::Vector2d brush_from_ = Eigen::Vector2d::Zero();  ///< where the brush stroke's last query ended
   bool markers_dirty_ = true;
 
   // Panels and dialogs

@@ -438,6 +438,7 @@ void EditorApp::handle_viewport_input() {
         if (!io.KeyCtrl && !io.KeyShift) doc_.selection.clear();  // a plain stroke starts anew
         drag_ = Drag::brush;
         brush_changed_ = false;
+        brush_from_ = press_;
       } else {
         drag_ = Drag::click;  // a click selects; moving past the slop turns it into orbit/pan
       }
@@ -474,8 +475,11 @@ void EditorApp::handle_viewport_input() {
       ensure_bvh();
       if (picking_pending()) break;
       if (!visibility_ && visible_only_) visibility_ = std::make_unique<ui::VertexVisibility>(bvh_);
-      const auto vertices = ui::vertices_in_circle(positions_, screen_view(), m, brush_radius_,
+      // The path since the last query, not just where the mouse is now: on a frame of 250 ms (a
+      // 692k-vertex mesh) a quick stroke had left separate circles.
+      const auto vertices = ui::vertices_in_stroke(positions_, screen_view(), brush_from_, m, brush_radius_,
                                                    visible_only_ ? visibility_.get() : nullptr);
+      brush_from_ = m;
       const ui::Selection before = doc_.selection;
       doc_.selection.apply(brush_op_, vertices);
       if (!(doc_.selection == before)) {
