@@ -18,6 +18,8 @@ rectangles, the gizmo's screen layout, a probe vertex's pixel) so the test knows
   first-answer: a move and its inverse during the opened file's first solve leave unsaved work.
   stop-signal: SIGTERM quits without asking, removing the lock or keeping the unsaved work.
   typing:   Ctrl+A and a name typed after it, reaching the editor in one batch, all kept.
+  brush:    a brush stroke's one 200 px jump selects the swept band, not two circles.
+  colour:   the distortion view, left and shown again on the same pose, shows the same colours.
 
 Run in an X server; CTest uses a private Xvfb: with_xvfb.py -- editor_e2e.py --arapedit BIN --out DIR [--only PART]
 Needs xdotool and ImageMagick's `import`. Python standard library only.
@@ -1235,11 +1237,95 @@ def test_typing_after_quick_select_all(exe, out):
     log("typing test passed")
 
 
+def test_brush_sweep(exe, out):
+    """A brush stroke covers the mouse's whole path, not only where the frames sampled it: one
+    jump of 120 px with the button held (one motion event, as on a slow frame of a big mesh)
+    selects the swept band, not just a circle at each end."""
+    work = cactus_session_folder(out, "brush")
+    ed = Editor(exe, work, os.path.join(work, "state"), "brush", extra=[os.path.join(work, "cactus.session.json")])
+    try:
+        s = ed.ready()
+        s = ed.settled()
+        ed.key("c")
+        start = (s["probe"]["pixel"][0] - 10, s["probe"]["pixel"][1])
+        end = (start[0] - 200, start[1])
+
+        def stroke(a, b):
+            ed.move(a)
+            xdotool("mousedown", 1)
+            ed.frames(2)
+            if b != a:
+                x, y = ed.at(b)
+                xdotool("mousemove", x, y)
+                ed.frames(3)
+            xdotool("mouseup", 1)
+            ed.frames(2)
+            return ed.wait("the stroke's selection", lambda s: s["modal"] == "")["selected"]
+
+        # Sampled only where the frames saw the mouse, the stroke would be these two dabs.
+        ends = stroke(start, start) + stroke(end, end)
+        swept = stroke(start, end)
+        log(f"brush: dabs at the two ends select {ends} vertices together, a 200 px jump between them {swept}")
+        if ends <= 0:
+            raise Failure("brush dabs on the cactus selected nothing")
+        if swept < 1.5 * ends:
+            raise Failure(f"a 200 px brush stroke in one jump selected {swept} vertices, no more than its two end "
+                          f"dabs ({ends}): the path between the frames was skipped")
+    finally:
+        ed.close()
+    log("brush sweep test passed")
+
+
+def test_colour_view_toggle(exe, out):
+    """The distortion view, left for the other colour views and back with the pose unchanged,
+    shows the same colours again. Before, it showed a field of zeros (\"no distortion\") until
+    the pose next changed: nothing asked for the pose on screen to be evaluated again."""
+    work = cactus_session_folder(out, "colour")
+    ed = Editor(exe, work, os.path.join(work, "state"), "colour", extra=[os.path.join(work, "cactus.session.json")])
+    try:
+        ed.ready()
+        ed.settled()
+        ed.park_mouse()
+        box = (SCREEN[0] * 0.25, SCREEN[1] * 0.1, SCREEN[0] * 0.75, SCREEN[1] * 0.9)
+        plain = os.path.join(work, "plain.ppm")
+        first = os.path.join(work, "distortion-first.ppm")
+        again = os.path.join(work, "distortion-again.ppm")
+
+        def shot(path):
+            ed.frames(3)
+            time.sleep(0.5)
+            ed.frames(2)
+            screenshot(path)
+
+        shot(plain)
+        ed.key("v")
+        ed.wait("the distortion view", lambda s: s["color_view"] == "distortion" and s["distortion_max"] > 0)
+        shot(first)
+        for view in ("stiffness", "ring_radius", "none"):
+            ed.key("v")
+            ed.wait(f"the {view} view", lambda s, view=view: s["color_view"] == view)
+            ed.frames(2)
+        ed.key("v")
+        ed.wait("the distortion view again", lambda s: s["color_view"] == "distortion" and s["distortion_max"] > 0)
+        shot(again)
+        coloured = changed_pixels(plain, first, box)
+        differ = changed_pixels(first, again, box)
+        log(f"colour view: distortion changes {coloured} pixels of the plain view; back to it, {differ} differ")
+        if coloured < 1000:
+            raise Failure(f"the distortion view changed only {coloured} pixels of the plain view")
+        if differ > 0.05 * coloured:
+            raise Failure(f"back on the distortion view, {differ} pixels differ from its first showing "
+                          f"(of {coloured} it colours): it does not show the pose's distortion again")
+    finally:
+        ed.close()
+    log("colour view toggle test passed")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1269,6 +1355,10 @@ def main():
             test_stop_signal(args.arapedit, args.out)
         if args.only in (None, "typing"):
             test_typing_after_quick_select_all(args.arapedit, args.out)
+        if args.only in (None, "brush"):
+            test_brush_sweep(args.arapedit, args.out)
+        if args.only in (None, "colour"):
+            test_colour_view_toggle(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

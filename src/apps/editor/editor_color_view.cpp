@@ -57,9 +57,18 @@ void EditorApp::update_color_view() {
     scalar_uploaded_ = false;
     stiffness_dirty_ = true;
     scalar_mode_ = mode;
+    // The renderer's field is another view's now: evaluate the pose on screen again (it may
+    // not have changed since the last post, which then never came back into view).
+    distortion_valid_ = false;
+    distortion_posted_pose_ = ~0ull;
   }
-  scene_style_.show_scalar_field = mode != ColorView::none;
   scene_style_.color_map = mode == ColorView::stiffness ? ColorMap::diverging : ColorMap::sequential;
+  // Distortion shows once its first result is in (the panel says it is being computed): a
+  // placeholder field of zeros read as "no distortion" for the seconds a big mesh takes.
+  const auto show_field = [&] {
+    scene_style_.show_scalar_field = mode != ColorView::none && (mode != ColorView::distortion || distortion_valid_);
+  };
+  show_field();
   try {
     if (mode == ColorView::none) {
       if (scalar_uploaded_) scene_->clear_scalar_field();
@@ -115,10 +124,7 @@ void EditorApp::update_color_view() {
       scene_->set_scalar_field(result->values, 0.0, distortion_high_);
       scalar_uploaded_ = true;
       distortion_valid_ = true;
-    } else if (!scalar_uploaded_) {
-      // Until the first result, show "no distortion" rather than a stale or missing field.
-      scene_->set_scalar_field(Eigen::VectorXd::Zero(doc_.rest->num_vertices()), 0.0, 1.0);
-      scalar_uploaded_ = true;
+      show_field();
     }
   } catch (const std::exception& e) {
     report_error(std::string("Colour view: ") + e.what());

@@ -1055,6 +1055,8 @@ void EditorApp::draw_view_section() {
     ImGui::TextDisabled("colour r = 1 .. %d", ring_radius_colour_top_);
   } else if (color_view_ == ColorView::distortion && distortion_valid_) {
     ImGui::TextDisabled("colour 0 .. %.3g (98th pct), max %.3g", distortion_high_, distortion_max_);
+  } else if (color_view_ == ColorView::distortion) {
+    ImGui::TextDisabled("computing the distortion...");
   }
   if (ImGui::Button("Front")) ui::set_standard_view(camera_, ui::StandardView::front);
   ImGui::SameLine();
