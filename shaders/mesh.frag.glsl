@@ -9,9 +9,6 @@ in FragmentData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
-#ifdef TINT
-  vec4 tint;  // a dense handle set's colour, alpha 0 elsewhere (mesh.vert.glsl)
-#endif
 #ifndef DIRECT
   noperspective vec3 edge_distance;
   flat vec3 face_normal;
@@ -27,7 +24,6 @@ uniform vec3 u_back_color;      // sRGB
 uniform int u_use_scalar;
 uniform vec3 u_colormap[8];     // sRGB keys at equal spacing
 uniform int u_colormap_size;
-uniform float u_tint_strength;  // how far a tinted vertex's albedo goes towards its tint
 
 out vec4 frag_color;
 
@@ -61,13 +57,6 @@ void main() {
 
   vec3 base_srgb = u_use_scalar != 0 ? colormap(f_in.scalar) : u_front_color;
   if (!front) base_srgb = u_use_scalar != 0 ? base_srgb * 0.55 : u_back_color;
-#ifdef TINT
-  // Untinted corners carry (0,0,0,0), so the interpolated tint is premultiplied: blend it as
-  // such, mix(base, rgb / a, a·s) without the division (which multisampling's samples just
-  // outside a triangle turned into white specks along a region's rim) and without clamping
-  // (rgb = a·colour holds for extrapolated weights too, clamped channels do not).
-  base_srgb = base_srgb * (1.0 - u_tint_strength * f_in.tint.a) + u_tint_strength * f_in.tint.rgb;
-#endif
   vec3 albedo = to_linear(base_srgb);
 
   const vec3 key_dir = normalize(vec3(-0.45, 0.65, 0.62));

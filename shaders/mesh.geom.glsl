@@ -9,18 +9,12 @@ in VertexData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
-#ifdef TINT
-  vec4 tint;
-#endif
 } v_in[];
 
 out FragmentData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
-#ifdef TINT
-  vec4 tint;
-#endif
   noperspective vec3 edge_distance;
   flat vec3 face_normal;
 } g_out;
@@ -48,9 +42,6 @@ void main() {
     g_out.view_position = v_in[i].view_position;
     g_out.view_normal = v_in[i].view_normal;
     g_out.scalar = v_in[i].scalar;
-#ifdef TINT
-    g_out.tint = v_in[i].tint;
-#endif
     g_out.edge_distance = vec3(i == 0 ? h.x : 0.0, i == 1 ? h.y : 0.0, i == 2 ? h.z : 0.0);
     g_out.face_normal = face;
     gl_Position = gl_in[i].gl_Position;

@@ -5,14 +5,9 @@
 //  - with DIRECT defined, straight into mesh.frag.glsl for smooth shading without wireframe
 //    (the common case): a software rasteriser (llvmpipe) runs geometry shaders slowly, and
 //    every varying it does not need costs interpolation per pixel.
-// With TINT defined, a per-vertex RGBA tint (alpha 0 = none) is passed on: handle sets too dense
-// to draw as discs shade the surface instead.
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_scalar;
-#ifdef TINT
-layout(location = 5) in vec4 a_tint;
-#endif
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
@@ -25,9 +20,6 @@ out VertexData {
   vec3 view_position;
   vec3 view_normal;
   float scalar;
-#ifdef TINT
-  vec4 tint;
-#endif
 } v_out;
 
 void main() {
@@ -35,8 +27,5 @@ void main() {
   v_out.view_position = p.xyz;
   v_out.view_normal = mat3(u_view) * a_normal;  // the view is rigid: no inverse-transpose needed
   v_out.scalar = a_scalar;
-#ifdef TINT
-  v_out.tint = a_tint;
-#endif
   gl_Position = u_projection * p;
 }

@@ -15,6 +15,8 @@ set(ARAPEDIT_SHADER_FILES
   mesh.frag.glsl
   handles.vert.glsl
   handles.frag.glsl
+  region.vert.glsl
+  region.frag.glsl
 )
 set(ARAPEDIT_EMBEDDED_SHADERS "")
 foreach(shader IN LISTS ARAPEDIT_SHADER_FILES)

@@ -42,6 +42,7 @@ using GlProcLoader = GlProc (*)(const char* name);
   X(void, ClearDepth, (GLdouble depth)) \
   X(void, DepthFunc, (GLenum func)) \
   X(void, DepthMask, (GLboolean flag)) \
+  X(void, PolygonOffset, (GLfloat factor, GLfloat units)) \
   X(void, BlendFuncSeparate, (GLenum sfactorRGB, GLenum dfactorRGB, GLenum sfactorAlpha, GLenum dfactorAlpha)) \
   X(void, PixelStorei, (GLenum pname, GLint param)) \
   X(void, ReadPixels, (GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type, void *pixels)) \

@@ -9,7 +9,7 @@
 
 namespace arapedit {
 namespace {
-enum Attribute : GLuint { kPosition = 0, kNormal = 1, kScalar = 2, kHandleColor = 3, kHandleRadius = 4, kTint = 5 };
+enum Attribute : GLuint { kPosition = 0, kNormal = 1, kScalar = 2, kHandleColor = 3, kHandleRadius = 4 };
 
 std::vector<std::uint32_t> row_major_indices(const Eigen::MatrixX3i& F, int num_vertices) {
   if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= num_vertices))
@@ -26,8 +26,8 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   gl_.GenVertexArrays(2, vaos);
   triangle_vao_ = vaos[0];
   handle_vao_ = vaos[1];
-  GLuint buffers[9];
-  gl_.GenBuffers(9, buffers);
+  GLuint buffers[10];
+  gl_.GenBuffers(10, buffers);
   position_vbo_ = buffers[0];
   normal_vbo_ = buffers[1];
   scalar_vbo_ = buffers[2];
@@ -36,7 +36,8 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   triangle_ebo_ = buffers[5];
   handle_ebo_ = buffers[6];
   simplified_ebo_ = buffers[7];
-  tint_vbo_ = buffers[8];
+  region_ebo_ = buffers[8];
+  simplified_region_ebo_ = buffers[9];
 
   // Attribute pointers are set once; later glBufferData calls keep them valid.
   auto attribute = [&](GLuint index, GLuint buffer, GLint size, GLenum type, GLboolean normalized) {
@@ -49,7 +50,6 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
   attribute(kNormal, normal_vbo_, 3, GL_FLOAT, GL_FALSE);
   gl_.EnableVertexAttribArray(kNormal);
   attribute(kScalar, scalar_vbo_, 1, GL_FLOAT, GL_FALSE);  // enabled with the first scalars
-  attribute(kTint, tint_vbo_, 4, GL_UNSIGNED_BYTE, GL_TRUE);  // enabled with the first tint
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_ebo_);
 
   gl_.BindVertexArray(handle_vao_);
@@ -73,9 +73,9 @@ MeshBuffers::MeshBuffers(const GlFunctions& gl) : gl_(gl) {
 MeshBuffers::~MeshBuffers() { delete_objects(); }
 
 void MeshBuffers::delete_objects() {
-  const GLuint buffers[9] = {position_vbo_, normal_vbo_, scalar_vbo_, handle_color_vbo_, handle_radius_vbo_,
-                             triangle_ebo_, handle_ebo_, simplified_ebo_, tint_vbo_};
-  gl_.DeleteBuffers(9, buffers);
+  const GLuint buffers[10] = {position_vbo_, normal_vbo_, scalar_vbo_, handle_color_vbo_, handle_radius_vbo_,
+                              triangle_ebo_, handle_ebo_, simplified_ebo_, region_ebo_, simplified_region_ebo_};
+  gl_.DeleteBuffers(10, buffers);
   const GLuint vaos[2] = {triangle_vao_, handle_vao_};
   gl_.DeleteVertexArrays(2, vaos);
 }
@@ -108,12 +108,10 @@ void MeshBuffers::set_topology(const Eigen::MatrixX3i& F, int num_vertices) {
     handle_attributes_allocated_ = false;
     disable_scalars();
   }
-  // A new mesh's tint starts empty even with the same vertex count: the next upload writes all of it.
-  tint_allocated_ = false;
-  disable_tint();
   num_vertices_ = num_vertices;
   num_handles_ = 0;
   num_simplified_triangles_ = 0;
+  num_region_triangles_ = num_simplified_region_triangles_ = 0;
   gl_.BindVertexArray(triangle_vao_);  // the element binding is VAO state
   allocate(GL_ELEMENT_ARRAY_BUFFER, triangle_ebo_, indices.size() * sizeof(std::uint32_t), indices.data());
   gl_.BindVertexArray(0);
@@ -171,33 +169,23 @@ void MeshBuffers::disable_scalars() {
   scalars_enabled_ = false;
 }
 
-void MeshBuffers::upload_tint(std::span<const std::uint8_t> tint_rgba, int first, int count) {
-  const auto nv = static_cast<std::size_t>(num_vertices_);
-  if (tint_rgba.size() < 4 * nv || first < 0 || count < 0 ||
-      static_cast<std::size_t>(first) + static_cast<std::size_t>(count) > nv)
-    throw InvalidInputError("MeshBuffers: the tint array does not match the vertex count");
-  if (!tint_allocated_) {
-    allocate(GL_ARRAY_BUFFER, tint_vbo_, 4 * nv, tint_rgba.data());
-    tint_allocated_ = true;
-  } else if (count > 0) {
-    const auto f = static_cast<std::size_t>(first), c = static_cast<std::size_t>(count);
-    sub_upload(GL_ARRAY_BUFFER, tint_vbo_, 4 * f, 4 * c, tint_rgba.data() + 4 * f);
+void MeshBuffers::upload_regions(std::span<const std::uint32_t> full, std::span<const std::uint32_t> simplified) {
+  const auto nv = static_cast<std::uint32_t>(num_vertices_);
+  for (const auto* list : {&full, &simplified}) {
+    if (list->size() % 3 != 0) throw InvalidInputError("MeshBuffers: a region list is not made of triangles");
+    for (std::uint32_t v : *list)
+      if (v >= nv) throw InvalidInputError("MeshBuffers: region vertex " + std::to_string(v) + " is out of range");
   }
-  if (!tint_enabled_) {
-    gl_.BindVertexArray(triangle_vao_);
-    gl_.EnableVertexAttribArray(kTint);
-    gl_.BindVertexArray(0);
-    tint_enabled_ = true;
-  }
-  ARAPEDIT_GL_CHECK(gl_, "MeshBuffers::upload_tint");
-}
-
-void MeshBuffers::disable_tint() {
-  if (!tint_enabled_) return;
-  gl_.BindVertexArray(triangle_vao_);
-  gl_.DisableVertexAttribArray(kTint);
+  // Element buffers are bound through a VAO; the handle VAO's own list is put back after.
+  gl_.BindVertexArray(handle_vao_);
+  allocate(GL_ELEMENT_ARRAY_BUFFER, region_ebo_, full.size() * sizeof(std::uint32_t), full.data());
+  allocate(GL_ELEMENT_ARRAY_BUFFER, simplified_region_ebo_, simplified.size() * sizeof(std::uint32_t),
+           simplified.data());
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, handle_ebo_);
   gl_.BindVertexArray(0);
-  tint_enabled_ = false;
+  num_region_triangles_ = static_cast<int>(full.size() / 3);
+  num_simplified_region_triangles_ = static_cast<int>(simplified.size() / 3);
+  ARAPEDIT_GL_CHECK(gl_, "MeshBuffers::upload_regions");
 }
 
 void MeshBuffers::upload_handles(std::span<const std::uint8_t> colors_rgba, std::span<const float> radii, int first,
@@ -242,6 +230,17 @@ void MeshBuffers::draw_triangles(bool simplified) const {
   } else {
     gl_.DrawElements(GL_TRIANGLES, 3 * num_triangles_, GL_UNSIGNED_INT, nullptr);
   }
+  gl_.BindVertexArray(0);
+}
+
+void MeshBuffers::draw_regions(bool simplified) const {
+  const bool coarse = simplified && num_simplified_triangles_ > 0;
+  const int triangles = coarse ? num_simplified_region_triangles_ : num_region_triangles_;
+  if (triangles == 0) return;
+  gl_.BindVertexArray(handle_vao_);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, coarse ? simplified_region_ebo_ : region_ebo_);
+  gl_.DrawElements(GL_TRIANGLES, 3 * triangles, GL_UNSIGNED_INT, nullptr);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, handle_ebo_);
   gl_.BindVertexArray(0);
 }
 

@@ -5,10 +5,11 @@
 // reallocates while the vertex count is unchanged.
 //
 // Vertex attributes: 0 position (vec3), 1 normal (vec3), 2 scalar (float, optional),
-// 3 handle colour (RGBA8 normalised), 4 handle radius in pixels (float), 5 surface tint (RGBA8
-// normalised, optional: dense handle sets shade the surface instead of drawing discs). The
-// triangle VAO uses 0–2 and 5; the handle VAO draws GL_POINTS through an index list of handle vertices and shares
-// the position buffer (so moving the mesh moves its handles with no extra upload).
+// 3 handle colour (RGBA8 normalised), 4 handle radius in pixels (float). The triangle VAO
+// uses 0–2; the handle VAO draws GL_POINTS through an index list of handle vertices and shares
+// the position buffer (so moving the mesh moves its handles with no extra upload), and draws
+// the handle regions' triangles (a list for the full mesh and one for the simplified) with the
+// same attributes.
 // \throw GLError (debug builds) naming the failing upload.
 // Thread-safety: GL thread only.
 #include <cstddef>
@@ -47,10 +48,9 @@ class MeshBuffers {
   /// #V floats; the buffer is allocated on first use, then updated in place.
   void upload_scalars(std::span<const float> scalars);
   void disable_scalars();
-  /// #V RGBA8 tints (alpha 0 = none), like upload_scalars: allocated on first use, then updated
-  /// in place over the vertex range [first, first + count).
-  void upload_tint(std::span<const std::uint8_t> tint_rgba, int first, int count);
-  void disable_tint();
+  /// Replaces the handle regions' triangle lists (3 vertex indices each) over the full and the
+  /// simplified topology; their colours are the handle colours upload_handles writes.
+  void upload_regions(std::span<const std::uint32_t> full, std::span<const std::uint32_t> simplified);
   /// Writes handle colour/radius for vertices [first, first + count) from full #V-sized
   /// arrays (RGBA8 and floats), and replaces the list of handle vertices drawn.
   void upload_handles(std::span<const std::uint8_t> colors_rgba, std::span<const float> radii, int first,
@@ -59,11 +59,16 @@ class MeshBuffers {
   /// The simplified list when asked for and present, else the full one.
   void draw_triangles(bool simplified = false) const;
   void draw_handles() const;
+  /// The region list of the topology draw_triangles(simplified) would draw.
+  void draw_regions(bool simplified = false) const;
 
   [[nodiscard]] int num_vertices() const { return num_vertices_; }
   [[nodiscard]] int num_triangles() const { return num_triangles_; }
   [[nodiscard]] int num_simplified_triangles() const { return num_simplified_triangles_; }
   [[nodiscard]] int num_handles() const { return num_handles_; }
+  [[nodiscard]] int num_region_triangles(bool simplified = false) const {
+    return simplified && num_simplified_triangles_ > 0 ? num_simplified_region_triangles_ : num_region_triangles_;
+  }
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
  private:
@@ -73,13 +78,13 @@ class MeshBuffers {
 
   const GlFunctions& gl_;
   GLuint triangle_vao_ = 0, handle_vao_ = 0;
-  GLuint position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, handle_color_vbo_ = 0, handle_radius_vbo_ = 0,
-         tint_vbo_ = 0;
+  GLuint position_vbo_ = 0, normal_vbo_ = 0, scalar_vbo_ = 0, handle_color_vbo_ = 0, handle_radius_vbo_ = 0;
+  GLuint region_ebo_ = 0, simplified_region_ebo_ = 0;
   GLuint triangle_ebo_ = 0, simplified_ebo_ = 0, handle_ebo_ = 0;
   int num_vertices_ = 0, num_triangles_ = 0, num_simplified_triangles_ = 0, num_handles_ = 0;
   int handle_capacity_ = 0;
+  int num_region_triangles_ = 0, num_simplified_region_triangles_ = 0;
   bool scalar_allocated_ = false, handle_attributes_allocated_ = false, scalars_enabled_ = false;
-  bool tint_allocated_ = false, tint_enabled_ = false;
   Stats stats_;
 };
 

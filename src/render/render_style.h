@@ -25,11 +25,12 @@ struct HandleStyle {
   float radius = 4.5f;           ///< pixels, anchors and movable vertices
   float emphasized_radius = 6.5f;///< pixels, selected and hovered vertices
   float occluded_opacity = 0.3f; ///< handles behind the surface show faintly (0 hides them)
-  /// A role with more vertices than this (after each vertex's last role wins) tints the surface
-  /// in its colour instead of drawing discs: that many discs overlap into one blob anyway, and a
-  /// software rasteriser pays ~1 µs a disc (all 692k vertices selected: 1 fps against 8).
+  /// Triangles all of whose corners share a role take its colour (multiplied into the surface,
+  /// tint_strength of the way). A role with more vertices than this draws no discs on them: that
+  /// many overlap into one blob anyway, and a software rasteriser pays ~1 µs a disc (all 692k
+  /// vertices selected: 1 fps against 8).
   int max_discs_per_role = 4096;
-  float tint_strength = 0.75f;   ///< how far a tinted surface goes from its colour to the role's
+  float tint_strength = 0.75f;
   bool operator==(const HandleStyle&) const = default;
 };
 

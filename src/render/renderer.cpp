@@ -16,18 +16,16 @@
 namespace arapedit {
 
 struct Renderer::Programs {
-  ShaderProgram background, backdrop_copy, surface, surface_direct, surface_tint, surface_direct_tint, grid, shadow,
-      handles;
+  ShaderProgram background, backdrop_copy, surface, surface_direct, grid, shadow, handles, regions;
   explicit Programs(const GlFunctions& gl)
       : background(gl, "fullscreen.vert.glsl", "", "background.frag.glsl"),
         backdrop_copy(gl, "fullscreen.vert.glsl", "", "backdrop_copy.frag.glsl"),
         surface(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl"),
         surface_direct(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT"}),
-        surface_tint(gl, "mesh.vert.glsl", "mesh.geom.glsl", "mesh.frag.glsl", {"TINT"}),
-        surface_direct_tint(gl, "mesh.vert.glsl", "", "mesh.frag.glsl", {"DIRECT", "TINT"}),
         grid(gl, "fullscreen.vert.glsl", "", "grid.frag.glsl"),
         shadow(gl, "shadow.vert.glsl", "", "shadow.frag.glsl"),
-        handles(gl, "handles.vert.glsl", "", "handles.frag.glsl") {}
+        handles(gl, "handles.vert.glsl", "", "handles.frag.glsl"),
+        regions(gl, "region.vert.glsl", "", "region.frag.glsl") {}
 };
 
 namespace {
@@ -91,11 +89,10 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   handle_colors_.assign(static_cast<std::size_t>(V.rows()) * 4, 0);
   handle_radii_.assign(static_cast<std::size_t>(V.rows()), 0.0f);
   handle_roles_.assign(static_cast<std::size_t>(V.rows()), -1);
-  tint_colors_.assign(static_cast<std::size_t>(V.rows()) * 4, 0);
   handles_.clear();
   handle_indices_.clear();
   marked_.clear();
-  tinted_.clear();
+  simplified_faces_.resize(0, 3);
   handle_style_applied_ = false;
   scalars_.clear();
   has_scalars_ = false;
@@ -104,7 +101,11 @@ void Renderer::set_mesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
   upload_positions(V);
 }
 
-void Renderer::set_simplified_faces(const Eigen::MatrixX3i& F) { buffers_.set_simplified_topology(F); }
+void Renderer::set_simplified_faces(const Eigen::MatrixX3i& F) {
+  buffers_.set_simplified_topology(F);  // validates the indices
+  simplified_faces_ = F;
+  handle_style_applied_ = false;  // the regions are listed over this topology too
+}
 
 void Renderer::update_positions(const Eigen::MatrixX3d& V) {
   if (V.rows() != buffers_.num_vertices())
@@ -207,54 +208,39 @@ void Renderer::apply_handle_style(const HandleStyle& style) {
   std::array<bool, 4> dense{};
   for (std::size_t r = 0; r < dense.size(); ++r) dense[r] = per_role[r] > style.max_discs_per_role;
 
-  // Every role tints the triangles all of whose corners have it; a role of at most
-  // max_discs_per_role vertices also draws them as discs over its tint, a denser one only its
-  // vertices on no such triangle (a lone pin, a one-vertex-wide line), which tint nothing
-  // visible. Crossing the limit then takes the discs away from a region already tinted.
+  // Every role tints the triangles all of whose corners have it (a pass over just those, see
+  // draw_regions); a role of at most max_discs_per_role vertices also draws its vertices as discs,
+  // a denser one only those on no such triangle (a lone pin, a one-vertex-wide line), which tint
+  // nothing visible. Crossing the limit then takes the discs away from a region already tinted.
   std::vector<std::uint8_t> in_region(handle_roles_.size(), 0);
-  if (!marked_.empty())
-    for (Eigen::Index f = 0; f < faces_.rows(); ++f) {
-      const int a = faces_(f, 0), b = faces_(f, 1), c = faces_(f, 2);
+  std::vector<std::uint32_t> regions, simplified_regions;
+  const auto list_regions = [&](const Eigen::MatrixX3i& faces, std::vector<std::uint32_t>& out, bool mark) {
+    if (marked_.empty()) return;
+    for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+      const int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
       const std::int8_t r = handle_roles_[static_cast<std::size_t>(a)];
       if (r < 0 || handle_roles_[static_cast<std::size_t>(b)] != r || handle_roles_[static_cast<std::size_t>(c)] != r)
         continue;
-      in_region[static_cast<std::size_t>(a)] = in_region[static_cast<std::size_t>(b)] =
-          in_region[static_cast<std::size_t>(c)] = 1;
+      out.insert(out.end(), {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(c)});
+      if (mark)
+        in_region[static_cast<std::size_t>(a)] = in_region[static_cast<std::size_t>(b)] =
+            in_region[static_cast<std::size_t>(c)] = 1;
     }
+  };
+  list_regions(faces_, regions, true);
+  list_regions(simplified_faces_, simplified_regions, false);
   handle_indices_.clear();
-  std::vector<std::uint32_t> tinted;
-  int first = buffers_.num_vertices(), last = -1;  // the discs' span, for their colours and radii
+  int first = buffers_.num_vertices(), last = -1;  // every marked vertex: discs and regions take its colour
   for (std::uint32_t v : marked_) {
-    if (in_region[v]) tinted.push_back(v);
-    if (!in_region[v] || !dense[static_cast<std::size_t>(handle_roles_[v])]) {
-      handle_indices_.push_back(v);
-      first = std::min(first, static_cast<int>(v));
-      last = std::max(last, static_cast<int>(v));
-    }
+    first = std::min(first, static_cast<int>(v));
+    last = std::max(last, static_cast<int>(v));
+    if (!in_region[v] || !dense[static_cast<std::size_t>(handle_roles_[v])]) handle_indices_.push_back(v);
   }
   const int count = last >= first ? last - first + 1 : 0;
-  if (!handle_indices_.empty() || buffers_.num_handles() > 0)  // no buffers for a mesh that never had discs
+  if (!marked_.empty() || buffers_.num_handles() > 0)  // no buffers for a mesh that never had handles
     buffers_.upload_handles(handle_colors_, handle_radii_, count > 0 ? first : 0, count, handle_indices_);
-
-  if (!tinted.empty() || !tinted_.empty()) {
-    // Only the vertices whose tint changes are rewritten, and only their span is uploaded.
-    std::uint32_t low = std::numeric_limits<std::uint32_t>::max(), high = 0;
-    auto touch = [&](std::uint32_t v) {
-      low = std::min(low, v);
-      high = std::max(high, v);
-    };
-    for (std::uint32_t v : tinted_) {
-      std::fill_n(tint_colors_.data() + 4 * static_cast<std::size_t>(v), 4, std::uint8_t{0});
-      touch(v);
-    }
-    for (std::uint32_t v : tinted) {
-      std::copy_n(handle_colors_.data() + 4 * static_cast<std::size_t>(v), 4,
-                  tint_colors_.data() + 4 * static_cast<std::size_t>(v));
-      touch(v);
-    }
-    buffers_.upload_tint(tint_colors_, static_cast<int>(low), static_cast<int>(high - low + 1));
-    tinted_.swap(tinted);
-  }
+  if (!regions.empty() || buffers_.num_region_triangles() > 0 || buffers_.num_region_triangles(true) > 0)
+    buffers_.upload_regions(regions, simplified_regions);
   applied_handle_style_ = style;
   handle_style_applied_ = true;
 }
@@ -346,9 +332,11 @@ void Renderer::draw(const OrbitCamera& camera, int width, int height, const Rend
   // outward-oriented mesh shows none from outside, and skipping them nearly halves llvmpipe's
   // surface cost.
   const bool cull = style.cull_hidden_back_faces && closed_outward_;
-  if (style.show_handles) apply_handle_style(style.handles);  // before the surface: it may tint it
+  if (style.show_handles) apply_handle_style(style.handles);
   if (cull) gl_.Enable(GL_CULL_FACE);
   draw_surface(view_f, projection_f, width, height, style);
+  if (style.show_handles && buffers_.num_region_triangles(style.simplified_surface) > 0)
+    draw_regions(view_f, projection_f, style);
   if (cull) gl_.Disable(GL_CULL_FACE);
   if (style.show_handles && buffers_.num_handles() > 0) draw_handles(camera, view_f, projection_f, height, style);
 
@@ -455,11 +443,8 @@ void Renderer::draw_surface(const Eigen::Matrix4f& view, const Eigen::Matrix4f& 
   // The geometry stage is only needed for flat shading (face normals) and the wireframe
   // (edge distances); skipping it otherwise roughly halves llvmpipe's surface cost.
   const bool direct = !style.flat_shading && !style.wireframe;
-  const bool tint = style.show_handles && !tinted_.empty();
-  const auto& p = tint ? (direct ? programs_->surface_direct_tint : programs_->surface_tint)
-                       : (direct ? programs_->surface_direct : programs_->surface);
+  const auto& p = direct ? programs_->surface_direct : programs_->surface;
   p.use();
-  if (tint) p.set("u_tint_strength", style.handles.tint_strength);
   p.set("u_view", view);
   p.set("u_projection", projection);
   p.set("u_viewport_size", Eigen::Vector2f(static_cast<float>(width), static_cast<float>(height)));
@@ -508,6 +493,29 @@ void Renderer::draw_shadow(const ShadowUniforms& u) {
   p.set("u_shadow_radii", Eigen::Vector2f(u.radii[0], u.radii[1]));
   draw_without_depth(6, true);
   ARAPEDIT_GL_CHECK(gl_, "Renderer: contact shadow");
+}
+
+void Renderer::draw_regions(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, const RenderStyle& style) {
+  const auto& p = programs_->regions;
+  p.use();
+  p.set("u_view", view);
+  p.set("u_projection", projection);
+  p.set("u_tint_strength", style.handles.tint_strength);
+  // The region's triangles are the surface's own: drawn a hair nearer, they pass where it was
+  // drawn, and the blend multiplies the shaded surface by the role's colour.
+  gl_.Enable(GL_BLEND);
+  gl_.BlendFuncSeparate(GL_DST_COLOR, GL_ZERO, GL_ZERO, GL_ONE);
+  gl_.DepthMask(GL_FALSE);
+  gl_.DepthFunc(GL_LEQUAL);
+  gl_.Enable(GL_POLYGON_OFFSET_FILL);
+  gl_.PolygonOffset(-1.0f, -1.0f);
+  buffers_.draw_regions(style.simplified_surface);
+  gl_.Disable(GL_POLYGON_OFFSET_FILL);
+  gl_.DepthFunc(GL_LESS);
+  gl_.DepthMask(GL_TRUE);
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.Disable(GL_BLEND);
+  ARAPEDIT_GL_CHECK(gl_, "Renderer: handle regions");
 }
 
 void Renderer::draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,

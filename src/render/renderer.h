@@ -95,10 +95,12 @@ class Renderer {
   /// RenderStyle::cull_hidden_back_faces), and how often the backdrop cache was redrawn.
   [[nodiscard]] bool culls_back_faces() const { return closed_outward_; }
   [[nodiscard]] int backdrop_redraws() const { return backdrop_.redraws(); }
-  /// After a draw with show_handles: handle vertices drawn as discs, and those whose role is
-  /// too dense for discs (HandleStyle::max_discs_per_role) and tint the surface instead.
+  /// After a draw with show_handles: handle vertices drawn as discs, and the triangles that tint
+  /// the surface (all three corners of one role) on the full or the simplified topology.
   [[nodiscard]] int disc_count() const { return buffers_.num_handles(); }
-  [[nodiscard]] int tinted_count() const { return static_cast<int>(tinted_.size()); }
+  [[nodiscard]] int region_triangle_count(bool simplified = false) const {
+    return buffers_.num_region_triangles(simplified);
+  }
   /// Wall-clock seconds of the last update_positions: normals+packing, and the GL upload calls.
   [[nodiscard]] double last_normals_seconds() const { return last_normals_seconds_; }
   [[nodiscard]] double last_upload_seconds() const { return last_upload_seconds_; }
@@ -118,6 +120,7 @@ class Renderer {
   void draw_shadow(const ShadowUniforms& shadow);
   void draw_handles(const OrbitCamera& camera, const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,
                     int height, const RenderStyle& style);
+  void draw_regions(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, const RenderStyle& style);
   void apply_handle_style(const HandleStyle& style);
 
   const GlFunctions& gl_;
@@ -127,7 +130,7 @@ class Renderer {
   bool closed_outward_ = false;  // set_mesh: back faces can only be seen from inside
   GLuint empty_vao_ = 0;  // core profile needs a bound VAO even for buffer-less draws
 
-  Eigen::MatrixX3i faces_;
+  Eigen::MatrixX3i faces_, simplified_faces_;
   std::vector<float> positions_, normals_;  // sized at set_mesh, reused by every update
   BoundingBox bounds_, rest_bounds_;
 
@@ -137,8 +140,6 @@ class Renderer {
   std::vector<std::uint32_t> handle_indices_;  // the vertices drawn as discs
   std::vector<std::int8_t> handle_roles_;      // #V: each marked vertex's last role, -1 elsewhere
   std::vector<std::uint32_t> marked_;          // the vertices with a role, each once
-  std::vector<std::uint8_t> tint_colors_;      // #V×4: dense roles' vertices, alpha 0 elsewhere
-  std::vector<std::uint32_t> tinted_;          // the vertices tint_colors_ colours
   HandleStyle applied_handle_style_;
   bool handle_style_applied_ = false;
   std::vector<float> scalars_;

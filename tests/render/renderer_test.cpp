@@ -115,18 +115,22 @@ TEST_CASE("handle regions tint the surface; a role with more vertices than max_d
   markers.push_back({upper_vertex, MarkerRole::hovered, {}});
   r.set_handles(markers);
   const Image tinted = headless.render(camera, 64, 64, style);
-  CHECK(r.tinted_count() == anchors - 1);  // the re-listed vertex is hovered, not an anchor
-  CHECK(r.disc_count() == 2);              // only the hovered ones are discs
-  // The anchored half turns red: more red than green where the surface was grey.
+  const int region = r.region_triangle_count();
+  CHECK(region > 0);
+  CHECK(r.disc_count() == 2);  // only the hovered ones are discs (the re-listed vertex is hovered)
+  // The anchored half turns red: its green falls far more than its red where it was grey.
   int redder = 0;
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x) {
       const std::uint8_t* a = plain.pixel(x, y);
       const std::uint8_t* b = tinted.pixel(x, y);
-      if (b[0] > a[0] + 20 && b[1] + 20 < a[1]) ++redder;
+      if (a[1] - b[1] > 20 && 2 * (a[0] - b[0]) < a[1] - b[1]) ++redder;
     }
   MESSAGE(redder << " of 4096 pixels tinted red");
-  CHECK(redder > 60);  // 122 here; no pixel without the tint
+  CHECK(redder > 100);  // 293 here; none without the tint
+  for (int y = 0; y < 16; ++y)  // the top of the cactus, far from the anchored half, is untouched
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 4; ++c) CHECK(plain.pixel(x, y)[c] == tinted.pixel(x, y)[c]);
 
   // Another dense set after it: the first leaves nothing behind, and none after a new mesh of
   // the same vertex count either (there the old set covers every vertex, the new one only the
@@ -153,14 +157,14 @@ TEST_CASE("handle regions tint the surface; a role with more vertices than max_d
   // Under the budget again: discs over the same tint, so crossing the limit only takes them away.
   style.handles.max_discs_per_role = 100000;
   (void)headless.render(camera, 64, 64, style);
-  CHECK(r.tinted_count() == anchors - 1);
+  CHECK(r.region_triangle_count() == region);
   CHECK(r.disc_count() == anchors + 1);
   style.handles.max_discs_per_role = 100;
   r.set_handles({});
   CHECK(headless.render(camera, 64, 64, style).rgba == plain.rgba);
   CHECK(r.disc_count() == 0);
 
-  // The geometry stage (wireframe) passes the tint on too.
+  // The wireframe and flat shading are tinted the same way.
   style.wireframe = true;
   const Image wire_plain = headless.render(camera, 64, 64, style);
   r.set_handles(upper);
@@ -168,8 +172,8 @@ TEST_CASE("handle regions tint the surface; a role with more vertices than max_d
   CHECK(r.disc_count() == 0);
 }
 
-TEST_CASE("a dense role's lone vertices stay discs, and a tint of the surface's own colour changes nothing") {
-  HeadlessRenderer headless(4);  // multisampled: samples outside a triangle extrapolate its tint
+TEST_CASE("a dense role's lone vertices stay discs; the simplified surface has its own regions; a white tint is no tint") {
+  HeadlessRenderer headless(4);
   Renderer& r = headless.renderer();
   const Mesh cactus = make_cactus();
   r.set_mesh(cactus);
@@ -178,7 +182,6 @@ TEST_CASE("a dense role's lone vertices stay discs, and a tint of the surface's 
   style.handles.max_discs_per_role = 100;
   const double middle = 0.5 * (cactus.V.col(1).minCoeff() + cactus.V.col(1).maxCoeff());
   std::vector<HandleMarker> markers = anchors_where(cactus, [&](const Eigen::Vector3d& p) { return p.y() < middle; });
-  const int anchors = static_cast<int>(markers.size());
   int pin = 0;  // a vertex of the top, none of whose neighbours is an anchor
   for (int v = 0; v < cactus.num_vertices(); ++v)
     if (cactus.V(v, 1) > cactus.V(pin, 1)) pin = v;
@@ -186,21 +189,36 @@ TEST_CASE("a dense role's lone vertices stay discs, and a tint of the surface's 
   r.set_handles(markers);
   (void)headless.render(camera, 64, 64, style);
   CHECK(r.disc_count() == 1);
-  CHECK(r.tinted_count() == anchors);
+  CHECK(r.region_triangle_count() > 0);
+  CHECK(r.region_triangle_count(true) == r.region_triangle_count());  // no simplified list yet
 
-  // Tinting with the surface's own colour at full strength leaves the picture as it was (no
-  // dark rim where the tint fades out): only the 8-bit rounding of the colour differs.
+  // The simplified surface (drawn while dragging) lists its own triangles of the region: the
+  // full mesh's would fight its coarser depth.
+  r.set_simplified_faces(simplify_by_vertex_removal(cactus.V, cactus.F, {.target_faces = 1200}).F);
+  style.simplified_surface = true;
+  style.show_handles = false;
+  const Image coarse_plain = headless.render(camera, 64, 64, style);
+  style.show_handles = true;
+  const Image coarse_tinted = headless.render(camera, 64, 64, style);
+  CHECK(r.region_triangle_count(true) > 0);
+  CHECK(r.region_triangle_count(true) < r.region_triangle_count() / 2);
+  CHECK(coarse_tinted.rgba != coarse_plain.rgba);
+
+  // White at full strength multiplies by one: the picture stays the plain one (the pass's blend
+  // touches neither the colour elsewhere nor the alpha), discs aside.
+  style.simplified_surface = false;
   style.show_handles = false;
   const Image plain = headless.render(camera, 64, 64, style);
   style.show_handles = true;
-  style.handles.anchor = style.surface_color;
+  style.handles.anchor = {1.0f, 1.0f, 1.0f};
   style.handles.tint_strength = 1.0f;
   markers.pop_back();
   r.set_handles(markers);
-  const Image same = headless.render(camera, 64, 64, style);
+  const Image white = headless.render(camera, 64, 64, style);
+  CHECK(r.disc_count() == 0);
   int worst = 0;
-  for (std::size_t i = 0; i < same.rgba.size(); ++i) worst = std::max(worst, std::abs(same.rgba[i] - plain.rgba[i]));
-  CHECK(worst <= 3);
+  for (std::size_t i = 0; i < white.rgba.size(); ++i) worst = std::max(worst, std::abs(white.rgba[i] - plain.rgba[i]));
+  CHECK(worst <= 1);
 }
 
 TEST_CASE("bad input is refused with InvalidInputError, leaving the renderer usable") {
