@@ -63,6 +63,9 @@ TEST_CASE("handles and scalar fields allocate once, then update in place; a new 
   const long long uploads = r.buffer_stats().sub_uploads;
   (void)headless.render(camera, 32, 32, style);
   CHECK(r.buffer_stats().sub_uploads == uploads);
+  r.set_handles(markers);  // the same list again (the editor re-sends it on every frame of a drag)
+  (void)headless.render(camera, 32, 32, style);
+  CHECK(r.buffer_stats().sub_uploads == uploads);
 
   Eigen::VectorXd values = cactus.V.col(1);
   r.set_scalar_field(values, values.minCoeff(), values.maxCoeff());
