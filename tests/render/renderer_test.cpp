@@ -85,16 +85,25 @@ std::vector<HandleMarker> anchors_where(const Mesh& mesh, const std::function<bo
     if (inside(mesh.V.row(v).transpose())) markers.push_back({v, MarkerRole::anchor, {}});
   return markers;
 }
+
+// The cactus framed, plain style, a disc budget of 100 vertices a role.
+struct HandleScene {
+  HeadlessRenderer headless;
+  Renderer& r;
+  const Mesh cactus = make_cactus();
+  OrbitCamera camera;
+  RenderStyle style = test::plain_style();
+  explicit HandleScene(int samples) : headless(samples), r(headless.renderer()) {
+    r.set_mesh(cactus);
+    camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
+    style.handles.max_discs_per_role = 100;
+  }
+};
 }  // namespace
 
 TEST_CASE("handle regions tint the surface; a role with more vertices than max_discs_per_role draws no discs on them") {
-  HeadlessRenderer headless(0);
-  Renderer& r = headless.renderer();
-  const Mesh cactus = make_cactus();
-  r.set_mesh(cactus);
-  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
-  RenderStyle style = test::plain_style();
-  style.handles.max_discs_per_role = 100;
+  HandleScene scene(0);
+  auto& [headless, r, cactus, camera, style] = scene;
   const Image plain = headless.render(camera, 64, 64, style);
 
   const double low = cactus.V.col(1).minCoeff(), high = cactus.V.col(1).maxCoeff();
@@ -176,13 +185,8 @@ TEST_CASE("handle regions tint the surface; a role with more vertices than max_d
 }
 
 TEST_CASE("a dense role's lone vertices stay discs; the simplified surface has its own regions; a white tint is no tint") {
-  HeadlessRenderer headless(4);
-  Renderer& r = headless.renderer();
-  const Mesh cactus = make_cactus();
-  r.set_mesh(cactus);
-  const OrbitCamera camera = OrbitCamera::framing(r.rest_bounds(), 1.0);
-  RenderStyle style = test::plain_style();
-  style.handles.max_discs_per_role = 100;
+  HandleScene scene(4);
+  auto& [headless, r, cactus, camera, style] = scene;
   const double middle = 0.5 * (cactus.V.col(1).minCoeff() + cactus.V.col(1).maxCoeff());
   std::vector<HandleMarker> markers = anchors_where(cactus, [&](const Eigen::Vector3d& p) { return p.y() < middle; });
   int pin = 0;  // a vertex of the top, none of whose neighbours is an anchor
