@@ -234,9 +234,9 @@ void MeshBuffers::draw_triangles(bool simplified) const {
 }
 
 void MeshBuffers::draw_regions(bool simplified) const {
-  const bool coarse = simplified && num_simplified_triangles_ > 0;
-  const int triangles = coarse ? num_simplified_region_triangles_ : num_region_triangles_;
+  const int triangles = num_region_triangles(simplified);  // picks the list as draw_triangles does
   if (triangles == 0) return;
+  const bool coarse = simplified && num_simplified_triangles_ > 0;
   gl_.BindVertexArray(handle_vao_);
   gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, coarse ? simplified_region_ebo_ : region_ebo_);
   gl_.DrawElements(GL_TRIANGLES, 3 * triangles, GL_UNSIGNED_INT, nullptr);
