@@ -1239,8 +1239,9 @@ def test_typing_after_quick_select_all(exe, out):
 
 def test_brush_sweep(exe, out):
     """A brush stroke covers the mouse's whole path, not only where the frames sampled it: one
-    jump of 120 px with the button held (one motion event, as on a slow frame of a big mesh)
-    selects the swept band, not just a circle at each end."""
+    jump of 200 px with the button held (one motion event, as on a slow frame of a big mesh)
+    selects the swept band, not just a circle at each end. Then, left alone, the HUD's rate
+    reads idle."""
     work = cactus_session_folder(out, "brush")
     ed = Editor(exe, work, os.path.join(work, "state"), "brush", extra=[os.path.join(work, "cactus.session.json")])
     try:
@@ -1271,6 +1272,11 @@ def test_brush_sweep(exe, out):
         if swept < 1.5 * ends:
             raise Failure(f"a 200 px brush stroke in one jump selected {swept} vertices, no more than its two end "
                           f"dabs ({ends}): the path between the frames was skipped")
+        # Left alone, the editor waits for input: the HUD's rate must say so, not keep the strokes' rate.
+        ed.park_mouse()
+        ed.settled()
+        idle = ed.wait("the HUD's rate to read idle", lambda s: s["fps"] == 0, 15.0)
+        log(f"brush: left alone, the HUD reads idle at frame {idle['frame']}")
     finally:
         ed.close()
     log("brush sweep test passed")

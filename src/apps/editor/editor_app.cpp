@@ -1089,18 +1089,24 @@ void EditorApp::apply_rest_pose() {
 // Frame
 
 double EditorApp::frames_per_second() const {
-  // Intervals longer than 200 ms are idle waits for input, not frames anyone watched, unless
-  // the frame spent them working: a 690k-vertex mesh's 2 s frames must read as 0.5 fps.
+  // The newest run of frames only, back to about a second: an interval longer than 200 ms in
+  // which the frame before it did not work is a wait for input, and the frames before it are
+  // another episode (after a drag, the HUD must read idle, not the drag's rate for ever). A
+  // working frame counts at any length: a 690k-vertex mesh's 2 s frames must read as 0.5 fps.
+  constexpr float kWindowMs = 1000.0f, kIdleWaitMs = 200.0f;
+  constexpr int kFewestFrames = 3;
   float total = 0.0f;
   int count = 0;
-  for (std::size_t i = 0; i < frame_ms_.size(); ++i) {
+  const std::size_t recorded = std::min(frame_index_, frame_ms_.size());
+  for (std::size_t back = 1; back <= recorded; ++back) {
+    const std::size_t i = (frame_index_ - back) % frame_ms_.size();
     const float ms = frame_ms_[i];
-    if (ms > 0.0f && (ms < 200.0f || frame_busy_[i])) {
-      total += ms;
-      ++count;
-    }
+    if (!(ms < kIdleWaitMs || frame_busy_[i])) break;
+    total += ms;
+    ++count;
+    if (total >= kWindowMs && count >= kFewestFrames) break;
   }
-  return count >= 10 && total > 0.0f ? 1000.0 * count / total : 0.0;
+  return count >= kFewestFrames && total > 0.0f ? 1000.0 * count / total : 0.0;
 }
 
 EditorApp::FramePace EditorApp::frame_pace() const {
