@@ -80,7 +80,7 @@ class EditorApp {
  public:
   /// Side panels' widths (window points), and the smallest window that leaves the 3D view
   /// ~400 points between them (run_editor sets it as the window's size limit).
-  static constexpr float kLeftPanelWidth = 306.0f, kRightPanelWidth = 316.0f;
+  static constexpr float kLeftPanelWidth = 306.0f, kRightPanelWidth = 316.0f, kStatusBarHeight = 26.0f;
   static constexpr int kMinWindowWidth = 1024, kMinWindowHeight = 640;
 
   /// \throw GLError if the renderer cannot be created.

@@ -51,7 +51,7 @@ std::string format_number(double value) {
 double shown(double value, int decimals) { return std::abs(value) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : value; }
 
 constexpr float kLeftWidth = EditorApp::kLeftPanelWidth, kRightWidth = EditorApp::kRightPanelWidth,
-                kStatusHeight = 26.0f;
+                kStatusHeight = EditorApp::kStatusBarHeight;
 
 // The radius, falloff and strength sliders both brushes share; `id` keeps their ImGui ids apart.
 void draw_brush_footprint(ui::BrushFootprint& brush, const char* id) {

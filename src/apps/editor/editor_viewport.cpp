@@ -642,12 +642,19 @@ void EditorApp::draw_gizmo(const ui::GizmoLayout& layout) {
     dl->AddCircleFilled(iv(c), 3.0f, rgba(1, 1, 1, 0.9f));
   }
   if (active != ui::GizmoPart::none && drag_ == Drag::none) {
-    // Below right of the gizmo, or below left where the right panel would cover it.
+    // Beside the cursor, as a tooltip is (it names what the cursor is over): below right, or
+    // flipped left / up where the right panel or the window's bottom would cut it.
     const char* label = ui::to_string(active);
-    const double offset = gizmo_style_.radius * 0.9, width = ImGui::CalcTextSize(label).x;
+    const ImVec2 size = ImGui::CalcTextSize(label);
+    const Eigen::Vector2d m = mouse();
     const double view_right = window_w_ - (show_right_ ? kRightPanelWidth : 0.0f);
-    const double x = c.x() + offset + width <= view_right - 4.0 ? c.x() + offset : c.x() - offset - width;
-    dl->AddText(iv(Eigen::Vector2d(x, c.y() + offset)), rgba(1, 1, 1, 0.95f), label);
+    constexpr double kBeside = 16.0;
+    const double x = m.x() + kBeside + size.x <= view_right - 4.0 ? m.x() + kBeside : m.x() - kBeside - size.x;
+    const double y = m.y() + kBeside + size.y <= window_h_ - kStatusBarHeight - 2.0 ? m.y() + kBeside : m.y() - kBeside - size.y;
+    dl->AddRectFilled(ImVec2(static_cast<float>(x) - 3.0f, static_cast<float>(y) - 1.0f),
+                      ImVec2(static_cast<float>(x + size.x) + 3.0f, static_cast<float>(y + size.y) + 1.0f),
+                      rgba(0, 0, 0, 0.55f), 3.0f);
+    dl->AddText(iv(Eigen::Vector2d(x, y)), rgba(1, 1, 1, 0.95f), label);
   }
 }
 
