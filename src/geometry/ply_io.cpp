@@ -47,6 +47,7 @@ struct Property {
   Type type = Type::f32;
   bool is_list = false;
   Type count_type = Type::u8;
+  std::size_t line = 0;  // of its header declaration
 };
 
 struct Element {
@@ -218,6 +219,11 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
         fail(file, ln, "expected 'element <name> <count>' with a non-negative integer count");
       e.name = std::string(args[0]);
       e.line = ln;
+      if (e.name == "vertex" || e.name == "face")  // other elements are skipped, repeats and all
+        for (const Element& earlier : elements)
+          if (earlier.name == e.name)
+            fail(file, ln, "a second '" + e.name + "' element (the first is on line " + std::to_string(earlier.line) +
+                               "): which one holds the mesh is ambiguous");
       elements.push_back(std::move(e));
     } else if (kw == "property") {
       if (elements.empty()) fail(file, ln, "'property' before any 'element'");
@@ -233,6 +239,13 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
           fail(file, ln, "expected 'property <type> <name>' with a known type, found '" + printable(line) + "'");
         p.name = std::string(args[1]);
       }
+      // A name declared twice would be read from one of its columns and the other ignored:
+      // which coordinate the file meant is not knowable.
+      for (const Property& earlier : elements.back().props)
+        if (earlier.name == p.name)
+          fail(file, ln, "element '" + printable(elements.back().name) + "' declares property '" + printable(p.name) +
+                             "' twice (first on line " + std::to_string(earlier.line) + ")");
+      p.line = ln;
       elements.back().props.push_back(std::move(p));
     } else {
       fail(file, ln, "unknown PLY header keyword '" + printable(kw) + "'");

@@ -482,10 +482,21 @@ TEST_CASE("PLY error messages") {
       {"ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\n"
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n",
        ":3: truncated: the header declares 1000000000 'vertex' elements"},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float x\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       ":6: element 'vertex' declares property 'x' twice (first on line 4)"},
+      {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", nullptr},  // the control: the same header, once each
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nelement vertex 3\nproperty float x\nend_header\n",
+       ":9: a second 'vertex' element (the first is on line 3): which one holds the mesh is ambiguous"},
   };
   int i = 0;
   for (const Case& c : cases) {
     auto p = write_text(dir, numbered(i++, ".ply"), c.content);
+    if (!c.expected) {
+      CHECK(read_mesh(p).num_faces() == 1);
+      continue;
+    }
     std::string msg = message_of<InvalidInputError>([&] { read_mesh(p); });
     CAPTURE(msg);
     CHECK(msg.find(p.string() + (c.expected[0] == ':' ? "" : ": ") + c.expected) != std::string::npos);
