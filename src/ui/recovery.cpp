@@ -13,6 +13,7 @@
 #include <ctime>
 #include <system_error>
 
+#include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
 #include "session/fnv1a_hash.h"
 #include "session/session_pose.h"
@@ -54,7 +55,19 @@ RecoveryFiles recovery_files_for(const std::filesystem::path& directory,
                                  const std::string& display_name) {
   const std::string stem = "recovery-" + sanitise(display_name) + "-" + hex64(fnv1a(document_key)).substr(0, 12);
   const std::filesystem::path session = directory / (stem + ".session.json");
-  return {session, directory / (stem + ".mesh.obj"), pose_path_for(session), directory / (stem + ".lock")};
+  return {session,
+          directory / (stem + ".mesh.obj"),
+          pose_path_for(session),
+          directory / (stem + ".lock"),
+          directory / (stem + ".2.mesh.obj"),
+          directory / (stem + ".2.pose")};
+}
+
+bool RecoveryFiles::is_mesh_copy(const std::filesystem::path& path) const {
+  std::error_code ec;
+  for (int slot = 0; slot < 2; ++slot)
+    if (std::filesystem::equivalent(path, mesh_slot(slot), ec)) return true;
+  return false;
 }
 
 std::optional<RecoveryCandidate> find_recovery(
@@ -85,8 +98,10 @@ std::optional<RecoveryCandidate> find_recovery(
 void remove_recovery(const RecoveryFiles& files) noexcept {
   std::error_code ec;
   std::filesystem::remove(files.session, ec);
-  std::filesystem::remove(files.mesh, ec);
-  std::filesystem::remove(files.pose, ec);
+  for (int slot = 0; slot < 2; ++slot) {
+    std::filesystem::remove(files.mesh_slot(slot), ec);
+    std::filesystem::remove(files.pose_slot(slot), ec);
+  }
 }
 
 Autosaver::Autosaver(RecoveryFiles files, std::chrono::milliseconds interval)
@@ -154,7 +169,7 @@ void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>&
   if (locked_elsewhere_) return;  // the files are another editor's live work
   WriteJob job;
   job.session = session;
-  job.session.mesh_path = std::filesystem::absolute(copy_mesh ? files_.mesh : session.mesh_path);
+  if (!copy_mesh) job.session.mesh_path = std::filesystem::absolute(session.mesh_path);  // else the helper's slot
   job.rest = rest;
   job.copy_mesh = copy_mesh;
   job.pose = pose;
@@ -172,32 +187,86 @@ void Autosaver::write(const Session& session, const std::shared_ptr<const Mesh>&
 Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
   try {
     // A session that cannot be saved (a setting out of range) leaves the files as they were:
-    // the last recovery stays restorable. (An I/O failure part-way, a full disk, can leave a
-    // mesh copy or pose newer than the session: its restore then names the mismatch, or
-    // solves from rest, where removing the files had left nothing.)
+    // the last recovery stays restorable. So does an I/O failure part-way (a full disk): the
+    // new mesh copy and pose go to the slots the session on disk does not name.
     job.session.pose.reset();
     check_session_savable(files_.session, job.session);
     std::filesystem::create_directories(files_.session.parent_path());
-    if (job.copy_mesh && (copied_mesh_ != job.rest.get() || !std::filesystem::exists(files_.mesh))) {
-      write_mesh(files_.mesh, *job.rest);
-      copied_mesh_ = job.rest.get();
-    }
+    learn_named_slots();
+    const int mesh_slot = job.copy_mesh ? write_mesh_slot(job.rest) : -1;
+    if (mesh_slot >= 0) job.session.mesh_path = std::filesystem::absolute(files_.mesh_slot(mesh_slot));
     // The pose before the session that names it, as a save does; none for the rest pose.
     const bool posed = job.pose && job.rest && is_saved_pose(*job.pose, job.rest->V);
-    if (posed) {
-      if (job.pose != pose_on_disk_ || !std::filesystem::exists(files_.pose)) {
-        pose_on_disk_.reset();  // until the new one is whole
-        write_pose_file(files_.pose, *job.pose);
-        pose_on_disk_ = job.pose;
-        pose_on_disk_hash_ = pose_hash(*job.pose);
-      }
-      job.session.pose =
-          SessionPose{std::filesystem::absolute(files_.pose), pose_on_disk_hash_, job.pose_converged, job.pose_energy};
-    }
+    const int pose_slot = posed ? write_pose_slot(job.pose) : -1;
+    if (pose_slot >= 0)
+      job.session.pose = SessionPose{std::filesystem::absolute(files_.pose_slot(pose_slot)),
+                                     pose_hash_in_slot_[pose_slot], job.pose_converged, job.pose_energy};
     save_session(files_.session, job.session);
+    named_mesh_slot_ = mesh_slot;
+    named_pose_slot_ = pose_slot;
+    remove_stale_slots(mesh_slot, pose_slot);
     return {};
   } catch (const std::exception& e) {
     return {e.what()};
+  }
+}
+
+// Once per autosaver: a recovery session left by an earlier run (restored, or offered and not
+// yet answered) names slots this one must not write over first.
+void Autosaver::learn_named_slots() {
+  if (slots_known_) return;
+  slots_known_ = true;
+  std::error_code ec;
+  if (!std::filesystem::exists(files_.session, ec)) return;
+  try {
+    const Session on_disk =
+        parse_session(read_regular_file(files_.session), files_.session.string(), files_.session.parent_path());
+    for (int slot = 0; slot < 2; ++slot) {
+      if (std::filesystem::equivalent(on_disk.mesh_path, files_.mesh_slot(slot), ec)) named_mesh_slot_ = slot;
+      if (on_disk.pose && std::filesystem::equivalent(on_disk.pose->path, files_.pose_slot(slot), ec))
+        named_pose_slot_ = slot;
+    }
+  } catch (const std::exception&) {
+    // Unreadable: it restores nothing either way, and is replaced by this write.
+  }
+}
+
+int Autosaver::write_mesh_slot(const std::shared_ptr<const Mesh>& rest) {
+  std::error_code ec;
+  for (int slot = 0; slot < 2; ++slot)  // the copy is on disk already (the next write after a pose change)
+    if (!mesh_in_slot_[slot].owner_before(rest) && !rest.owner_before(mesh_in_slot_[slot]) &&
+        !mesh_in_slot_[slot].expired() && std::filesystem::exists(files_.mesh_slot(slot), ec))
+      return slot;
+  const int slot = named_mesh_slot_ == 0 ? 1 : 0;
+  mesh_in_slot_[slot].reset();  // until the new one is whole
+  write_mesh(files_.mesh_slot(slot), *rest);
+  mesh_in_slot_[slot] = rest;
+  return slot;
+}
+
+int Autosaver::write_pose_slot(const std::shared_ptr<const Eigen::MatrixX3d>& pose) {
+  std::error_code ec;
+  for (int slot = 0; slot < 2; ++slot)
+    if (pose_in_slot_[slot] == pose && std::filesystem::exists(files_.pose_slot(slot), ec)) return slot;
+  const int slot = named_pose_slot_ == 0 ? 1 : 0;
+  pose_in_slot_[slot].reset();
+  write_pose_file(files_.pose_slot(slot), *pose);
+  pose_in_slot_[slot] = pose;
+  pose_hash_in_slot_[slot] = pose_hash(*pose);
+  return slot;
+}
+
+void Autosaver::remove_stale_slots(int mesh_slot, int pose_slot) {
+  std::error_code ec;
+  for (int slot = 0; slot < 2; ++slot) {
+    if (slot != mesh_slot) {
+      std::filesystem::remove(files_.mesh_slot(slot), ec);
+      mesh_in_slot_[slot].reset();
+    }
+    if (slot != pose_slot) {
+      std::filesystem::remove(files_.pose_slot(slot), ec);
+      pose_in_slot_[slot].reset();
+    }
   }
 }
 
@@ -223,8 +292,12 @@ void Autosaver::forget(std::uint64_t change_count) noexcept {
   written_pose_.reset();
   holds_work_ = false;
   if (writer_.wait_idle(std::chrono::milliseconds(0))) {  // the helper's state, while it is idle
-    copied_mesh_ = nullptr;
-    pose_on_disk_.reset();
+    slots_known_ = false;  // the files may be gone or another run's: learnt again at the next write
+    named_mesh_slot_ = named_pose_slot_ = -1;
+    for (int slot = 0; slot < 2; ++slot) {
+      mesh_in_slot_[slot].reset();
+      pose_in_slot_[slot].reset();
+    }
   }
 }
 

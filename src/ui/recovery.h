@@ -6,7 +6,10 @@
 //
 // Layout: DIR/recovery-<name>-<hash>.session.json, plus DIR/recovery-<name>-<hash>.mesh.obj
 // when the rest mesh exists only in memory (the built-in demo, or after "apply as rest pose"),
-// and DIR/recovery-<name>-<hash>.pose when the pose on screen is not the rest pose.
+// and DIR/recovery-<name>-<hash>.pose when the pose on screen is not the rest pose. The mesh
+// copy and the pose each have a second slot (.2.mesh.obj, .2.pose): a new one is written to the
+// slot the session on disk does not name, then the session, then the stale slot is removed, so
+// a write that fails part-way (a full disk) leaves the last session with the files it names.
 // DIR is $XDG_STATE_HOME/arapedit, else $HOME/.local/state/arapedit. <hash> identifies the
 // document (its session or mesh path, or "demo"), so two documents never share a file.
 // Thread-safety: functions are reentrant; an Autosaver is used by one thread.
@@ -31,6 +34,13 @@ struct RecoveryFiles {
   std::filesystem::path mesh;     ///< the rest mesh copy (used only when the mesh is not on disk)
   std::filesystem::path pose;     ///< the pose on screen (session_pose.h), when not the rest pose
   std::filesystem::path lock;     ///< held by the editor that has the document open (Autosaver)
+  std::filesystem::path mesh_spare, pose_spare;  ///< the second slots of mesh and pose
+
+  /// The mesh copy's or the pose's file in slot 0 or 1.
+  [[nodiscard]] const std::filesystem::path& mesh_slot(int slot) const { return slot == 0 ? mesh : mesh_spare; }
+  [[nodiscard]] const std::filesystem::path& pose_slot(int slot) const { return slot == 0 ? pose : pose_spare; }
+  /// `path` is one of the mesh copy's slots (a restored session's mesh is the recovery copy).
+  [[nodiscard]] bool is_mesh_copy(const std::filesystem::path& path) const;
 };
 
 /// The recovery files for a document identified by `document_key` (e.g. the absolute session
@@ -48,7 +58,8 @@ struct RecoveryCandidate {
 std::optional<RecoveryCandidate> find_recovery(const RecoveryFiles& files,
                                                const std::optional<std::filesystem::path>& document);
 
-/// Removes both recovery files; missing files are fine. Never throws.
+/// Removes the recovery files (session, both slots of mesh and pose); missing files are fine.
+/// Never throws.
 void remove_recovery(const RecoveryFiles& files) noexcept;
 
 /// Decides when to autosave and writes the files.
@@ -133,11 +144,18 @@ class Autosaver {
   bool holds_work_ = false;  // the files hold this document's work (written, not cleared since)
   int lock_fd_ = -1;
   bool locked_elsewhere_ = false;
-  // The helper's own state (touched only by run_write, or while the helper is idle): what the
-  // files on disk hold, so a write replaced before it started is made up by the next.
-  const Mesh* copied_mesh_ = nullptr;
-  std::shared_ptr<const Eigen::MatrixX3d> pose_on_disk_;
-  std::uint64_t pose_on_disk_hash_ = 0;
+  // The helper's own state (touched only by run_write, or while the helper is idle): what each
+  // slot's file holds and which slot the session on disk names (-1: none), so a write replaced
+  // before it started is made up by the next and a new file never replaces a named one.
+  void learn_named_slots();
+  int write_mesh_slot(const std::shared_ptr<const Mesh>& rest);
+  int write_pose_slot(const std::shared_ptr<const Eigen::MatrixX3d>& pose);
+  void remove_stale_slots(int mesh_slot, int pose_slot);
+  bool slots_known_ = false;
+  int named_mesh_slot_ = -1, named_pose_slot_ = -1;
+  std::weak_ptr<const Mesh> mesh_in_slot_[2];
+  std::shared_ptr<const Eigen::MatrixX3d> pose_in_slot_[2];
+  std::uint64_t pose_hash_in_slot_[2] = {0, 0};
   // Last: its destructor joins the helper before the state above goes.
   LatestWinsWorker<WriteJob, WriteOutcome> writer_;
 };

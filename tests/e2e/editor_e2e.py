@@ -683,19 +683,21 @@ def test_recovery(exe, out):
         # The pose on screen is kept beside it once the solve has settled (the next autosave
         # after the pose changed writes it); the restore continues from there.
         settled_pose = ed.settled()["pose"]
-        recovery_pose = recovery[: -len(".session.json")] + ".pose"
+        # Either of the pose's two slots (a new pose goes beside the one the session names).
+        pose_slots = [recovery[: -len(".session.json")] + suffix for suffix in (".pose", ".2.pose")]
 
         def autosaved_pose():
             try:
                 with open(recovery) as f:
                     pose = json.load(f).get("pose", {})
                 # The settled pose, kept as the converged answer it is.
-                return pose.get("path") == os.path.basename(recovery_pose) and "converged" in pose \
-                    and os.path.exists(recovery_pose)
+                named = os.path.join(os.path.dirname(recovery), pose.get("path", ""))
+                return named if named in pose_slots and "converged" in pose and os.path.exists(named) else None
             except (OSError, ValueError):
-                return False
+                return None
 
-        ed.wait("the recovery file to name the pose beside it", lambda s: autosaved_pose(), 15.0)
+        recovery_pose = autosaved_pose() or ed.wait("the recovery file to name the pose beside it",
+                                                    lambda s: autosaved_pose(), 15.0) and autosaved_pose()
 
         # A second window on the same document: the recovery file is the first one's live work,
         # neither offered there nor deleted.
@@ -794,7 +796,7 @@ def test_recovery(exe, out):
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
         ed.click_widget("unsaved.discard")
         ed.expect_exit("Ctrl+Q, Don't save")
-        if os.path.exists(recovery) or os.path.exists(recovery_pose):
+        if os.path.exists(recovery) or any(os.path.exists(p) for p in pose_slots):
             raise Failure("'Don't save' left a recovery file behind")
         log("recovery test passed")
     finally:

@@ -184,3 +184,76 @@ TEST_CASE("an autosave of a session that cannot be saved leaves the last recover
   CHECK(file_bytes(files.pose) == pose_bytes);
   CHECK_FALSE(saver.due(2, now));  // counted as done: the next change tries again, not every frame
 }
+
+TEST_CASE("an autosave writes a new mesh copy or pose beside the files the recovery session names, never over them") {
+  // A write that fails after the new pose or mesh copy but before the session (a full disk)
+  // must leave the last session with the very files it names, so each new file goes to the
+  // slot that session does not name.
+  const auto dir = test::scratch_dir("recovery_slots");
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir, "demo", "cactus-demo");
+  Document doc;
+  const auto now = ui::Autosaver::Clock::now();
+  auto named = [&] {
+    const LoadedSession loaded = open_session_with_mesh(files.session);
+    REQUIRE(loaded.session.pose);
+    return std::pair{std::filesystem::absolute(loaded.session.mesh_path), std::filesystem::absolute(loaded.session.pose->path)};
+  };
+  std::pair<std::filesystem::path, std::filesystem::path> third;
+  {
+    ui::Autosaver saver(files, std::chrono::milliseconds(0));
+    saver.note_change(1, now);
+    saver.write(doc.session, doc.mesh, true, posed(*doc.mesh, 0.1), 1, now);
+    REQUIRE(saver.wait_written(kWait));
+    REQUIRE_FALSE(saver.take_error());
+    const auto first = named();
+    CHECK(files.is_mesh_copy(first.first));
+
+    const auto second_pose = posed(*doc.mesh, 0.2);
+    saver.write(doc.session, doc.mesh, true, second_pose, 1, now);
+    REQUIRE(saver.wait_written(kWait));
+    REQUIRE_FALSE(saver.take_error());
+    const auto second = named();
+    CHECK(second.first == first.first);    // the same mesh object: its copy is not written again
+    CHECK(second.second != first.second);  // the new pose beside the named one, not over it
+    CHECK_FALSE(std::filesystem::exists(first.second));  // then the stale slot goes
+    CHECK(open_session_with_mesh(files.session).pose->isApprox(*second_pose));
+
+    // A new rest mesh (apply as rest pose): its copy beside the named one too.
+    auto moved = std::make_shared<Mesh>(*doc.mesh);
+    moved->V.col(1).array() += 0.5;
+    Session moved_session = doc.session;
+    moved_session.fingerprint = fingerprint_of(*moved);
+    const std::shared_ptr<const Mesh> moved_mesh = moved;
+    saver.write(moved_session, moved_mesh, true, posed(*moved_mesh, 0.1), 2, now);
+    REQUIRE(saver.wait_written(kWait));
+    REQUIRE_FALSE(saver.take_error());
+    third = named();
+    CHECK(third.first != second.first);
+    CHECK_FALSE(std::filesystem::exists(second.first));
+    CHECK(files.is_mesh_copy(third.first));
+  }
+  // A later run (the work restored) learns which slots the session on disk names before its
+  // first write.
+  {
+    Document later;
+    auto moved = std::make_shared<Mesh>(*later.mesh);
+    moved->V.col(1).array() += 0.5;
+    Session moved_session = later.session;
+    moved_session.fingerprint = fingerprint_of(*moved);
+    const std::shared_ptr<const Mesh> moved_mesh = moved;
+    ui::Autosaver saver(files, std::chrono::milliseconds(0));
+    saver.note_change(1, now);
+    saver.write(moved_session, moved_mesh, true, posed(*moved_mesh, 0.3), 1, now);
+    REQUIRE(saver.wait_written(kWait));
+    REQUIRE_FALSE(saver.take_error());
+    const auto fourth = named();
+    CHECK(fourth.first != third.first);
+    CHECK(fourth.second != third.second);
+    saver.clear(1);
+  }
+  for (int slot = 0; slot < 2; ++slot) {
+    CHECK_FALSE(std::filesystem::exists(files.mesh_slot(slot)));
+    CHECK_FALSE(std::filesystem::exists(files.pose_slot(slot)));
+  }
+  CHECK_FALSE(std::filesystem::exists(files.session));
+}

@@ -640,8 +640,7 @@ void EditorApp::finish_restore(OpenedFile& file) {
   const ui::RecoveryCandidate candidate = *restoring_;
   restoring_.reset();
   recovery_unresolved_ = false;  // restored: the files are this session's autosave from here on
-  std::error_code ec;
-  const bool mesh_is_copy = std::filesystem::equivalent(file.doc.session.mesh_path, candidate.files.mesh, ec);
+  const bool mesh_is_copy = candidate.files.is_mesh_copy(file.doc.session.mesh_path);
   ui::EditorDocument doc = std::move(file.doc);
   // The recovery copy of an in-memory mesh is temporary: keep the document's own mesh path
   // (a save writes the mesh beside the session when it is not on disk).
