@@ -290,7 +290,7 @@ void write_file_atomically(const std::filesystem::path& requested,
   if (::rename(temp.c_str(), path.c_str()) != 0) {
     int err = errno;
     discard();
-    fail(requested, "cannot replace the file", err);
+    fail(requested, had_old ? "cannot replace the file" : "cannot create the file", err);
   }
   // Make the rename itself durable.
   int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

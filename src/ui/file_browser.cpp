@@ -1,6 +1,7 @@
 #include "ui/file_browser.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <system_error>
 
 #include "geometry/file_names.h"
@@ -78,6 +79,15 @@ void FileBrowser::refresh() {
 
 std::filesystem::path FileBrowser::chosen_path() const {
   if (file_name.empty()) return {};
+  // "~" and "~/..." are the home folder, as in a shell (and Blender's and GTK's dialogs).
+  if ((file_name == "~" || file_name.starts_with("~/"))) {
+    const char* home = std::getenv("HOME");
+    if (home != nullptr && *home != '\0') {
+      const std::string inside = file_name.size() > 2 ? file_name.substr(2) : std::string();
+      const std::filesystem::path folder(home);
+      return (inside.empty() ? folder : folder / inside).lexically_normal();
+    }
+  }
   const std::filesystem::path p(file_name);
   return p.is_absolute() ? p : directory_ / p;
 }

@@ -34,7 +34,8 @@ class FileBrowser {
   [[nodiscard]] const std::string& error() const { return error_; }
   [[nodiscard]] const std::vector<std::string>& extensions() const { return extensions_; }
 
-  /// The file name field: a plain name resolves inside directory(), an absolute path as is.
+  /// The file name field: a plain name resolves inside directory(), an absolute path as is,
+  /// "~" or "~/name" inside $HOME.
   std::string file_name;
   [[nodiscard]] std::filesystem::path chosen_path() const;
   /// True if `name` has one of the filter's extensions (case-insensitive), or no filter is set.

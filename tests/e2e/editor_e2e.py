@@ -469,9 +469,25 @@ def test_edit(exe, out):
         if "saved converged (energy " not in info:
             raise Failure(f"session info does not say the saved pose is converged:\n{info}")
 
+        # Save as into a folder that does not exist: said in the dialog, which stays open with
+        # the keyboard in its name field, so the corrected name can be typed at once.
+        missing = os.path.join(work, "no-such-folder", "x.session.json")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", missing)
+        s = ed.wait("the missing folder said in the dialog",
+                    lambda s: "No such folder" in s["dialog_refusal"] and s["modal"] == "Save session as")
+        log(f"Save as into a missing folder: {s['dialog_refusal']}")
+        corrected = os.path.join(work, "corrected.session.json")
+        ed.key("ctrl+a")
+        xdotool("type", "--delay", "40", corrected)
+        ed.wait("the corrected name typed into the name field", lambda s: s["dialog_file_name"] == corrected)
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        log("the corrected name, typed straight after the refusal, went into the name field")
+
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
-        # same Enter once closed it in the frame it appeared, leaving the failure unseen).
-        ed.enter_in_dialog("ctrl+shift+s", "Save session as", os.path.join(work, "no-such-folder", "x.session.json"))
+        # same Enter once closed it in the frame it appeared, leaving the failure unseen). A
+        # name longer than a file name may be passes every check before the write.
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", os.path.join(work, "x" * 300 + ".session.json"))
         s = ed.wait("the save error", lambda s: s["modal"] == "error" and len(s["errors"]) == 1)
         ed.frames(6)
         if ed.status()["modal"] != "error":

@@ -17,6 +17,7 @@ arapedit_add_test(test_ui
     test_editor_document.cpp
     test_selection_import.cpp
     test_recovery.cpp
+    test_file_browser.cpp
   LIBS arapedit_ui
   LABELS ui)
 

@@ -192,6 +192,7 @@ void EditorApp::open_file_dialog(int mode) {
   dialog_mode_ = mode;
   dialog_just_opened_ = true;
   overwrite_asked_.reset();
+  dialog_refusal_.clear();  // the last dialog's complaint is not about this one
   std::filesystem::path dir = std::filesystem::current_path();
   if (document_path_) {
     dir = document_path_->parent_path();
@@ -334,6 +335,9 @@ void EditorApp::draw_file_dialog() {
   }
 
   if (accept) {
+    // Whatever keeps the dialog open below, the name field keeps the keyboard: Enter had left
+    // it, and the next thing typed (the corrected name) went nowhere.
+    refocus_file_name_ = true;
     std::filesystem::path chosen = browser_.chosen_path();
     std::error_code ec;
     if (chosen.empty()) {
@@ -344,6 +348,17 @@ void EditorApp::draw_file_dialog() {
       accept = false;
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
+    }
+    if (accept && reads && !std::filesystem::exists(chosen, ec)) {
+      // Said here, the dialog still open on its folder to pick another (closing it for an error
+      // box had lost the folder the user was in).
+      dialog_refusal_ = "No such file: " + chosen.string();
+      accept = false;
+    }
+    if (accept && !reads && !std::filesystem::is_directory(chosen.parent_path(), ec)) {
+      dialog_refusal_ = "No such folder: " + chosen.parent_path().string() + " (the " +
+                        (dialog_mode_ == kDialogSaveSession ? "session" : "file") + " goes into an existing folder)";
+      accept = false;
     }
     if (accept && !reads) {
       dialog_refusal_ = refusal_to_write(dialog_mode_, chosen);
