@@ -166,7 +166,7 @@ Session session_from_dmat(const Mesh& mesh, const std::filesystem::path& mesh_pa
     HandleGroup g;
     g.name = "group " + std::to_string(id);
     g.role = HandleRole::movable;
-    g.color = group_palette_color(static_cast<int>(s.groups.size()));
+    g.color = group_role_color(g.role, static_cast<int>(s.groups.size()));  // all movable
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (int v : vertices) c += mesh.V.row(v).transpose();
     g.pivot = c / static_cast<double>(vertices.size());

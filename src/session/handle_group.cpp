@@ -15,12 +15,33 @@ const char* to_string(HandleRole role) {
   return "movable";
 }
 
-Eigen::Vector3d group_palette_color(int index) {
-  // Distinct hues that read well on the clay surface.
-  static const Eigen::Vector3d kPalette[] = {{0.16, 0.55, 0.95}, {0.95, 0.55, 0.10}, {0.20, 0.75, 0.35},
-                                             {0.80, 0.30, 0.85}, {0.95, 0.80, 0.15}, {0.10, 0.75, 0.80},
-                                             {0.90, 0.35, 0.45}, {0.55, 0.45, 0.95}};
-  return kPalette[static_cast<std::size_t>(std::max(index, 0)) % std::size(kPalette)];
+namespace {
+// Hues that read well on the clay surface and stay apart from the selection's yellow-white.
+// Each role's first colour is the demo sessions' (base and root blue, the arm tip orange).
+constexpr double kAnchorPalette[][3] = {{0.35, 0.45, 0.85}, {0.16, 0.62, 0.92}, {0.50, 0.38, 0.85}, {0.12, 0.70, 0.75}};
+constexpr double kMovablePalette[][3] = {{0.95, 0.55, 0.10}, {0.20, 0.75, 0.35}, {0.85, 0.30, 0.75},
+                                         {0.90, 0.80, 0.15}, {0.90, 0.32, 0.35}, {0.60, 0.82, 0.20}};
+
+template <std::size_t N>
+Eigen::Vector3d palette_entry(const double (&palette)[N][3], int index) {
+  const auto& c = palette[static_cast<std::size_t>(std::max(index, 0)) % N];
+  return {c[0], c[1], c[2]};
+}
+
+template <std::size_t N>
+bool in_palette(const double (&palette)[N][3], const Eigen::Vector3d& color) {
+  return std::any_of(std::begin(palette), std::end(palette),
+                     [&](const double (&c)[3]) { return color == Eigen::Vector3d(c[0], c[1], c[2]); });
+}
+}  // namespace
+
+Eigen::Vector3d group_role_color(HandleRole role, int index_within_role) {
+  return role == HandleRole::anchor ? palette_entry(kAnchorPalette, index_within_role)
+                                    : palette_entry(kMovablePalette, index_within_role);
+}
+
+bool is_role_default_color(HandleRole role, const Eigen::Vector3d& color) {
+  return role == HandleRole::anchor ? in_palette(kAnchorPalette, color) : in_palette(kMovablePalette, color);
 }
 
 HandleRole handle_role_from_string(std::string_view name) {

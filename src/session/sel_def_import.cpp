@@ -147,10 +147,10 @@ Session import_sel_def(const Mesh& mesh, const std::filesystem::path& mesh_path,
   HandleGroup fixed, handle;
   fixed.name = "fixed";
   fixed.role = HandleRole::anchor;
-  fixed.color = Eigen::Vector3d(0.35, 0.45, 0.85);
+  fixed.color = group_role_color(HandleRole::anchor, 0);
   handle.name = "handle";
   handle.role = HandleRole::movable;
-  handle.color = Eigen::Vector3d(0.95, 0.55, 0.10);
+  handle.color = group_role_color(HandleRole::movable, 0);
   for (std::size_t v = 0; v < status.size(); ++v) {
     if (status[v] == 0) fixed.vertices.push_back(static_cast<int>(v));
     if (status[v] == 2) handle.vertices.push_back(static_cast<int>(v));

@@ -35,9 +35,13 @@ const char* to_string(HandleRole role);
 /// \throw InvalidInputError naming the accepted values.
 HandleRole handle_role_from_string(std::string_view name);
 
-/// The colour of the index-th group where nothing chose one (a file without colours, an
-/// import, a new group in the editor): eight distinguishable colours, cycled.
-Eigen::Vector3d group_palette_color(int index);
+/// The colour of a group where nothing chose one (a file without colours, an import, a new
+/// group in the editor), by its role and how many groups of that role come before it: anchors
+/// in blues, movable groups in warm and green hues, so a colour tells the role at a glance.
+Eigen::Vector3d group_role_color(HandleRole role, int index_within_role);
+/// `color` is one of `role`'s default colours (a role switch then recolours the group; a
+/// colour the user chose stays).
+bool is_role_default_color(HandleRole role, const Eigen::Vector3d& color);
 
 /// A named set of vertices moved together. Vertex indices refer to the mesh's vertex order.
 struct HandleGroup {

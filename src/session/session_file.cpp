@@ -29,6 +29,7 @@
 // rotation, pivot, vertices. Optional (defaults): solver and each of its keys, color, visible,
 // camera.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -334,7 +335,9 @@ void parse_solver(const Reader& r, const json& root, Session& s) {
   }
 }
 
-HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index) {
+// `earlier_of_role`: how many groups of each role (anchor, movable) come before this one, for
+// the default colour of a group that has none in the file.
+HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index, std::array<int, 2>& earlier_of_role) {
   const std::string at = "groups[" + std::to_string(index) + "]";
   r.expect_object(gj, at);
   r.warn_unknown(gj, at, {"name", "role", "translation", "rotation", "pivot", "color", "visible", "vertices"});
@@ -363,7 +366,8 @@ HandleGroup parse_group(const Reader& r, const json& gj, std::size_t index) {
   }
 
   g.pivot = r.vec3(r.require(gj, "pivot", at), at + ".pivot");
-  g.color = group_palette_color(static_cast<int>(index));  // none in the file
+  int& earlier = earlier_of_role[g.role == HandleRole::anchor ? 0 : 1];
+  g.color = group_role_color(g.role, earlier++);  // none in the file
   if (auto* c = r.find(gj, "color")) g.color = r.vec3(*c, at + ".color");
   if (auto* v = r.find(gj, "visible")) g.visible = r.boolean(*v, at + ".visible");
 
@@ -634,8 +638,9 @@ Session parse_session(std::string_view text, const std::string& source, const st
   parse_solver(r, root, s);
   const json& groups = r.array(r.require(root, "groups", ""), "groups");
   s.groups.reserve(groups.size());
+  std::array<int, 2> earlier_of_role{};
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
-    s.groups.push_back(parse_group(r, groups[gi], gi));
+    s.groups.push_back(parse_group(r, groups[gi], gi, earlier_of_role));
   // Read as they are (sessions from other tools), but said: messages and the editor's history
   // name groups by name.
   for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {

@@ -88,8 +88,9 @@ int add_group_from_selection(EditorDocument& doc, HandleRole role, const std::st
   group.vertices = vertices;
   group.role = role;
   group.pivot = rest_centroid(*doc.rest, vertices);
-  group.color = role == HandleRole::anchor ? Eigen::Vector3d(0.93, 0.33, 0.29)
-                                           : group_palette_color(static_cast<int>(groups.size()));
+  group.color = group_role_color(role, static_cast<int>(std::count_if(
+                                           groups.begin(), groups.end(),
+                                           [&](const HandleGroup& g) { return g.role == role; })));
   if (role == HandleRole::movable) {
     Eigen::MatrixX3d from(static_cast<Eigen::Index>(vertices.size()), 3);
     Eigen::MatrixX3d to(from.rows(), 3);
@@ -145,7 +146,15 @@ std::string rename_group(EditorDocument& doc, int group, const std::string& type
 
 void set_group_role(EditorDocument& doc, int group, HandleRole role) {
   check_group(doc, group);
-  doc.session.groups[static_cast<std::size_t>(group)].role = role;
+  HandleGroup& g = doc.session.groups[static_cast<std::size_t>(group)];
+  if (g.role == role) return;
+  // A default colour follows the role (an orange anchor reads as movable); a chosen one stays.
+  if (is_role_default_color(g.role, g.color)) {
+    int earlier = 0;
+    for (int k = 0; k < group; ++k) earlier += doc.session.groups[static_cast<std::size_t>(k)].role == role ? 1 : 0;
+    g.color = group_role_color(role, earlier);
+  }
+  g.role = role;
 }
 
 void select_group(EditorDocument& doc, int group) {

@@ -73,6 +73,8 @@ void delete_group(EditorDocument& doc, int group);
 /// (messages and the history name groups by name: two alike could not be told apart).
 /// Returns the name given.
 std::string rename_group(EditorDocument& doc, int group, const std::string& name);
+/// A colour that is the old role's default becomes the new role's (see group_role_color); a
+/// colour the user chose stays.
 void set_group_role(EditorDocument& doc, int group, HandleRole role);
 /// Selects exactly the group's vertices and makes it active.
 void select_group(EditorDocument& doc, int group);

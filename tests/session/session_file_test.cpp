@@ -293,3 +293,26 @@ TEST_CASE("save -> load -> save is byte-identical for a quaternion a few ulps of
   const std::string second = session_to_json(parse_session(first, "first save", dir), dir);
   CHECK(first == second);
 }
+
+TEST_CASE("session: a group with no colour in the file takes its role's default colour") {
+  SessionFixture f = make_session_fixture("session_no_colours");
+  std::string text = session_to_json(f.session, f.dir);
+  // Another tool's file: the same groups without "color".
+  std::string stripped;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string line = text.substr(start, end - start);
+    if (line.find("\"color\"") == std::string::npos) stripped += line + "\n";
+    start = end + 1;
+  }
+  REQUIRE(stripped.size() < text.size());
+  const Session s = parse_session(stripped, "other-tool.json", f.dir);
+  int anchors = 0, movables = 0;
+  for (const HandleGroup& g : s.groups) {
+    int& earlier = g.role == HandleRole::anchor ? anchors : movables;
+    CHECK(g.color == group_role_color(g.role, earlier++));
+  }
+  CHECK(anchors >= 1);
+  CHECK(movables >= 1);
+}

@@ -126,3 +126,35 @@ TEST_CASE("applying a pose as the rest shape keeps the handles where they were d
   CHECK_THROWS_AS(ui::apply_as_rest_pose(doc, bad), InvalidInputError);
   CHECK_THROWS_AS(ui::apply_as_rest_pose(doc, pose.topRows(3)), InvalidInputError);
 }
+
+TEST_CASE("a group's default colour tells its role, and follows a role switch; a chosen colour stays") {
+  ui::EditorDocument doc = bar_document();
+  const Eigen::MatrixX3d& rest = doc.rest->V;
+  // The first movable group of a new document is not the anchors' blue (it had been, while
+  // anchors were red: the demo had taught blue = anchor).
+  select(doc, {0, 1});
+  ui::add_group_from_selection(doc, HandleRole::movable, "tip", rest);
+  select(doc, {2, 3});
+  ui::add_group_from_selection(doc, HandleRole::anchor, "root", rest);
+  select(doc, {4, 5});
+  ui::add_group_from_selection(doc, HandleRole::movable, "middle", rest);
+  const auto& groups = doc.session.groups;
+  CHECK(groups[0].color == group_role_color(HandleRole::movable, 0));
+  CHECK(groups[1].color == group_role_color(HandleRole::anchor, 0));
+  CHECK(groups[2].color == group_role_color(HandleRole::movable, 1));  // the second movable one
+  CHECK(groups[0].color != groups[2].color);
+  for (int k = 0; k < 8; ++k) {
+    CHECK_FALSE(is_role_default_color(HandleRole::anchor, group_role_color(HandleRole::movable, k)));
+    CHECK_FALSE(is_role_default_color(HandleRole::movable, group_role_color(HandleRole::anchor, k)));
+  }
+
+  ui::set_group_role(doc, 0, HandleRole::anchor);  // no anchor before it: the first anchor colour
+  CHECK(groups[0].color == group_role_color(HandleRole::anchor, 0));
+  ui::set_group_role(doc, 0, HandleRole::movable);
+  CHECK(groups[0].color == group_role_color(HandleRole::movable, 0));
+
+  doc.session.groups[2].color = Eigen::Vector3d(0.1, 0.9, 0.9);  // chosen by the user
+  ui::set_group_role(doc, 2, HandleRole::anchor);
+  CHECK(groups[2].role == HandleRole::anchor);
+  CHECK(groups[2].color == Eigen::Vector3d(0.1, 0.9, 0.9));
+}
