@@ -124,6 +124,10 @@ std::string ModalTransform::describe(const GizmoDelta& delta) const {
   if (axis_ >= 0) {
     what += std::string(kind_ == ModalKind::grab ? " along " : " about ") + kAxisNames[axis_] +
             (local_ ? " (local)" : " (world)");
+  } else if (has_typed_value()) {
+    // A typed amount with no axis picked goes along world X, or about the view axis: said, as
+    // the axis is when one is picked.
+    what += kind_ == ModalKind::grab ? " along X (world)" : " about the view axis";
   }
   char buffer[128];
   if (has_typed_value() || negative_) {

@@ -113,6 +113,10 @@ TEST_CASE("modal transforms take a typed amount: a distance along the axis, an a
   ui::ModalTransform free_grab(ui::ModalKind::grab, pose, view, start);
   free_grab.type_character('2');
   CHECK(free_grab.update(elsewhere, {}).translation == Eigen::Vector3d(2, 0, 0));  // Blender: along X
+  CHECK(free_grab.describe(free_grab.update(elsewhere, {})).starts_with("Grab along X (world): 2 (typed"));
+  ui::ModalTransform free_rotate(ui::ModalKind::rotate, pose, view, start + Eigen::Vector2d(30, 0));
+  free_rotate.type_character('3');
+  CHECK(free_rotate.describe(free_rotate.update(elsewhere, {})).starts_with("Rotate about the view axis: 3 deg"));
 
   ui::ModalTransform rotate(ui::ModalKind::rotate, pose, view, start + Eigen::Vector2d(30, 0));
   rotate.toggle_axis(2);

@@ -814,6 +814,13 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
 }
 
 void EditorApp::make_group(HandleRole role) {
+  if (doc_.rest && doc_.selection.empty()) {
+    // Nothing went wrong: the next step is to select (as G with no active group says).
+    notice_ = std::string("Select vertices first (click, C brush, B box), then Ctrl+") +
+              (role == HandleRole::anchor ? "Shift+G makes an anchor group" : "G makes a movable group");
+    notice_time_ = std::chrono::steady_clock::now();
+    return;
+  }
   try {
     if (role == HandleRole::anchor && doc_.rest && positions_.rows() == doc_.rest->V.rows()) {
       // Vertices the pose has moved go back to rest once anchored: tell the user why they jump.
