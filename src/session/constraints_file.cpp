@@ -56,7 +56,8 @@ double parse_coordinate(std::string_view token, const std::filesystem::path& pat
 }
 
 // Lines are views into the file's text: a huge file is held once, not copied line by line.
-Constraints parse_constraints(std::string_view text, const std::filesystem::path& path, int num_vertices) {
+Constraints parse_constraints(std::string_view text, const std::filesystem::path& path, int num_vertices,
+                              std::vector<int>* lines) {
   refuse_nul_bytes(text, path.string(), "a constraints file");  // comments included
   std::string_view rest = text;
   int line_number = 0;
@@ -95,6 +96,7 @@ Constraints parse_constraints(std::string_view text, const std::filesystem::path
     const auto row = static_cast<Eigen::Index>(result.indices.size());
     for (int c = 0; c < 3; ++c) result.targets(row, c) = parse_coordinate(tokens[1 + c], path, line_number);
     result.indices.push_back(static_cast<int>(index));
+    if (lines) lines->push_back(line_number);
   }
   if (count < 0)  // no line to name
     throw InvalidInputError(path.string() + ": empty constraints file (expected the count K first)");
@@ -106,10 +108,11 @@ Constraints parse_constraints(std::string_view text, const std::filesystem::path
 
 }  // namespace
 
-Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices) {
+Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices, std::vector<int>* lines) {
   const std::string text = read_regular_file(
       path, [&](std::string_view head) { refuse_nul_bytes(head, path.string(), "a constraints file"); });
-  return parse_constraints(text, path, num_vertices);
+  if (lines) lines->clear();
+  return parse_constraints(text, path, num_vertices, lines);
 }
 
 void write_constraints_file(const std::filesystem::path& path, const Constraints& constraints) {

@@ -4,6 +4,7 @@
 // the mesh's vertex order, target position). '#' starts a comment; blank lines are ignored.
 // Thread-safety: reentrant.
 #include <filesystem>
+#include <vector>
 
 #include "solver/arap_solver.h"
 
@@ -12,7 +13,9 @@ namespace arapedit {
 /// \throw IOError if the file cannot be opened; InvalidInputError naming file and line for a
 ///        missing/negative count, fewer or more lines than K, non-numeric or non-finite values,
 ///        an index outside [0, num_vertices) or an index given twice.
-Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices);
+/// `lines`, when given, receives each constraint's line number (for messages about its values).
+Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices,
+                                  std::vector<int>* lines = nullptr);
 
 /// Writes atomically with full double precision (round-trips exactly). \throw IOError.
 void write_constraints_file(const std::filesystem::path& path, const Constraints& constraints);

@@ -48,6 +48,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/file_reading.h"
+#include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
 #include "geometry/text_blanks.h"
 #include "session/fnv1a_hash.h"
@@ -681,6 +682,13 @@ Session parse_session(std::string_view text, const std::string& source, const st
 }
 
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+  // A mesh named where a session belongs: said as such, not as the JSON error its first byte makes.
+  const std::string extension = ascii_lower(path.extension().string());
+  const auto& meshes = supported_mesh_extensions();
+  if (std::find(meshes.begin(), meshes.end(), extension) != meshes.end())
+    throw InvalidInputError(path.string() + ": a mesh (" + extension +
+                            "), not a session: a session is the JSON file that names a mesh and its handle groups "
+                            "(saved by the editor, or made by `arapedit session import`)");
   const std::string text = read_regular_file(
       path, [&](std::string_view head) { refuse_nul_bytes(head, path.string(), "a session (JSON text)"); });
   Session s = parse_session(text, path.string(), path.parent_path(), warnings);

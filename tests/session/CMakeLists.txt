@@ -18,6 +18,17 @@ if(TARGET arapedit AND Python3_Interpreter_FOUND)
   set_tests_properties(session_cli_deform_from_saved_pose PROPERTIES LABELS session)
 endif()
 
+# `session info` on the project's own demo: the columns line up whatever the names' lengths; a
+# mesh named where the session belongs is said to be one.
+if(TARGET arapedit)
+  add_test(NAME session_cli_info_columns COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.session.json)
+  set_tests_properties(session_cli_info_columns PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "\n  base          anchor  154 vertices\n  right arm tip movable 135 vertices\n")
+  add_test(NAME session_cli_info_of_a_mesh COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.obj)
+  set_tests_properties(session_cli_info_of_a_mesh PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")
+endif()
+
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).
 if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
   set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/output/session_cli)

@@ -109,8 +109,15 @@ if(TARGET arapedit)
     COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --constraints ${solver_cli_out}/far.constraints.txt
             -o ${solver_cli_out}/never.obj)
   set_tests_properties(solver_cli_refuses_far_target PROPERTIES LABELS solver
-    PASS_REGULAR_EXPRESSION "far.constraints.txt: constraint 1: the target of vertex 0 is 1e\\+200 from the mesh's centre"
+    PASS_REGULAR_EXPRESSION "far.constraints.txt:2: the target of vertex 0 is 1e\\+200 from the mesh's centre"
     FAIL_REGULAR_EXPRESSION "converged|iteration cap")
+  # A constraints file of none is well formed, but nothing moves: said.
+  file(WRITE ${solver_cli_out}/zero.constraints.txt "0\n")
+  add_test(NAME solver_cli_warns_of_no_constraints
+    COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --constraints ${solver_cli_out}/zero.constraints.txt
+            -o ${solver_cli_out}/unmoved.obj)
+  set_tests_properties(solver_cli_warns_of_no_constraints PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "zero.constraints.txt: no constraints: nothing moves, and .*unmoved.obj is written as the rest mesh")
   # Results that cannot reach stdout (a full disk) make the command fail.
   add_test(NAME solver_cli_stdout_full
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit>

@@ -77,15 +77,16 @@ void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant
 }
 
 // A constraints file's target over a million mesh sizes away (kFarTargetMeshSizes, as a
-// session's groups): a mistake, named by its constraint, rather than a solve that fails on an
-// energy whose squared distances overflowed (or a spike).
-void refuse_far_targets(const Constraints& constraints, const Mesh& mesh, const std::string& source) {
+// session's groups): a mistake, named by its file and line, rather than a solve that fails on
+// an energy whose squared distances overflowed (or a spike).
+void refuse_far_targets(const Constraints& constraints, const std::vector<int>& lines, const Mesh& mesh,
+                        const std::string& source) {
   const BoundingBox box = bounding_box(mesh.V);
   for (std::size_t k = 0; k < constraints.indices.size(); ++k)
     if (const std::string far =
             too_far_from_mesh(constraints.targets.row(static_cast<Eigen::Index>(k)).transpose(), box);
         !far.empty())
-      throw InvalidInputError(source + ": constraint " + std::to_string(k + 1) + ": the target of vertex " +
+      throw InvalidInputError(source + ":" + std::to_string(lines[k]) + ": the target of vertex " +
                               std::to_string(constraints.indices[k]) + " is " + far);
 }
 
@@ -163,10 +164,18 @@ void run_deform(const DeformArguments& args) {
     MeshReadReport read_report;
     mesh = read_mesh(args.mesh, &read_report);
     for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
-    constraints = read_constraints_file(args.constraints, mesh.num_vertices());
-    refuse_far_targets(constraints, mesh, args.constraints);
+    std::vector<int> lines;
+    constraints = read_constraints_file(args.constraints, mesh.num_vertices(), &lines);
+    refuse_far_targets(constraints, lines, mesh, args.constraints);
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
+  }
+  if (constraints.indices.empty()) {
+    // Not an error (a file of "0" is well formed), but nothing will move: said, so an empty
+    // export or a session of no groups is not mistaken for a solved pose.
+    std::fprintf(stderr, "warning: %s: no constraints: nothing moves, and %s is written %s\n",
+                 (args.session.empty() ? args.constraints : args.session).c_str(), args.output.c_str(),
+                 start_pose ? "in the saved pose" : "as the rest mesh");
   }
   if (energy_named || args.given_ring_radius_auto) settings.energy = named_energy;
   refuse_options_of_other_energies(args, settings.energy);  // the session's energy, when not named

@@ -2,6 +2,7 @@
 // `arapedit session import --mesh M --dmat F.dmat -o S.json`
 // `arapedit session export-constraints S.json -o C.txt`
 // `arapedit session info S.json`
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -71,10 +72,23 @@ std::string terminal_text(const std::string& name) {
   return out;
 }
 
+// Characters on screen: UTF-8 continuation bytes take no column.
+std::size_t columns_of(const std::string& text) {
+  return static_cast<std::size_t>(
+      std::count_if(text.begin(), text.end(), [](char ch) { return (static_cast<unsigned char>(ch) & 0xC0) != 0x80; }));
+}
+
 void print_groups(const Session& s) {
-  for (const auto& g : s.groups)
-    std::printf("  %-12s %-7s %s\n", terminal_text(g.name).c_str(), to_string(g.role),
+  // Columns as wide as the longest name (up to a limit, past which that row alone is wider).
+  constexpr std::size_t kWidest = 40;
+  std::size_t width = 0;
+  for (const auto& g : s.groups) width = std::max(width, std::min(columns_of(terminal_text(g.name)), kWidest));
+  for (const auto& g : s.groups) {
+    const std::string name = terminal_text(g.name);
+    const std::string pad(width > columns_of(name) ? width - columns_of(name) : 0, ' ');
+    std::printf("  %s%s %-7s %s\n", name.c_str(), pad.c_str(), to_string(g.role),
                 count_text(static_cast<long long>(g.vertices.size()), "vertex", "vertices").c_str());
+  }
 }
 
 void run_import(const SessionArguments& args) {
@@ -193,13 +207,25 @@ void add_session_command(CLI::App& app) {
 
   CLI::App* exp = cmd->add_subcommand(
       "export-constraints", "Write a session's current targets as a plain constraints file (K, then 'index x y z')");
-  exp->add_option("session", args->session, "Session file")->required();
+  // The session is checked in the callbacks, which say how to name it ("session is required",
+  // CLI11's own words, named no file and no command).
+  exp->add_option("session", args->session, "Session file");
   exp->add_option("--output,-o", args->output, "Constraints file to write")->required();
-  exp->callback([args] { run_export_constraints(*args); });
+  exp->callback([args] {
+    if (args->session.empty())
+      throw UsageError("session export-constraints",
+                       "session export-constraints: name the session file: arapedit session export-constraints "
+                       "S.json -o C.txt");
+    run_export_constraints(*args);
+  });
 
   CLI::App* info = cmd->add_subcommand("info", "Validate a session against its mesh and summarise it");
-  info->add_option("session", args->session, "Session file")->required();
-  info->callback([args] { run_info(*args); });
+  info->add_option("session", args->session, "Session file");
+  info->callback([args] {
+    if (args->session.empty())
+      throw UsageError("session info", "session info: name the session file: arapedit session info S.json");
+    run_info(*args);
+  });
 }
 
 }  // namespace arapedit::cli

@@ -98,12 +98,15 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
         }
         out.window_given = true;
       } else if (arg == "--msaa") {
-        if (!integer_in(value("--msaa"), 0, 16, out.samples)) return "--msaa expects an integer in 0..16";
+        const std::string v = value("--msaa");
+        if (!integer_in(v, 0, 16, out.samples)) return "--msaa expects an integer in 0..16, got '" + v + "'";
       } else if (arg == "--subdivide") {
-        if (!integer_in(value("--subdivide"), 0, 4, out.editor.subdivide)) return "--subdivide expects an integer in 0..4";
+        const std::string v = value("--subdivide");
+        if (!integer_in(v, 0, 4, out.editor.subdivide)) return "--subdivide expects an integer in 0..4, got '" + v + "'";
       } else if (arg == "--drag-triangles") {
-        if (!integer_in(value("--drag-triangles"), 0, std::numeric_limits<int>::max(), out.editor.drag_triangles))
-          return "--drag-triangles expects a count >= 0 (0: always draw every triangle)";
+        const std::string v = value("--drag-triangles");
+        if (!integer_in(v, 0, std::numeric_limits<int>::max(), out.editor.drag_triangles))
+          return "--drag-triangles expects a count >= 0 (0: always draw every triangle), got '" + v + "'";
       } else if (arg == "--autosave-seconds") {
         double s = 0.0;
         // Bounded so that the interval's milliseconds fit (inf or 1e300 overflowed the cast).
