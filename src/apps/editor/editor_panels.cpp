@@ -178,6 +178,7 @@ constexpr const char* kControls[][2] = {
     {"Drop a file on the window", "Open a mesh or a session; import a .sel/.dmat selection"},
     {"Esc while a file opens", "Cancel the open (the current document stays)"},
     {"Ctrl+Q", "Quit (asks when there are unsaved changes)"},
+    {"F1", "This list"},
 };
 
 }  // namespace
@@ -487,7 +488,7 @@ void EditorApp::draw_menu_bar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
-    if (ImGui::MenuItem("Mouse and keyboard...")) pending_help_ = true;
+    if (ImGui::MenuItem("Mouse and keyboard...", "F1")) pending_help_ = true;
     ImGui::EndMenu();
   }
   const std::string title = document_title();
@@ -1313,18 +1314,27 @@ void EditorApp::draw_modals() {
     pending_help_ = false;
   }
   ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  if (ImGui::BeginPopupModal("Mouse and keyboard", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  // Sized to the window, the descriptions wrapped and the rows scrolled: sized to its text it
+  // ran off a 1024×640 window with no way to read the rest.
+  ImGui::SetNextWindowSize(ImVec2(std::min(static_cast<float>(window_w_) - 40.0f, 1000.0f),
+                                  std::min(static_cast<float>(window_h_) - 60.0f, 780.0f)),
+                           ImGuiCond_Always);
+  if (ImGui::BeginPopupModal("Mouse and keyboard", nullptr, ImGuiWindowFlags_NoResize)) {
     open_modal_ = "help";
+    ImGui::BeginChild("controls.scroll", ImVec2(0, -ImGui::GetFrameHeightWithSpacing()));
     if (ImGui::BeginTable("controls", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+      ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed);
+      ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
       for (const auto& row : kControls) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(row[0]);
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row[1]);
+        ImGui::TextWrapped("%s", row[1]);
       }
       ImGui::EndTable();
     }
+    ImGui::EndChild();
     if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }

@@ -6,6 +6,7 @@
 #include <imgui_internal.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -343,6 +344,7 @@ void EditorApp::handle_shortcuts() {
     if (key_pressed(GLFW_KEY_KP_7) || key_pressed(GLFW_KEY_7))
       ui::set_standard_view(camera_, shift || alt ? ui::StandardView::bottom : ui::StandardView::top);
     if (key_pressed(GLFW_KEY_T)) (shift ? show_right_ : show_left_) = !(shift ? show_right_ : show_left_);
+    if (key_pressed(GLFW_KEY_F1)) pending_help_ = true;
     if (key_pressed(GLFW_KEY_DELETE) && doc_.active_group >= 0) {
       const std::string name = doc_.session.groups[static_cast<std::size_t>(doc_.active_group)].name;
       ui::delete_group(doc_, doc_.active_group);
@@ -765,8 +767,18 @@ void EditorApp::draw_overlays() {
     std::snprintf(text, sizeof text, "%s   %d vertices   %s", rate, doc_.rest->num_vertices(),
                   solver_status_text(stats).c_str());
     const float x = show_left_ ? kLeftPanelWidth + 12.0f : 12.0f;
-    dl->AddText(ImVec2(x + 1, 31), rgba(0, 0, 0, 0.6f), text);
-    dl->AddText(ImVec2(x, 30), rgba(1, 1, 1, 0.95f), text);
+    // Wrapped to the 3D view between the panels (a 1024-pixel window leaves it ~400 wide): the
+    // lines had run under the right panel, cut off.
+    const float view_right = static_cast<float>(window_w_) - (show_right_ ? kRightPanelWidth : 0.0f);
+    const float wrap = std::max(view_right - x - 12.0f, 120.0f);
+    ImFont* font = ImGui::GetFont();
+    const float font_size = ImGui::GetFontSize();
+    auto hud_line = [&](float y, ImU32 color, const char* line) {
+      dl->AddText(font, font_size, ImVec2(x + 1, y + 1), rgba(0, 0, 0, 0.6f), line, nullptr, wrap);
+      dl->AddText(font, font_size, ImVec2(x, y), color, line, nullptr, wrap);
+      return y + font->CalcTextSizeA(font_size, FLT_MAX, wrap, line).y;
+    };
+    const float next_y = hud_line(30.0f, rgba(1, 1, 1, 0.95f), text) + 4.0f;
     char ring_mode[128];
     std::snprintf(ring_mode, sizeof ring_mode,
                   "Ring radius (N): drag raises r to %d, Shift+drag lowers to 1, [ ] radius, Esc done",
@@ -778,8 +790,7 @@ void EditorApp::draw_overlays() {
                        : box_armed_        ? "Box select: drag a rectangle (Shift add, Ctrl remove, Esc cancel)"
                                            : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
     if (modal_) mode = modal_text_;
-    dl->AddText(ImVec2(x + 1, 49), rgba(0, 0, 0, 0.6f), mode.c_str());
-    dl->AddText(ImVec2(x, 48), modal_ ? rgba(1.0f, 0.85f, 0.3f) : rgba(0.92f, 0.94f, 0.97f, 0.9f), mode.c_str());
+    hud_line(next_y, modal_ ? rgba(1.0f, 0.85f, 0.3f) : rgba(0.92f, 0.94f, 0.97f, 0.9f), mode.c_str());
   }
 }
 
