@@ -166,11 +166,23 @@ class ValueReader {
   std::int64_t index_ = 0;
 };
 
-int find_prop(const Element& e, std::initializer_list<std::string_view> names) {
-  for (std::string_view n : names)
-    for (std::size_t i = 0; i < e.props.size(); ++i)
-      if (e.props[i].name == n) return static_cast<int>(i);
-  return -1;
+// The property read for a value that goes by `names` (aliases), or -1. Two of them (a name
+// declared twice, or "red" beside "diffuse_red") would have one column read and the other
+// ignored, and which one the file meant is not knowable: an error naming both lines. Properties
+// this reader does not read may repeat.
+int find_prop(const std::string& file, const Element& e, std::initializer_list<std::string_view> names) {
+  int found = -1;
+  for (std::size_t i = 0; i < e.props.size(); ++i) {
+    if (std::find(names.begin(), names.end(), e.props[i].name) == names.end()) continue;
+    if (found >= 0) {
+      const Property& first = e.props[static_cast<std::size_t>(found)];
+      fail(file, e.props[i].line,
+           "element '" + printable(e.name) + "' declares property '" + printable(e.props[i].name) + "' beside '" +
+               printable(first.name) + "' (line " + std::to_string(first.line) + "): which one to read is ambiguous");
+    }
+    found = static_cast<int>(i);
+  }
+  return found;
 }
 
 }  // namespace
@@ -239,12 +251,6 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
           fail(file, ln, "expected 'property <type> <name>' with a known type, found '" + printable(line) + "'");
         p.name = std::string(args[1]);
       }
-      // A name declared twice would be read from one of its columns and the other ignored:
-      // which coordinate the file meant is not knowable.
-      for (const Property& earlier : elements.back().props)
-        if (earlier.name == p.name)
-          fail(file, ln, "element '" + printable(elements.back().name) + "' declares property '" + printable(p.name) +
-                             "' twice (first on line " + std::to_string(earlier.line) + ")");
       p.line = ln;
       elements.back().props.push_back(std::move(p));
     } else {
@@ -264,14 +270,14 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
   if (!fe || fe->count == 0) fail(file, 0, "no faces: the PLY has no (or an empty) 'face' element");
   if (ve->count > INT_MAX || fe->count > INT_MAX)
     fail(file, 0, "more than 2^31-1 vertices or faces");
-  const int ix = find_prop(*ve, {"x"}), iy = find_prop(*ve, {"y"}), iz = find_prop(*ve, {"z"});
+  const int ix = find_prop(file, *ve, {"x"}), iy = find_prop(file, *ve, {"y"}), iz = find_prop(file, *ve, {"z"});
   if (ix < 0 || iy < 0 || iz < 0) fail(file, ve->line, "the vertex element lacks an x, y or z property");
-  const int ir = find_prop(*ve, {"red", "diffuse_red"}), ig = find_prop(*ve, {"green", "diffuse_green"}),
-            ib = find_prop(*ve, {"blue", "diffuse_blue"});
-  const int inx = find_prop(*ve, {"nx"}), iny = find_prop(*ve, {"ny"}), inz = find_prop(*ve, {"nz"});
-  const int iu = find_prop(*ve, {"u", "s", "texture_u", "texture_s"});
-  const int iv = find_prop(*ve, {"v", "t", "texture_v", "texture_t"});
-  const int ifl = find_prop(*fe, {"vertex_indices", "vertex_index"});
+  const int ir = find_prop(file, *ve, {"red", "diffuse_red"}), ig = find_prop(file, *ve, {"green", "diffuse_green"}),
+            ib = find_prop(file, *ve, {"blue", "diffuse_blue"});
+  const int inx = find_prop(file, *ve, {"nx"}), iny = find_prop(file, *ve, {"ny"}), inz = find_prop(file, *ve, {"nz"});
+  const int iu = find_prop(file, *ve, {"u", "s", "texture_u", "texture_s"});
+  const int iv = find_prop(file, *ve, {"v", "t", "texture_v", "texture_t"});
+  const int ifl = find_prop(file, *fe, {"vertex_indices", "vertex_index"});
   if (ifl < 0 || !fe->props[static_cast<std::size_t>(ifl)].is_list)
     fail(file, fe->line, "the face element lacks a 'vertex_indices' list property");
   for (int i : {ix, iy, iz, ir, ig, ib, inx, iny, inz, iu, iv})

@@ -33,6 +33,11 @@ bool in_palette(const double (&palette)[N][3], const Eigen::Vector3d& color) {
   return std::any_of(std::begin(palette), std::end(palette),
                      [&](const double (&c)[3]) { return color == Eigen::Vector3d(c[0], c[1], c[2]); });
 }
+// The defaults before colours followed roles (one palette for all, anchors made in the editor
+// red): a group saved with one of them is recoloured by a role switch too.
+constexpr double kEarlierDefaults[][3] = {{0.93, 0.33, 0.29}, {0.16, 0.55, 0.95}, {0.95, 0.55, 0.10},
+                                          {0.20, 0.75, 0.35}, {0.80, 0.30, 0.85}, {0.95, 0.80, 0.15},
+                                          {0.10, 0.75, 0.80}, {0.90, 0.35, 0.45}, {0.55, 0.45, 0.95}};
 }  // namespace
 
 Eigen::Vector3d group_role_color(HandleRole role, int index_within_role) {
@@ -41,7 +46,8 @@ Eigen::Vector3d group_role_color(HandleRole role, int index_within_role) {
 }
 
 bool is_role_default_color(HandleRole role, const Eigen::Vector3d& color) {
-  return role == HandleRole::anchor ? in_palette(kAnchorPalette, color) : in_palette(kMovablePalette, color);
+  return in_palette(kEarlierDefaults, color) ||
+         (role == HandleRole::anchor ? in_palette(kAnchorPalette, color) : in_palette(kMovablePalette, color));
 }
 
 HandleRole handle_role_from_string(std::string_view name) {

@@ -39,8 +39,8 @@ HandleRole handle_role_from_string(std::string_view name);
 /// group in the editor), by its role and how many groups of that role come before it: anchors
 /// in blues, movable groups in warm and green hues, so a colour tells the role at a glance.
 Eigen::Vector3d group_role_color(HandleRole role, int index_within_role);
-/// `color` is one of `role`'s default colours (a role switch then recolours the group; a
-/// colour the user chose stays).
+/// `color` is one of `role`'s default colours, or one of the defaults of the versions before
+/// colours followed roles (a role switch then recolours the group; a colour the user chose stays).
 bool is_role_default_color(HandleRole role, const Eigen::Vector3d& color);
 
 /// A named set of vertices moved together. Vertex indices refer to the mesh's vertex order.

@@ -682,15 +682,19 @@ Session parse_session(std::string_view text, const std::string& source, const st
 }
 
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  // A mesh named where a session belongs: said as such, not as the JSON error its first byte makes.
+  // A mesh named where a session belongs: said as such, not as the JSON error its first byte
+  // makes (a JSON object under a mesh's name still reads: the content decides).
   const std::string extension = ascii_lower(path.extension().string());
   const auto& meshes = supported_mesh_extensions();
-  if (std::find(meshes.begin(), meshes.end(), extension) != meshes.end())
-    throw InvalidInputError(path.string() + ": a mesh (" + extension +
-                            "), not a session: a session is the JSON file that names a mesh and its handle groups "
-                            "(saved by the editor, or made by `arapedit session import`)");
-  const std::string text = read_regular_file(
-      path, [&](std::string_view head) { refuse_nul_bytes(head, path.string(), "a session (JSON text)"); });
+  const bool mesh_named = std::find(meshes.begin(), meshes.end(), extension) != meshes.end();
+  const std::string text = read_regular_file(path, [&](std::string_view head) {
+    const std::size_t first = head.find_first_not_of(" \t\r\n");
+    if (mesh_named && first != std::string_view::npos && head[first] != '{')
+      throw InvalidInputError(path.string() + ": a mesh (" + extension +
+                              "), not a session: a session is the JSON file that names a mesh and its handle groups "
+                              "(saved by the editor, or made by `arapedit session import`)");
+    refuse_nul_bytes(head, path.string(), "a session (JSON text)");
+  });
   Session s = parse_session(text, path.string(), path.parent_path(), warnings);
   std::error_code ec;
   const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);

@@ -712,8 +712,7 @@ def test_recovery(exe, out):
             except (OSError, ValueError):
                 return None
 
-        recovery_pose = autosaved_pose() or ed.wait("the recovery file to name the pose beside it",
-                                                    lambda s: autosaved_pose(), 15.0) and autosaved_pose()
+        ed.wait("the recovery file to name the pose beside it", lambda s: autosaved_pose() is not None, 15.0)
 
         # A second window on the same document: the recovery file is the first one's live work,
         # neither offered there nor deleted.
@@ -727,7 +726,7 @@ def test_recovery(exe, out):
             other.proc.wait(timeout=15)
         finally:
             other.close()
-        if not (os.path.exists(recovery) and os.path.exists(recovery_pose)):
+        if not (os.path.exists(recovery) and autosaved_pose() is not None):
             raise Failure("a second window on the document removed the first's recovery files")
         log("a second window on the same document left the first's recovery files alone")
         ed.focus(ed.status())
@@ -748,7 +747,7 @@ def test_recovery(exe, out):
         ed.expect_exit("Ctrl+Q at the recovery prompt")
     finally:
         ed.close()
-    if not (os.path.exists(recovery) and os.path.exists(recovery_pose)):
+    if not (os.path.exists(recovery) and autosaved_pose() is not None):
         raise Failure("quitting at the recovery prompt deleted the recovery files")
     log("Ctrl+Q at the recovery prompt quit and kept the recovery files")
 

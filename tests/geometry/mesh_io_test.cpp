@@ -484,7 +484,16 @@ TEST_CASE("PLY error messages") {
        ":3: truncated: the header declares 1000000000 'vertex' elements"},
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float x\n"
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-       ":6: element 'vertex' declares property 'x' twice (first on line 4)"},
+       ":6: element 'vertex' declares property 'x' beside 'x' (line 4): which one to read is ambiguous"},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar diffuse_red\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 1 2 3 4\n1 0 0 1 2 3 4\n"
+       "0 1 0 1 2 3 4\n3 0 1 2\n",
+       ":10: element 'vertex' declares property 'diffuse_red' beside 'red' (line 7): which one to read is ambiguous"},
+      // A property this reader does not read may repeat (and another element's are skipped).
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "property float quality\nproperty float quality\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "end_header\n0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n", nullptr},
       {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", nullptr},  // the control: the same header, once each
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
        "element face 1\nproperty list uchar int vertex_indices\nelement vertex 3\nproperty float x\nend_header\n",

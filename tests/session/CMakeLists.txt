@@ -23,7 +23,18 @@ endif()
 if(TARGET arapedit)
   add_test(NAME session_cli_info_columns COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.session.json)
   set_tests_properties(session_cli_info_columns PROPERTIES LABELS session
-    PASS_REGULAR_EXPRESSION "\n  base          anchor  154 vertices\n  right arm tip movable 135 vertices\n")
+    PASS_REGULAR_EXPRESSION "\n  base          anchor  154 vertices\n  right arm tip movable 135 vertices\n"
+    FAIL_REGULAR_EXPRESSION "error")
+  add_test(NAME session_cli_info_without_a_file COMMAND arapedit session info)
+  set_tests_properties(session_cli_info_without_a_file PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "session info: name the session file: arapedit session info S.json")
+  add_test(NAME session_cli_export_without_a_file COMMAND arapedit session export-constraints -o never.txt)
+  set_tests_properties(session_cli_export_without_a_file PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "session export-constraints: name the session file")
+  # The editor's own flags echo a refused value (checked before any window opens).
+  add_test(NAME editor_flag_echoes_refused_value COMMAND arapedit --msaa 99)
+  set_tests_properties(editor_flag_echoes_refused_value PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "--msaa expects an integer in 0..16, got '99'")
   add_test(NAME session_cli_info_of_a_mesh COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.obj)
   set_tests_properties(session_cli_info_of_a_mesh PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")

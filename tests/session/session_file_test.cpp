@@ -316,3 +316,20 @@ TEST_CASE("session: a group with no colour in the file takes its role's default 
   CHECK(anchors >= 1);
   CHECK(movables >= 1);
 }
+
+TEST_CASE("session: a mesh named where a session belongs is said to be one; JSON under a mesh's name still reads") {
+  SessionFixture f = make_session_fixture("session_mesh_named");
+  std::string message;
+  try {
+    load_session(f.mesh_path);
+  } catch (const InvalidInputError& e) {
+    message = e.what();
+  }
+  CHECK(message.find("a mesh (.obj), not a session") != std::string::npos);
+  const auto renamed = f.dir / "from-another-tool.obj";
+  {
+    std::ofstream out(renamed, std::ios::binary);
+    out << session_to_json(f.session, f.dir);
+  }
+  CHECK(load_session(renamed).groups.size() == f.session.groups.size());
+}

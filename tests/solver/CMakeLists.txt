@@ -117,7 +117,8 @@ if(TARGET arapedit)
     COMMAND arapedit deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --constraints ${solver_cli_out}/zero.constraints.txt
             -o ${solver_cli_out}/unmoved.obj)
   set_tests_properties(solver_cli_warns_of_no_constraints PROPERTIES LABELS solver
-    PASS_REGULAR_EXPRESSION "zero.constraints.txt: no constraints: nothing moves, and .*unmoved.obj is written as the rest mesh")
+    PASS_REGULAR_EXPRESSION "zero.constraints.txt: no constraints: nothing moves, and .*unmoved.obj is written as the rest mesh"
+    FAIL_REGULAR_EXPRESSION "error")  # every failing exit says "error:" (the pass regex hides the exit code)
   # Results that cannot reach stdout (a full disk) make the command fail.
   add_test(NAME solver_cli_stdout_full
     COMMAND ${CMAKE_COMMAND} -DARAPEDIT=$<TARGET_FILE:arapedit>

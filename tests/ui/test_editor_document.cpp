@@ -143,15 +143,19 @@ TEST_CASE("a group's default colour tells its role, and follows a role switch; a
   CHECK(groups[1].color == group_role_color(HandleRole::anchor, 0));
   CHECK(groups[2].color == group_role_color(HandleRole::movable, 1));  // the second movable one
   CHECK(groups[0].color != groups[2].color);
-  for (int k = 0; k < 8; ++k) {
-    CHECK_FALSE(is_role_default_color(HandleRole::anchor, group_role_color(HandleRole::movable, k)));
-    CHECK_FALSE(is_role_default_color(HandleRole::movable, group_role_color(HandleRole::anchor, k)));
-  }
+  for (int k = 0; k < 8; ++k)  // the two roles' palettes share no colour
+    for (int j = 0; j < 8; ++j) CHECK(group_role_color(HandleRole::anchor, k) != group_role_color(HandleRole::movable, j));
 
   ui::set_group_role(doc, 0, HandleRole::anchor);  // no anchor before it: the first anchor colour
   CHECK(groups[0].color == group_role_color(HandleRole::anchor, 0));
   ui::set_group_role(doc, 0, HandleRole::movable);
   CHECK(groups[0].color == group_role_color(HandleRole::movable, 0));
+
+  // An anchor saved by an earlier version, red: its default too, recoloured by the switch.
+  doc.session.groups[1].color = Eigen::Vector3d(0.93, 0.33, 0.29);
+  ui::set_group_role(doc, 1, HandleRole::movable);
+  CHECK(groups[1].color == group_role_color(HandleRole::movable, 1));  // "tip" is the movable one before it
+  ui::set_group_role(doc, 1, HandleRole::anchor);
 
   doc.session.groups[2].color = Eigen::Vector3d(0.1, 0.9, 0.9);  // chosen by the user
   ui::set_group_role(doc, 2, HandleRole::anchor);

@@ -42,6 +42,16 @@ std::shared_ptr<const Eigen::MatrixX3d> posed(const Mesh& mesh, double shift) {
   return pose;
 }
 
+// One autosave of `session` on `mesh` with `pose`, waited for; an error fails the test.
+void autosave_once(ui::Autosaver& saver, const Session& session, const std::shared_ptr<const Mesh>& mesh,
+                   const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count) {
+  const auto now = ui::Autosaver::Clock::now();
+  saver.note_change(change_count, now);
+  saver.write(session, mesh, true, pose, change_count, now);
+  REQUIRE(saver.wait_written(kWait));
+  REQUIRE_FALSE(saver.take_error());
+}
+
 }  // namespace
 
 TEST_CASE("the autosave keeps the pose beside the session, and once more when the pose settled") {
@@ -256,4 +266,33 @@ TEST_CASE("an autosave writes a new mesh copy or pose beside the files the recov
     CHECK_FALSE(std::filesystem::exists(files.pose_slot(slot)));
   }
   CHECK_FALSE(std::filesystem::exists(files.session));
+}
+
+TEST_CASE("a later run's first autosave goes beside both files the earlier run's session names") {
+  // The earlier run wrote once: its session names slot 0 of both the mesh copy and the pose. A
+  // later run that did not learn that would write its first mesh copy and pose over them.
+  const auto dir = test::scratch_dir("recovery_later_run");
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir, "demo", "cactus-demo");
+  {
+    Document earlier;
+    ui::Autosaver saver(files, std::chrono::milliseconds(0));
+    autosave_once(saver, earlier.session, earlier.mesh, posed(*earlier.mesh, 0.1), 1);
+  }
+  // The recovery session on disk names these slots of the mesh copy and the pose.
+  auto check_named_slots = [&](int mesh_slot, int pose_slot) {
+    const LoadedSession loaded = open_session_with_mesh(files.session);
+    REQUIRE(loaded.session.pose);
+    CHECK(std::filesystem::equivalent(loaded.session.mesh_path, files.mesh_slot(mesh_slot)));
+    CHECK(std::filesystem::equivalent(loaded.session.pose->path, files.pose_slot(pose_slot)));
+  };
+  check_named_slots(0, 0);
+  {
+    Document later;  // another process: another mesh object of the same shape
+    ui::Autosaver saver(files, std::chrono::milliseconds(0));
+    autosave_once(saver, later.session, later.mesh, posed(*later.mesh, 0.2), 1);
+    check_named_slots(1, 1);
+    CHECK_FALSE(std::filesystem::exists(files.mesh_slot(0)));  // stale once the new session is down
+    CHECK_FALSE(std::filesystem::exists(files.pose_slot(0)));
+    saver.clear(1);
+  }
 }

@@ -6,6 +6,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -303,8 +304,10 @@ void EditorApp::draw_file_dialog() {
     if (ImGui::BeginCombo("##recent", "Recent files...")) {
       for (const auto& p : recent_.paths()) {
         if (ImGui::Selectable(p.string().c_str())) {
+          // The whole path: if its folder is gone the dialog stays where it is, and a bare name
+          // would name a file there.
           browser_.navigate(p.parent_path());
-          browser_.file_name = p.filename().string();
+          browser_.file_name = browser_.directory() == p.parent_path() ? p.filename().string() : p.string();
         }
       }
       ImGui::EndCombo();
@@ -350,16 +353,34 @@ void EditorApp::draw_file_dialog() {
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
     }
-    if (accept && reads && !std::filesystem::exists(chosen, ec)) {
-      // Said here, the dialog still open on its folder to pick another (closing it for an error
-      // box had lost the folder the user was in).
-      dialog_refusal_ = "No such file: " + chosen.string();
+    const bool home_missing = (browser_.file_name == "~" || browser_.file_name.starts_with("~/")) &&
+                              (std::getenv("HOME") == nullptr || *std::getenv("HOME") == '\0');
+    if (accept && home_missing) {
+      dialog_refusal_ = "~ is the home folder, but HOME is not set: type the whole path";
       accept = false;
     }
-    if (accept && !reads && !std::filesystem::is_directory(chosen.parent_path(), ec)) {
-      dialog_refusal_ = "No such folder: " + chosen.parent_path().string() + " (the " +
-                        (dialog_mode_ == kDialogSaveSession ? "session" : "file") + " goes into an existing folder)";
-      accept = false;
+    // Said here, the dialog still open on its folder to pick another (closing it for an error
+    // box had lost the folder the user was in).
+    // A path that is not there, or that cannot be looked at (a folder on the way not searchable).
+    const auto unreachable = [](const std::filesystem::path& p, std::filesystem::file_status& status) {
+      std::error_code error;
+      status = std::filesystem::status(p, error);
+      return error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory
+                 ? "Cannot reach " + p.string() + ": " + error.message()
+                 : std::string();
+    };
+    std::filesystem::file_status status;
+    if (accept && reads) {
+      dialog_refusal_ = unreachable(chosen, status);
+      if (dialog_refusal_.empty() && !std::filesystem::exists(status)) dialog_refusal_ = "No such file: " + chosen.string();
+      if (!dialog_refusal_.empty()) accept = false;
+    }
+    if (accept && !reads) {
+      dialog_refusal_ = unreachable(chosen.parent_path(), status);
+      if (dialog_refusal_.empty() && !std::filesystem::is_directory(status))
+        dialog_refusal_ = "No such folder: " + chosen.parent_path().string() + " (the " +
+                          (dialog_mode_ == kDialogSaveSession ? "session" : "file") + " goes into an existing folder)";
+      if (!dialog_refusal_.empty()) accept = false;
     }
     if (accept && !reads) {
       dialog_refusal_ = refusal_to_write(dialog_mode_, chosen);
@@ -385,6 +406,7 @@ void EditorApp::draw_file_dialog() {
       }
     }
     if (accept) {
+      refocus_file_name_ = false;  // it closes: nothing to keep the keyboard for
       const int mode = dialog_mode_;
       dialog_mode_ = kDialogNone;
       ImGui::CloseCurrentPopup();
