@@ -733,11 +733,17 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
   out.mesh = read_mesh(out.session.mesh_path, &report);
   for (auto& w : report.warnings) out.warnings.push_back(out.session.mesh_path.string() + ": " + w);
   const MeshFingerprint actual = fingerprint_of(out.mesh);
-  if (actual != out.session.fingerprint)
+  if (actual != out.session.fingerprint) {
+    // The same vertex count: likely the same mesh edited, which a relink takes as it is.
+    const std::string way_out =
+        actual.vertex_count == out.session.fingerprint.vertex_count
+            ? "restore it, or, if its vertices are the same ones in the same order, take it as it is with `arapedit "
+              "session relink " + path.string() + " --mesh " + out.session.mesh_path.string() + "`"
+            : "restore it, or import the selection again for the new mesh";
     throw InvalidInputError("session " + path.string() + " was made for a mesh with " +
                             describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() + " has " +
-                            describe(actual) +
-                            "; the mesh was edited or replaced (restore it, or re-import the selection for the new mesh)");
+                            describe(actual) + "; the mesh was edited or replaced (" + way_out + ")");
+  }
   out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
   return out;
 }

@@ -16,6 +16,10 @@ if(TARGET arapedit AND Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_saved_pose_test.py $<TARGET_FILE:arapedit>
             ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/saved_pose)
   set_tests_properties(session_cli_deform_from_saved_pose PROPERTIES LABELS session)
+  add_test(NAME session_cli_relink
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_relink_test.py $<TARGET_FILE:arapedit>
+            ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/relink)
+  set_tests_properties(session_cli_relink PROPERTIES LABELS session)
 endif()
 
 # `session info` on the project's own demo: the columns line up whatever the names' lengths; a
@@ -32,8 +36,8 @@ if(TARGET arapedit)
   set_tests_properties(session_cli_export_without_a_file PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "session export-constraints: name the session file")
   # The editor's own flags echo a refused value (checked before any window opens).
-  add_test(NAME editor_flag_echoes_refused_value COMMAND arapedit --msaa 99)
-  set_tests_properties(editor_flag_echoes_refused_value PROPERTIES LABELS session
+  add_test(NAME editor_cli_echoes_refused_value COMMAND arapedit --msaa 99)
+  set_tests_properties(editor_cli_echoes_refused_value PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "--msaa expects an integer in 0..16, got '99'")
   add_test(NAME session_cli_info_of_a_mesh COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.obj)
   set_tests_properties(session_cli_info_of_a_mesh PROPERTIES LABELS session

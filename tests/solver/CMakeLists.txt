@@ -161,7 +161,7 @@ if(TARGET arapedit)
   solver_cli_usage_error(bad_value "--iterations: must be a decimal integer >= 0, got 'abc'"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj --iterations abc -o ${solver_cli_out}/never.obj)
   solver_cli_usage_error(no_session_subcommand
-                         "unknown subcommand 'bogus' \\(arapedit session takes import, export-constraints, info\\)"
+                         "unknown subcommand 'bogus' \\(arapedit session takes import, export-constraints, info, relink\\)"
                          session bogus)
   solver_cli_usage_error(extra_arguments "unknown option or extra argument '--ouput' \\(and 1 more after it\\)"
                          deform ${PROJECT_SOURCE_DIR}/assets/bar.obj -o ${solver_cli_out}/never.obj --ouput x.obj)

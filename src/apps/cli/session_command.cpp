@@ -2,6 +2,7 @@
 // `arapedit session import --mesh M --dmat F.dmat -o S.json`
 // `arapedit session export-constraints S.json -o C.txt`
 // `arapedit session info S.json`
+// `arapedit session relink S.json --mesh M [-o OUT.json]`
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/number_parsing.h"
+#include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
 #include "session/constraints_file.h"
 #include "session/dmat_import.h"
@@ -40,12 +42,13 @@ void print_warnings(const std::vector<std::string>& warnings) {
 void check_text_output(const std::string& command, const std::string& output, const std::vector<std::string>& inputs) {
   refuse_overwriting_inputs(command, output, inputs);
   const std::string ext = lower_case_extension(output);
+  const bool writes_session = command == "session import" || command == "session relink";
   for (const auto& mesh_ext : supported_mesh_extensions())
     if (ext == mesh_ext)
       throw UsageError(command, command + ": -o " + output + " has a mesh's extension; this writes " +
-                              (command == "session import" ? "a session (.json)" : "a constraints file (.txt)"));
+                              (writes_session ? "a session (.json)" : "a constraints file (.txt)"));
   // The editor and render --session tell a session by its extension.
-  if (command == "session import" && ext != ".json")
+  if (writes_session && ext != ".json")
     throw UsageError(command, command + ": -o " + output + ": a session is JSON: name it *.json (the editor opens "
                             "sessions by that extension)");
   // A constraints file is text: over a session, a pose or a picture it would destroy it.
@@ -140,6 +143,48 @@ void run_export_constraints(const SessionArguments& args) {
               count_text(static_cast<long long>(loaded.session.groups.size()), "group", "groups").c_str());
 }
 
+// The session's groups and settings onto `--mesh`: its mesh edited (a vertex nudged in another
+// tool) or moved, with the same vertices in the same order, since the groups name vertices by
+// index. The fingerprint becomes the new mesh's, so the session opens again; a pose saved for
+// the old mesh is not carried over (its converged claim was about that mesh).
+void run_relink(const SessionArguments& args) {
+  const std::string output = args.output.empty() ? args.session : args.output;
+  check_text_output("session relink", output, {args.mesh});  // over the session itself is the point: atomic
+  std::vector<std::string> warnings;
+  // Parsed, not loaded: the mesh the session names may be gone (moved), which is one reason to relink.
+  Session s = parse_session(read_regular_file(args.session), args.session,
+                            std::filesystem::path(args.session).parent_path(), &warnings);
+  print_warnings(warnings);
+  MeshReadReport report;
+  const Mesh mesh = read_mesh(args.mesh, &report);
+  for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
+  const MeshFingerprint actual = fingerprint_of(mesh);
+  if (actual.vertex_count != s.fingerprint.vertex_count)
+    throw InvalidInputError(args.mesh + ": " + count_text(actual.vertex_count, "vertex", "vertices") +
+                            ", but the session's groups name vertices of a mesh with " +
+                            std::to_string(s.fingerprint.vertex_count) +
+                            ": relinking keeps vertex indices, so the vertex count must match (for another mesh, "
+                            "import the selection again)");
+  std::error_code ec;
+  if (actual == s.fingerprint && std::filesystem::equivalent(s.mesh_path, args.mesh, ec) && output == args.session) {
+    std::printf("%s already names %s, which matches it: nothing to do\n", args.session.c_str(), args.mesh.c_str());
+    return;
+  }
+  if (actual.face_count != s.fingerprint.face_count)
+    std::fprintf(stderr, "warning: %s has %d faces where the session's mesh had %d: the groups keep their vertex "
+                         "indices, check that they still mark the same parts\n",
+                 args.mesh.c_str(), actual.face_count, s.fingerprint.face_count);
+  if (s.pose) {
+    std::fprintf(stderr, "warning: the pose saved for the old mesh (%s) is not carried over: solves start from rest\n",
+                 s.pose->path.string().c_str());
+    s.pose.reset();
+  }
+  s.mesh_path = std::filesystem::absolute(args.mesh);
+  s.fingerprint = actual;
+  save_session(output, s);
+  std::printf("relinked to %s (%s)\nwrote %s\n", args.mesh.c_str(), describe(actual).c_str(), output.c_str());
+}
+
 void run_info(const SessionArguments& args) {
   const LoadedSession loaded = open_session_with_mesh(args.session);
   print_warnings(loaded.warnings);
@@ -226,6 +271,14 @@ void add_session_command(CLI::App& app) {
       throw UsageError("session info", "session info: name the session file: arapedit session info S.json");
     run_info(*args);
   });
+
+  CLI::App* relink = cmd->add_subcommand(
+      "relink", "Point a session at an edited or moved copy of its mesh (same vertices, same order): its "
+                "fingerprint is taken anew, its groups and settings kept");
+  relink->add_option("session", args->session, "Session file")->required();
+  relink->add_option("--mesh,-m", args->mesh, "The mesh to link (.obj, .off, .ply)")->required();
+  relink->add_option("--output,-o", args->output, "Session file to write (default: the session itself)");
+  relink->callback([args] { run_relink(*args); });
 }
 
 }  // namespace arapedit::cli

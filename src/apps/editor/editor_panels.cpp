@@ -886,6 +886,13 @@ void EditorApp::draw_transform_section() {
     g.pivot = np;
     touch();
   }
+  if (ImGui::IsItemHovered()) {
+    // Read as Blender's pivot (where the gizmo is) it looks stale after a move: say what it is.
+    const Eigen::Vector3d at = g.pivot + g.translation;
+    ImGui::SetTooltip("The point the group turns about, in rest coordinates.\n"
+                      "The gizmo sits at pivot + translation: %.4g %.4g %.4g",
+                      shown(at.x(), 4), shown(at.y(), 4), shown(at.z(), 4));
+  }
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit pivot of " + g.name);
   ImGui::TextDisabled("Snapping (hold Ctrl while dragging)");
   float grid = static_cast<float>(snap_.translate_step);
