@@ -483,6 +483,21 @@ def test_edit(exe, out):
         ed.key("Escape")
         ed.wait("the dialog closed", lambda s: s["modal"] == "")
         log("the corrected name, typed straight after the refusal, went into the name field")
+        # Open of a file that is not there: said in the dialog too, which stays on its folder.
+        ed.enter_in_dialog("ctrl+o", "Open mesh or session", os.path.join(work, "no-such-mesh.obj"))
+        s = ed.wait("the missing file said in the dialog",
+                    lambda s: "No such file" in s["dialog_refusal"] and s["modal"] == "Open mesh or session")
+        log(f"Open of a missing file: {s['dialog_refusal']}")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
+        # Ctrl+G with nothing selected: what to do, in the status bar, not an error box to dismiss.
+        ed.wait("nothing selected", lambda s: s["selected"] == 0)
+        ed.key("ctrl+g")
+        s = ed.wait("the status bar's advice", lambda s: "Select vertices first" in s["notice"])
+        ed.frames(3)
+        if ed.status()["modal"] != "" or ed.status()["errors"]:
+            raise Failure("Ctrl+G with nothing selected opened an error box")
+        log(f"Ctrl+G with nothing selected: {s['notice']}")
 
         # A Save as that fails, confirmed with Enter: its error stays up until dismissed (the
         # same Enter once closed it in the frame it appeared, leaving the failure unseen). A

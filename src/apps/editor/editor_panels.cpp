@@ -1407,6 +1407,7 @@ void EditorApp::write_debug_status() {
     j["dialog"] = dialog_mode_;
     j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
     j["warnings"] = warnings_;
+    j["notice"] = notice_;
     j["recovery_offered"] = recovery_offer_.has_value();
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
