@@ -1149,8 +1149,18 @@ def test_edit_before_first_answer(exe, out):
     ed = Editor(exe, work, os.path.join(work, "state"), "first-answer-select", extra=[session])
     try:
         s = ed.ready()
-        ed.click(s["probe"]["pixel"])
-        ed.wait("the vertex selected", lambda s: s["selected"] == 1)
+        # The click only sets the scene (this part is about the first solve): on a machine busy
+        # with that solve, one click went unseen once in CI (the vertex never selected; cause not
+        # found), so it gets up to three tries, each logged.
+        for attempt in range(3):
+            ed.click(ed.status()["probe"]["pixel"])
+            try:
+                ed.wait("the vertex selected", lambda s: s["selected"] == 1, 8.0)
+                break
+            except Failure:
+                if attempt == 2:
+                    raise
+                log(f"first answer: click {attempt + 1} selected nothing; clicking again")
         ed.key("a")
         ed.wait("all selected", lambda s: s["selected"] == s["vertices"])
         ed.key("ctrl+z")
