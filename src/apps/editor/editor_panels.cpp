@@ -299,9 +299,12 @@ void EditorApp::draw_file_dialog() {
   ImGui::EndChild();
   if (navigate_to) browser_.navigate(*navigate_to);
 
+  bool recent_list_open = false;
   if (dialog_mode_ == kDialogOpen && !recent_.paths().empty()) {
     ImGui::SetNextItemWidth(-1);
     if (ImGui::BeginCombo("##recent", "Recent files...")) {
+      recent_list_open = true;
+      if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ImGui::CloseCurrentPopup();  // the list, not the dialog
       for (const auto& p : recent_.paths()) {
         if (ImGui::Selectable(p.string().c_str())) {
           // The whole path: if its folder is gone the dialog stays where it is, and a bare name
@@ -423,7 +426,10 @@ void EditorApp::draw_file_dialog() {
       return;
     }
   }
-  if (!keep_open || (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE) && !ImGui::IsAnyItemActive())) {
+  // Escape cancels even while the name field has the keyboard, as in any file dialog: waiting
+  // for no active item lost the key when it came in the frame the field was refocused (after a
+  // refusal), which activates the field without letting it see that frame's keys.
+  if (!keep_open || (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) && !recent_list_open)) {
     dialog_mode_ = kDialogNone;
     save_then_continue_ = false;
     ImGui::CloseCurrentPopup();
