@@ -323,9 +323,8 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       }
       after_open(file.session_file ? file.session_file : std::optional<std::filesystem::path>(file.mesh_file));
       if (!warnings_.empty()) {
-        notice_ = "Opened with " + std::to_string(warnings_.size()) +
-                  (warnings_.size() == 1 ? " warning" : " warnings") + ": " + warnings_.front();
-        notice_time_ = std::chrono::steady_clock::now();
+        show_notice("Opened with " + std::to_string(warnings_.size()) +
+                    (warnings_.size() == 1 ? " warning" : " warnings") + ": " + warnings_.front());
       }
       browser_.navigate(std::filesystem::absolute(request.path).parent_path());
     } else {
@@ -415,8 +414,7 @@ void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_
     recovery_offer_.reset();
     warnings_.push_back("Another arapedit window has " + document_name() +
                         " open: this window does not autosave it (its recovery file is the other window's)");
-    notice_ = warnings_.back();
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice(warnings_.back());
     return;
   }
   // A recovery file newer than the document is work a crash interrupted: offer it.
@@ -571,9 +569,8 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     }
     ++saves_;
     // Say so when the rest mesh went into a file of its own: the user did not name that one.
-    notice_ = "Saved " + path.string() +
-              (mesh_written ? " and its rest mesh " + mesh_written->filename().string() : std::string());
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice("Saved " + path.string() +
+                (mesh_written ? " and its rest mesh " + mesh_written->filename().string() : std::string()));
     if (save_then_continue_) {
       save_then_continue_ = false;
       if (pending_ == Pending::quit) {
@@ -603,9 +600,9 @@ void EditorApp::export_mesh(const std::filesystem::path& path) {
     // UVs and colours carry over unchanged.
     recompute_normals(out);
     write_mesh(path, out);
-    notice_ = "Exported the deformed mesh to " + path.string();
-    for (const std::string& lost : what_write_mesh_drops(path, out)) notice_ += "\n(without the " + lost + ")";
-    notice_time_ = std::chrono::steady_clock::now();
+    std::string exported = "Exported the deformed mesh to " + path.string();
+    for (const std::string& lost : what_write_mesh_drops(path, out)) exported += "\n(without the " + lost + ")";
+    show_notice(std::move(exported));
   } catch (const std::exception& e) {
     report_error("Could not export " + path.string() + ":\n" + e.what());
   }
@@ -665,12 +662,12 @@ void EditorApp::finish_restore(OpenedFile& file) {
     start_pose_.positions = file.pose;
     start_pose_.solve = saved_pose_solve(doc_.session);
   }
-  notice_ = "Restored unsaved work from " + candidate.modified_at;
+  std::string restored = "Restored unsaved work from " + candidate.modified_at;
   if (!warnings_.empty()) {
-    notice_ += ", with " + std::to_string(warnings_.size()) + (warnings_.size() == 1 ? " warning" : " warnings") +
+    restored += ", with " + std::to_string(warnings_.size()) + (warnings_.size() == 1 ? " warning" : " warnings") +
                ": " + warnings_.front();
   }
-  notice_time_ = std::chrono::steady_clock::now();
+  show_notice(std::move(restored));
 }
 
 void EditorApp::discard_recovery() {
@@ -816,9 +813,8 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
 void EditorApp::make_group(HandleRole role) {
   if (doc_.rest && doc_.selection.empty()) {
     // Nothing went wrong: the next step is to select (as G with no active group says).
-    notice_ = std::string("Select vertices first (click, C brush, B box), then Ctrl+") +
-              (role == HandleRole::anchor ? "Shift+G makes an anchor group" : "G makes a movable group");
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice(std::string("Select vertices first (click, C brush, B box), then Ctrl+") +
+                (role == HandleRole::anchor ? "Shift+G makes an anchor group" : "G makes a movable group"));
     return;
   }
   try {
@@ -830,8 +826,7 @@ void EditorApp::make_group(HandleRole role) {
         if (flags[v] != 0 &&
             (positions_.row(static_cast<Eigen::Index>(v)) - doc_.rest->V.row(static_cast<Eigen::Index>(v))).norm() >
                 tolerance) {
-          notice_ = "Anchors hold their vertices at rest: the posed ones just anchored went back (Ctrl+Z undoes)";
-          notice_time_ = std::chrono::steady_clock::now();
+          show_notice("Anchors hold their vertices at rest: the posed ones just anchored went back (Ctrl+Z undoes)");
           break;
         }
     }
@@ -844,8 +839,7 @@ void EditorApp::make_group(HandleRole role) {
     }
     ui::add_group_from_selection(doc_, role, "", positions_);
     if (!taken_from.empty()) {
-      notice_ = "The new group took " + taken_from + " (a vertex is in one group at most; Ctrl+Z undoes)";
-      notice_time_ = std::chrono::steady_clock::now();
+      show_notice("The new group took " + taken_from + " (a vertex is in one group at most; Ctrl+Z undoes)");
     }
     doc_.selection.clear();  // the group's colour shows instead of the selection's
     commit(role == HandleRole::anchor ? "New anchor group" : "New movable group");
@@ -877,13 +871,12 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
     const std::size_t replaced = doc_.session.groups.size(), count = imported.groups.size();
     ui::replace_groups(doc_, std::move(imported.groups));
     commit("Import " + path.filename().string());
-    notice_ = "Imported " + std::to_string(count) + (count == 1 ? " group" : " groups") + " from " +
-              path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
-              (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "") +
-              (lower_case_extension(path) == ".sel" && !imported.def_file
-                   ? "; no " + path.stem().string() + ".def beside it: the handle stays at rest"
-                   : "");
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice("Imported " + std::to_string(count) + (count == 1 ? " group" : " groups") + " from " +
+                path.filename().string() + (imported.def_file ? " and " + imported.def_file->filename().string() : "") +
+                (replaced > 0 ? ", replacing " + std::to_string(replaced) + " (Ctrl+Z undoes)" : "") +
+                (lower_case_extension(path) == ".sel" && !imported.def_file
+                     ? "; no " + path.stem().string() + ".def beside it: the handle stays at rest"
+                     : ""));
     warnings_ = std::move(imported.warnings);  // what the last open or import warned about
   } catch (const std::exception& e) {
     report_error("Could not import " + path.string() + ":\n" + e.what());
@@ -1306,8 +1299,7 @@ void EditorApp::render() {
     screenshot_request_.reset();
     try {
       write_png(path, scene_->render_image(camera_, framebuffer_w_, framebuffer_h_, scene_style_));
-      notice_ = "Screenshot saved to " + path.string();
-      notice_time_ = std::chrono::steady_clock::now();
+      show_notice("Screenshot saved to " + path.string());
     } catch (const std::exception& e) {
       report_error("Could not save the screenshot " + path.string() + ":\n" + e.what());
     }

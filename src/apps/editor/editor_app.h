@@ -516,8 +516,13 @@ class EditorApp {
   std::string rename_source_;  ///< the group name rename_buffer_ was filled from
   int renaming_group_ = -1;
   std::optional<std::filesystem::path> screenshot_request_;
-  std::string notice_;
   bool pending_help_ = false;
+  /// What the status bar says for a few seconds: outcomes and advice that need no dismissing.
+  void show_notice(std::string text) {
+    notice_ = std::move(text);
+    notice_time_ = std::chrono::steady_clock::now();
+  }
+  std::string notice_;
   std::chrono::steady_clock::time_point notice_time_{};
 
   // Timing and status

@@ -244,8 +244,7 @@ void EditorApp::take_ring_radius_estimate() {
                   e.target_length, 100.0 * ring_estimate_fraction_,
                   *std::min_element(e.radius.begin(), e.radius.end()),
                   *std::max_element(e.radius.begin(), e.radius.end()));
-    notice_ = text;
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice(text);
   } catch (const std::exception& e) {
     report_error(std::string("Estimate r: ") + e.what());
   }

@@ -122,8 +122,7 @@ void EditorApp::draw_loading_modal() {
     if (cancel) {
       ImGui::CloseCurrentPopup();
       cancel_open();
-      notice_ = "Cancelled opening " + name;
-      notice_time_ = std::chrono::steady_clock::now();
+      show_notice("Cancelled opening " + name);
     }
     ImGui::EndPopup();
   }

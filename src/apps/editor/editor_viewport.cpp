@@ -128,8 +128,7 @@ bool EditorApp::interacting() const {
 
 bool EditorApp::picking_pending() {
   if (!doc_.rest || !bvh_builder_.building(doc_.rest)) return false;
-  notice_ = "The picking structure is still being built: selection waits for it";
-  notice_time_ = std::chrono::steady_clock::now();
+  show_notice("The picking structure is still being built: selection waits for it");
   return true;
 }
 
@@ -207,10 +206,9 @@ void EditorApp::start_modal(ui::ModalKind kind) {
     const bool hidden_movable = a >= 0 && a < static_cast<int>(doc_.session.groups.size()) &&
                                 doc_.session.groups[static_cast<std::size_t>(a)].role == HandleRole::movable &&
                                 !doc_.session.groups[static_cast<std::size_t>(a)].visible;
-    notice_ = hidden_movable ? "G / R: the active group '" + doc_.session.groups[static_cast<std::size_t>(a)].name +
-                                   "' is hidden: click its 'show' in the Groups panel to move it"
-                             : "G / R move the active movable group: make or pick one first";
-    notice_time_ = std::chrono::steady_clock::now();
+    show_notice(hidden_movable ? "G / R: the active group '" + doc_.session.groups[static_cast<std::size_t>(a)].name +
+                                     "' is hidden: click its 'show' in the Groups panel to move it"
+                               : "G / R move the active movable group: make or pick one first");
     return;
   }
   modal_group_ = g;
