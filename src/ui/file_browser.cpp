@@ -77,16 +77,32 @@ void FileBrowser::refresh() {
   });
 }
 
+namespace {
+
+// "~" and "~/..." are the home folder, as in a shell (and Blender's and GTK's dialogs); "~user"
+// is not guessed.
+bool names_home(const std::string& name) { return name == "~" || name.starts_with("~/"); }
+
+}  // namespace
+
+std::optional<std::filesystem::path> FileBrowser::home_folder() {
+  const char* home = std::getenv("HOME");
+  if (home == nullptr || *home == '\0') return std::nullopt;
+  return std::filesystem::path(home);
+}
+
+std::string FileBrowser::name_refusal() const {
+  if (names_home(file_name) && !home_folder()) return "~ is the home folder, but HOME is not set: type the whole path";
+  return {};
+}
+
 std::filesystem::path FileBrowser::chosen_path() const {
   if (file_name.empty()) return {};
-  // "~" and "~/..." are the home folder, as in a shell (and Blender's and GTK's dialogs).
-  if ((file_name == "~" || file_name.starts_with("~/"))) {
-    const char* home = std::getenv("HOME");
-    if (home != nullptr && *home != '\0') {
-      const std::string inside = file_name.size() > 2 ? file_name.substr(2) : std::string();
-      const std::filesystem::path folder(home);
-      return (inside.empty() ? folder : folder / inside).lexically_normal();
-    }
+  if (names_home(file_name)) {
+    const std::optional<std::filesystem::path> home = home_folder();
+    if (!home) return {};
+    const std::string inside = file_name.size() > 2 ? file_name.substr(2) : std::string();
+    return (inside.empty() ? *home : *home / inside).lexically_normal();
   }
   const std::filesystem::path p(file_name);
   return p.is_absolute() ? p : directory_ / p;

@@ -6,6 +6,7 @@
 // Thread-safety: a plain value, used by one thread.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,13 @@ class FileBrowser {
   /// The file name field: a plain name resolves inside directory(), an absolute path as is,
   /// "~" or "~/name" inside $HOME.
   std::string file_name;
+  /// The path file_name names; empty when it names none (nothing typed, or name_refusal()).
   [[nodiscard]] std::filesystem::path chosen_path() const;
+  /// Why file_name names no path although typed ("~" with HOME unset), for the dialog to say;
+  /// empty otherwise.
+  [[nodiscard]] std::string name_refusal() const;
+  /// $HOME; nothing when it is unset or empty.
+  [[nodiscard]] static std::optional<std::filesystem::path> home_folder();
   /// True if `name` has one of the filter's extensions (case-insensitive), or no filter is set.
   [[nodiscard]] bool matches(const std::string& name) const;
 

@@ -13,12 +13,16 @@ using namespace arapedit;
 
 namespace {
 
-// Sets $HOME for one test and puts the old value back.
+// Sets $HOME (unsets it for nothing) for one test and puts the old value back.
 class HomeFolder {
  public:
-  explicit HomeFolder(const std::filesystem::path& home) {
+  explicit HomeFolder(const std::optional<std::filesystem::path>& home) {
     if (const char* old = std::getenv("HOME")) old_ = old;
-    ::setenv("HOME", home.c_str(), 1);
+    if (home) {
+      ::setenv("HOME", home->c_str(), 1);
+    } else {
+      ::unsetenv("HOME");
+    }
   }
   ~HomeFolder() {
     if (old_) {
@@ -53,4 +57,19 @@ TEST_CASE("a typed name resolves in the dialog's folder, an absolute path as is,
   CHECK(browser.chosen_path() == home);
   browser.file_name = "~other/bunny.obj";  // another user's home is not guessed: a plain name
   CHECK(browser.chosen_path() == browser.directory() / "~other/bunny.obj");
+}
+
+TEST_CASE("with HOME unset a name starting with ~ names no file and says why") {
+  const auto dir = test::scratch_dir("file_browser_no_home");
+  const HomeFolder no_home(std::nullopt);
+  CHECK_FALSE(ui::FileBrowser::home_folder());
+  ui::FileBrowser browser(dir);
+  browser.file_name = "~/meshes/bunny.obj";
+  CHECK(browser.chosen_path().empty());  // not a folder named "~" inside the dialog's
+  CHECK(browser.name_refusal().find("HOME is not set") != std::string::npos);
+  browser.file_name = "bunny.obj";
+  CHECK(browser.name_refusal().empty());
+  CHECK(browser.chosen_path() == browser.directory() / "bunny.obj");
+  const HomeFolder empty_home(std::filesystem::path{});
+  CHECK_FALSE(ui::FileBrowser::home_folder());
 }

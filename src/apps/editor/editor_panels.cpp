@@ -269,7 +269,11 @@ void EditorApp::draw_file_dialog() {
   note_widget("dialog.up");
   ImGui::SameLine();
   if (ImGui::Button("Home")) {
-    if (const char* home = std::getenv("HOME")) browser_.navigate(home);
+    if (const auto home = ui::FileBrowser::home_folder()) {
+      browser_.navigate(*home);
+    } else {
+      dialog_refusal_ = "HOME is not set: there is no home folder to go to";
+    }
   }
   ImGui::SameLine();
   if (ImGui::Button("Working folder")) browser_.navigate(std::filesystem::current_path());
@@ -347,6 +351,7 @@ void EditorApp::draw_file_dialog() {
     refocus_file_name_ = true;
     std::filesystem::path chosen = browser_.chosen_path();
     std::error_code ec;
+    dialog_refusal_ = browser_.name_refusal();
     if (chosen.empty()) {
       accept = false;
     } else if (std::filesystem::is_directory(chosen, ec)) {
@@ -355,12 +360,6 @@ void EditorApp::draw_file_dialog() {
       accept = false;
     } else if (!reads && chosen.extension().empty()) {
       chosen += dialog_mode_ == kDialogSaveSession ? ".session.json" : dialog_mode_ == kDialogExport ? ".obj" : ".png";
-    }
-    const bool home_missing = (browser_.file_name == "~" || browser_.file_name.starts_with("~/")) &&
-                              (std::getenv("HOME") == nullptr || *std::getenv("HOME") == '\0');
-    if (accept && home_missing) {
-      dialog_refusal_ = "~ is the home folder, but HOME is not set: type the whole path";
-      accept = false;
     }
     // Said here, the dialog still open on its folder to pick another (closing it for an error
     // box had lost the folder the user was in).
@@ -804,8 +803,7 @@ void EditorApp::draw_groups_section() {
         if (given != old) commit("Rename " + old + " to " + given);
       } catch (const InvalidInputError& e) {
         // Said, and the field shows the name the group kept (not the refused text).
-        notice_ = std::string("Not renamed: ") + e.what() + "; the group keeps the name '" + old + "'";
-        notice_time_ = std::chrono::steady_clock::now();
+        show_notice(std::string("Not renamed: ") + e.what() + "; the group keeps the name '" + old + "'");
         rename_buffer_ = old;
       }
     }
@@ -820,8 +818,7 @@ void EditorApp::draw_groups_section() {
       // drop the transform it would otherwise keep unused.
       g.translation = Eigen::Vector3d::Zero();
       g.rotation = Eigen::Quaterniond::Identity();
-      notice_ = "Anchors hold their vertices at rest: " + g.name + " went back to rest (Ctrl+Z undoes)";
-      notice_time_ = std::chrono::steady_clock::now();
+      show_notice("Anchors hold their vertices at rest: " + g.name + " went back to rest (Ctrl+Z undoes)");
     }
     commit("Make " + g.name + " an anchor");
   }
@@ -892,6 +889,7 @@ void EditorApp::draw_transform_section() {
     g.pivot = np;
     touch();
   }
+  note_widget("transform.pivot");
   if (ImGui::IsItemHovered()) {
     // Read as Blender's pivot (where the gizmo is) it looks stale after a move: say what it is.
     const Eigen::Vector3d at = g.pivot + g.translation;
