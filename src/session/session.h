@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "geometry/errors.h"
 #include "geometry/mesh.h"
 #include "solver/arap_solver.h"
 #include "solver/solver_settings.h"
@@ -197,13 +198,38 @@ struct LoadedSession {
   /// The saved pose (#V×3), when the session names one and it is this save's; a pose file
   /// that is missing, damaged or another save's is a warning, and the solve starts from rest.
   std::optional<Eigen::MatrixX3d> pose;
+  bool relinked = false;  ///< the mesh had changed and was taken as it is (MeshChange::take_as_is)
 };
 
-/// load_session + read_mesh + fingerprint check + the saved pose.
-/// \throw InvalidInputError when the mesh does not match the fingerprint: "session S was made
-///        for a mesh with 620 vertices, 1236 faces, hash ...; but M has ...". IOError and
-///        InvalidInputError from reading either file.
-LoadedSession open_session_with_mesh(const std::filesystem::path& path);
+/// The session's mesh no longer matches its fingerprint (edited or replaced since the save).
+class MeshMismatchError : public InvalidInputError {
+ public:
+  MeshMismatchError(const std::string& message, bool relinkable)
+      : InvalidInputError(message), relinkable_(relinkable) {}
+  /// The vertex count still matches, so relink_session could take the mesh as it is.
+  [[nodiscard]] bool relinkable() const { return relinkable_; }
+
+ private:
+  bool relinkable_;
+};
+
+/// What open_session_with_mesh does with a mesh whose fingerprint is not the session's:
+/// refuse it, or take it as it is when the vertex count matches (relink_session).
+enum class MeshChange { refuse, take_as_is };
+
+/// load_session + read_mesh + fingerprint check + the saved pose. With MeshChange::take_as_is
+/// a changed mesh of the same vertex count is relinked (`relinked` set, warnings say so).
+/// \throw MeshMismatchError when the mesh does not match the fingerprint (and is not taken):
+///        "session S was made for a mesh with 620 vertices, 1236 faces, hash ...; but M has
+///        ...". IOError and InvalidInputError from reading either file.
+LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChange change = MeshChange::refuse);
+
+/// Points `session` at `mesh_path`, whose mesh has fingerprint `actual` (an edited or moved copy
+/// of the session's mesh: the groups name vertices by index): the fingerprint becomes `actual`
+/// and a saved pose, made for the old mesh, is dropped; both, and a changed face count, are
+/// added to `warnings`. \throw InvalidInputError when the vertex count differs (nothing changed).
+void relink_session(Session& session, const std::filesystem::path& mesh_path, const MeshFingerprint& actual,
+                    std::vector<std::string>& warnings);
 
 /// The pose `session` (read from `session_path`, which messages name) names, for the mesh
 /// whose rest positions are `rest`; nullopt when it names none, or when the file is missing,

@@ -726,7 +726,7 @@ void save_session(const std::filesystem::path& path, const Session& session) {
   write_file_atomically(path, text);
 }
 
-LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
+LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChange change) {
   LoadedSession out;
   out.session = load_session(path, &out.warnings);
   MeshReadReport report;
@@ -735,17 +735,47 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path) {
   const MeshFingerprint actual = fingerprint_of(out.mesh);
   if (actual != out.session.fingerprint) {
     // The same vertex count: likely the same mesh edited, which a relink takes as it is.
+    const bool relinkable = actual.vertex_count == out.session.fingerprint.vertex_count;
+    if (relinkable && change == MeshChange::take_as_is) {
+      out.warnings.push_back("took " + out.session.mesh_path.string() +
+                             " as it is: save to keep the session linked to it (it has " + describe(actual) +
+                             "; the session was made for " + describe(out.session.fingerprint) + ")");
+      relink_session(out.session, out.session.mesh_path, actual, out.warnings);
+      out.relinked = true;
+      return out;
+    }
     const std::string way_out =
-        actual.vertex_count == out.session.fingerprint.vertex_count
-            ? "restore it, or, if its vertices are the same ones in the same order, take it as it is with `arapedit "
-              "session relink " + path.string() + " --mesh " + out.session.mesh_path.string() + "`"
-            : "restore it, or import the selection again for the new mesh";
-    throw InvalidInputError("session " + path.string() + " was made for a mesh with " +
-                            describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() + " has " +
-                            describe(actual) + "; the mesh was edited or replaced (" + way_out + ")");
+        relinkable ? "restore it, or, if its vertices are the same ones in the same order, take it as it is with `arapedit "
+                     "session relink " + path.string() + " --mesh " + out.session.mesh_path.string() + "`"
+                   : "restore it, or import the selection again for the new mesh";
+    throw MeshMismatchError("session " + path.string() + " was made for a mesh with " +
+                                describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() +
+                                " has " + describe(actual) + "; the mesh was edited or replaced (" + way_out + ")",
+                            relinkable);
   }
   out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
   return out;
+}
+
+void relink_session(Session& session, const std::filesystem::path& mesh_path, const MeshFingerprint& actual,
+                    std::vector<std::string>& warnings) {
+  if (actual.vertex_count != session.fingerprint.vertex_count)
+    throw InvalidInputError(mesh_path.string() + ": " + count_text(actual.vertex_count, "vertex", "vertices") +
+                            ", but the session's groups name vertices of a mesh with " +
+                            std::to_string(session.fingerprint.vertex_count) +
+                            ": relinking keeps vertex indices, so the vertex count must match (for another mesh, "
+                            "import the selection again)");
+  if (actual.face_count != session.fingerprint.face_count)
+    warnings.push_back(mesh_path.string() + " has " + std::to_string(actual.face_count) +
+                       " faces where the session's mesh had " + std::to_string(session.fingerprint.face_count) +
+                       ": the groups keep their vertex indices, check that they still mark the same parts");
+  if (session.pose) {
+    warnings.push_back("the pose saved for the old mesh (" + session.pose->path.string() +
+                       ") is not carried over: solves start from rest");
+    session.pose.reset();
+  }
+  session.mesh_path = std::filesystem::absolute(mesh_path);
+  session.fingerprint = actual;
 }
 
 std::optional<Eigen::MatrixX3d> read_session_pose(const std::filesystem::path& session_path, const Session& session,

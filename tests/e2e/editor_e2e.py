@@ -1013,6 +1013,45 @@ def test_iteration_cap_of_one(exe, out):
     log("iteration cap of one test passed")
 
 
+def test_relink_changed_mesh(exe, out):
+    """A session whose mesh was nudged in another tool (same vertices, same order) is refused
+    with an offer to take the mesh as it is; taken, it opens modified, and once saved it opens
+    again without the offer (the CLI reads it too)."""
+    work = cactus_session_folder(out, "relink")
+    session = os.path.join(work, "cactus.session.json")
+    mesh = os.path.join(work, "cactus.obj")
+    lines = open(mesh).read().split("\n")
+    first_vertex = next(i for i, line in enumerate(lines) if line.startswith("v "))
+    x, y, z = (float(v) for v in lines[first_vertex].split()[1:4])
+    lines[first_vertex] = f"v {x} {y + 1e-3} {z}"
+    with open(mesh, "w") as f:
+        f.write("\n".join(lines))
+    ed = Editor(exe, work, os.path.join(work, "state"), "relink", extra=[session])
+    try:
+        s = ed.wait("the refusal", lambda s: s["modal"] == "error" and s["errors"] and "error.relink" in s["widgets"], 30.0)
+        log(f"changed mesh refused: {s['errors'][0][:160]}...")
+        ed.focus(s)
+        ed.click_widget("error.relink")
+        s = ed.wait("the session open with the mesh as it is",
+                    lambda s: s["document"] == session and not s["errors"] and s["modal"] == "" and s["modified"])
+        if "as it is" not in s["notice"]:
+            raise Failure(f"the relinked open does not say the mesh was taken as it is: {s['notice']!r}")
+        if [g["name"] for g in s["groups"]] != ["base", "right arm tip"]:
+            raise Failure(f"the relinked session lost its groups: {s['groups']}")
+        log(f"taken as it is, modified until saved: {s['notice'][:120]}")
+        ed.settled()
+        ed.key("ctrl+s")
+        ed.wait("the save", lambda s: s["saves"] == 1 and not s["modified"])
+        info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
+        if info.returncode != 0:
+            raise Failure(f"the saved session does not open: {info.stdout}{info.stderr}")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q after the save")
+    finally:
+        ed.close()
+    log("relink test passed")
+
+
 def slow_solve_session(work):
     """Gives WORK's cactus session a tight tolerance (1e-13, up to 20000 iterations): a solve
     that runs for seconds, so edits land while it runs. Returns the session's path."""
@@ -1373,7 +1412,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour", "relink"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1407,6 +1446,8 @@ def main():
             test_brush_sweep(args.arapedit, args.out)
         if args.only in (None, "colour"):
             test_colour_view_toggle(args.arapedit, args.out)
+        if args.only in (None, "relink"):
+            test_relink_changed_mesh(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

@@ -194,6 +194,65 @@ TEST_CASE("session: open_session_with_mesh refuses an edited or different mesh")
   }
 }
 
+TEST_CASE("session: a changed mesh of the same vertex count is taken as it is only when asked") {
+  SessionFixture f = make_session_fixture("session_take_as_is");
+  const auto path = f.dir / "s.json";
+  save_session(path, f.session);
+  Mesh edited = f.mesh;
+  edited.V(5, 1) += 1e-3;  // nudged in another tool
+  write_mesh(f.mesh_path, edited);
+  const MeshFingerprint now = fingerprint_of(read_mesh(f.mesh_path));
+  bool refused_as_relinkable = false;
+  try {
+    (void)open_session_with_mesh(path);
+  } catch (const MeshMismatchError& e) {
+    refused_as_relinkable = e.relinkable();
+  }
+  CHECK(refused_as_relinkable);
+
+  const LoadedSession taken = open_session_with_mesh(path, MeshChange::take_as_is);
+  CHECK(taken.relinked);
+  CHECK(taken.session.fingerprint == now);
+  CHECK(taken.session.groups.size() == f.session.groups.size());
+  CHECK(taken.mesh.V(5, 1) == edited.V(5, 1));
+  REQUIRE_FALSE(taken.warnings.empty());
+  CHECK(taken.warnings.front().find("as it is") != std::string::npos);
+  CHECK(load_session(path).fingerprint == f.session.fingerprint);  // the file is unchanged
+
+  // Another vertex count is never taken: the groups would name other vertices.
+  write_mesh(f.mesh_path, make_box(4, 2, 2, 4.0, 1.0, 1.0));
+  bool refused_other_count = false;
+  try {
+    (void)open_session_with_mesh(path, MeshChange::take_as_is);
+  } catch (const MeshMismatchError& e) {
+    refused_other_count = !e.relinkable();
+  }
+  CHECK(refused_other_count);
+}
+
+TEST_CASE("session: relink_session takes the new fingerprint, drops the old mesh's pose, refuses another count") {
+  SessionFixture f = make_session_fixture("session_relink");
+  Session s = f.session;
+  s.pose = SessionPose{f.dir / "old.pose", 0x1234, true, 0.5};
+  Mesh edited = f.mesh;
+  edited.F.row(0).swap(edited.F.row(1));
+  const MeshFingerprint now = fingerprint_of(edited);
+  std::vector<std::string> warnings;
+  relink_session(s, f.dir / "moved.obj", now, warnings);
+  CHECK(s.fingerprint == now);
+  CHECK(s.mesh_path == std::filesystem::absolute(f.dir / "moved.obj"));
+  CHECK_FALSE(s.pose);
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0].find("not carried over") != std::string::npos);
+
+  Session other = f.session;
+  const MeshFingerprint box = fingerprint_of(make_box(4, 2, 2, 4.0, 1.0, 1.0));
+  CHECK_THROWS_WITH_AS(relink_session(other, f.dir / "box.obj", box, warnings),
+                       doctest::Contains("the vertex count must match"), InvalidInputError);
+  CHECK(other.fingerprint == f.session.fingerprint);
+  CHECK(other.mesh_path == f.session.mesh_path);
+}
+
 TEST_CASE("session: fingerprints see every bit of the rest pose") {
   Mesh m = make_box(2, 2, 2, 1.0, 1.0, 1.0);
   const MeshFingerprint a = fingerprint_of(m);

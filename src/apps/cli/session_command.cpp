@@ -159,28 +159,14 @@ void run_relink(const SessionArguments& args) {
   const Mesh mesh = read_mesh(args.mesh, &report);
   for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
   const MeshFingerprint actual = fingerprint_of(mesh);
-  if (actual.vertex_count != s.fingerprint.vertex_count)
-    throw InvalidInputError(args.mesh + ": " + count_text(actual.vertex_count, "vertex", "vertices") +
-                            ", but the session's groups name vertices of a mesh with " +
-                            std::to_string(s.fingerprint.vertex_count) +
-                            ": relinking keeps vertex indices, so the vertex count must match (for another mesh, "
-                            "import the selection again)");
   std::error_code ec;
   if (actual == s.fingerprint && std::filesystem::equivalent(s.mesh_path, args.mesh, ec) && output == args.session) {
     std::printf("%s already names %s, which matches it: nothing to do\n", args.session.c_str(), args.mesh.c_str());
     return;
   }
-  if (actual.face_count != s.fingerprint.face_count)
-    std::fprintf(stderr, "warning: %s has %d faces where the session's mesh had %d: the groups keep their vertex "
-                         "indices, check that they still mark the same parts\n",
-                 args.mesh.c_str(), actual.face_count, s.fingerprint.face_count);
-  if (s.pose) {
-    std::fprintf(stderr, "warning: the pose saved for the old mesh (%s) is not carried over: solves start from rest\n",
-                 s.pose->path.string().c_str());
-    s.pose.reset();
-  }
-  s.mesh_path = std::filesystem::absolute(args.mesh);
-  s.fingerprint = actual;
+  std::vector<std::string> relink_warnings;
+  relink_session(s, args.mesh, actual, relink_warnings);
+  print_warnings(relink_warnings);
   save_session(output, s);
   std::printf("relinked to %s (%s)\nwrote %s\n", args.mesh.c_str(), describe(actual).c_str(), output.c_str());
 }

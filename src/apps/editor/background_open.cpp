@@ -81,8 +81,9 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     out.camera = session.camera;
     out.doc = session_document(mesh, session);
   } else if (request.demo || is_session_path(request.path)) {
-    LoadedSession loaded = open_session_with_mesh(request.path);
+    LoadedSession loaded = open_session_with_mesh(request.path, request.mesh_change);
     out.timings.read = seconds_since(start);
+    out.relinked = loaded.relinked;
     mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
     if (!request.demo) {
       // The demo is a template: its warnings, mesh and session paths are not the user's.
@@ -156,6 +157,9 @@ struct BackgroundOpen::Job : OpenCallbacks {
       result.file = read_for_editor(request, *this);
     } catch (const std::bad_alloc&) {
       result.error = "out of memory (the file is " + std::to_string(file_bytes >> 20) + " MB)";
+    } catch (const MeshMismatchError& e) {
+      result.error = e.what();
+      result.relinkable = e.relinkable() && !request.recovery && !request.demo;
     } catch (const std::exception& e) {
       result.error = *e.what() != '\0' ? e.what() : "unknown error";
     } catch (...) {

@@ -40,6 +40,8 @@ struct OpenRequest {
   bool recovery = false;
   std::shared_ptr<const Mesh> reuse_mesh;
   MeshFingerprint reuse_fingerprint;
+  /// A session whose mesh changed since the save (same vertex count): take_as_is relinks it.
+  MeshChange mesh_change = MeshChange::refuse;
 };
 
 /// True for the paths opened as sessions (".json", any case).
@@ -67,6 +69,7 @@ struct OpenedFile {
   /// The pose the session was saved with (#V×3): the live solve starts from it, as it looked.
   std::shared_ptr<const Eigen::MatrixX3d> pose;
   OpenTimings timings;
+  bool relinked = false;  ///< the session's mesh had changed and was taken as it is
 };
 
 /// A finished job: `file` set on success, `error` set (non-empty) on failure.
@@ -74,6 +77,7 @@ struct OpenOutcome {
   OpenRequest request;
   std::optional<OpenedFile> file;
   std::string error;
+  bool relinkable = false;  ///< the error is a session's changed mesh that take_as_is would open
   double seconds = 0.0;  ///< since start()
 };
 

@@ -92,7 +92,7 @@ bool EditorApp::content_modified() const {
 
 bool EditorApp::modified() const {
   if (!doc_.rest) return false;
-  if (content_modified()) return true;
+  if (content_modified() || relinked_unsaved_) return true;
   // The same groups with another pose: after an edit (a move and its exact inverse), or after a
   // save the solve went on from (reopening would solve from the pose written, elsewhere).
   return (saved_pose_written_ || (history_ && history_->modified())) && pose_differs_from_saved();
@@ -174,7 +174,7 @@ void EditorApp::open_demo() {
   start_open(std::move(request));
 }
 
-void EditorApp::open_path(const std::filesystem::path& path) {
+void EditorApp::open_path(const std::filesystem::path& path, MeshChange mesh_change) {
   if (ui::is_selection_path(path)) {
     import_selection(path);  // an edit of this document, not another file to open
     return;
@@ -188,15 +188,17 @@ void EditorApp::open_path(const std::filesystem::path& path) {
   if (modified()) {
     pending_ = Pending::open;
     pending_path_ = path;
+    pending_mesh_change_ = mesh_change;
     return;
   }
-  open_now(path);
+  open_now(path, mesh_change);
 }
 
-void EditorApp::open_now(const std::filesystem::path& path) {
+void EditorApp::open_now(const std::filesystem::path& path, MeshChange mesh_change) {
   OpenRequest request;
   request.path = path;
   request.subdivide = options_.subdivide;
+  request.mesh_change = mesh_change;
   start_open(std::move(request));
 }
 
@@ -237,6 +239,8 @@ void EditorApp::poll_open() {
       report_error("Could not create the demo cactus: " + outcome->error);
     } else {
       report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error);
+      // The error box then offers to take the changed mesh as it is.
+      if (outcome->relinkable) relink_offer_ = RelinkOffer{errors_.back(), outcome->request.path};
     }
     if (startup_open_ && !doc_.rest && !outcome->request.demo) open_demo();
     startup_open_ = false;
@@ -287,6 +291,7 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       is_demo_ = false;
       warnings_ = file.warnings;
     }
+    relinked_unsaved_ = file.relinked;
     // The picking BVH is built beside the upload and the first frame, not before them.
     start_bvh_build(file.doc.rest);
     // The file's unread fields belong to the file, not to the document's states: kept beside
@@ -556,6 +561,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
+    relinked_unsaved_ = false;  // the file now names the mesh as it is
     set_saved_pose(pose_snapshot(), true);  // what was on screen (the rest pose when no pose was written)
     if (autosaver_) autosaver_->clear(change_count_);
     const bool renamed = !document_path_ || *document_path_ != path;
@@ -577,7 +583,7 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
         quit_confirmed_ = true;
       } else if (pending_ == Pending::open) {
         pending_ = Pending::none;
-        open_now(pending_path_);
+        open_now(pending_path_, pending_mesh_change_);
       }
       pending_ = Pending::none;
     }

@@ -136,8 +136,10 @@ class EditorApp {
  private:
   // ---- documents (editor_app.cpp) ----
   void open_startup();
-  void open_path(const std::filesystem::path& path);  // asks about unsaved changes first
-  void open_now(const std::filesystem::path& path);  // starts the background read
+  // asks about unsaved changes first
+  void open_path(const std::filesystem::path& path, MeshChange mesh_change = MeshChange::refuse);
+  // starts the background read
+  void open_now(const std::filesystem::path& path, MeshChange mesh_change = MeshChange::refuse);
   void open_demo();
   void start_open(OpenRequest request);
   void poll_open();  // each frame: takes a finished read, installs it one frame later
@@ -507,6 +509,17 @@ class EditorApp {
   enum class Pending { none, quit, open };
   Pending pending_ = Pending::none;
   std::filesystem::path pending_path_;
+  MeshChange pending_mesh_change_ = MeshChange::refuse;
+  /// A session refused for its changed mesh (same vertex count): the error box showing
+  /// `message` offers to open it again taking the mesh as it is.
+  struct RelinkOffer {
+    std::string message;
+    std::filesystem::path session;
+  };
+  std::optional<RelinkOffer> relink_offer_;
+  /// The open document's session was relinked on opening: modified until saved, since the
+  /// file on disk still names the old fingerprint.
+  bool relinked_unsaved_ = false;
   bool quit_confirmed_ = false;
   bool save_then_continue_ = false;  ///< a save from the unsaved-changes prompt, then continue
   std::vector<std::string> unread_fields_;  ///< fields of the open session's file this build did not read

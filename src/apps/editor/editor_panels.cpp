@@ -1241,6 +1241,23 @@ void EditorApp::draw_modals() {
         ImGui::CloseCurrentPopup();
       }
       note_widget("error.ok");
+      if (relink_offer_ && !errors_.empty() && errors_.front() == relink_offer_->message) {
+        // The session's mesh was edited in place (same vertex count): what `session relink` does.
+        ImGui::SameLine();
+        if (ImGui::Button("Take the mesh as it is")) {
+          const std::filesystem::path session = relink_offer_->session;
+          relink_offer_.reset();
+          errors_.pop_front();
+          error_shown_frame_ = ImGui::GetFrameCount();
+          ImGui::CloseCurrentPopup();
+          open_path(session, MeshChange::take_as_is);
+        }
+        note_widget("error.relink");
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("Open the session with its mesh as the file is now: right when its vertices are the\n"
+                            "same ones in the same order (moved or nudged in another tool). A saved pose is\n"
+                            "dropped; save to keep the session linked to the mesh.");
+      }
       ImGui::EndPopup();
     }
     return;
@@ -1311,7 +1328,7 @@ void EditorApp::draw_modals() {
         } else {
           // The changes are given up only once the other file is installed (finish_open): an
           // open that fails leaves them on screen, still unsaved, with their recovery file.
-          open_now(pending_path_);
+          open_now(pending_path_, pending_mesh_change_);
         }
       }
       note_widget("unsaved.discard");
