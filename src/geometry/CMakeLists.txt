@@ -15,6 +15,7 @@ add_library(arapedit_geometry
   off_io.cpp
   ply_io.cpp
   procedural_shapes.cpp
+  terminal_columns.cpp
 )
 target_include_directories(arapedit_geometry PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_geometry PUBLIC Eigen3::Eigen PRIVATE arapedit_tinyobj)

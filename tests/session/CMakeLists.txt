@@ -20,6 +20,10 @@ if(TARGET arapedit AND Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_relink_test.py $<TARGET_FILE:arapedit>
             ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/relink)
   set_tests_properties(session_cli_relink PROPERTIES LABELS session)
+  add_test(NAME session_cli_info_wide_names
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_info_wide_names_test.py $<TARGET_FILE:arapedit>
+            ${PROJECT_SOURCE_DIR}/assets ${CMAKE_CURRENT_BINARY_DIR}/output/info_wide_names)
+  set_tests_properties(session_cli_info_wide_names PROPERTIES LABELS session)
 endif()
 
 # `session info` on the project's own demo: the columns line up whatever the names' lengths; a

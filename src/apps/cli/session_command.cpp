@@ -20,6 +20,7 @@
 #include "geometry/number_parsing.h"
 #include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
+#include "geometry/terminal_columns.h"
 #include "session/constraints_file.h"
 #include "session/dmat_import.h"
 #include "session/sel_def_import.h"
@@ -75,20 +76,14 @@ std::string terminal_text(const std::string& name) {
   return out;
 }
 
-// Characters on screen: UTF-8 continuation bytes take no column.
-std::size_t columns_of(const std::string& text) {
-  return static_cast<std::size_t>(
-      std::count_if(text.begin(), text.end(), [](char ch) { return (static_cast<unsigned char>(ch) & 0xC0) != 0x80; }));
-}
-
 void print_groups(const Session& s) {
   // Columns as wide as the longest name (up to a limit, past which that row alone is wider).
   constexpr std::size_t kWidest = 40;
   std::size_t width = 0;
-  for (const auto& g : s.groups) width = std::max(width, std::min(columns_of(terminal_text(g.name)), kWidest));
+  for (const auto& g : s.groups) width = std::max(width, std::min(terminal_columns(terminal_text(g.name)), kWidest));
   for (const auto& g : s.groups) {
     const std::string name = terminal_text(g.name);
-    const std::string pad(width > columns_of(name) ? width - columns_of(name) : 0, ' ');
+    const std::string pad(width > terminal_columns(name) ? width - terminal_columns(name) : 0, ' ');
     std::printf("  %s%s %-7s %s\n", name.c_str(), pad.c_str(), to_string(g.role),
                 count_text(static_cast<long long>(g.vertices.size()), "vertex", "vertices").c_str());
   }
