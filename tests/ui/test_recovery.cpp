@@ -4,7 +4,10 @@
 
 #include <optional>
 
+#include <sys/resource.h>
+
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -266,6 +269,84 @@ TEST_CASE("an autosave writes a new mesh copy or pose beside the files the recov
     CHECK_FALSE(std::filesystem::exists(files.pose_slot(slot)));
   }
   CHECK_FALSE(std::filesystem::exists(files.session));
+}
+
+namespace {
+
+// Files this process writes may not grow past `bytes` while it lives (RLIMIT_FSIZE, the
+// kernel's own failure: EFBIG, as a full disk or a quota gives), SIGXFSZ ignored so the write
+// fails instead of ending the process.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    REQUIRE(::getrlimit(RLIMIT_FSIZE, &old_) == 0);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit limit = old_;
+    limit.rlim_cur = bytes;
+    REQUIRE(::setrlimit(RLIMIT_FSIZE, &limit) == 0);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = SIG_DFL;
+};
+
+}  // namespace
+
+TEST_CASE("an autosave whose session write fails after its pose leaves the last session with the files it names") {
+  // The failure injected where it hurts: the new pose written, the session then refused by the
+  // kernel (a file size limit between the two files' sizes).
+  const auto dir = test::scratch_dir("recovery_failed_session_write");
+  const ui::RecoveryFiles files = ui::recovery_files_for(dir, "bar", "bar");
+  const std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>(make_plane_grid(2, 2, 1.0, 1.0));
+  Session session;
+  session.mesh_path = "bar.obj";
+  session.fingerprint = fingerprint_of(*mesh);
+  for (int g = 0; g < 4; ++g) {  // a session larger than the pose, whatever the format's overhead
+    HandleGroup group;
+    group.name = "group " + std::to_string(g) + std::string(200, 'x');
+    group.vertices = {g};
+    session.groups.push_back(group);
+  }
+  ui::Autosaver saver(files, std::chrono::milliseconds(0));
+  const auto first_pose = posed(*mesh, 0.1);
+  autosave_once(saver, session, mesh, first_pose, 1);
+  const std::string session_before = file_bytes(files.session);
+  const LoadedSession first = open_session_with_mesh(files.session);
+  REQUIRE(first.session.pose);
+  const std::filesystem::path first_pose_file = first.session.pose->path;
+  const auto pose_size = std::filesystem::file_size(first_pose_file);
+  const auto mesh_size = std::filesystem::file_size(first.session.mesh_path);
+  REQUIRE(session_before.size() > std::max(pose_size, mesh_size) + 256);
+  {
+    const FileSizeLimit limit(std::max(pose_size, mesh_size) + 128);
+    const auto now = ui::Autosaver::Clock::now();
+    saver.note_change(2, now);
+    saver.write(session, mesh, true, posed(*mesh, 0.2), 2, now);
+    REQUIRE(saver.wait_written(kWait));
+    const std::optional<std::string> error = saver.take_error();
+    REQUIRE(error);
+    CHECK(error->find(files.session.filename().string()) != std::string::npos);
+  }
+  // The session on disk is the last one, and what it names is there and is its own.
+  CHECK(file_bytes(files.session) == session_before);
+  const LoadedSession after = open_session_with_mesh(files.session);
+  REQUIRE(after.pose);
+  CHECK(*after.pose == *first_pose);
+  CHECK(after.session.pose->path == first_pose_file);
+  // The limit lifted, the next autosave goes through and the spare slot is the stale one.
+  autosave_once(saver, session, mesh, posed(*mesh, 0.3), 3);
+  const LoadedSession third = open_session_with_mesh(files.session);
+  REQUIRE(third.pose);
+  CHECK(third.session.pose->path != first_pose_file);
+  CHECK_FALSE(std::filesystem::exists(first_pose_file));
+  saver.clear(3);
 }
 
 TEST_CASE("a later run's first autosave goes beside both files the earlier run's session names") {
