@@ -4,16 +4,14 @@
 
 #include <optional>
 
-#include <sys/resource.h>
-
 #include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <memory>
 
+#include "geometry/atomic_file.h"
 #include "geometry/procedural_shapes.h"
 #include "session/session.h"
 #include "ui/recovery.h"
@@ -273,35 +271,20 @@ TEST_CASE("an autosave writes a new mesh copy or pose beside the files the recov
 
 namespace {
 
-// Files this process writes may not grow past `bytes` while it lives (RLIMIT_FSIZE, the
-// kernel's own failure: EFBIG, as a full disk or a quota gives), SIGXFSZ ignored so the write
-// fails instead of ending the process.
-class FileSizeLimit {
+// Atomic writes fail past `bytes` (a full disk) while this lives.
+class WriteFailureAfter {
  public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    REQUIRE(::getrlimit(RLIMIT_FSIZE, &old_) == 0);
-    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limit = old_;
-    limit.rlim_cur = bytes;
-    REQUIRE(::setrlimit(RLIMIT_FSIZE, &limit) == 0);
-  }
-  ~FileSizeLimit() {
-    ::setrlimit(RLIMIT_FSIZE, &old_);
-    std::signal(SIGXFSZ, old_handler_);
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
- private:
-  rlimit old_{};
-  void (*old_handler_)(int) = SIG_DFL;
+  explicit WriteFailureAfter(std::size_t bytes) { set_atomic_write_failure_after_bytes_for_testing(bytes); }
+  ~WriteFailureAfter() { set_atomic_write_failure_after_bytes_for_testing(0); }
+  WriteFailureAfter(const WriteFailureAfter&) = delete;
+  WriteFailureAfter& operator=(const WriteFailureAfter&) = delete;
 };
 
 }  // namespace
 
 TEST_CASE("an autosave whose session write fails after its pose leaves the last session with the files it names") {
-  // The failure injected where it hurts: the new pose written, the session then refused by the
-  // kernel (a file size limit between the two files' sizes).
+  // The failure injected where it hurts: the new pose written, the session's write then failing
+  // (a full disk, from a byte count between the two files' sizes).
   const auto dir = test::scratch_dir("recovery_failed_session_write");
   const ui::RecoveryFiles files = ui::recovery_files_for(dir, "bar", "bar");
   const std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>(make_plane_grid(2, 2, 1.0, 1.0));
@@ -325,7 +308,7 @@ TEST_CASE("an autosave whose session write fails after its pose leaves the last 
   const auto mesh_size = std::filesystem::file_size(first.session.mesh_path);
   REQUIRE(session_before.size() > std::max(pose_size, mesh_size) + 256);
   {
-    const FileSizeLimit limit(std::max(pose_size, mesh_size) + 128);
+    const WriteFailureAfter full_disk(std::max(pose_size, mesh_size) + 128);
     const auto now = ui::Autosaver::Clock::now();
     saver.note_change(2, now);
     saver.write(session, mesh, true, posed(*mesh, 0.2), 2, now);
