@@ -1188,9 +1188,10 @@ def test_edit_before_first_answer(exe, out):
     ed = Editor(exe, work, os.path.join(work, "state"), "first-answer-select", extra=[session])
     try:
         s = ed.ready()
-        # The click only sets the scene (this part is about the first solve): on a machine busy
-        # with that solve, one click went unseen once in CI (the vertex never selected; cause not
-        # found), so it gets up to three tries, each logged.
+        # The click only sets the scene (this part is about the first solve). The probe is the
+        # arm's tip, which that solve is moving: on a slow machine the tip can leave the pixel
+        # read from the status before the click lands there (a click on empty space, nothing
+        # selected; seen once in CI), so it gets up to three tries, each logged.
         for attempt in range(3):
             ed.click(ed.status()["probe"]["pixel"])
             try:
