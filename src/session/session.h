@@ -199,6 +199,8 @@ struct LoadedSession {
   /// that is missing, damaged or another save's is a warning, and the solve starts from rest.
   std::optional<Eigen::MatrixX3d> pose;
   bool relinked = false;  ///< the mesh had changed and was taken as it is (MeshChange::take_as_is)
+  /// What the relink did (the mesh taken, a pose dropped): true until the session is saved.
+  std::vector<std::string> relink_notes;
 };
 
 /// The session's mesh no longer matches its fingerprint (edited or replaced since the save).
@@ -218,7 +220,7 @@ class MeshMismatchError : public InvalidInputError {
 enum class MeshChange { refuse, take_as_is };
 
 /// load_session + read_mesh + fingerprint check + the saved pose. With MeshChange::take_as_is
-/// a changed mesh of the same vertex count is relinked (`relinked` set, warnings say so).
+/// a changed mesh of the same vertex count is relinked (`relinked` set, relink_notes say so).
 /// \throw MeshMismatchError when the mesh does not match the fingerprint (and is not taken):
 ///        "session S was made for a mesh with 620 vertices, 1236 faces, hash ...; but M has
 ///        ...". IOError and InvalidInputError from reading either file.

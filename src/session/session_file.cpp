@@ -704,7 +704,8 @@ Session load_session(const std::filesystem::path& path, std::vector<std::string>
                    : !std::filesystem::exists(mesh_status)          ? std::string("does not exist")
                    : std::filesystem::is_directory(mesh_status)     ? std::string("is a directory, not a mesh file")
                                                                     : std::string("is not a regular file")) +
-                  " (paths are relative to the session file's folder)");
+                  " (paths are relative to the session file's folder; if the mesh moved, `arapedit session relink " +
+                  path.string() + " --mesh NEW.obj` points the session at it)");
   return s;
 }
 
@@ -737,17 +738,18 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChan
     // The same vertex count: likely the same mesh edited, which a relink takes as it is.
     const bool relinkable = actual.vertex_count == out.session.fingerprint.vertex_count;
     if (relinkable && change == MeshChange::take_as_is) {
-      out.warnings.push_back("took " + out.session.mesh_path.string() +
+      out.relink_notes.push_back("took " + out.session.mesh_path.string() +
                              " as it is: save to keep the session linked to it (it has " + describe(actual) +
                              "; the session was made for " + describe(out.session.fingerprint) + ")");
-      relink_session(out.session, out.session.mesh_path, actual, out.warnings);
+      relink_session(out.session, out.session.mesh_path, actual, out.relink_notes);
       out.relinked = true;
       return out;
     }
     const std::string way_out =
         relinkable ? "restore it, or, if its vertices are the same ones in the same order, take it as it is with `arapedit "
                      "session relink " + path.string() + " --mesh " + out.session.mesh_path.string() + "`"
-                   : "restore it, or import the selection again for the new mesh";
+                   : "restore it, or, for another mesh, make the groups again (or import a .sel or .dmat "
+                     "selection made for it)";
     throw MeshMismatchError("session " + path.string() + " was made for a mesh with " +
                                 describe(out.session.fingerprint) + ", but " + out.session.mesh_path.string() +
                                 " has " + describe(actual) + "; the mesh was edited or replaced (" + way_out + ")",
@@ -760,11 +762,12 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChan
 void relink_session(Session& session, const std::filesystem::path& mesh_path, const MeshFingerprint& actual,
                     std::vector<std::string>& warnings) {
   if (actual.vertex_count != session.fingerprint.vertex_count)
-    throw InvalidInputError(mesh_path.string() + ": " + count_text(actual.vertex_count, "vertex", "vertices") +
-                            ", but the session's groups name vertices of a mesh with " +
-                            std::to_string(session.fingerprint.vertex_count) +
-                            ": relinking keeps vertex indices, so the vertex count must match (for another mesh, "
-                            "import the selection again)");
+    throw MeshMismatchError(mesh_path.string() + ": " + count_text(actual.vertex_count, "vertex", "vertices") +
+                                ", but the session's groups name vertices of a mesh with " +
+                                std::to_string(session.fingerprint.vertex_count) +
+                                ": relinking keeps vertex indices, so the vertex count must match (for another "
+                                "mesh, make the groups again, or import a .sel or .dmat selection made for it)",
+                            false);
   if (actual.face_count != session.fingerprint.face_count)
     warnings.push_back(mesh_path.string() + " has " + std::to_string(actual.face_count) +
                        " faces where the session's mesh had " + std::to_string(session.fingerprint.face_count) +

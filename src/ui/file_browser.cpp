@@ -101,7 +101,9 @@ std::filesystem::path FileBrowser::chosen_path() const {
   if (names_home(file_name)) {
     const std::optional<std::filesystem::path> home = home_folder();
     if (!home) return {};
-    const std::string inside = file_name.size() > 2 ? file_name.substr(2) : std::string();
+    // "~//x" is x in the home folder too (an absolute right side would replace the home).
+    const std::size_t inside_from = std::min(file_name.find_first_not_of('/', 1), file_name.size());
+    const std::string inside = file_name.substr(inside_from);
     return (inside.empty() ? *home : *home / inside).lexically_normal();
   }
   const std::filesystem::path p(file_name);

@@ -1015,8 +1015,9 @@ def test_iteration_cap_of_one(exe, out):
 
 def test_relink_changed_mesh(exe, out):
     """A session whose mesh was nudged in another tool (same vertices, same order) is refused
-    with an offer to take the mesh as it is; taken, it opens modified, and once saved it opens
-    again without the offer (the CLI reads it too)."""
+    with an offer to take the mesh as it is. Asked from a modified document, the unsaved
+    changes are asked about once (not again for the retry); taken, the session opens modified,
+    saved it opens again without the offer; a mesh of another vertex count gets no offer."""
     work = cactus_session_folder(out, "relink")
     session = os.path.join(work, "cactus.session.json")
     mesh = os.path.join(work, "cactus.obj")
@@ -1026,14 +1027,23 @@ def test_relink_changed_mesh(exe, out):
     lines[first_vertex] = f"v {x} {y + 1e-3} {z}"
     with open(mesh, "w") as f:
         f.write("\n".join(lines))
-    ed = Editor(exe, work, os.path.join(work, "state"), "relink", extra=[session])
+    ed = Editor(exe, work, os.path.join(work, "state"), "relink")
     try:
-        s = ed.wait("the refusal", lambda s: s["modal"] == "error" and s["errors"] and "error.relink" in s["widgets"], 30.0)
+        ed.ready()
+        ed.settled()
+        ed.move_arm_along_y("0.1")  # the demo modified: leaving it asks first
+        ed.wait("the demo modified", lambda s: s["modified"] and s["modal"] == "")
+        ed.open_file(session)
+        ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")
+        ed.click_widget("unsaved.discard")
+        s = ed.wait("the refusal", lambda s: s["modal"] == "error" and s["errors"] and "error.relink" in s["widgets"])
         log(f"changed mesh refused: {s['errors'][0][:160]}...")
-        ed.focus(s)
         ed.click_widget("error.relink")
         s = ed.wait("the session open with the mesh as it is",
-                    lambda s: s["document"] == session and not s["errors"] and s["modal"] == "" and s["modified"])
+                    lambda s: s["document"] == session and not s["errors"] and s["modal"] in ("", "unsaved")
+                    and (s["modal"] == "unsaved" or s["modified"]))
+        if s["modal"] == "unsaved":
+            raise Failure("taking the mesh as it is asked about the unsaved changes a second time")
         if "as it is" not in s["notice"]:
             raise Failure(f"the relinked open does not say the mesh was taken as it is: {s['notice']!r}")
         if [g["name"] for g in s["groups"]] != ["base", "right arm tip"]:
@@ -1041,10 +1051,26 @@ def test_relink_changed_mesh(exe, out):
         log(f"taken as it is, modified until saved: {s['notice'][:120]}")
         ed.settled()
         ed.key("ctrl+s")
-        ed.wait("the save", lambda s: s["saves"] == 1 and not s["modified"])
+        s = ed.wait("the save", lambda s: s["saves"] == 1 and not s["modified"])
+        if any("as it is" in w for w in s["warnings"]):
+            raise Failure(f"the relink's note outlived the save that settled it: {s['warnings']}")
         info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
         if info.returncode != 0:
             raise Failure(f"the saved session does not open: {info.stdout}{info.stderr}")
+        ed.open_file(session)
+        ed.wait("the saved session opened again, no error", lambda s: s["history_index"] == 0 and s["modal"] == ""
+                and not s["errors"] and s["document"] == session and not s["modified"])
+        # Another vertex count: the groups would name other vertices, so no offer.
+        with open(mesh, "a") as f:
+            f.write("\nv 9 9 9\n")
+        ed.open_file(session)
+        s = ed.wait("the refusal of another vertex count", lambda s: s["modal"] == "error" and s["errors"])
+        ed.frames(3)
+        if "error.relink" in ed.status()["widgets"]:
+            raise Failure("a mesh of another vertex count was offered to be taken as it is")
+        log(f"another vertex count refused without the offer: {s['errors'][0][-120:]}")
+        ed.key("Return")
+        ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
         ed.key("ctrl+q")
         ed.expect_exit("Ctrl+Q after the save")
     finally:

@@ -27,7 +27,14 @@ def main():
     lines = out.split("\n")
     if p.returncode != 0 or any(line not in lines for line in want):
         sys.exit("FAILED: the role column does not line up after wide or combining names:\n" + out)
-    print("wide and combining names line up")
+    # A C1 control (CSI on 8-bit terminals) is shown escaped, not sent to the terminal.
+    data["groups"][0]["name"] = "a\u009b2Jb"
+    with open(session, "w", encoding="utf-8") as f:
+        json.dump(data, f, ensure_ascii=False, indent=2)
+    p = subprocess.run([exe, "session", "info", session], capture_output=True, text=True, encoding="utf-8")
+    if p.returncode != 0 or "a\\u009b2Jb" not in p.stdout or "\u009b" in p.stdout:
+        sys.exit("FAILED: a C1 control in a group name reached the terminal:\n" + p.stdout + p.stderr)
+    print("wide and combining names line up; a C1 control is escaped")
 
 
 if __name__ == "__main__":

@@ -215,8 +215,9 @@ TEST_CASE("session: a changed mesh of the same vertex count is taken as it is on
   CHECK(taken.session.fingerprint == now);
   CHECK(taken.session.groups.size() == f.session.groups.size());
   CHECK(taken.mesh.V(5, 1) == edited.V(5, 1));
-  REQUIRE_FALSE(taken.warnings.empty());
-  CHECK(taken.warnings.front().find("as it is") != std::string::npos);
+  REQUIRE_FALSE(taken.relink_notes.empty());
+  CHECK(taken.relink_notes.front().find("as it is") != std::string::npos);
+  CHECK(taken.warnings.empty());  // nothing else was wrong
   CHECK(load_session(path).fingerprint == f.session.fingerprint);  // the file is unchanged
 
   // Another vertex count is never taken: the groups would name other vertices.

@@ -55,6 +55,8 @@ TEST_CASE("a typed name resolves in the dialog's folder, an absolute path as is,
   CHECK(browser.chosen_path() == home / "meshes" / "bunny.obj");
   browser.file_name = std::string(1, '~');  // (a literal here trips GCC 12's false -Wrestrict)
   CHECK(browser.chosen_path() == home);
+  browser.file_name = "~//meshes/bunny.obj";  // a doubled slash still means inside the home folder
+  CHECK(browser.chosen_path() == home / "meshes" / "bunny.obj");
   browser.file_name = "~other/bunny.obj";  // another user's home is not guessed: a plain name
   CHECK(browser.chosen_path() == browser.directory() / "~other/bunny.obj");
 }

@@ -317,6 +317,9 @@ TEST_CASE("an autosave whose session write fails after its pose leaves the last 
     REQUIRE(error);
     CHECK(error->find(files.session.filename().string()) != std::string::npos);
   }
+  // The failure hit the session's write, after the new pose went into the spare slot.
+  const bool first_in_slot_0 = std::filesystem::equivalent(first_pose_file, files.pose_slot(0));
+  CHECK(std::filesystem::exists(files.pose_slot(first_in_slot_0 ? 1 : 0)));
   // The session on disk is the last one, and what it names is there and is its own.
   CHECK(file_bytes(files.session) == session_before);
   const LoadedSession after = open_session_with_mesh(files.session);

@@ -60,17 +60,23 @@ void check_text_output(const std::string& command, const std::string& output, co
 }
 
 // A name as the terminal should show it: control characters (an escape sequence, a bell, a NUL
-// that would end the text) as \xNN, the rest (UTF-8 included) as it is.
+// that would end the text, and the C1 controls U+0080..U+009F, which 8-bit terminals take as
+// escapes) as \xNN or \uNNNN, the rest (UTF-8 included) as it is.
 std::string terminal_text(const std::string& name) {
   std::string out;
-  for (const char ch : name) {
-    const auto c = static_cast<unsigned char>(ch);
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    char escaped[8];
     if (c < 0x20 || c == 0x7f) {
-      char escaped[5];
       std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
       out += escaped;
+    } else if (c == 0xC2 && i + 1 < name.size() && static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
+               static_cast<unsigned char>(name[i + 1]) <= 0x9F) {
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned char>(name[i + 1]));
+      out += escaped;
+      ++i;
     } else {
-      out += ch;
+      out += name[i];
     }
   }
   return out;

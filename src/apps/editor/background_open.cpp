@@ -84,6 +84,7 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     LoadedSession loaded = open_session_with_mesh(request.path, request.mesh_change);
     out.timings.read = seconds_since(start);
     out.relinked = loaded.relinked;
+    out.relink_notes = std::move(loaded.relink_notes);
     mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
     if (!request.demo) {
       // The demo is a template: its warnings, mesh and session paths are not the user's.

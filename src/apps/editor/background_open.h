@@ -70,6 +70,7 @@ struct OpenedFile {
   std::shared_ptr<const Eigen::MatrixX3d> pose;
   OpenTimings timings;
   bool relinked = false;  ///< the session's mesh had changed and was taken as it is
+  std::vector<std::string> relink_notes;  ///< what that relink did (LoadedSession::relink_notes)
 };
 
 /// A finished job: `file` set on success, `error` set (non-empty) on failure.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
+#include <utility>
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -150,9 +151,9 @@ std::filesystem::path EditorApp::state_dir() const {
   return std::filesystem::temp_directory_path() / "arapedit";
 }
 
-void EditorApp::report_error(const std::string& message) {
+void EditorApp::report_error(const std::string& message, std::optional<std::filesystem::path> relink_session) {
   std::fprintf(stderr, "arapedit: %s\n", message.c_str());
-  errors_.push_back(message);
+  errors_.push_back({message, std::move(relink_session)});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -238,11 +239,22 @@ void EditorApp::poll_open() {
     } else if (outcome->request.demo) {
       report_error("Could not create the demo cactus: " + outcome->error);
     } else {
-      report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error);
-      // The error box then offers to take the changed mesh as it is.
-      if (outcome->relinkable) relink_offer_ = RelinkOffer{errors_.back(), outcome->request.path};
+      // A changed mesh of the same vertex count: the error box offers to take it as it is.
+      report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error,
+                   outcome->relinkable ? std::optional(outcome->request.path) : std::nullopt);
+      // A file gone since it was listed leaves the recent list (the menu had kept offering it).
+      std::error_code ec;
+      if (!std::filesystem::exists(outcome->request.path, ec) && !ec) {
+        recent_.remove(outcome->request.path);
+        try {
+          recent_.save(state_dir() / "recent.txt");
+        } catch (const std::exception&) {
+          // A convenience, as when a file is added.
+        }
+      }
     }
-    if (startup_open_ && !doc_.rest && !outcome->request.demo) open_demo();
+    // Nothing to go back to (a failed first open, or a failed retry of one): the demo.
+    if (!doc_.rest && !outcome->request.demo) open_demo();
     startup_open_ = false;
     return;
   }
@@ -290,8 +302,8 @@ void EditorApp::finish_open(OpenOutcome outcome) {
       derived_subdivisions_ = request.subdivide;
       is_demo_ = false;
       warnings_ = file.warnings;
+      warnings_.insert(warnings_.begin(), file.relink_notes.begin(), file.relink_notes.end());
     }
-    relinked_unsaved_ = file.relinked;
     // The picking BVH is built beside the upload and the first frame, not before them.
     start_bvh_build(file.doc.rest);
     // The file's unread fields belong to the file, not to the document's states: kept beside
@@ -300,6 +312,8 @@ void EditorApp::finish_open(OpenOutcome outcome) {
     install_document(std::move(file.doc),
                      request.demo ? std::string("Open demo cactus") : "Open " + request.path.filename().string());
     unread_fields_ = std::move(unread);
+    relinked_unsaved_ = file.relinked;
+    relink_notes_ = file.relink_notes;
     record.upload = install_upload_seconds_;
     // The first solve starts from the pose the session was saved with, else from rest, as in a
     // fresh editor: never from the previous document's pose, which the live session would keep
@@ -561,7 +575,9 @@ void EditorApp::save_to(const std::filesystem::path& path_in) {
     history_->mark_saved();
     saved_session_ = doc_.session;
     saved_rest_ = doc_.rest;
-    relinked_unsaved_ = false;  // the file now names the mesh as it is
+    relinked_unsaved_ = false;  // the file now names the mesh as it is: its notes are done
+    for (const std::string& note : std::exchange(relink_notes_, {}))
+      warnings_.erase(std::remove(warnings_.begin(), warnings_.end(), note), warnings_.end());
     set_saved_pose(pose_snapshot(), true);  // what was on screen (the rest pose when no pose was written)
     if (autosaver_) autosaver_->clear(change_count_);
     const bool renamed = !document_path_ || *document_path_ != path;

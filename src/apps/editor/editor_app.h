@@ -260,7 +260,7 @@ class EditorApp {
   void open_file_dialog(int mode);
   void note_widget(const std::string& name);
   void write_debug_status();
-  void report_error(const std::string& message);
+  void report_error(const std::string& message, std::optional<std::filesystem::path> relink_session = {});
   /// Queues a recovery write of the document as it is now (session, pose, mesh copy if needed).
   /// \throw as Autosaver::write.
   void queue_recovery_write(std::chrono::steady_clock::time_point now);
@@ -502,7 +502,14 @@ class EditorApp {
   bool dialog_just_opened_ = false;
   ui::FileBrowser browser_;
   ui::RecentFiles recent_;
-  std::deque<std::string> errors_;
+  /// An error box to show, with what it may offer beside OK.
+  struct ErrorBox {
+    std::string message;
+    /// A session refused for its changed mesh (same vertex count): "Take the mesh as it is"
+    /// opens it again relinked.
+    std::optional<std::filesystem::path> relink_session;
+  };
+  std::deque<ErrorBox> errors_;
   // The frame the shown error appeared in: Enter and Esc dismiss it only when pressed later (the
   // Enter that confirmed a failing Save as would otherwise close its error in the same frame).
   int error_shown_frame_ = -1;
@@ -510,16 +517,10 @@ class EditorApp {
   Pending pending_ = Pending::none;
   std::filesystem::path pending_path_;
   MeshChange pending_mesh_change_ = MeshChange::refuse;
-  /// A session refused for its changed mesh (same vertex count): the error box showing
-  /// `message` offers to open it again taking the mesh as it is.
-  struct RelinkOffer {
-    std::string message;
-    std::filesystem::path session;
-  };
-  std::optional<RelinkOffer> relink_offer_;
   /// The open document's session was relinked on opening: modified until saved, since the
   /// file on disk still names the old fingerprint.
   bool relinked_unsaved_ = false;
+  std::vector<std::string> relink_notes_;  ///< in warnings_ until the save that makes them moot
   bool quit_confirmed_ = false;
   bool save_then_continue_ = false;  ///< a save from the unsaved-changes prompt, then continue
   std::vector<std::string> unread_fields_;  ///< fields of the open session's file this build did not read

@@ -265,18 +265,20 @@ void EditorApp::draw_file_dialog() {
   }
   open_modal_ = title;
   bool accept = false;
-  if (ImGui::Button("Up")) browser_.go_up();
+  // Another folder: what was refused in the last one no longer applies.
+  if (ImGui::Button("Up")) browser_.go_up(), dialog_refusal_.clear();
   note_widget("dialog.up");
   ImGui::SameLine();
   if (ImGui::Button("Home")) {
     if (const auto home = ui::FileBrowser::home_folder()) {
       browser_.navigate(*home);
+      dialog_refusal_.clear();
     } else {
       dialog_refusal_ = "HOME is not set: there is no home folder to go to";
     }
   }
   ImGui::SameLine();
-  if (ImGui::Button("Working folder")) browser_.navigate(std::filesystem::current_path());
+  if (ImGui::Button("Working folder")) browser_.navigate(std::filesystem::current_path()), dialog_refusal_.clear();
   ImGui::SameLine();
   ImGui::TextDisabled("%s", browser_.directory().string().c_str());
   if (!browser_.error().empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", browser_.error().c_str());
@@ -301,7 +303,7 @@ void EditorApp::draw_file_dialog() {
     }
   }
   ImGui::EndChild();
-  if (navigate_to) browser_.navigate(*navigate_to);
+  if (navigate_to) browser_.navigate(*navigate_to), dialog_refusal_.clear();
 
   bool recent_list_open = false;
   if (dialog_mode_ == kDialogOpen && !recent_.paths().empty()) {
@@ -374,7 +376,12 @@ void EditorApp::draw_file_dialog() {
     std::filesystem::file_status status;
     if (accept && reads) {
       dialog_refusal_ = unreachable(chosen, status);
-      if (dialog_refusal_.empty() && !std::filesystem::exists(status)) dialog_refusal_ = "No such file: " + chosen.string();
+      if (dialog_refusal_.empty() && !std::filesystem::exists(status)) {
+        std::error_code folder_error;
+        dialog_refusal_ = std::filesystem::is_directory(chosen.parent_path(), folder_error)
+                              ? "No such file: " + chosen.string()
+                              : "No such folder: " + chosen.parent_path().string();
+      }
       if (!dialog_refusal_.empty()) accept = false;
     }
     if (accept && !reads) {
@@ -1228,29 +1235,29 @@ void EditorApp::draw_modals() {
     if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       open_modal_ = "error";
       ImGui::PushTextWrapPos(700);
-      ImGui::TextUnformatted(errors_.front().c_str());
+      ImGui::TextUnformatted(errors_.front().message.c_str());
       ImGui::PopTextWrapPos();
       if (errors_.size() > 1) ImGui::TextDisabled("(%zu more)", errors_.size() - 1);
       const bool key_after_shown = ImGui::GetFrameCount() > error_shown_frame_ &&
                                    (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) ||
                                     ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false) ||
                                     ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false));
-      if (ImGui::Button("OK", ImVec2(120, 0)) || key_after_shown) {
+      const bool dismissed = ImGui::Button("OK", ImVec2(120, 0)) || key_after_shown;
+      note_widget("error.ok");
+      if (dismissed) {
         errors_.pop_front();
         error_shown_frame_ = ImGui::GetFrameCount();  // the next error waits for its own key press
         ImGui::CloseCurrentPopup();
-      }
-      note_widget("error.ok");
-      if (relink_offer_ && !errors_.empty() && errors_.front() == relink_offer_->message) {
+      } else if (errors_.front().relink_session) {
         // The session's mesh was edited in place (same vertex count): what `session relink` does.
         ImGui::SameLine();
         if (ImGui::Button("Take the mesh as it is")) {
-          const std::filesystem::path session = relink_offer_->session;
-          relink_offer_.reset();
+          const std::filesystem::path session = *errors_.front().relink_session;
           errors_.pop_front();
           error_shown_frame_ = ImGui::GetFrameCount();
           ImGui::CloseCurrentPopup();
-          open_path(session, MeshChange::take_as_is);
+          // Not open_path: leaving the open document was answered when this open began.
+          open_now(session, MeshChange::take_as_is);
         }
         note_widget("error.relink");
         if (ImGui::IsItemHovered())
@@ -1352,7 +1359,12 @@ void EditorApp::draw_modals() {
   if (ImGui::BeginPopupModal("Warnings", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     open_modal_ = "warnings";
     ImGui::PushTextWrapPos(700);
-    for (const std::string& w : warnings_) ImGui::BulletText("%s", w.c_str());
+    for (const std::string& w : warnings_) {
+      // Bullet, then wrapped text: BulletText does not wrap, and a long path spread it over the window.
+      ImGui::Bullet();
+      ImGui::SameLine();
+      ImGui::TextUnformatted(w.c_str());
+    }
     ImGui::PopTextWrapPos();
     if (ImGui::Button("Close", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
     note_widget("warnings.close");
@@ -1426,7 +1438,9 @@ void EditorApp::write_debug_status() {
     j["dialog_file_name"] = browser_.file_name;
     j["group_name_field"] = rename_buffer_;
     j["dialog"] = dialog_mode_;
-    j["errors"] = std::vector<std::string>(errors_.begin(), errors_.end());
+    std::vector<std::string> error_messages;
+    for (const ErrorBox& e : errors_) error_messages.push_back(e.message);
+    j["errors"] = error_messages;
     j["warnings"] = warnings_;
     j["notice"] = notice_;
     j["recovery_offered"] = recovery_offer_.has_value();
