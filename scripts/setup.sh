@@ -11,6 +11,7 @@ packages=(
   libbenchmark-dev libcgal-dev
   clang libclang-rt-14-dev
   xvfb xauth xdotool x11-utils imagemagick
+  fonts-dejavu-core fonts-wqy-microhei
 )
 
 missing=()

@@ -1,7 +1,8 @@
 #include "geometry/terminal_columns.h"
 
+#include "geometry/utf8_decode.h"
+
 #include <algorithm>
-#include <cstdint>
 #include <iterator>
 
 namespace arapedit {
@@ -61,25 +62,12 @@ bool in(const CodeRange (&ranges)[N], char32_t c) {
 std::size_t terminal_columns(std::string_view utf8) {
   std::size_t columns = 0;
   for (std::size_t i = 0; i < utf8.size();) {
-    const auto lead = static_cast<unsigned char>(utf8[i]);
-    const int length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
-    char32_t c = length == 1 ? lead : length == 2 ? lead & 0x1F : length == 3 ? lead & 0x0F : lead & 0x07;
-    bool valid = length > 0 && i + static_cast<std::size_t>(length) <= utf8.size();
-    for (int k = 1; valid && k < length; ++k) {
-      const auto next = static_cast<unsigned char>(utf8[i + static_cast<std::size_t>(k)]);
-      valid = (next & 0xC0) == 0x80;
-      c = (c << 6) | (next & 0x3F);
+    const char32_t c = next_code_point(utf8, i);
+    if (c == kMalformedUtf8) {
+      columns += 1;  // one replacement character a bad byte
+    } else {
+      columns += in(kZeroWidth, c) ? 0 : in(kDoubleWidth, c) ? 2 : 1;
     }
-    // Overlong forms, UTF-16 surrogates and values past U+10FFFF are not UTF-8 either.
-    constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
-    if (valid && (c < kSmallest[length] || (c >= 0xD800 && c <= 0xDFFF) || c > 0x10FFFF)) valid = false;
-    if (!valid) {  // a stray, cut-short or malformed byte: one replacement character
-      columns += 1;
-      i += 1;
-      continue;
-    }
-    i += static_cast<std::size_t>(length);
-    columns += in(kZeroWidth, c) ? 0 : in(kDoubleWidth, c) ? 2 : 1;
   }
   return columns;
 }

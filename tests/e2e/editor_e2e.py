@@ -1078,6 +1078,36 @@ def test_relink_changed_mesh(exe, out):
     log("relink test passed")
 
 
+def test_names_in_other_scripts(exe, out):
+    """Group names in CJK, Hangul and fullwidth forms are drawn, not as '?': the atlas takes
+    their glyphs from the system's fallback font once they are on screen."""
+    fallbacks = ["/usr/share/fonts/truetype/wqy/wqy-microhei.ttc",
+                 "/usr/share/fonts/truetype/droid/DroidSansFallbackFull.ttf",
+                 "/usr/share/fonts/opentype/noto/NotoSansCJK-Regular.ttc",
+                 "/usr/share/fonts/truetype/wqy/wqy-zenhei.ttc"]
+    if not any(os.path.exists(f) for f in fallbacks):
+        log("names in other scripts: skipped, no CJK fallback font installed (scripts/setup.sh installs one)")
+        return
+    work = cactus_session_folder(out, "scripts")
+    session = os.path.join(work, "cactus.session.json")
+    with open(session, encoding="utf-8") as f:
+        data = json.load(f)
+    data["groups"][0]["name"] = "\u5e95\u5ea7"                          # 底座
+    data["groups"][1]["name"] = "\u53f3\u8155\u306e\u5148 \ud314 \uff46\uff55"  # 右腕の先 팔 ｆｕ
+    with open(session, "w", encoding="utf-8") as f:
+        json.dump(data, f, ensure_ascii=False, indent=2)
+    ed = Editor(exe, work, os.path.join(work, "state"), "scripts", extra=[session])
+    try:
+        ed.ready()
+        s = ed.wait("every shown character with a glyph", lambda s: s["missing_glyphs"] == 0 and len(s["groups"]) == 2)
+        log(f"names in other scripts drawn: {[g['name'] for g in s['groups']]}, {s['missing_glyphs']} glyphs missing")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q")
+    finally:
+        ed.close()
+    log("names in other scripts test passed")
+
+
 def slow_solve_session(work):
     """Gives WORK's cactus session a tight tolerance (1e-13, up to 20000 iterations): a solve
     that runs for seconds, so edits land while it runs. Returns the session's path."""
@@ -1439,7 +1469,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour", "relink"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour", "relink", "scripts"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1475,6 +1505,8 @@ def main():
             test_colour_view_toggle(args.arapedit, args.out)
         if args.only in (None, "relink"):
             test_relink_changed_mesh(args.arapedit, args.out)
+        if args.only in (None, "scripts"):
+            test_names_in_other_scripts(args.arapedit, args.out)
     except Failure as e:
         print(f"FAILED: {e}")
         return 1

@@ -2,6 +2,7 @@
 # GL-free editor logic in src/ui. Linked into the single `arapedit` executable.
 add_library(arapedit_editor_app STATIC
   run_editor.cpp
+  ui_font.cpp
   quick_input_events.cpp
   editor_app.cpp
   editor_panels.cpp

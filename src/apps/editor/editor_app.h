@@ -18,10 +18,12 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -108,6 +110,9 @@ class EditorApp {
   /// Why the file dialog in `mode` will not write `path` (empty: it may).
   [[nodiscard]] std::string refusal_to_write(int mode, const std::filesystem::path& path) const;
   [[nodiscard]] bool quit_confirmed() const { return quit_confirmed_; }
+  /// Calls `visit` with each piece of text the UI may draw that comes from the user's files
+  /// or typing (names, paths, messages): what the font atlas must cover (UiFont).
+  void for_each_shown_text(const std::function<void(std::string_view)>& visit) const;
   /// Paths dropped on the window (GLFW drop callback): the first one is opened.
   void drop_files(const std::vector<std::filesystem::path>& paths);
   /// How often the loop should draw when there is no input: `interactive` while something the

@@ -17,6 +17,7 @@
 #include "apps/editor/editor_app.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/utf8_decode.h"
 #include "live/live_session.h"
 #include "session/fnv1a_hash.h"
 #include "session/session_pose.h"
@@ -442,6 +443,24 @@ void EditorApp::draw_file_dialog() {
   }
   dialog_just_opened_ = false;
   ImGui::EndPopup();
+}
+
+void EditorApp::for_each_shown_text(const std::function<void(std::string_view)>& visit) const {
+  visit(document_title());
+  visit(notice_);
+  for (const ErrorBox& e : errors_) visit(e.message);
+  for (const std::string& w : warnings_) visit(w);
+  for (const HandleGroup& g : doc_.session.groups) visit(g.name);
+  visit(rename_buffer_);
+  if (history_)
+    for (std::size_t i = 0; i < history_->size(); ++i) visit(history_->label(i));
+  for (const auto& p : recent_.paths()) visit(p.string());
+  if (dialog_mode_ != kDialogNone) {
+    visit(browser_.directory().string());
+    visit(browser_.file_name);
+    visit(dialog_refusal_);
+    for (const ui::DirectoryEntry& entry : browser_.entries()) visit(entry.name);
+  }
 }
 
 void EditorApp::draw_menu_bar() {
@@ -1443,6 +1462,19 @@ void EditorApp::write_debug_status() {
     j["errors"] = error_messages;
     j["warnings"] = warnings_;
     j["notice"] = notice_;
+    {
+      // Characters of the shown names and paths the font atlas still draws as '?'.
+      int missing_glyphs = 0;
+      const ImFont* font = ImGui::GetFont();
+      for_each_shown_text([&](std::string_view text) {
+        for (std::size_t i = 0; i < text.size();) {
+          const char32_t c = next_code_point(text, i);
+          if (c >= 0x100 && c <= 0xFFFF && font->FindGlyphNoFallback(static_cast<ImWchar>(c)) == nullptr)
+            ++missing_glyphs;
+        }
+      });
+      j["missing_glyphs"] = missing_glyphs;
+    }
     j["recovery_offered"] = recovery_offer_.has_value();
     j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();

@@ -25,6 +25,7 @@
 
 #include "apps/editor/editor_app.h"
 #include "apps/editor/quick_input_events.h"
+#include "apps/editor/ui_font.h"
 #include "geometry/number_parsing.h"
 #include "render/context/glfw_context.h"
 #include "render/gl_functions.h"
@@ -128,13 +129,6 @@ std::string parse_arguments(int argc, char** argv, LaunchOptions& out) {
   }
   return {};
 }
-
-// Latin-1 (ImGui's default) plus the Greek letters, modifier letters, punctuation, arrows and
-// maths signs the UI's text uses ("factorizing 2,767,426 vertices…", "→", "≈", "λ‖TᵀT − I‖²"):
-// without them ImGui draws '?'. Static storage: ImGui reads the ranges when it builds the font
-// atlas, after AddFont returns.
-constexpr ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D2C, 0x1D6A, 0x2000, 0x206F,
-                                    0x2190, 0x21FF, 0x2200, 0x22FF, 0};
 
 void drop_callback(GLFWwindow* window, int count, const char** paths) {
   auto* app = static_cast<EditorApp*>(glfwGetWindowUserPointer(window));
@@ -241,11 +235,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
     glfwGetWindowContentScale(window, &xscale, &yscale);
     const float scale = std::max(1.0f, xscale);
     setup_style(scale);
-    const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-    if (std::FILE* f = std::fopen(font, "rb")) {
-      std::fclose(f);
-      io.Fonts->AddFontFromFileTTF(font, 15.0f * scale, nullptr, kGlyphRanges);
-    }
+    UiFont ui_font(15.0f * scale);
     if (const char* trace = std::getenv("ARAPEDIT_TRACE_INPUT"); trace != nullptr && *trace == '1') {
       glfwSetKeyCallback(window, trace_key);  // before the backend, which chains to it
       launch.editor.trace_input = true;
@@ -290,6 +280,10 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
           std::this_thread::sleep_for(std::chrono::milliseconds(10));
           continue;
         }
+        // Glyphs for the names and paths on screen that the atlas lacks (a group named 右腕),
+        // added between frames: the frame after the text appears draws them.
+        app->for_each_shown_text([&](std::string_view text) { ui_font.note_text(text); });
+        ui_font.rebuild_if_needed();
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
