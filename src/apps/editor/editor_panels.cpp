@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <ctime>
 #include <numbers>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -477,7 +478,10 @@ void EditorApp::draw_menu_bar() {
     }
     if (ImGui::MenuItem("Open the demo cactus")) {
       if (modified()) {
-        report_error("Save or undo your changes before opening the demo.");
+        // A relink is undone by no Ctrl+Z: only a save settles it.
+        report_error(relinked_unsaved_ && !content_modified()
+                         ? "Save the session first (it was opened with its mesh taken as it is), then open the demo."
+                         : "Save or undo your changes before opening the demo.");
       } else {
         open_demo();
       }
@@ -1206,7 +1210,26 @@ void EditorApp::draw_status_bar() {
   const auto age = std::chrono::steady_clock::now() - notice_time_;
   if (!notice_.empty() && age < std::chrono::seconds(6)) {
     ImGui::SameLine(0, 24);
-    ImGui::TextColored(ImVec4(0.6f, 0.9f, 0.6f, 1), "%s", notice_.c_str());
+    // One line, cut with "…" where the bar ends (a long path ran off the window), the whole
+    // notice on hover.
+    const std::string_view first_line = std::string_view(notice_).substr(0, notice_.find('\n'));
+    const float room = ImGui::GetContentRegionAvail().x;
+    std::string shown(first_line);
+    if (first_line.size() < notice_.size() || ImGui::CalcTextSize(shown.c_str()).x > room) {
+      const char* fits = first_line.data();
+      ImGui::GetFont()->CalcTextSizeA(ImGui::GetFontSize(), std::max(0.0f, room - ImGui::CalcTextSize("…").x), 0.0f,
+                                      first_line.data(), first_line.data() + first_line.size(), &fits);
+      shown.assign(first_line.data(), fits);
+      shown += "…";
+    }
+    ImGui::TextColored(ImVec4(0.6f, 0.9f, 0.6f, 1), "%s", shown.c_str());
+    if (shown.size() != notice_.size() && ImGui::IsItemHovered()) {
+      ImGui::BeginTooltip();
+      ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
+      ImGui::TextUnformatted(notice_.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::EndTooltip();
+    }
   }
   ImGui::End();
   ImGui::PopStyleVar();
@@ -1336,6 +1359,8 @@ void EditorApp::draw_modals() {
       open_modal_ = "unsaved";
       ImGui::Text("Save the changes to %s before %s?", document_name().c_str(),
                   pending_ == Pending::quit ? "quitting" : "opening another file");
+      if (relinked_unsaved_ && !content_modified())
+        ImGui::TextDisabled("(its mesh was taken as it is: the file on disk still names the old one)");
       if (ImGui::Button("Save", ImVec2(120, 0))) {
         ImGui::CloseCurrentPopup();
         save_then_continue_ = true;
