@@ -1108,18 +1108,6 @@ def test_names_in_other_scripts(exe, out):
     log("names in other scripts test passed")
 
 
-def slow_solve_session(work):
-    """Gives WORK's cactus session a tight tolerance (1e-13, up to 20000 iterations): a solve
-    that runs for seconds, so edits land while it runs. Returns the session's path."""
-    session = os.path.join(work, "cactus.session.json")
-    with open(session) as f:
-        text = f.read()
-    text = text.replace('"tolerance": 0.0001', '"tolerance": 1e-13').replace('"max_iterations": 200', '"max_iterations": 20000')
-    with open(session, "w") as f:
-        f.write(text)
-    return session
-
-
 def read_obj_triangles(path):
     vertices, faces = [], []
     with open(path) as f:
@@ -1202,8 +1190,9 @@ def test_unsaved_pose(exe, out):
         ed.expect_exit("Ctrl+Q on the demo after activating a group")
     finally:
         ed.close()
-    # A slow solve, so the save lands while it runs.
-    session = slow_solve_session(work)
+    # A slow solve, so the save lands while it runs: the cactus split once (10k vertices; on
+    # the 2.6k-vertex one a quick machine had settled, 1071 iterations, before the save came).
+    session = slow_first_solve_session(work, levels=1, cap=4000)
     ed = Editor(exe, work, os.path.join(work, "state"), "unsaved-pose", extra=[session])
     try:
         ed.ready()
@@ -1212,7 +1201,7 @@ def test_unsaved_pose(exe, out):
         ed.key("ctrl+s")
         ed.wait("the save", lambda s: s["saves"] >= 1)
         s = ed.settled()
-        with open(os.path.join(work, "cactus.pose"), "rb") as f:
+        with open(os.path.join(work, "cactus-fine.pose"), "rb") as f:
             data = f.read()
         values = data[data.index(b"\n") + 1:]
         written = f"{fnv1a64(values):016x}"
