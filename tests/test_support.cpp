@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "geometry/procedural_shapes.h"
 
 namespace arapedit::test {
@@ -17,6 +20,13 @@ std::optional<std::filesystem::path> shared_mesh(const std::string& name) {
 
 std::filesystem::path test_data(const std::string& name) {
   return std::filesystem::path(ARAPEDIT_TEST_DATA) / name;
+}
+
+std::string read_file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
 std::filesystem::path scratch_dir(const std::string& test_name) {

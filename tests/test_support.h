@@ -15,6 +15,9 @@ std::optional<std::filesystem::path> shared_mesh(const std::string& name);
 /// tests/data/NAME (files committed with the tests).
 std::filesystem::path test_data(const std::string& name);
 
+/// The whole content of the file at PATH, as bytes ("" when it cannot be read).
+std::string read_file_bytes(const std::filesystem::path& path);
+
 /// A fresh, empty folder under the build tree for files a test writes.
 std::filesystem::path scratch_dir(const std::string& test_name);
 

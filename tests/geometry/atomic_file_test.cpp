@@ -19,13 +19,6 @@
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> listing(const std::filesystem::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -45,11 +38,11 @@ TEST_CASE("atomic write creates and replaces a file, leaving only the target") {
   auto dir = arapedit::test::scratch_dir("atomic_basic");
   auto p = dir / "out.txt";
   arapedit::write_file_atomically(p, "first");
-  CHECK(slurp(p) == "first");
+  CHECK(arapedit::test::read_file_bytes(p) == "first");
   arapedit::write_file_atomically(p, std::string(100000, 'x'));
-  CHECK(slurp(p) == std::string(100000, 'x'));
+  CHECK(arapedit::test::read_file_bytes(p) == std::string(100000, 'x'));
   arapedit::write_file_atomically(p, "");
-  CHECK(slurp(p).empty());
+  CHECK(arapedit::test::read_file_bytes(p).empty());
   CHECK(listing(dir) == std::vector<std::string>{"out.txt"});
 }
 
@@ -69,19 +62,19 @@ TEST_CASE("a simulated full disk keeps the old file intact and removes the tempo
     CHECK(msg.find(p.string()) == 0);
     CHECK(msg.find("No space left on device") != std::string::npos);
   }
-  CHECK(slurp(p) == "OLD CONTENT");
+  CHECK(arapedit::test::read_file_bytes(p) == "OLD CONTENT");
   CHECK(listing(dir) == std::vector<std::string>{"session.txt"});
 
   // Same through write_mesh, failing in the middle of a large mesh.
   auto mesh_path = dir / "grid.obj";
   arapedit::Mesh small = arapedit::test::make_grid(3, 3);
   arapedit::write_mesh(mesh_path, small);
-  const std::string before = slurp(mesh_path);
+  const std::string before = arapedit::test::read_file_bytes(mesh_path);
   {
     FailureHook hook(200000);
     CHECK_THROWS_AS(arapedit::write_mesh(mesh_path, arapedit::test::make_grid(200, 200)), arapedit::IOError);
   }
-  CHECK(slurp(mesh_path) == before);
+  CHECK(arapedit::test::read_file_bytes(mesh_path) == before);
   CHECK(listing(dir) == std::vector<std::string>{"grid.obj", "session.txt"});
   // With the hook off again the big write succeeds.
   arapedit::write_mesh(mesh_path, arapedit::test::make_grid(200, 200));
@@ -98,7 +91,7 @@ TEST_CASE("an exception from the producer propagates and the old file survives")
                                                          throw std::runtime_error("producer failed");
                                                        }),
                        "producer failed", std::runtime_error);
-  CHECK(slurp(p) == "keep me");
+  CHECK(arapedit::test::read_file_bytes(p) == "keep me");
   CHECK(listing(dir) == std::vector<std::string>{"a.txt"});
 }
 
@@ -115,7 +108,7 @@ TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   std::filesystem::create_symlink(p, dir / "link.txt");
   arapedit::write_file_atomically(dir / "link.txt", "3");
   CHECK(std::filesystem::is_symlink(dir / "link.txt"));
-  CHECK(slurp(p) == "3");
+  CHECK(arapedit::test::read_file_bytes(p) == "3");
 }
 
 TEST_CASE("a FIFO named as the output is kept, not replaced by a file") {
@@ -137,18 +130,18 @@ TEST_CASE("a write-protected file is kept, named with its mode; the check before
   const std::string message = p.string() + ": is write-protected (mode 0444): not replaced; make it writable or name another file";
   CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(p, "new"), message.c_str(), arapedit::IOError);
   CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(p), message.c_str(), arapedit::IOError);
-  CHECK(slurp(p) == "kept");
+  CHECK(arapedit::test::read_file_bytes(p) == "kept");
   // Through a link: the file it names is the one kept.
   std::filesystem::create_symlink(p, dir / "link.obj");
   CHECK_THROWS_AS(arapedit::write_file_atomically(dir / "link.obj", "new"), arapedit::IOError);
-  CHECK(slurp(p) == "kept");
+  CHECK(arapedit::test::read_file_bytes(p) == "kept");
   // No temporary is left behind.
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
   CHECK(entries == 2);
   REQUIRE(::chmod(p.c_str(), 0644) == 0);
   arapedit::write_file_atomically(p, "new");
-  CHECK(slurp(p) == "new");
+  CHECK(arapedit::test::read_file_bytes(p) == "new");
 }
 
 TEST_CASE("a dangling symlink is written through, as one to an existing file") {
@@ -156,7 +149,7 @@ TEST_CASE("a dangling symlink is written through, as one to an existing file") {
   std::filesystem::create_symlink("made.txt", dir / "link.txt");  // relative, to nothing yet
   arapedit::write_file_atomically(dir / "link.txt", "through");
   CHECK(std::filesystem::is_symlink(dir / "link.txt"));
-  CHECK(slurp(dir / "made.txt") == "through");
+  CHECK(arapedit::test::read_file_bytes(dir / "made.txt") == "through");
 }
 
 TEST_CASE("another user's symbolic link in a sticky shared folder is not followed (the kernel's protected_symlinks)") {
@@ -174,14 +167,14 @@ TEST_CASE("another user's symbolic link in a sticky shared folder is not followe
   // Ours, it is followed as anywhere else.
   REQUIRE(::lchown((dir / "out.txt").c_str(), ::geteuid(), ::getegid()) == 0);
   arapedit::write_file_atomically(dir / "out.txt", "through");
-  CHECK(slurp(dir / "victim.txt") == "through");
+  CHECK(arapedit::test::read_file_bytes(dir / "victim.txt") == "through");
 }
 
 TEST_CASE("a name near the folder's limit is written (its temporary's name is cut); one past it is refused first") {
   auto dir = arapedit::test::scratch_dir("atomic_long_name");
   const std::string longest(251, 'a');  // + ".obj" = 255 bytes, the usual limit
   arapedit::write_file_atomically(dir / (longest + ".obj"), "long");
-  CHECK(slurp(dir / (longest + ".obj")) == "long");
+  CHECK(arapedit::test::read_file_bytes(dir / (longest + ".obj")) == "long");
   CHECK(listing(dir) == std::vector<std::string>{longest + ".obj"});
   const auto too_long = dir / (std::string(252, 'b') + ".obj");
   CHECK_THROWS_WITH_AS(arapedit::check_atomic_write_target(too_long),

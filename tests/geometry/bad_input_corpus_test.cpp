@@ -80,13 +80,6 @@ void check_safe(const Outcome& o) {
   }
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 TEST_CASE("bad-input corpus: each file gives its expected error or mesh") {
@@ -146,7 +139,7 @@ TEST_CASE("every prefix of a valid OBJ, OFF and PLY file is rejected cleanly or 
   for (const char* name : {"obj_quads_and_ngon.obj", "off_comments_everywhere.off", "off_coff_rgba.off",
                            "ply_extra_elements_and_properties.ply", "ply_one_triangle_binary.ply"}) {
     CAPTURE(name);
-    const std::string full = slurp(dir / name);
+    const std::string full = arapedit::test::read_file_bytes(dir / name);
     const auto ext = std::filesystem::path(name).extension().string();
     for (std::size_t n = 0; n < full.size(); ++n) {
       const auto p = out / std::string("prefix").append(ext);
@@ -168,7 +161,7 @@ TEST_CASE("deterministic byte corruption of valid files never escapes as a crash
   std::size_t rejected = 0, accepted = 0;
   for (const char* name : {"obj_quads_and_ngon.obj", "off_coff_rgba.off", "ply_extra_elements_and_properties.ply",
                            "ply_one_triangle_binary.ply", "obj_negative_ok.obj"}) {
-    const std::string full = slurp(dir / name);
+    const std::string full = arapedit::test::read_file_bytes(dir / name);
     const auto ext = std::filesystem::path(name).extension().string();
     for (int trial = 0; trial < 400; ++trial) {
       std::string s = full;
@@ -207,7 +200,7 @@ TEST_CASE("read_mesh_from_buffer (the fuzzers' entry point) agrees with read_mes
     const Outcome from_file = read(path);
     Outcome from_buffer;
     try {
-      from_buffer.mesh = arapedit::read_mesh_from_buffer(slurp(path), path);
+      from_buffer.mesh = arapedit::read_mesh_from_buffer(arapedit::test::read_file_bytes(path), path);
       from_buffer.kind = "OK";
     } catch (const arapedit::InvalidInputError& e) {
       from_buffer.kind = "InvalidInputError";
