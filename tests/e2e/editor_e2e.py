@@ -61,6 +61,12 @@ def xdotool(*args):
     subprocess.run(["xdotool", *[str(a) for a in args]], check=True)
 
 
+def type_text(text):
+    """TEXT typed into the focused field. Quick keystrokes: the typing part proves the editor keeps
+    every character of a burst, and the file paths typed here run to hundreds of characters."""
+    xdotool("type", "--delay", "8", "--", text)
+
+
 def screenshot(path):
     subprocess.run(["import", "-window", "root", "-depth", "8", path], check=True)
 
@@ -239,7 +245,7 @@ class Editor:
         self.key(shortcut)
         self.wait(f"the dialog '{title}'", lambda s: s["modal"] == title)
         self.key("ctrl+a")
-        xdotool("type", "--delay", "40", path)
+        type_text(path)
         self.frames(3)
         self.key("Return")
 
@@ -260,7 +266,7 @@ class Editor:
         self.wait("the arm's group active", lambda s: s["active_group"] == 1)
         self.key("g")
         self.key("y")
-        xdotool("type", "--delay", "40", "--", amount)
+        type_text(amount)
         self.key("Return")
 
     def close(self):
@@ -478,7 +484,7 @@ def test_edit(exe, out):
         log(f"Save as into a missing folder: {s['dialog_refusal']}")
         corrected = os.path.join(work, "corrected.session.json")
         ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", corrected)
+        type_text(corrected)
         ed.wait("the corrected name typed into the name field", lambda s: s["dialog_file_name"] == corrected)
         ed.key("Escape")
         ed.wait("the dialog closed", lambda s: s["modal"] == "")
@@ -559,7 +565,7 @@ def test_edit(exe, out):
         ed.click_widget("view.screenshot")
         ed.wait("the dialog 'Save screenshot'", lambda s: s["modal"] == "Save screenshot")
         ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", victim)
+        type_text(victim)
         ed.frames(3)
         ed.key("Return")
         s = ed.wait("the refusal of a screenshot named .off", lambda s: "PNG" in s["dialog_refusal"])
@@ -586,7 +592,7 @@ def test_edit(exe, out):
         first_name = s["groups"][0]["name"]
         ed.click_widget("group.name")
         ed.key("ctrl+a")
-        xdotool("type", "--delay", "40", "renamed")
+        type_text("renamed")
         ed.key("Return")
         ed.wait("the rename", lambda s: s["groups"][0]["name"] == "renamed")
         ed.park_mouse()
@@ -943,7 +949,7 @@ def test_history_click_onto_equal_groups(exe, out):
         for amount, y in (("0.25", y0 + 0.25), ("-0.25", y0)):
             ed.key("g")
             ed.key("y")
-            xdotool("type", "--delay", "40", "--", amount)
+            type_text(amount)
             ed.key("Return")
             ed.wait(f"the arm moved by {amount} in y",
                     lambda s: s["modal"] == "" and abs(s["groups"][1]["translation"][1] - y) < 1e-12
@@ -1227,7 +1233,9 @@ def test_edit_before_first_answer(exe, out):
     then settles from the moved iterate, not from the file's pose, so the pose on screen is not
     what reopening shows; the document must read as modified until undone back."""
     work = cactus_session_folder(out, "first-answer")
-    session = slow_first_solve_session(work)
+    # 800 iterations on 41k vertices: seconds to spare after the edits below (logged with the
+    # iteration they landed at), and each of the three settles waited for here stays short.
+    session = slow_first_solve_session(work, cap=800)
     # Selections and an undo between them during the first solve: the undo puts back the pose
     # its entry kept, an older iterate, and re-posts the file's own targets. No change.
     ed = Editor(exe, work, os.path.join(work, "state"), "first-answer-select", extra=[session])
@@ -1250,6 +1258,8 @@ def test_edit_before_first_answer(exe, out):
         ed.wait("all selected", lambda s: s["selected"] == s["vertices"])
         ed.key("ctrl+z")
         s = ed.wait("back to the one vertex", lambda s: s["selected"] == 1 and s["history_index"] == 1)
+        log(f"first answer: the selection undone with the solver at iteration {s['solver']['iteration']} "
+            f"({s['solver']['phase']}, generation {s['solver']['generation']})")
         if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
             raise Failure("the first solve ended before the selection: this test needs a slower solve")
         s = ed.settled()
@@ -1268,6 +1278,8 @@ def test_edit_before_first_answer(exe, out):
             ed.move_arm_along_y(amount)
         s = ed.wait("the move and its inverse", lambda s: s["modal"] == "" and s["history_index"] >= 2
                     and abs(s["groups"][1]["translation"][1] - y0) < 1e-12)
+        log(f"first answer: the move and its inverse made with the solver at iteration {s['solver']['iteration']} "
+            f"({s['solver']['phase']}, generation {s['solver']['generation']})")
         if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
             raise Failure("the first solve ended before the edits: this test needs a slower solve")
         s = ed.settled()
