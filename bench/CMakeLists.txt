@@ -6,6 +6,9 @@
 find_package(CGAL 5.5 REQUIRED)
 
 add_library(arapedit_peer_cgal STATIC peer_cgal.cpp peer_cgal.h)
+# Alone in its unit under a unity build: CGAL's headers are its own, and GCC (-Wsubobject-linkage)
+# takes a type from an anonymous namespace in an included file for one in a header.
+set_source_files_properties(peer_cgal.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(arapedit_peer_cgal PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(arapedit_peer_cgal PUBLIC Eigen3::Eigen arapedit_geometry PRIVATE CGAL::CGAL)
 # CGAL_EIGEN3_ENABLED selects Eigen's SparseLU and polar-rotation traits as CGAL's defaults.

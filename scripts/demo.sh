@@ -5,6 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"  # for a new build tree; an existing one keeps its own
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target arapedit
 if [ -n "${DISPLAY:-}" ] && [ -z "${ARAPEDIT_HEADLESS:-}" ]; then

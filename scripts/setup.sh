@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libeigen3-dev libsuitesparse-dev libopenblas0-serial
   libglfw3-dev libglm-dev libimgui-dev libosmesa6-dev
   libtinyobjloader-dev nlohmann-json3-dev libstb-dev libcli11-dev doctest-dev

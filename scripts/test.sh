@@ -7,9 +7,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 jobs="$(nproc)"
+# Ninja for new build trees (an existing tree keeps its generator): it compiles a test's files
+# while the libraries it links are still linking, where make waits (a minute off the ASan build).
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
+# The Release and ASan trees compile six files to a unit: the headers (Eigen, doctest, json) and
+# their template instances once a batch, not once a file (two minutes off each build). The TSan
+# and fuzz trees compile file by file, so a file that leans on another's includes still fails.
+unity=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=6)
 
 echo "== Release build and tests"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${unity[@]}"
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
@@ -18,7 +25,7 @@ echo "== ASan+UBSan build and tests"
 # than at -O2 -g). Only what the selected tests run: the command-line tests (and the CLI with
 # the renderer they need) run in the Release stage, and the fuzzers cover its parsers under
 # ASan+UBSan.
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=address,undefined \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=address,undefined "${unity[@]}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_GUI=OFF
 cmake --build build-asan -j"$jobs" --target geometry_mesh_io_test geometry_bad_input_test \
