@@ -176,9 +176,21 @@ Session parse_session(std::string_view json, const std::string& source,
                       const std::filesystem::path& session_dir,
                       std::vector<std::string>* warnings = nullptr);
 
+/// The mesh a session names is not there (moved, renamed, deleted) or is not a file.
+class MeshMissingError : public IOError {
+ public:
+  MeshMissingError(const std::string& message, std::filesystem::path mesh_path)
+      : IOError(message), mesh_path_(std::move(mesh_path)) {}
+  /// Where the session says its mesh is.
+  [[nodiscard]] const std::filesystem::path& mesh_path() const { return mesh_path_; }
+
+ private:
+  std::filesystem::path mesh_path_;
+};
+
 /// Reads and validates a session file and checks that its mesh file exists.
-/// \throw IOError if the session file cannot be read or the mesh file does not exist;
-///        InvalidInputError as parse_session.
+/// \throw MeshMissingError if the mesh file does not exist; IOError if the session file cannot
+///        be read; InvalidInputError as parse_session.
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
 
 /// Writes atomically (temporary file, fsync, rename): a failed save leaves the previous file.
@@ -225,6 +237,15 @@ enum class MeshChange { refuse, take_as_is };
 ///        "session S was made for a mesh with 620 vertices, 1236 faces, hash ...; but M has
 ///        ...". IOError and InvalidInputError from reading either file.
 LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChange change = MeshChange::refuse);
+
+/// The session at `path` opened with the mesh at `mesh_path` in place of the one it names (gone,
+/// or not the one it was made for): the user located the mesh. `relinked` is set and the
+/// session names `mesh_path` from then on; relink_notes say what changed. A mesh that matches
+/// the session's fingerprint keeps the saved pose; another of the same vertex count is taken
+/// as it is (relink_session: the pose is dropped).
+/// \throw MeshMismatchError (not relinkable) when the vertex count differs; IOError and
+///        InvalidInputError from reading either file.
+LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const std::filesystem::path& mesh_path);
 
 /// Points `session` at `mesh_path`, whose mesh has fingerprint `actual` (an edited or moved copy
 /// of the session's mesh: the groups name vertices by index): the fingerprint becomes `actual`

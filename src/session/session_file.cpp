@@ -681,7 +681,10 @@ Session parse_session(std::string_view text, const std::string& source, const st
   return s;
 }
 
-Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+namespace {
+
+// The session file read and parsed, without looking for its mesh.
+Session read_session_file(const std::filesystem::path& path, std::vector<std::string>* warnings) {
   // A mesh named where a session belongs: said as such, not as the JSON error its first byte
   // makes (a JSON object under a mesh's name still reads: the content decides).
   const std::string extension = ascii_lower(path.extension().string());
@@ -695,17 +698,24 @@ Session load_session(const std::filesystem::path& path, std::vector<std::string>
                               "(saved by the editor, or made by `arapedit session import`)");
     refuse_nul_bytes(head, path.string(), "a session (JSON text)");
   });
-  Session s = parse_session(text, path.string(), path.parent_path(), warnings);
+  return parse_session(text, path.string(), path.parent_path(), warnings);
+}
+
+}  // namespace
+
+Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+  Session s = read_session_file(path, warnings);
   std::error_code ec;
   const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);
   if (!std::filesystem::is_regular_file(mesh_status))
-    throw IOError(path.string() + ": mesh.path: '" + s.mesh_path.string() + "' " +
+    throw MeshMissingError(path.string() + ": mesh.path: '" + s.mesh_path.string() + "' " +
                   (ec && ec != std::errc::no_such_file_or_directory ? "cannot be read (" + ec.message() + ")"
                    : !std::filesystem::exists(mesh_status)          ? std::string("does not exist")
                    : std::filesystem::is_directory(mesh_status)     ? std::string("is a directory, not a mesh file")
                                                                     : std::string("is not a regular file")) +
                   " (paths are relative to the session file's folder; if the mesh moved, `arapedit session relink " +
-                  path.string() + " --mesh NEW.obj` points the session at it)");
+                  path.string() + " --mesh NEW.obj` points the session at it)",
+                  s.mesh_path);
   return s;
 }
 
@@ -756,6 +766,32 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChan
                             relinkable);
   }
   out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
+  return out;
+}
+
+LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const std::filesystem::path& mesh_path) {
+  LoadedSession out;
+  out.session = read_session_file(path, &out.warnings);
+  MeshReadReport report;
+  out.mesh = read_mesh(mesh_path, &report);
+  for (auto& w : report.warnings) out.warnings.push_back(mesh_path.string() + ": " + w);
+  const MeshFingerprint actual = fingerprint_of(out.mesh);
+  const std::filesystem::path named = out.session.mesh_path;
+  const MeshFingerprint made_for = out.session.fingerprint;
+  if (actual == made_for) {
+    // The same mesh, elsewhere: the pose saved for it still applies.
+    out.session.mesh_path = std::filesystem::absolute(mesh_path);
+    out.relink_notes.push_back("the session's mesh is now " + mesh_path.string() + " (it named " + named.string() +
+                               "): save to keep the session linked to it");
+    out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
+  } else {
+    relink_session(out.session, mesh_path, actual, out.relink_notes);  // throws for another vertex count
+    out.relink_notes.insert(out.relink_notes.begin(),
+                            "took " + mesh_path.string() + " as the session's mesh (it named " + named.string() +
+                                "): save to keep the session linked to it (it has " + describe(actual) +
+                                "; the session was made for " + describe(made_for) + ")");
+  }
+  out.relinked = true;
   return out;
 }
 

@@ -1066,17 +1066,48 @@ def test_relink_changed_mesh(exe, out):
         ed.open_file(session)
         ed.wait("the saved session opened again, no error", lambda s: s["history_index"] == 0 and s["modal"] == ""
                 and not s["errors"] and s["document"] == session and not s["modified"])
-        # Another vertex count: the groups would name other vertices, so no offer.
+        # Another vertex count: the groups would name other vertices, so no offer to take it as
+        # it is; locating the right file is offered.
+        moved = os.path.join(work, "moved", "cactus.obj")
+        os.makedirs(os.path.dirname(moved))
+        shutil.copyfile(mesh, moved)  # the mesh as saved, elsewhere
         with open(mesh, "a") as f:
             f.write("\nv 9 9 9\n")
         ed.open_file(session)
         s = ed.wait("the refusal of another vertex count", lambda s: s["modal"] == "error" and s["errors"])
         ed.frames(3)
-        if "error.relink" in ed.status()["widgets"]:
+        s = ed.status()
+        if "error.relink" in s["widgets"]:
             raise Failure("a mesh of another vertex count was offered to be taken as it is")
+        if "error.locate" not in s["widgets"]:
+            raise Failure("a session refused for its mesh gives no way to locate the right one")
         log(f"another vertex count refused without the offer: {s['errors'][0][-120:]}")
         ed.key("Return")
         ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
+        # The mesh gone from where the session says: located in the folder it moved to, the same
+        # mesh, so the saved pose still applies; saved, the session names the new place.
+        os.remove(mesh)
+        ed.open_file(session)
+        s = ed.wait("the missing mesh said", lambda s: s["modal"] == "error" and s["errors"]
+                    and "does not exist" in s["errors"][0] and "error.locate" in s["widgets"])
+        ed.click_widget("error.locate")
+        s = ed.wait("the locate dialog", lambda s: s["modal"] == "Locate the session's mesh")
+        if s["dialog_file_name"] != "cactus.obj":
+            raise Failure(f"the locate dialog does not offer the mesh's old name: {s['dialog_file_name']!r}")
+        ed.key("ctrl+a")
+        type_text(moved)
+        ed.frames(3)
+        ed.key("Return")
+        s = ed.wait("the session open with the located mesh",
+                    lambda s: s["document"] == session and s["modal"] == "" and not s["errors"] and s["modified"])
+        if "is now " + moved not in s["notice"]:
+            raise Failure(f"the open does not say the session's mesh is now the located one: {s['notice']!r}")
+        log(f"located, modified until saved: {s['notice'][:140]}")
+        ed.key("ctrl+s")
+        s = ed.wait("the save", lambda s: s["saves"] == 2 and not s["modified"])
+        info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
+        if info.returncode != 0 or moved not in info.stdout:
+            raise Failure(f"the saved session does not name the located mesh: {info.stdout}{info.stderr}")
         ed.key("ctrl+q")
         ed.expect_exit("Ctrl+Q after the save")
     finally:

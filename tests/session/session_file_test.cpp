@@ -11,6 +11,7 @@
 #include "geometry/errors.h"
 #include "geometry/mesh_io.h"
 #include "session/session.h"
+#include "session/session_pose.h"
 #include "session_test_helpers.h"
 #include "test_support.h"
 
@@ -229,6 +230,65 @@ TEST_CASE("session: a changed mesh of the same vertex count is taken as it is on
     refused_other_count = !e.relinkable();
   }
   CHECK(refused_other_count);
+}
+
+TEST_CASE("session: a mesh located for a session: the same one moved keeps its pose, an edited one is taken as it is") {
+  SessionFixture f = make_session_fixture("session_locate_mesh");
+  const auto path = f.dir / "s.json";
+  Eigen::MatrixX3d posed = f.mesh.V;
+  posed.col(1).array() += 0.25;
+  write_pose_file(f.dir / "s.pose", posed);
+  f.session.pose = SessionPose{f.dir / "s.pose", pose_hash(posed)};
+  save_session(path, f.session);
+  const std::filesystem::path moved = f.dir / "elsewhere" / "bar.obj";
+  std::filesystem::create_directories(moved.parent_path());
+  std::filesystem::rename(f.mesh_path, moved);
+
+  // Gone from where the session says: its own error type, so the editor can offer to locate it.
+  CHECK_THROWS_WITH_AS((void)open_session_with_mesh(path), doctest::Contains("does not exist"), MeshMissingError);
+
+  const LoadedSession found = open_session_with_mesh_at(path, moved);
+  CHECK(found.relinked);
+  CHECK(found.session.mesh_path == std::filesystem::absolute(moved));
+  CHECK(found.session.fingerprint == f.session.fingerprint);
+  REQUIRE(found.pose);
+  CHECK(found.pose->isApprox(posed));  // the same mesh: its pose still applies
+  REQUIRE(found.relink_notes.size() == 1);
+  CHECK(found.relink_notes[0].find("is now " + moved.string()) != std::string::npos);
+  CHECK_THROWS_AS((void)load_session(path), MeshMissingError);  // reading wrote nothing: the file names the old place
+  // Saved, it opens again on its own.
+  std::filesystem::remove(f.dir / "s.pose");  // a relinked save writes its pose anew (the editor does)
+  Session relinked = found.session;
+  relinked.pose.reset();
+  save_session(path, relinked);
+  CHECK(open_session_with_mesh(path).session.mesh_path == std::filesystem::absolute(moved));
+
+  SUBCASE("an edited copy: taken as it is, the old pose dropped") {
+    save_session(path, f.session);  // names the old place again, with its pose
+    write_pose_file(f.dir / "s.pose", posed);
+    Mesh edited = read_mesh(moved);
+    edited.V(3, 2) += 1e-3;
+    write_mesh(moved, edited);
+    const LoadedSession taken = open_session_with_mesh_at(path, moved);
+    CHECK(taken.relinked);
+    CHECK(taken.session.fingerprint == fingerprint_of(read_mesh(moved)));
+    CHECK_FALSE(taken.pose);
+    CHECK_FALSE(taken.session.pose);
+    REQUIRE(taken.relink_notes.size() == 2);
+    CHECK(taken.relink_notes[0].find("took " + moved.string() + " as the session's mesh") != std::string::npos);
+    CHECK(taken.relink_notes[0].find("made for " + describe(f.session.fingerprint)) != std::string::npos);
+    CHECK(taken.relink_notes[1].find("not carried over") != std::string::npos);
+  }
+  SUBCASE("another vertex count: refused, not relinkable") {
+    write_mesh(moved, make_box(4, 2, 2, 4.0, 1.0, 1.0));
+    bool refused_other_count = false;
+    try {
+      (void)open_session_with_mesh_at(path, moved);
+    } catch (const MeshMismatchError& e) {
+      refused_other_count = !e.relinkable() && std::string(e.what()).find("vertex count must match") != std::string::npos;
+    }
+    CHECK(refused_other_count);
+  }
 }
 
 TEST_CASE("session: relink_session takes the new fingerprint, drops the old mesh's pose, refuses another count") {

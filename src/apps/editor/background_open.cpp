@@ -81,7 +81,8 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     out.camera = session.camera;
     out.doc = session_document(mesh, session);
   } else if (request.demo || is_session_path(request.path)) {
-    LoadedSession loaded = open_session_with_mesh(request.path, request.mesh_change);
+    LoadedSession loaded = request.located_mesh.empty() ? open_session_with_mesh(request.path, request.mesh_change)
+                                                        : open_session_with_mesh_at(request.path, request.located_mesh);
     out.timings.read = seconds_since(start);
     out.relinked = loaded.relinked;
     out.relink_notes = std::move(loaded.relink_notes);
@@ -160,7 +161,12 @@ struct BackgroundOpen::Job : OpenCallbacks {
       result.error = "out of memory (the file is " + std::to_string(file_bytes >> 20) + " MB)";
     } catch (const MeshMismatchError& e) {
       result.error = e.what();
-      result.relinkable = e.relinkable() && !request.recovery && !request.demo;
+      result.relinkable = e.relinkable() && !request.recovery && !request.demo && request.located_mesh.empty();
+      result.mesh_locatable = !request.recovery && !request.demo;
+    } catch (const MeshMissingError& e) {
+      result.error = e.what();
+      result.mesh_locatable = !request.recovery && !request.demo;
+      result.missing_mesh = e.mesh_path();
     } catch (const std::exception& e) {
       result.error = *e.what() != '\0' ? e.what() : "unknown error";
     } catch (...) {

@@ -42,6 +42,9 @@ struct OpenRequest {
   MeshFingerprint reuse_fingerprint;
   /// A session whose mesh changed since the save (same vertex count): take_as_is relinks it.
   MeshChange mesh_change = MeshChange::refuse;
+  /// The mesh the user located for the session, read in place of the one it names
+  /// (open_session_with_mesh_at); empty for the session's own.
+  std::filesystem::path located_mesh;
 };
 
 /// True for the paths opened as sessions (".json", any case).
@@ -79,6 +82,9 @@ struct OpenOutcome {
   std::optional<OpenedFile> file;
   std::string error;
   bool relinkable = false;  ///< the error is a session's changed mesh that take_as_is would open
+  /// The error is a session's mesh gone or not the one it was made for: locating it may open it.
+  bool mesh_locatable = false;
+  std::filesystem::path missing_mesh;  ///< where the session said its mesh was, when it is gone
   double seconds = 0.0;  ///< since start()
 };
 

@@ -151,9 +151,11 @@ std::filesystem::path EditorApp::state_dir() const {
   return std::filesystem::temp_directory_path() / "arapedit";
 }
 
-void EditorApp::report_error(const std::string& message, std::optional<std::filesystem::path> relink_session) {
-  std::fprintf(stderr, "arapedit: %s\n", message.c_str());
-  errors_.push_back({message, std::move(relink_session)});
+void EditorApp::report_error(const std::string& message) { report_error(ErrorBox{message, {}, {}, {}}); }
+
+void EditorApp::report_error(ErrorBox box) {
+  std::fprintf(stderr, "arapedit: %s\n", box.message.c_str());
+  errors_.push_back(std::move(box));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -195,12 +197,27 @@ void EditorApp::open_path(const std::filesystem::path& path, MeshChange mesh_cha
   open_now(path, mesh_change);
 }
 
-void EditorApp::open_now(const std::filesystem::path& path, MeshChange mesh_change) {
+void EditorApp::open_now(const std::filesystem::path& path, MeshChange mesh_change,
+                         const std::filesystem::path& located_mesh) {
   OpenRequest request;
   request.path = path;
   request.subdivide = options_.subdivide;
   request.mesh_change = mesh_change;
+  request.located_mesh = located_mesh;
   start_open(std::move(request));
+}
+
+void EditorApp::locate_mesh_of(const ErrorBox& box) {
+  locate_session_ = *box.locate_session;
+  open_file_dialog(kDialogLocateMesh);
+  // Where the mesh was, if that folder is still there (the file renamed), else the session's:
+  // a mesh usually sits beside its session. The name it had stays in the name field, so that
+  // going to the folder a copy moved to is all it takes.
+  std::error_code ec;
+  const std::filesystem::path was = box.missing_mesh;
+  const bool folder_there = !was.empty() && std::filesystem::is_directory(was.parent_path(), ec);
+  browser_.navigate(folder_there ? was.parent_path() : std::filesystem::absolute(locate_session_).parent_path());
+  browser_.file_name = was.filename().string();
 }
 
 void EditorApp::start_open(OpenRequest request) {
@@ -239,9 +256,12 @@ void EditorApp::poll_open() {
     } else if (outcome->request.demo) {
       report_error("Could not create the demo cactus: " + outcome->error);
     } else {
-      // A changed mesh of the same vertex count: the error box offers to take it as it is.
-      report_error("Could not open " + outcome->request.path.string() + ":\n" + outcome->error,
-                   outcome->relinkable ? std::optional(outcome->request.path) : std::nullopt);
+      // A changed mesh of the same vertex count: the error box offers to take it as it is; a
+      // session's mesh gone or changed: to locate it.
+      report_error(ErrorBox{"Could not open " + outcome->request.path.string() + ":\n" + outcome->error,
+                            outcome->relinkable ? std::optional(outcome->request.path) : std::nullopt,
+                            outcome->mesh_locatable ? std::optional(outcome->request.path) : std::nullopt,
+                            outcome->missing_mesh});
       // A file gone since it was listed leaves the recent list (the menu had kept offering it).
       std::error_code ec;
       if (!std::filesystem::exists(outcome->request.path, ec) && !ec) {

@@ -139,12 +139,27 @@ class EditorApp {
   [[nodiscard]] bool modified() const;
 
  private:
+  /// An error box to show, with what it may offer beside OK.
+  struct ErrorBox {
+    std::string message;
+    /// A session refused for its changed mesh (same vertex count): "Take the mesh as it is"
+    /// opens it again relinked.
+    std::optional<std::filesystem::path> relink_session;
+    /// A session whose mesh is gone or not the one it was made for: "Locate the mesh..." picks
+    /// the file to open it with (missing_mesh, where it was, gives the dialog's first folder).
+    std::optional<std::filesystem::path> locate_session;
+    std::filesystem::path missing_mesh;
+  };
   // ---- documents (editor_app.cpp) ----
   void open_startup();
   // asks about unsaved changes first
   void open_path(const std::filesystem::path& path, MeshChange mesh_change = MeshChange::refuse);
-  // starts the background read
-  void open_now(const std::filesystem::path& path, MeshChange mesh_change = MeshChange::refuse);
+  /// Starts the background read of `path` (an unsaved document's question already answered).
+  /// `located_mesh`: the mesh the user picked for a session whose own is gone or changed.
+  void open_now(const std::filesystem::path& path, MeshChange mesh_change = MeshChange::refuse,
+                const std::filesystem::path& located_mesh = {});
+  /// The file dialog that picks the mesh of `box`'s session.
+  void locate_mesh_of(const ErrorBox& box);
   void open_demo();
   void start_open(OpenRequest request);
   void poll_open();  // each frame: takes a finished read, installs it one frame later
@@ -265,7 +280,8 @@ class EditorApp {
   void open_file_dialog(int mode);
   void note_widget(const std::string& name);
   void write_debug_status();
-  void report_error(const std::string& message, std::optional<std::filesystem::path> relink_session = {});
+  void report_error(const std::string& message);
+  void report_error(ErrorBox box);
   /// Queues a recovery write of the document as it is now (session, pose, mesh copy if needed).
   /// \throw as Autosaver::write.
   void queue_recovery_write(std::chrono::steady_clock::time_point now);
@@ -501,19 +517,15 @@ class EditorApp {
     kDialogImportSelection,
     kDialogSaveSession,
     kDialogExport,
-    kDialogScreenshot
+    kDialogScreenshot,
+    kDialogLocateMesh
   };
   int dialog_mode_ = kDialogNone;
   bool dialog_just_opened_ = false;
   ui::FileBrowser browser_;
   ui::RecentFiles recent_;
-  /// An error box to show, with what it may offer beside OK.
-  struct ErrorBox {
-    std::string message;
-    /// A session refused for its changed mesh (same vertex count): "Take the mesh as it is"
-    /// opens it again relinked.
-    std::optional<std::filesystem::path> relink_session;
-  };
+  /// The session the Locate-the-mesh dialog picks a mesh for.
+  std::filesystem::path locate_session_;
   std::deque<ErrorBox> errors_;
   // The frame the shown error appeared in: Enter and Esc dismiss it only when pressed later (the
   // Enter that confirmed a failing Save as would otherwise close its error in the same frame).

@@ -18,6 +18,8 @@
 #include "apps/editor/editor_app.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/file_names.h"
+#include "geometry/mesh_io.h"
 #include "geometry/utf8_decode.h"
 #include "live/live_session.h"
 #include "session/fnv1a_hash.h"
@@ -242,6 +244,10 @@ void EditorApp::open_file_dialog(int mode) {
       browser_.set_extensions({".png"});
       browser_.file_name = "arapedit-" + timestamp() + ".png";
       break;
+    case kDialogLocateMesh:
+      browser_.set_extensions({".obj", ".off", ".ply"});
+      browser_.file_name.clear();
+      break;
     default:
       break;
   }
@@ -252,8 +258,9 @@ void EditorApp::draw_file_dialog() {
   const char* title = dialog_mode_ == kDialogOpen              ? "Open mesh or session"
                       : dialog_mode_ == kDialogImportSelection ? "Import selection (.sel with its .def, .dmat)"
                       : dialog_mode_ == kDialogSaveSession     ? "Save session as"
-                      : dialog_mode_ == kDialogExport      ? "Export deformed mesh"
-                                                           : "Save screenshot";
+                      : dialog_mode_ == kDialogExport          ? "Export deformed mesh"
+                      : dialog_mode_ == kDialogLocateMesh      ? "Locate the session's mesh"
+                                                               : "Save screenshot";
   if (dialog_just_opened_) {
     ImGui::OpenPopup(title);
   }
@@ -283,6 +290,10 @@ void EditorApp::draw_file_dialog() {
   if (ImGui::Button("Working folder")) browser_.navigate(std::filesystem::current_path()), dialog_refusal_.clear();
   ImGui::SameLine();
   ImGui::TextDisabled("%s", browser_.directory().string().c_str());
+  if (dialog_mode_ == kDialogLocateMesh)
+    ImGui::TextWrapped("The mesh for %s: the same mesh moved keeps the saved pose; one edited in another tool (the "
+                       "same vertices in the same order) is taken as it is.",
+                       locate_session_.filename().string().c_str());
   if (!browser_.error().empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", browser_.error().c_str());
 
   const float footer = ImGui::GetFrameHeightWithSpacing() * (dialog_mode_ == kDialogOpen ? 3.4f : 2.4f);
@@ -331,8 +342,9 @@ void EditorApp::draw_file_dialog() {
   note_widget("dialog.file_name");
   if (ImGui::IsItemEdited()) overwrite_asked_.reset(), dialog_refusal_.clear();  // another name: ask again
   ImGui::SameLine();
-  const bool reads = dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogImportSelection;
-  const char* verb = dialog_mode_ == kDialogOpen ? "Open" : reads ? "Import" : "Save";
+  const bool reads =
+      dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogImportSelection || dialog_mode_ == kDialogLocateMesh;
+  const char* verb = dialog_mode_ == kDialogOpen || dialog_mode_ == kDialogLocateMesh ? "Open" : reads ? "Import" : "Save";
   if (ImGui::Button(verb, ImVec2(90, 0))) accept = true;
   note_widget("dialog.accept");
   ImGui::SameLine();
@@ -384,6 +396,11 @@ void EditorApp::draw_file_dialog() {
                               ? "No such file: " + chosen.string()
                               : "No such folder: " + chosen.parent_path().string();
       }
+      if (dialog_refusal_.empty() && dialog_mode_ == kDialogLocateMesh) {
+        const auto& meshes = supported_mesh_extensions();
+        if (std::find(meshes.begin(), meshes.end(), lower_case_extension(chosen)) == meshes.end())
+          dialog_refusal_ = chosen.filename().string() + ": the session's mesh is an .obj, .off or .ply file";
+      }
       if (!dialog_refusal_.empty()) accept = false;
     }
     if (accept && !reads) {
@@ -429,6 +446,8 @@ void EditorApp::draw_file_dialog() {
         case kDialogSaveSession: save_to(chosen); break;
         case kDialogExport: export_mesh(chosen); break;
         case kDialogScreenshot: take_screenshot(chosen); break;
+        // Not open_path: leaving the open document was answered when the session's open began.
+        case kDialogLocateMesh: open_now(locate_session_, MeshChange::refuse, chosen); break;
         default: break;
       }
       return;
@@ -1306,6 +1325,22 @@ void EditorApp::draw_modals() {
           ImGui::SetTooltip("Open the session with its mesh as the file is now: right when its vertices are the\n"
                             "same ones in the same order (moved or nudged in another tool). A saved pose is\n"
                             "dropped; save to keep the session linked to the mesh.");
+      }
+      if (!dismissed && !errors_.empty() && errors_.front().locate_session) {
+        // The session's mesh moved or was replaced: pick the file, as `session relink` does.
+        ImGui::SameLine();
+        if (ImGui::Button("Locate the mesh...")) {
+          const ErrorBox box = errors_.front();
+          errors_.pop_front();
+          error_shown_frame_ = ImGui::GetFrameCount();
+          ImGui::CloseCurrentPopup();
+          locate_mesh_of(box);
+        }
+        note_widget("error.locate");
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("Pick the mesh file to open the session with: the session then names it (save to keep\n"
+                            "that). Its vertices must be the same ones in the same order: the groups name them by\n"
+                            "index.");
       }
       ImGui::EndPopup();
     }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
 
 namespace arapedit::editor {
 
@@ -46,6 +47,14 @@ bool modifier_release_held() {
                      [](const KeyEvent& e) { return e.key >= 0 && e.action == GLFW_RELEASE && is_modifier(e.key); });
 }
 
+// A key that types a character, pressed without Ctrl, Alt or Super.
+bool types_character(const KeyEvent& e) {
+  const bool printable = (e.key >= GLFW_KEY_SPACE && e.key <= GLFW_KEY_GRAVE_ACCENT) || e.key == GLFW_KEY_WORLD_1 ||
+                         e.key == GLFW_KEY_WORLD_2 || (e.key >= GLFW_KEY_KP_0 && e.key <= GLFW_KEY_KP_ADD) ||
+                         e.key == GLFW_KEY_KP_EQUAL;
+  return printable && (e.mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) == 0;
+}
+
 void deliver(const KeyEvent& e) {
   if (e.key < 0) {  // a character
     if (modifier_release_held()) {
@@ -53,6 +62,14 @@ void deliver(const KeyEvent& e) {
     } else {
       ImGui_ImplGlfw_CharCallback(e.window, e.codepoint);
     }
+    return;
+  }
+  // Typing into a text field: the characters carry the text, and the keys that typed them need
+  // no frame each. Held in line, a burst of typing held back the Enter after it by a frame a key
+  // (seconds for a typed path on a slow frame). Not while a modifier's release waits: ImGui
+  // would see the key with Ctrl still down (Ctrl+A, then a quick V, would paste).
+  if (ImGui::GetIO().WantTextInput && types_character(e) && !modifier_release_held()) {
+    ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
     return;
   }
   // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
