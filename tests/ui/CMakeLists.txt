@@ -32,7 +32,9 @@ if(TARGET arapedit AND ARAPEDIT_XVFB AND ARAPEDIT_XDOTOOL AND ARAPEDIT_IMPORT AN
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/with_xvfb.py --screen 1600x1000x24 --
             ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/e2e/editor_e2e.py
             --arapedit $<TARGET_FILE:arapedit> --out ${CMAKE_CURRENT_BINARY_DIR}/e2e)
-  set_tests_properties(editor_e2e PROPERTIES LABELS "e2e;ui" TIMEOUT 420)
+  # The longest test by far (2-3 min): a high cost starts it first in a fresh tree, where CTest
+  # has no timings yet and would start it last, behind the rest of a parallel run.
+  set_tests_properties(editor_e2e PROPERTIES LABELS "e2e;ui" TIMEOUT 420 COST 1000)
 else()
   message(STATUS "arapedit: editor_e2e skipped (needs Xvfb, xdotool, ImageMagick import, python3)")
 endif()
