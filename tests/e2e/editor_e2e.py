@@ -494,6 +494,17 @@ def test_edit(exe, out):
         s = ed.wait("the missing file said in the dialog",
                     lambda s: "No such file" in s["dialog_refusal"] and s["modal"] == "Open mesh or session")
         log(f"Open of a missing file: {s['dialog_refusal']}")
+        # Escape with the Recent files list down closes the list, not the dialog.
+        if "dialog.recent" not in s["widgets"]:
+            raise Failure("the Open dialog has no Recent files list after a save")
+        ed.click_widget("dialog.recent")
+        ed.wait("the Recent files list down", lambda s: s["dialog_recent_open"])
+        ed.key("Escape")
+        ed.wait("the Recent files list closed", lambda s: not s["dialog_recent_open"])
+        ed.frames(3)
+        if ed.status()["modal"] != "Open mesh or session":
+            raise Failure("Escape on the Recent files list closed the whole dialog")
+        log("Escape on the Recent files list closed the list; the dialog stayed")
         ed.key("Escape")
         ed.wait("the dialog closed", lambda s: s["modal"] == "")
         # Ctrl+G with nothing selected: what to do, in the status bar, not an error box to dismiss.

@@ -526,6 +526,7 @@ class EditorApp {
   ui::RecentFiles recent_;
   /// The session the Locate-the-mesh dialog picks a mesh for.
   std::filesystem::path locate_session_;
+  bool recent_list_open_ = false;  ///< the file dialog's Recent files list is down (debug status)
   std::deque<ErrorBox> errors_;
   // The frame the shown error appeared in: Enter and Esc dismiss it only when pressed later (the
   // Enter that confirmed a failing Save as would otherwise close its error in the same frame).

@@ -254,6 +254,7 @@ void EditorApp::open_file_dialog(int mode) {
 }
 
 void EditorApp::draw_file_dialog() {
+  recent_list_open_ = false;
   if (dialog_mode_ == kDialogNone) return;
   const char* title = dialog_mode_ == kDialogOpen              ? "Open mesh or session"
                       : dialog_mode_ == kDialogImportSelection ? "Import selection (.sel with its .def, .dmat)"
@@ -321,7 +322,9 @@ void EditorApp::draw_file_dialog() {
   bool recent_list_open = false;
   if (dialog_mode_ == kDialogOpen && !recent_.paths().empty()) {
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::BeginCombo("##recent", "Recent files...")) {
+    const bool combo_open = ImGui::BeginCombo("##recent", "Recent files...");
+    if (!combo_open) note_widget("dialog.recent");  // open, the last item is inside its list
+    if (combo_open) {
       recent_list_open = true;
       if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ImGui::CloseCurrentPopup();  // the list, not the dialog
       for (const auto& p : recent_.paths()) {
@@ -453,6 +456,7 @@ void EditorApp::draw_file_dialog() {
       return;
     }
   }
+  recent_list_open_ = recent_list_open;
   // Escape cancels even while the name field has the keyboard, as in any file dialog: waiting
   // for no active item lost the key when it came in the frame the field was refocused (after a
   // refusal), which activates the field without letting it see that frame's keys.
