@@ -242,7 +242,8 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChan
 /// or not the one it was made for): the user located the mesh. `relinked` is set and the
 /// session names `mesh_path` from then on; relink_notes say what changed. A mesh that matches
 /// the session's fingerprint keeps the saved pose; another of the same vertex count is taken
-/// as it is (relink_session: the pose is dropped).
+/// as it is (relink_session: the pose is dropped). The very file the session names opens as
+/// open_session_with_mesh would (not relinked).
 /// \throw MeshMismatchError (not relinkable) when the vertex count differs; IOError and
 ///        InvalidInputError from reading either file.
 LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const std::filesystem::path& mesh_path);

@@ -778,6 +778,11 @@ LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const
   const MeshFingerprint actual = fingerprint_of(out.mesh);
   const std::filesystem::path named = out.session.mesh_path;
   const MeshFingerprint made_for = out.session.fingerprint;
+  std::error_code ec;
+  if (actual == made_for && std::filesystem::equivalent(named, mesh_path, ec)) {
+    out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
+    return out;  // the file the session names after all: an ordinary open
+  }
   if (actual == made_for) {
     // The same mesh, elsewhere: the pose saved for it still applies.
     out.session.mesh_path = std::filesystem::absolute(mesh_path);

@@ -1302,7 +1302,7 @@ def test_edit_before_first_answer(exe, out):
         s = ed.wait("back to the one vertex", lambda s: s["selected"] == 1 and s["history_index"] == 1)
         log(f"first answer: the selection undone with the solver at iteration {s['solver']['iteration']} "
             f"({s['solver']['phase']}, generation {s['solver']['generation']})")
-        if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
+        if s["solver"]["phase"] in ("converged", "capped") and s["solver"]["posted_generation"] == 1:
             raise Failure("the first solve ended before the selection: this test needs a slower solve")
         s = ed.settled()
         log(f"first answer: after a selection and its undo during the first solve, modified {s['modified']}")
@@ -1322,7 +1322,7 @@ def test_edit_before_first_answer(exe, out):
                     and abs(s["groups"][1]["translation"][1] - y0) < 1e-12)
         log(f"first answer: the move and its inverse made with the solver at iteration {s['solver']['iteration']} "
             f"({s['solver']['phase']}, generation {s['solver']['generation']})")
-        if s["solver"]["phase"] == "converged" and s["solver"]["posted_generation"] == 1:
+        if s["solver"]["phase"] in ("converged", "capped") and s["solver"]["posted_generation"] == 1:
             raise Failure("the first solve ended before the edits: this test needs a slower solve")
         s = ed.settled()
         log(f"first answer: after the move and its inverse during the first solve, modified {s['modified']}")
@@ -1410,9 +1410,19 @@ def test_typing_after_quick_select_all(exe, out):
             finally:
                 ed.proc.send_signal(signal.SIGCONT)
             s = ed.wait("the name typed", lambda s: s.get("dialog_file_name") == "mid_after.obj", 10.0)
+            # Characters and a Ctrl chord after them in one batch: ImGui drops a frame's
+            # characters when it sees Ctrl down, so the chord must wait for the next frame.
+            ed.frames(3)
+            ed.proc.send_signal(signal.SIGSTOP)
+            try:
+                xdotool("type", "--delay", "1", "xyz")  # type takes every argument after it as text
+                xdotool("key", "ctrl+Left")
+            finally:
+                ed.proc.send_signal(signal.SIGCONT)
+            s = ed.wait("the characters before the chord", lambda s: s.get("dialog_file_name") == "mid_after.objxyz", 10.0)
             ed.key("Escape")
             ed.wait("the dialog closed", lambda s: s["modal"] == "")
-        log("typing: Ctrl+A and a name in one batch, three times: every character kept")
+        log("typing: Ctrl+A and a name in one batch, then characters and Ctrl+Left in one, three times: every character kept")
     finally:
         ed.close()
     log("typing test passed")

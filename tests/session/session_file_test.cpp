@@ -240,12 +240,22 @@ TEST_CASE("session: a mesh located for a session: the same one moved keeps its p
   write_pose_file(f.dir / "s.pose", posed);
   f.session.pose = SessionPose{f.dir / "s.pose", pose_hash(posed)};
   save_session(path, f.session);
+  // The very file the session names: an ordinary open, nothing relinked.
+  const LoadedSession same = open_session_with_mesh_at(path, f.mesh_path);
+  CHECK_FALSE(same.relinked);
+  CHECK(same.relink_notes.empty());
+  CHECK(same.pose);
   const std::filesystem::path moved = f.dir / "elsewhere" / "bar.obj";
   std::filesystem::create_directories(moved.parent_path());
   std::filesystem::rename(f.mesh_path, moved);
 
   // Gone from where the session says: its own error type, so the editor can offer to locate it.
   CHECK_THROWS_WITH_AS((void)open_session_with_mesh(path), doctest::Contains("does not exist"), MeshMissingError);
+  try {
+    (void)load_session(path);
+  } catch (const MeshMissingError& e) {
+    CHECK(e.mesh_path() == f.mesh_path);  // where the session says: the editor's dialog starts there
+  }
 
   const LoadedSession found = open_session_with_mesh_at(path, moved);
   CHECK(found.relinked);

@@ -169,6 +169,8 @@ struct BackgroundOpen::Job : OpenCallbacks {
       result.missing_mesh = e.mesh_path();
     } catch (const std::exception& e) {
       result.error = *e.what() != '\0' ? e.what() : "unknown error";
+      // The file picked for a session's mesh would not read: another pick may.
+      result.mesh_locatable = !request.located_mesh.empty();
     } catch (...) {
       result.error = "unknown error";
     }

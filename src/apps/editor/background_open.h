@@ -72,7 +72,7 @@ struct OpenedFile {
   /// The pose the session was saved with (#V×3): the live solve starts from it, as it looked.
   std::shared_ptr<const Eigen::MatrixX3d> pose;
   OpenTimings timings;
-  bool relinked = false;  ///< the session's mesh had changed and was taken as it is
+  bool relinked = false;  ///< opened with another mesh file than the session names (or its changed mesh taken as it is)
   std::vector<std::string> relink_notes;  ///< what that relink did (LoadedSession::relink_notes)
 };
 

@@ -503,7 +503,8 @@ void EditorApp::draw_menu_bar() {
       if (modified()) {
         // A relink is undone by no Ctrl+Z: only a save settles it.
         report_error(relinked_unsaved_ && !content_modified()
-                         ? "Save the session first (it was opened with its mesh taken as it is), then open the demo."
+                         ? "Save the session first (it was opened with another mesh file than the one it "
+                           "names), then open the demo."
                          : "Save or undo your changes before opening the demo.");
       } else {
         open_demo();
@@ -1309,6 +1310,7 @@ void EditorApp::draw_modals() {
                                     ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false));
       const bool dismissed = ImGui::Button("OK", ImVec2(120, 0)) || key_after_shown;
       note_widget("error.ok");
+      bool acted = false;  // a button below took the error: the next one waits for its own frame
       if (dismissed) {
         errors_.pop_front();
         error_shown_frame_ = ImGui::GetFrameCount();  // the next error waits for its own key press
@@ -1317,6 +1319,7 @@ void EditorApp::draw_modals() {
         // The session's mesh was edited in place (same vertex count): what `session relink` does.
         ImGui::SameLine();
         if (ImGui::Button("Take the mesh as it is")) {
+          acted = true;
           const std::filesystem::path session = *errors_.front().relink_session;
           errors_.pop_front();
           error_shown_frame_ = ImGui::GetFrameCount();
@@ -1330,7 +1333,7 @@ void EditorApp::draw_modals() {
                             "same ones in the same order (moved or nudged in another tool). A saved pose is\n"
                             "dropped; save to keep the session linked to the mesh.");
       }
-      if (!dismissed && !errors_.empty() && errors_.front().locate_session) {
+      if (!dismissed && !acted && errors_.front().locate_session) {
         // The session's mesh moved or was replaced: pick the file, as `session relink` does.
         ImGui::SameLine();
         if (ImGui::Button("Locate the mesh...")) {
@@ -1399,7 +1402,7 @@ void EditorApp::draw_modals() {
       ImGui::Text("Save the changes to %s before %s?", document_name().c_str(),
                   pending_ == Pending::quit ? "quitting" : "opening another file");
       if (relinked_unsaved_ && !content_modified())
-        ImGui::TextDisabled("(its mesh was taken as it is: the file on disk still names the old one)");
+        ImGui::TextDisabled("(opened with another mesh file: the session on disk still names the old one)");
       if (ImGui::Button("Save", ImVec2(120, 0))) {
         ImGui::CloseCurrentPopup();
         save_then_continue_ = true;
@@ -1518,6 +1521,7 @@ void EditorApp::write_debug_status() {
     j["modal"] = open_modal_;
     j["dialog_overwrite_asked"] = overwrite_asked_ ? overwrite_asked_->string() : std::string();
     j["dialog_refusal"] = dialog_refusal_;
+    j["dialog_recent_open"] = recent_list_open_;
     j["dialog_file_name"] = browser_.file_name;
     j["group_name_field"] = rename_buffer_;
     j["dialog"] = dialog_mode_;

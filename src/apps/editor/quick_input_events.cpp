@@ -6,6 +6,7 @@
 
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 
 namespace arapedit::editor {
 
@@ -23,6 +24,10 @@ struct KeyEvent {
 // Keys pressed and released (passed on) since the last frame, and the events held back from it.
 std::vector<int> g_pressed_since_frame, g_released_since_frame;
 std::vector<KeyEvent> g_held;
+// A text field had the keyboard when the last frame ended, and nothing since may have ended
+// it (a key other than one that types, a mouse press). Characters passed on since that frame.
+bool g_typing_into_field = false;
+bool g_chars_since_frame = false;
 
 // The cursor as the events so far left it (glfwGetCursorPos would ask the X server for where it
 // is now), and where each mouse button first went down since the last frame.
@@ -61,22 +66,30 @@ void deliver(const KeyEvent& e) {
       g_held.push_back(e);
     } else {
       ImGui_ImplGlfw_CharCallback(e.window, e.codepoint);
+      g_chars_since_frame = true;
     }
     return;
   }
   // Typing into a text field: the characters carry the text, and the keys that typed them need
   // no frame each. Held in line, a burst of typing held back the Enter after it by a frame a key
   // (seconds for a typed path on a slow frame). Not while a modifier's release waits: ImGui
-  // would see the key with Ctrl still down (Ctrl+A, then a quick V, would paste).
-  if (ImGui::GetIO().WantTextInput && types_character(e) && !modifier_release_held()) {
+  // would see the key with Ctrl still down (Ctrl+A, then a quick V, would paste). Any other key
+  // ends this until a frame has run: Enter or Esc may close the field, and a G typed after them
+  // is a shortcut again, which needs its frame down.
+  if (g_typing_into_field && types_character(e) && !modifier_release_held()) {
     ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
     return;
   }
+  const bool shift = e.key == GLFW_KEY_LEFT_SHIFT || e.key == GLFW_KEY_RIGHT_SHIFT;
+  if (!shift) g_typing_into_field = false;
   // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
   // read as Ctrl+S, nor "1.5" as "15."); a release while a press is unseen (the key itself, or a
-  // modifier let go after it); a second press of a key already released since the last frame.
+  // modifier let go after it); a second press of a key already released since the last frame;
+  // a modifier pressed after characters of this frame (ImGui drops a frame's characters when
+  // it sees Ctrl down: "foo" then a quick Ctrl+A would lose "foo").
   const bool wait = !g_held.empty() || (e.action == GLFW_RELEASE && !g_pressed_since_frame.empty()) ||
-                    (e.action == GLFW_PRESS && contains(g_released_since_frame, e.key));
+                    (e.action == GLFW_PRESS && contains(g_released_since_frame, e.key)) ||
+                    (e.action == GLFW_PRESS && is_modifier(e.key) && g_chars_since_frame);
   if (wait) {
     g_held.push_back(e);
     return;
@@ -102,6 +115,7 @@ void cursor_callback(GLFWwindow* window, double x, double y) {
 }
 
 void mouse_button_callback(GLFWwindow* window, int button, int action, int mods) {
+  if (action == GLFW_PRESS) g_typing_into_field = false;  // a click may leave the field
   if (action == GLFW_PRESS && button >= 0 && button < static_cast<int>(g_presses.size()) &&
       !g_presses[static_cast<std::size_t>(button)].happened) {
     double x = g_cursor_x, y = g_cursor_y;
@@ -133,6 +147,11 @@ void quick_input_events_frame_done() {
   g_presses = {};
   g_pressed_since_frame.clear();
   g_released_since_frame.clear();
+  g_chars_since_frame = false;
+  // The frame's end state (io.WantTextInput is the frame before's, and stays set in the frame
+  // whose Enter closes the field): the active item is the text field being edited.
+  const ImGuiContext& context = *ImGui::GetCurrentContext();
+  g_typing_into_field = context.ActiveId != 0 && context.ActiveId == context.InputTextState.ID;
   std::vector<KeyEvent> held;
   held.swap(g_held);
   for (const KeyEvent& e : held) deliver(e);  // what must wait again goes back, in order

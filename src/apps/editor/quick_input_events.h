@@ -8,8 +8,11 @@
 //   press is still unseen, a second press of a key released in the same frame, and everything
 //   after a held event (so the order stays) until a frame has run: each press becomes at least
 //   one frame with the key, and the modifiers held with it, down. While a text field has the
-//   keyboard, the keys that type characters (no Ctrl, Alt or Super) go straight through: their
-//   characters carry the text, and a burst of typing no longer delays the Enter after it.
+//   keyboard (as the last frame ended), the keys that type characters (no Ctrl, Alt or Super)
+//   go straight through: their characters carry the text, and a burst of typing no longer
+//   delays the Enter after it. Any other key or a mouse press ends that until a frame has run,
+//   and a modifier pressed after characters of the same frame waits for the next (ImGui drops a
+//   frame's characters when it sees Ctrl down).
 // - Mouse presses: the frame reads the cursor where it is when the frame starts, so a press
 //   followed by a quick move within one frame (a box drag on a slow frame) started the drag
 //   where the cursor had already gone. The cursor and button callbacks keep where each button
