@@ -166,7 +166,7 @@ struct BackgroundOpen::Job : OpenCallbacks {
     } catch (const MeshMissingError& e) {
       result.error = e.what();
       result.mesh_locatable = !request.recovery && !request.demo;
-      result.missing_mesh = e.mesh_path();
+      result.mesh_to_locate = e.mesh_path();
     } catch (const std::exception& e) {
       result.error = *e.what() != '\0' ? e.what() : "unknown error";
       // The file picked for a session's mesh would not read: another pick may.
@@ -174,6 +174,8 @@ struct BackgroundOpen::Job : OpenCallbacks {
     } catch (...) {
       result.error = "unknown error";
     }
+    // A retry of Locate starts where the last pick was, not back in the session's folder.
+    if (!request.located_mesh.empty()) result.mesh_to_locate = std::filesystem::absolute(request.located_mesh);
     result.seconds = seconds_since(started);
     {
       const std::lock_guard lock(mutex);

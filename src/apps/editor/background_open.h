@@ -84,7 +84,9 @@ struct OpenOutcome {
   bool relinkable = false;  ///< the error is a session's changed mesh that take_as_is would open
   /// The error is a session's mesh gone or not the one it was made for: locating it may open it.
   bool mesh_locatable = false;
-  std::filesystem::path missing_mesh;  ///< where the session said its mesh was, when it is gone
+  /// Where the dialog that locates the mesh starts: the file last picked for it, else the one
+  /// the session names when it is gone (empty otherwise).
+  std::filesystem::path mesh_to_locate;
   double seconds = 0.0;  ///< since start()
 };
 

@@ -214,7 +214,7 @@ void EditorApp::locate_mesh_of(const ErrorBox& box) {
   // a mesh usually sits beside its session. The name it had stays in the name field, so that
   // going to the folder a copy moved to is all it takes.
   std::error_code ec;
-  const std::filesystem::path was = box.missing_mesh;
+  const std::filesystem::path was = box.mesh_to_locate;
   const bool folder_there = !was.empty() && std::filesystem::is_directory(was.parent_path(), ec);
   browser_.navigate(folder_there ? was.parent_path() : std::filesystem::absolute(locate_session_).parent_path());
   browser_.file_name = was.filename().string();
@@ -261,7 +261,7 @@ void EditorApp::poll_open() {
       report_error(ErrorBox{"Could not open " + outcome->request.path.string() + ":\n" + outcome->error,
                             outcome->relinkable ? std::optional(outcome->request.path) : std::nullopt,
                             outcome->mesh_locatable ? std::optional(outcome->request.path) : std::nullopt,
-                            outcome->missing_mesh});
+                            outcome->mesh_to_locate});
       // A file gone since it was listed leaves the recent list (the menu had kept offering it).
       std::error_code ec;
       if (!std::filesystem::exists(outcome->request.path, ec) && !ec) {

@@ -146,9 +146,10 @@ class EditorApp {
     /// opens it again relinked.
     std::optional<std::filesystem::path> relink_session;
     /// A session whose mesh is gone or not the one it was made for: "Locate the mesh..." picks
-    /// the file to open it with (missing_mesh, where it was, gives the dialog's first folder).
+    /// the file to open it with (mesh_to_locate, where it was or was last looked for, gives the
+    /// dialog's first folder and name).
     std::optional<std::filesystem::path> locate_session;
-    std::filesystem::path missing_mesh;
+    std::filesystem::path mesh_to_locate;
   };
   // ---- documents (editor_app.cpp) ----
   void open_startup();
