@@ -778,25 +778,25 @@ LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const
   const MeshFingerprint actual = fingerprint_of(out.mesh);
   const std::filesystem::path named = out.session.mesh_path;
   const MeshFingerprint made_for = out.session.fingerprint;
-  std::error_code ec;
-  if (actual == made_for && std::filesystem::equivalent(named, mesh_path, ec)) {
-    out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
-    return out;  // the file the session names after all: an ordinary open
-  }
-  if (actual == made_for) {
-    // The same mesh, elsewhere: the pose saved for it still applies.
-    out.session.mesh_path = std::filesystem::absolute(mesh_path);
-    out.relink_notes.push_back("the session's mesh is now " + mesh_path.string() + " (it named " + named.string() +
-                               "): save to keep the session linked to it");
-    out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
-  } else {
+  if (actual != made_for) {
     relink_session(out.session, mesh_path, actual, out.relink_notes);  // throws for another vertex count
     out.relink_notes.insert(out.relink_notes.begin(),
                             "took " + mesh_path.string() + " as the session's mesh (it named " + named.string() +
                                 "): save to keep the session linked to it (it has " + describe(actual) +
                                 "; the session was made for " + describe(made_for) + ")");
+    out.relinked = true;
+    return out;
   }
-  out.relinked = true;
+  // The same mesh: the pose saved for it still applies. Elsewhere than the session says, it is
+  // relinked; the very file it names is an ordinary open.
+  std::error_code ec;
+  if (!std::filesystem::equivalent(named, mesh_path, ec)) {
+    out.session.mesh_path = std::filesystem::absolute(mesh_path);
+    out.relink_notes.push_back("the session's mesh is now " + mesh_path.string() + " (it named " + named.string() +
+                               "): save to keep the session linked to it");
+    out.relinked = true;
+  }
+  out.pose = read_session_pose(path, out.session, out.mesh.V, out.warnings);
   return out;
 }
 
