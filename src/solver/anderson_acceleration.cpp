@@ -2,35 +2,40 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
 #include "geometry/errors.h"
 #include "solver/parallel_for.h"
+#include "solver/simd_row.h"
 
 namespace arapedit {
 namespace {
-// Elements per block of the fused pass: the block's slices of f and of the new difference
-// stay in L1 while every history column's dot products read them again.
+// Elements per block of the fused passes: the block's slices of f and of the new difference
+// (or of the next iterate) stay in L1 while every history column is read against them.
 constexpr Eigen::Index kBlock = 1024;
 }  // namespace
 
 AndersonAccelerator::AndersonAccelerator(int history, Eigen::Index size)
     : history_(history < 1 ? 1 : history),
       previous_f_(size),
-      previous_g_(size),
       dF_(size, history_),
-      dG_(size, history_),
+      images_ring_(static_cast<std::size_t>(history_) + 1, Eigen::VectorXd(size)),
       gram_(Eigen::MatrixXd::Zero(history_, history_)) {}
 
 void AndersonAccelerator::reset() {
   count_ = 0;
   newest_ = -1;
-  has_previous_ = false;
+  images_ = 0;
+}
+
+const Eigen::VectorXd& AndersonAccelerator::newest_image() const {
+  return images_ring_[static_cast<std::size_t>(newest_image_column_)];
 }
 
 // One pass over [begin, end) in blocks: f = g − x becomes the previous residual, the new
-// differences go into column newest_, and `sums` accumulates the new column's gram row and
+// difference goes into column newest_, and `sums` accumulates the new column's gram row and
 // dFᵀ f (count_ values each). Before, these were a dozen whole-vector passes, each streaming
 // 3·#free doubles from memory (4.6 ms a step on a 164k-vertex free set, single-threaded).
 void AndersonAccelerator::record_and_reduce(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::Index begin,
@@ -44,7 +49,6 @@ void AndersonAccelerator::record_and_reduce(const Eigen::VectorXd& x, const Eige
     if (record) {
       auto dF_new = dF_.col(newest_).segment(b, len);
       dF_new = (g.segment(b, len) - x.segment(b, len)) - f;
-      dG_.col(newest_).segment(b, len) = g.segment(b, len) - previous_g_.segment(b, len);
       f = g.segment(b, len) - x.segment(b, len);  // the block is still in L1
       for (int j = 0; j < count_; ++j) {
         const auto dF_j = dF_.col(j).segment(b, len);
@@ -54,16 +58,15 @@ void AndersonAccelerator::record_and_reduce(const Eigen::VectorXd& x, const Eige
     } else {
       f = g.segment(b, len) - x.segment(b, len);
     }
-    previous_g_.segment(b, len) = g.segment(b, len);
   }
 }
 
-bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& next,
+bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eigen::VectorXd& next,
                                ParallelFor* pool) {
   if (x.size() != dF_.rows() || g.size() != dF_.rows())
     throw SolverError("Anderson step: vectors of " + std::to_string(x.size()) + " and " + std::to_string(g.size()) +
                       " values for a history of " + std::to_string(dF_.rows()));
-  if (has_previous_) {
+  if (images_ > 0) {
     newest_ = (newest_ + 1) % history_;
     if (count_ < history_) ++count_;
   }
@@ -78,9 +81,11 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& 
     });
   else
     record_and_reduce(x, g, 0, size, partial_sums_.data());
-  has_previous_ = true;
+  const int newest_age = images_++;
+  newest_image_column_ = image_column(newest_age);
+  images_ring_[static_cast<std::size_t>(newest_image_column_)].swap(g);
   if (count_ == 0) {
-    next = g;
+    next = newest_image();
     return false;
   }
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(count_);
@@ -99,13 +104,44 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   const Eigen::VectorXd theta = (G + ridge * Eigen::MatrixXd::Identity(count_, count_)).ldlt().solve(rhs);
   if (!theta.allFinite()) {
     reset();
-    next = g;
+    next = newest_image();
     return false;
   }
+  // next = G_k − Σ_a θ_a (G_a − G_{a−1}) over the differences' ages a = k−c+1 .. k, as one
+  // combination Σ α_a G_a of the images k−c .. k: α_a = θ_{a+1} − θ_a, with θ_{k+1} = 1
+  // (G_k's own term) and θ_{k−c} = 0.
+  const auto theta_of_age = [&](int age) {
+    if (age > newest_age) return 1.0;
+    if (age <= newest_age - count_) return 0.0;
+    return theta[(newest_ - (newest_age - age) + history_) % history_];
+  };
+  std::vector<const double*> image(static_cast<std::size_t>(count_) + 1);
+  std::vector<double> alpha(static_cast<std::size_t>(count_) + 1);
+  for (int i = 0; i <= count_; ++i) {
+    const int age = newest_age - count_ + i;
+    image[static_cast<std::size_t>(i)] = images_ring_[static_cast<std::size_t>(image_column(age))].data();
+    alpha[static_cast<std::size_t>(i)] = theta_of_age(age + 1) - theta_of_age(age);
+  }
   next.resize(size);
+  // Every image read in the same pass, four values at a time (a pass per image over blocks
+  // in L1 was 50% slower: each block restarted six streams).
   auto extrapolate = [&](Eigen::Index begin, Eigen::Index end) {
-    next.segment(begin, end - begin).noalias() =
-        g.segment(begin, end - begin) - dG_.middleRows(begin, end - begin).leftCols(count_) * theta;
+    double* out = next.data();
+    Eigen::Index i = begin;
+    for (; i + 4 <= end; i += 4) {
+      Row4 sum{0.0, 0.0, 0.0, 0.0};
+      for (std::size_t j = 0; j < image.size(); ++j) {
+        Row4 v;
+        __builtin_memcpy(&v, image[j] + i, sizeof(Row4));
+        sum += alpha[j] * v;
+      }
+      __builtin_memcpy(out + i, &sum, sizeof(Row4));
+    }
+    for (; i < end; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < image.size(); ++j) sum += alpha[j] * image[j][i];
+      out[i] = sum;
+    }
   };
   if (pool)
     pool->run_rows(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int) {

@@ -766,7 +766,7 @@ SolveResult ArapSolver::solve(const Eigen::MatrixX3d& targets, const Eigen::Matr
         start = Clock::now();
         it.accelerated = false;
         anderson->reset();
-        accelerated = g_free;
+        accelerated = anderson->newest_image();  // g_free went into the history
         if (keep_state) {  // the plain step's guarantee holds from the state it was built on
           s.rotations.swap(saved_rotations);
           s.bases.swap(saved_bases);

@@ -72,7 +72,10 @@ TEST_CASE("Anderson's fused step equals the textbook step, on one thread and on 
     Eigen::VectorXd x = Eigen::VectorXd::Zero(size), next;
     for (int k = 0; k < 12; ++k) {  // past the ring buffer's wrap-around
       const Eigen::VectorXd g = map(x);
-      const bool accelerated = fused.step(x, g, next, &pool);
+      Eigen::VectorXd taken = g;
+      const bool accelerated = fused.step(x, taken, next, &pool);
+      CHECK(fused.newest_image() == g);
+      CHECK(taken.size() == size);
       const Eigen::VectorXd expected = reference.step(x, g);
       CHECK(accelerated == (k > 0));
       CHECK((next - expected).norm() <= 1e-10 * expected.norm());
@@ -88,7 +91,8 @@ TEST_CASE("Anderson's fused step equals the textbook step, on one thread and on 
     // After a reset the next step is the plain one again.
     fused.reset();
     const Eigen::VectorXd g = map(x);
-    CHECK_FALSE(fused.step(x, g, next, &pool));
+    Eigen::VectorXd taken = g;
+    CHECK_FALSE(fused.step(x, taken, next, &pool));
     CHECK(next == g);
   }
 }
