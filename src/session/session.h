@@ -188,7 +188,12 @@ class MeshMissingError : public IOError {
   std::filesystem::path mesh_path_;
 };
 
-/// Reads and validates a session file and checks that its mesh file exists.
+/// Reads and validates a session file without looking for its mesh (`session relink` and
+/// Locate work on sessions whose mesh moved). A mesh file named where a session belongs is said
+/// to be one. \throw IOError if the file cannot be read; InvalidInputError as parse_session.
+Session read_session(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
+
+/// read_session, and checks that the session's mesh file exists.
 /// \throw MeshMissingError if the mesh file does not exist; IOError if the session file cannot
 ///        be read; InvalidInputError as parse_session.
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);

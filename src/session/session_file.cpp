@@ -681,10 +681,7 @@ Session parse_session(std::string_view text, const std::string& source, const st
   return s;
 }
 
-namespace {
-
-// The session file read and parsed, without looking for its mesh.
-Session read_session_file(const std::filesystem::path& path, std::vector<std::string>* warnings) {
+Session read_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
   // A mesh named where a session belongs: said as such, not as the JSON error its first byte
   // makes (a JSON object under a mesh's name still reads: the content decides).
   const std::string extension = ascii_lower(path.extension().string());
@@ -701,10 +698,8 @@ Session read_session_file(const std::filesystem::path& path, std::vector<std::st
   return parse_session(text, path.string(), path.parent_path(), warnings);
 }
 
-}  // namespace
-
 Session load_session(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  Session s = read_session_file(path, warnings);
+  Session s = read_session(path, warnings);
   std::error_code ec;
   const std::filesystem::file_status mesh_status = std::filesystem::status(s.mesh_path, ec);
   if (!std::filesystem::is_regular_file(mesh_status))
@@ -771,7 +766,7 @@ LoadedSession open_session_with_mesh(const std::filesystem::path& path, MeshChan
 
 LoadedSession open_session_with_mesh_at(const std::filesystem::path& path, const std::filesystem::path& mesh_path) {
   LoadedSession out;
-  out.session = read_session_file(path, &out.warnings);
+  out.session = read_session(path, &out.warnings);
   MeshReadReport report;
   out.mesh = read_mesh(mesh_path, &report);
   for (auto& w : report.warnings) out.warnings.push_back(mesh_path.string() + ": " + w);

@@ -219,8 +219,7 @@ void Autosaver::learn_named_slots() {
   std::error_code ec;
   if (!std::filesystem::exists(files_.session, ec)) return;
   try {
-    const Session on_disk =
-        parse_session(read_regular_file(files_.session), files_.session.string(), files_.session.parent_path());
+    const Session on_disk = read_session(files_.session);
     for (int slot = 0; slot < 2; ++slot) {
       if (std::filesystem::equivalent(on_disk.mesh_path, files_.mesh_slot(slot), ec)) named_mesh_slot_ = slot;
       if (on_disk.pose && std::filesystem::equivalent(on_disk.pose->path, files_.pose_slot(slot), ec))

@@ -46,6 +46,12 @@ if(TARGET arapedit)
   add_test(NAME session_cli_info_of_a_mesh COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.obj)
   set_tests_properties(session_cli_info_of_a_mesh PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")
+  # relink reads the session without its mesh (it may have moved), through the same reader.
+  add_test(NAME session_cli_relink_of_a_mesh
+    COMMAND arapedit session relink ${PROJECT_SOURCE_DIR}/assets/cactus.obj --mesh ${PROJECT_SOURCE_DIR}/assets/cactus.obj
+            -o ${CMAKE_CURRENT_BINARY_DIR}/never_written.session.json)
+  set_tests_properties(session_cli_relink_of_a_mesh PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")
 endif()
 
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).

@@ -153,8 +153,7 @@ void run_relink(const SessionArguments& args) {
   check_text_output("session relink", output, {args.mesh});  // over the session itself is the point: atomic
   std::vector<std::string> warnings;
   // Parsed, not loaded: the mesh the session names may be gone (moved), which is one reason to relink.
-  Session s = parse_session(read_regular_file(args.session), args.session,
-                            std::filesystem::path(args.session).parent_path(), &warnings);
+  Session s = read_session(args.session, &warnings);
   print_warnings(warnings);
   MeshReadReport report;
   const Mesh mesh = read_mesh(args.mesh, &report);
