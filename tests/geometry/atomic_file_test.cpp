@@ -95,6 +95,23 @@ TEST_CASE("an exception from the producer propagates and the old file survives")
   CHECK(listing(dir) == std::vector<std::string>{"a.txt"});
 }
 
+TEST_CASE("a rename that fails for a new file says the file could not be created, and leaves no temporary") {
+  // A folder put at the name while the content was written (another program, say): the
+  // rename cannot take its place, and the folder with its contents stays as it was.
+  auto dir = arapedit::test::scratch_dir("atomic_rename_new");
+  const auto p = dir / "new.txt";
+  CHECK_THROWS_WITH_AS(arapedit::write_file_atomically(p,
+                                                       [&](std::FILE* f) {
+                                                         std::fputs("content", f);
+                                                         std::filesystem::create_directories(p);
+                                                         arapedit::write_file_atomically(p / "inside.txt", "kept");
+                                                       }),
+                       (p.string() + ": cannot create the file: Is a directory").c_str(), arapedit::IOError);
+  CHECK(listing(dir) == std::vector<std::string>{"new.txt"});
+  CHECK(listing(p) == std::vector<std::string>{"inside.txt"});
+  CHECK(arapedit::test::read_file_bytes(p / "inside.txt") == "kept");
+}
+
 TEST_CASE("permissions of the replaced file are kept; symlinks are followed") {
   auto dir = arapedit::test::scratch_dir("atomic_mode");
   auto p = dir / "m.txt";
