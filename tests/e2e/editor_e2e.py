@@ -1114,6 +1114,13 @@ def test_relink_changed_mesh(exe, out):
         if "is now " + moved not in s["notice"]:
             raise Failure(f"the open does not say the session's mesh is now the located one: {s['notice']!r}")
         log(f"located, modified until saved: {s['notice'][:140]}")
+        # The same mesh as saved: the pose saved for it still applies, shown without iterating.
+        saved_pose = json.load(open(session)).get("pose", {}).get("hash")
+        s = ed.wait("the located session's solve", lambda s: s["solver"]["phase"] in ("converged", "capped")
+                    and s["solver"]["generation"] == s["solver"]["posted_generation"])
+        if saved_pose is None or s["solver"]["iteration"] != 0 or s["pose"]["hash"] != saved_pose:
+            raise Failure(f"the located mesh did not keep the saved pose {saved_pose}: it shows {s['pose']['hash']} "
+                          f"after {s['solver']['iteration']} iterations")
         ed.key("ctrl+s")
         s = ed.wait("the save", lambda s: s["saves"] == 2 and not s["modified"])
         info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
