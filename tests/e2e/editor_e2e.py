@@ -1430,6 +1430,42 @@ def test_typing_after_quick_select_all(exe, out):
             ed.key("Escape")
             ed.wait("the dialog closed", lambda s: s["modal"] == "")
         log("typing: Ctrl+A and a name in one batch, then characters and Ctrl+Left in one, three times: every character kept")
+        # Capitals and underscores (Shift down and up around each) and the Enter after them in
+        # one batch: the Enter lands as soon as after a name typed without Shift, not a frame or
+        # two later for each Shift (117 frames for this name, against 8 without capitals).
+        def frames_to_export(name):
+            ed.key("ctrl+e")
+            ed.wait("the export dialog", lambda s: s["modal"] != "" and s.get("dialog_file_name") is not None)
+            ed.frames(3)
+            ed.key("ctrl+a")
+            ed.frames(3)
+            ed.proc.send_signal(signal.SIGSTOP)
+            try:
+                start_frame = ed.status()["frame"]
+                xdotool("type", "--delay", "1", name)
+                xdotool("key", "Return")
+            finally:
+                ed.proc.send_signal(signal.SIGCONT)
+            closed = None
+            deadline = time.time() + 20.0
+            while closed is None and time.time() < deadline:
+                s = ed.status()
+                if s is not None and s["modal"] == "":
+                    closed = s
+                time.sleep(0.005)
+            if closed is None:
+                raise Failure(f"the export dialog did not close after the typed name {name} and Enter")
+            ed.wait("the export written", lambda s: os.path.exists(os.path.join(work, name)))
+            return closed["frame"] - start_frame
+        shifted = "Shifted_" + "".join(chr(ord("A") + i) + "_" for i in range(26)) + "Name.obj"
+        plain = "plain-" + "".join(chr(ord("a") + i) + "-" for i in range(26)) + "name.obj"
+        plain_frames = frames_to_export(plain)
+        shifted_frames = frames_to_export(shifted)
+        log(f"typing: {len(plain)} characters and Enter: the dialog closed {plain_frames} frames later; "
+            f"{len(shifted)} with 54 Shift presses: {shifted_frames}")
+        if shifted_frames > plain_frames + 6:
+            raise Failure(f"the Enter after a typed name with capitals took {shifted_frames} frames to land, "
+                          f"against {plain_frames} without them")
     finally:
         ed.close()
     log("typing test passed")

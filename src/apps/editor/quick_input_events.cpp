@@ -76,12 +76,15 @@ void deliver(const KeyEvent& e) {
   // would see the key with Ctrl still down (Ctrl+A, then a quick V, would paste). Any other key
   // ends this until a frame has run: Enter or Esc may close the field, and a G typed after them
   // is a shortcut again, which needs its frame down.
-  if (g_typing_into_field && types_character(e) && !modifier_release_held()) {
+  // Shift too: it types capitals, and held in line each Shift press and release took a frame
+  // (a typed "My_Mesh.obj" held its Enter back by eight). A Shift still down when a key that
+  // does not type arrives (Shift+Left selects) is down in that key's frame.
+  const bool shift = e.key == GLFW_KEY_LEFT_SHIFT || e.key == GLFW_KEY_RIGHT_SHIFT;
+  if (g_typing_into_field && (types_character(e) || shift) && !modifier_release_held()) {
     ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
     return;
   }
-  const bool shift = e.key == GLFW_KEY_LEFT_SHIFT || e.key == GLFW_KEY_RIGHT_SHIFT;
-  if (!shift) g_typing_into_field = false;
+  g_typing_into_field = false;
   // Held back, in order: everything once something waits (Ctrl+Z then S in one frame must not
   // read as Ctrl+S, nor "1.5" as "15."); a release while a press is unseen (the key itself, or a
   // modifier let go after it); a second press of a key already released since the last frame;

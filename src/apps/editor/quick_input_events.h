@@ -9,7 +9,7 @@
 //   after a held event (so the order stays) until a frame has run: each press becomes at least
 //   one frame with the key, and the modifiers held with it, down. While a text field has the
 //   keyboard (as the last frame ended), the keys that type characters (no Ctrl, Alt or Super)
-//   go straight through: their characters carry the text, and a burst of typing no longer
+//   and Shift go straight through: their characters carry the text, and a burst of typing no longer
 //   delays the Enter after it. Any other key or a mouse press ends that until a frame has run,
 //   and a modifier pressed after characters of the same frame waits for the next (ImGui drops a
 //   frame's characters when it sees Ctrl down).
