@@ -1133,6 +1133,63 @@ def test_relink_changed_mesh(exe, out):
     log("relink test passed")
 
 
+def test_recovery_of_moved_mesh(exe, out):
+    """Work autosaved, the editor killed, the session's mesh moved before the next start: the
+    session is opened by locating the mesh, and the recovery offered then restores the work
+    onto that mesh (it names the mesh's old place); saved, the session names the new one."""
+    work = cactus_session_folder(out, "recovery-moved")
+    session = os.path.join(work, "cactus.session.json")
+    state = os.path.join(work, "state")
+    ed = Editor(exe, work, state, "before-crash", extra=[session])
+    try:
+        ed.ready()
+        ed.settled()
+        ed.move_arm_along_y("0.1")
+        ed.wait("the move", lambda s: s["modified"] and s["modal"] == "")
+        moved_y = next(g for g in ed.status()["groups"] if g["name"] == "right arm tip")["translation"][1]
+        s = ed.wait("an autosave", lambda s: s["autosaves"] >= 1, 15.0)
+        recovery = s["recovery_file"]
+        ed.wait("the recovery file to hold the move",
+                lambda s: os.path.exists(recovery) and saved_group(recovery, "right arm tip")["translation"][1] == moved_y,
+                15.0)
+        os.kill(ed.proc.pid, signal.SIGKILL)
+        ed.proc.wait()
+    finally:
+        ed.close()
+    moved = os.path.join(work, "elsewhere", "cactus.obj")
+    os.makedirs(os.path.dirname(moved))
+    shutil.move(os.path.join(work, "cactus.obj"), moved)
+    ed = Editor(exe, work, state, "after-move", extra=[session])
+    try:
+        s = ed.wait("the missing mesh said", lambda s: s["modal"] == "error" and s["errors"]
+                    and "does not exist" in s["errors"][0] and "error.locate" in s["widgets"], 30.0)
+        ed.focus(s)
+        ed.click_widget("error.locate")
+        ed.wait("the locate dialog", lambda s: s["modal"] == "Locate the session's mesh")
+        ed.key("ctrl+a")
+        type_text(moved)
+        ed.frames(3)
+        ed.key("Return")
+        s = ed.wait("the recovery prompt", lambda s: s["recovery_offered"] and s["modal"] == "recovery", 30.0)
+        ed.click_widget("recovery.restore")
+        s = ed.wait("the restored move", lambda s: s["modal"] == "" and s["modified"] and any(
+            g["name"] == "right arm tip" and g["translation"][1] == moved_y for g in s["groups"]))
+        if s["errors"]:
+            raise Failure(f"restoring onto the located mesh failed: {s['errors']}")
+        log(f"restored the move (y = {moved_y}) onto the located mesh: {s['notice'][:120]}")
+        ed.settled()
+        ed.key("ctrl+s")
+        ed.wait("the save", lambda s: s["saves"] == 1 and not s["modified"])
+        info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
+        if info.returncode != 0 or moved not in info.stdout:
+            raise Failure(f"the saved session does not name the located mesh: {info.stdout}{info.stderr}")
+        ed.key("ctrl+q")
+        ed.expect_exit("Ctrl+Q after the save")
+    finally:
+        ed.close()
+    log("recovery of a moved mesh test passed")
+
+
 def test_names_in_other_scripts(exe, out):
     """Group names in CJK, Hangul and fullwidth forms are drawn, not as '?': the atlas takes
     their glyphs from the system's fallback font once they are on screen."""
@@ -1565,7 +1622,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--arapedit", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour", "relink", "scripts"])
+    parser.add_argument("--only", choices=["edit", "recovery", "sr-arap", "history-click", "cap-one", "unsaved-pose", "first-answer", "stop-signal", "typing", "brush", "colour", "relink", "recovery-moved", "scripts"])
     args = parser.parse_args()
     for tool in ("xdotool", "import"):
         if shutil.which(tool) is None:
@@ -1601,6 +1658,8 @@ def main():
             test_colour_view_toggle(args.arapedit, args.out)
         if args.only in (None, "relink"):
             test_relink_changed_mesh(args.arapedit, args.out)
+        if args.only in (None, "recovery-moved"):
+            test_recovery_of_moved_mesh(args.arapedit, args.out)
         if args.only in (None, "scripts"):
             test_names_in_other_scripts(args.arapedit, args.out)
     except Failure as e:

@@ -11,6 +11,9 @@
 
 #include "apps/editor/background_open.h"
 #include "geometry/errors.h"
+#include "geometry/mesh_io.h"
+#include "session/session.h"
+#include "test_support.h"
 
 using namespace arapedit;
 using namespace arapedit::editor;
@@ -95,6 +98,32 @@ TEST_CASE("read_for_editor: a stop request between phases gives nothing; a missi
   request.path = kAssets / "no_such_mesh.obj";
   request.subdivide = 0;
   CHECK_THROWS_WITH_AS(read_for_editor(request, plain), doctest::Contains("no_such_mesh.obj"), IOError);
+}
+
+TEST_CASE("read_for_editor: a recovery session reuses the open mesh even where the mesh file is gone") {
+  // Work autosaved, then the mesh moved (the session opened again by locating it): the
+  // recovery still names the old place, and restoring it must not need the file there.
+  const auto dir = arapedit::test::scratch_dir("recovery_moved_mesh");
+  std::filesystem::copy_file(kAssets / "cactus.session.json", dir / "recovery.session.json");
+  std::filesystem::copy_file(kAssets / "cactus.obj", dir / "cactus.obj");
+  const auto mesh = std::make_shared<const Mesh>(read_mesh(dir / "cactus.obj"));
+  std::filesystem::remove(dir / "cactus.obj");
+
+  RecordingCallbacks callbacks;
+  OpenRequest request;
+  request.path = dir / "recovery.session.json";
+  request.recovery = true;
+  request.reuse_mesh = mesh;
+  request.reuse_fingerprint = fingerprint_of(*mesh);
+  const auto file = read_for_editor(request, callbacks);
+  REQUIRE(file);
+  CHECK(file->doc.rest == mesh);  // not read again
+  CHECK(file->doc.session.groups.size() >= 2);
+
+  // Another mesh open: the recovery's own mesh must be read, and its absence is said.
+  request.reuse_fingerprint.hash ^= 1;
+  CHECK_THROWS_WITH_AS(read_for_editor(request, callbacks), doctest::Contains("cactus.obj' does not exist"),
+                       MeshMissingError);
 }
 
 TEST_CASE("BackgroundOpen: delivers once, reports errors by message, supersedes and cancels") {

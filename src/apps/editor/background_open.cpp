@@ -60,9 +60,11 @@ std::optional<OpenedFile> read_for_editor(const OpenRequest& request, OpenCallba
     out.timings.read = seconds_since(start);
     out.doc = ui::make_document(mesh, "cactus.mesh.obj");
   } else if (request.recovery) {
-    // The recovery session usually belongs to the open mesh: reuse it rather than re-read it.
+    // The recovery session usually belongs to the open mesh: reuse it rather than re-read it,
+    // wherever the mesh file is now (moved since the crash and located, the session still names
+    // the old place).
     std::vector<std::string> warnings;
-    Session session = load_session(request.path, &warnings);
+    Session session = read_session(request.path, &warnings);
     std::optional<Eigen::MatrixX3d> pose;
     if (request.reuse_mesh && session.fingerprint == request.reuse_fingerprint) {
       mesh = request.reuse_mesh;

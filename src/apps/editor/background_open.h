@@ -36,7 +36,8 @@ struct OpenRequest {
   int subdivide = 0;
   bool demo = false;
   /// A recovery session (restoring autosaved work): when its fingerprint is `reuse_fingerprint`,
-  /// `reuse_mesh` (the open document's rest mesh) is used and no mesh is read.
+  /// `reuse_mesh` (the open document's rest mesh) is used and no mesh is read (the file the
+  /// recovery names need not be there any more).
   bool recovery = false;
   std::shared_ptr<const Mesh> reuse_mesh;
   MeshFingerprint reuse_fingerprint;

@@ -681,10 +681,11 @@ void EditorApp::finish_restore(OpenedFile& file) {
   recovery_unresolved_ = false;  // restored: the files are this session's autosave from here on
   const bool mesh_is_copy = candidate.files.is_mesh_copy(file.doc.session.mesh_path);
   ui::EditorDocument doc = std::move(file.doc);
-  // The recovery copy of an in-memory mesh is temporary: keep the document's own mesh path
-  // (a save writes the mesh beside the session when it is not on disk).
-  if (mesh_is_copy) doc.session.mesh_path = doc_.session.mesh_path;
   const bool new_mesh = doc.rest != doc_.rest;
+  // The recovery copy of an in-memory mesh is temporary: keep the document's own mesh path (a
+  // save writes the mesh beside the session when it is not on disk). So does the open mesh
+  // reused: the recovery may name where it was before it moved.
+  if (mesh_is_copy || !new_mesh) doc.session.mesh_path = doc_.session.mesh_path;
   if (doc_version_ == history_version_) keep_pose_in_history();  // before the pose is replaced
   history_version_ = ~0ull;  // commit below must not keep the recovered mesh's rest shape
   doc_ = std::move(doc);
