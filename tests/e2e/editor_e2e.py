@@ -1030,6 +1030,17 @@ def test_iteration_cap_of_one(exe, out):
     log("iteration cap of one test passed")
 
 
+def save_naming_located_mesh_and_quit(ed, exe, session, located, saves):
+    """Ctrl+S (the editor's `saves`-th), then the CLI reads the session naming `located`; Ctrl+Q."""
+    ed.key("ctrl+s")
+    ed.wait("the save", lambda s: s["saves"] == saves and not s["modified"])
+    info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
+    if info.returncode != 0 or located not in info.stdout:
+        raise Failure(f"the saved session does not name the located mesh: {info.stdout}{info.stderr}")
+    ed.key("ctrl+q")
+    ed.expect_exit("Ctrl+Q after the save")
+
+
 def test_relink_changed_mesh(exe, out):
     """A session whose mesh was nudged in another tool (same vertices, same order) is refused
     with an offer to take the mesh as it is. Asked from a modified document, the unsaved
@@ -1121,13 +1132,7 @@ def test_relink_changed_mesh(exe, out):
         if saved_pose is None or s["solver"]["iteration"] != 0 or s["pose"]["hash"] != saved_pose:
             raise Failure(f"the located mesh did not keep the saved pose {saved_pose}: it shows {s['pose']['hash']} "
                           f"after {s['solver']['iteration']} iterations")
-        ed.key("ctrl+s")
-        s = ed.wait("the save", lambda s: s["saves"] == 2 and not s["modified"])
-        info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
-        if info.returncode != 0 or moved not in info.stdout:
-            raise Failure(f"the saved session does not name the located mesh: {info.stdout}{info.stderr}")
-        ed.key("ctrl+q")
-        ed.expect_exit("Ctrl+Q after the save")
+        save_naming_located_mesh_and_quit(ed, exe, session, moved, saves=2)
     finally:
         ed.close()
     log("relink test passed")
@@ -1178,13 +1183,7 @@ def test_recovery_of_moved_mesh(exe, out):
             raise Failure(f"restoring onto the located mesh failed: {s['errors']}")
         log(f"restored the move (y = {moved_y}) onto the located mesh: {s['notice'][:120]}")
         ed.settled()
-        ed.key("ctrl+s")
-        ed.wait("the save", lambda s: s["saves"] == 1 and not s["modified"])
-        info = subprocess.run([exe, "session", "info", session], capture_output=True, text=True)
-        if info.returncode != 0 or moved not in info.stdout:
-            raise Failure(f"the saved session does not name the located mesh: {info.stdout}{info.stderr}")
-        ed.key("ctrl+q")
-        ed.expect_exit("Ctrl+Q after the save")
+        save_naming_located_mesh_and_quit(ed, exe, session, moved, saves=1)
     finally:
         ed.close()
     log("recovery of a moved mesh test passed")
