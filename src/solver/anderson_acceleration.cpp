@@ -81,7 +81,7 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
     });
   else
     record_and_reduce(x, g, 0, size, partial_sums_.data());
-  const int newest_age = images_++;
+  const std::int64_t newest_age = images_++;
   newest_image_column_ = image_column(newest_age);
   images_ring_[static_cast<std::size_t>(newest_image_column_)].swap(g);
   if (count_ == 0) {
@@ -110,15 +110,15 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
   // next = G_k − Σ_a θ_a (G_a − G_{a−1}) over the differences' ages a = k−c+1 .. k, as one
   // combination Σ α_a G_a of the images k−c .. k: α_a = θ_{a+1} − θ_a, with θ_{k+1} = 1
   // (G_k's own term) and θ_{k−c} = 0.
-  const auto theta_of_age = [&](int age) {
+  const auto theta_of_age = [&](std::int64_t age) {
     if (age > newest_age) return 1.0;
     if (age <= newest_age - count_) return 0.0;
-    return theta[(newest_ - (newest_age - age) + history_) % history_];
+    return theta[(newest_ - static_cast<int>(newest_age - age) + history_) % history_];
   };
   std::vector<const double*> image(static_cast<std::size_t>(count_) + 1);
   std::vector<double> alpha(static_cast<std::size_t>(count_) + 1);
   for (int i = 0; i <= count_; ++i) {
-    const int age = newest_age - count_ + i;
+    const std::int64_t age = newest_age - count_ + i;
     image[static_cast<std::size_t>(i)] = images_ring_[static_cast<std::size_t>(image_column(age))].data();
     alpha[static_cast<std::size_t>(i)] = theta_of_age(age + 1) - theta_of_age(age);
   }

@@ -4,6 +4,7 @@
 // the last m images so that the combined residual G(x) − x is smallest. The caller keeps the
 // energy safeguard (reject and reset when the energy rises).
 // Thread-safety: not thread-safe; one instance per solve.
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,12 +35,12 @@ class AndersonAccelerator {
  private:
   void record_and_reduce(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::Index begin, Eigen::Index end,
                          double* sums);
-  int image_column(int age) const { return age % (history_ + 1); }
+  int image_column(std::int64_t age) const { return static_cast<int>(age % (history_ + 1)); }
 
   int history_;
   int count_ = 0;     // differences in use: 0 .. count_ − 1
   int newest_ = -1;   // ring-buffer column of the newest difference
-  int images_ = 0;    // images recorded since the reset, image a in column image_column(a)
+  std::int64_t images_ = 0;  // images recorded since the reset, image a in column image_column(a)
   int newest_image_column_ = 0;
   Eigen::VectorXd previous_f_;
   Eigen::MatrixXd dF_;  // size × history: residual differences, for the gram matrix

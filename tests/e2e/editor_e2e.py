@@ -1126,7 +1126,8 @@ def test_relink_changed_mesh(exe, out):
             raise Failure(f"the open does not say the session's mesh is now the located one: {s['notice']!r}")
         log(f"located, modified until saved: {s['notice'][:140]}")
         # The same mesh as saved: the pose saved for it still applies, shown without iterating.
-        saved_pose = json.load(open(session)).get("pose", {}).get("hash")
+        with open(session) as f:
+            saved_pose = json.load(f).get("pose", {}).get("hash")
         s = ed.wait("the located session's solve", lambda s: s["solver"]["phase"] in ("converged", "capped")
                     and s["solver"]["generation"] == s["solver"]["posted_generation"])
         if saved_pose is None or s["solver"]["iteration"] != 0 or s["pose"]["hash"] != saved_pose:

@@ -51,7 +51,7 @@ if(TARGET arapedit)
     COMMAND arapedit session relink ${PROJECT_SOURCE_DIR}/assets/cactus.obj --mesh ${PROJECT_SOURCE_DIR}/assets/cactus.obj
             -o ${CMAKE_CURRENT_BINARY_DIR}/never_written.session.json)
   set_tests_properties(session_cli_relink_of_a_mesh PROPERTIES LABELS session
-    PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")
+    PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session" FAIL_REGULAR_EXPRESSION "wrote ")
 endif()
 
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).

@@ -77,10 +77,12 @@ void deliver(const KeyEvent& e) {
   // ends this until a frame has run: Enter or Esc may close the field, and a G typed after them
   // is a shortcut again, which needs its frame down.
   // Shift too: it types capitals, and held in line each Shift press and release took a frame
-  // (a typed "My_Mesh.obj" held its Enter back by eight). A Shift still down when a key that
-  // does not type arrives (Shift+Left selects) is down in that key's frame.
+  // (a typed "My_Mesh.obj" held its Enter back by eight). Its press still counts as unseen, so
+  // once something ends the typing (a key that does not type, a click) its release waits for
+  // the frame: a quick Shift+Left or Shift+click keeps its Shift.
   const bool shift = e.key == GLFW_KEY_LEFT_SHIFT || e.key == GLFW_KEY_RIGHT_SHIFT;
   if (g_typing_into_field && (types_character(e) || shift) && !modifier_release_held()) {
+    if (shift && e.action == GLFW_PRESS) g_pressed_since_frame.push_back(e.key);
     ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
     return;
   }
