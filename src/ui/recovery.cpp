@@ -13,6 +13,7 @@
 #include <ctime>
 #include <system_error>
 
+#include "geometry/errors.h"
 #include "geometry/file_reading.h"
 #include "geometry/mesh_io.h"
 #include "session/fnv1a_hash.h"
@@ -191,7 +192,11 @@ Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
     // new mesh copy and pose go to the slots the session on disk does not name.
     job.session.pose.reset();
     check_session_savable(files_.session, job.session);
-    std::filesystem::create_directories(files_.session.parent_path());
+    std::error_code made;
+    std::filesystem::create_directories(files_.session.parent_path(), made);
+    if (made)  // in the user's words, not std::filesystem's ("cannot create directories: ...")
+      throw IOError("cannot make the recovery folder " + files_.session.parent_path().string() + ": " +
+                    made.message() + " (--state-dir names the folder it goes in)");
     learn_named_slots();
     const int mesh_slot = job.copy_mesh ? write_mesh_slot(job.rest) : -1;
     if (mesh_slot >= 0) job.session.mesh_path = std::filesystem::absolute(files_.mesh_slot(mesh_slot));
@@ -205,6 +210,7 @@ Autosaver::WriteOutcome Autosaver::run_write(WriteJob& job) {
     named_mesh_slot_ = mesh_slot;
     named_pose_slot_ = pose_slot;
     remove_stale_slots(mesh_slot, pose_slot);
+    completed_writes_.fetch_add(1, std::memory_order_relaxed);
     return {};
   } catch (const std::exception& e) {
     return {e.what()};
@@ -271,7 +277,12 @@ void Autosaver::remove_stale_slots(int mesh_slot, int pose_slot) {
 
 std::optional<std::string> Autosaver::take_error() {
   std::optional<WriteOutcome> outcome = writer_.take();
-  if (!outcome || outcome->error.empty()) return std::nullopt;
+  if (!outcome) return std::nullopt;
+  if (outcome->error.empty()) {
+    failing_.reset();
+    return std::nullopt;
+  }
+  failing_ = outcome->error;
   return outcome->error;
 }
 

@@ -13,6 +13,7 @@
 // DIR is $XDG_STATE_HOME/arapedit, else $HOME/.local/state/arapedit. <hash> identifies the
 // document (its session or mesh path, or "demo"), so two documents never share a file.
 // Thread-safety: functions are reentrant; an Autosaver is used by one thread.
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <limits>
@@ -103,8 +104,12 @@ class Autosaver {
   void write(const Session& session, const std::shared_ptr<const Mesh>& rest, bool copy_mesh,
              const std::shared_ptr<const Eigen::MatrixX3d>& pose, std::uint64_t change_count, Clock::time_point now,
              bool pose_converged = false, double pose_energy = std::numeric_limits<double>::quiet_NaN());
-  /// Why the last write failed, once (the caller reports it and clears).
+  /// Why the last write failed, once (the caller reports it and clears). Also brings failing()
+  /// up to date with the newest finished write.
   [[nodiscard]] std::optional<std::string> take_error();
+  /// Why the newest write taken by take_error failed, until one succeeds: the status bar must
+  /// not say "autosaved" over a failing autosave (a state folder that is a file, a full disk).
+  [[nodiscard]] const std::optional<std::string>& failing() const { return failing_; }
   /// Blocks until no write is queued or running (tests; clear and the destructor do it too).
   bool wait_written(std::chrono::milliseconds timeout);
   /// The document was saved or discarded: drops a queued write, waits for a running one, then
@@ -116,7 +121,10 @@ class Autosaver {
   void note_change(std::uint64_t change_count, Clock::time_point now);
 
   [[nodiscard]] const RecoveryFiles& files() const { return files_; }
-  [[nodiscard]] int writes() const { return writes_; }
+  /// Writes queued so far (each change's, and the settled pose's), whatever became of them.
+  [[nodiscard]] int queued_writes() const { return writes_; }
+  /// Writes that reached the disk whole.
+  [[nodiscard]] int completed_writes() const { return completed_writes_.load(std::memory_order_relaxed); }
 
  private:
   struct WriteJob {
@@ -141,6 +149,8 @@ class Autosaver {
   std::shared_ptr<const Eigen::MatrixX3d> written_pose_;  // the snapshot the last write had
   bool written_converged_ = false;                        // and its claim
   int writes_ = 0;
+  std::atomic<int> completed_writes_{0};  // counted on the helper
+  std::optional<std::string> failing_;
   bool holds_work_ = false;  // the files hold this document's work (written, not cleared since)
   int lock_fd_ = -1;
   bool locked_elsewhere_ = false;

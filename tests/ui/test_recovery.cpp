@@ -166,6 +166,26 @@ TEST_CASE("an autosave that fails says why, from its helper thread") {
   REQUIRE(error);
   CHECK(error->find("not-a-folder") != std::string::npos);
   CHECK_FALSE(saver.take_error());  // once
+  // Failing, not "autosaved", until a write succeeds (the status bar reads these).
+  REQUIRE(saver.failing());
+  CHECK(*saver.failing() == *error);
+  CHECK(saver.completed_writes() == 0);
+  CHECK(saver.queued_writes() == 1);
+  saver.note_change(2, now);
+  saver.write(doc.session, doc.mesh, true, nullptr, 2, now);
+  REQUIRE(saver.wait_written(kWait));
+  CHECK(saver.take_error());
+  CHECK(saver.failing());
+  CHECK(saver.completed_writes() == 0);
+
+  std::filesystem::remove(dir / "not-a-folder");  // the folder can be made now
+  saver.note_change(3, now);
+  saver.write(doc.session, doc.mesh, true, nullptr, 3, now);
+  REQUIRE(saver.wait_written(kWait));
+  CHECK_FALSE(saver.take_error());
+  CHECK_FALSE(saver.failing());
+  CHECK(saver.completed_writes() == 1);
+  CHECK(std::filesystem::exists(files.session));
 }
 
 TEST_CASE("an autosave of a session that cannot be saved leaves the last recovery files as they were") {

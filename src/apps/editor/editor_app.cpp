@@ -1319,7 +1319,7 @@ void EditorApp::update() {
       // while it was still moving (a restore then continues from what was on screen), or its
       // claim once the pose is known converged.
       bool due = autosaver_->due(change_count_, now);
-      if (!due && autosaver_->writes() > 0) {
+      if (!due && autosaver_->queued_writes() > 0) {
         const LiveStats stats = live_->stats();
         const bool settled = (stats.phase == LivePhase::converged || stats.phase == LivePhase::capped) &&
                              stats.generation == generation_;

@@ -1227,9 +1227,15 @@ void EditorApp::draw_status_bar() {
     ImGui::SameLine(0, 24);
     ImGui::TextDisabled("vertex %d", hover_vertex_);
   }
-  if (autosaver_ && autosaver_->writes() > 0 && modified()) {
+  if (autosaver_ && autosaver_->failing() && modified()) {
+    // Said once as an error; from then on the bar says so until a write succeeds.
     ImGui::SameLine(0, 24);
-    ImGui::TextDisabled("autosaved (%d)", autosaver_->writes());
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1), "autosave failing");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", autosaver_->failing()->c_str());
+    note_widget("status.autosave_failing");
+  } else if (autosaver_ && autosaver_->completed_writes() > 0 && modified()) {
+    ImGui::SameLine(0, 24);
+    ImGui::TextDisabled("autosaved (%d)", autosaver_->completed_writes());
   }
   const auto age = std::chrono::steady_clock::now() - notice_time_;
   if (!notice_.empty() && age < std::chrono::seconds(6)) {
@@ -1544,7 +1550,8 @@ void EditorApp::write_debug_status() {
       j["missing_glyphs"] = missing_glyphs;
     }
     j["recovery_offered"] = recovery_offer_.has_value();
-    j["autosaves"] = autosaver_ ? autosaver_->writes() : 0;
+    j["autosaves"] = autosaver_ ? autosaver_->completed_writes() : 0;
+    j["autosave_failing"] = autosaver_ && autosaver_->failing() ? *autosaver_->failing() : std::string();
     j["recovery_file"] = autosaver_ ? autosaver_->files().session.string() : std::string();
     j["history"] = history_ ? history_->size() : 0;
     j["history_index"] = history_ ? history_->index() : 0;  // the entry on screen
