@@ -1563,6 +1563,26 @@ def test_brush_sweep(exe, out):
         if swept < 1.5 * ends:
             raise Failure(f"a 200 px brush stroke in one jump selected {swept} vertices, no more than its two end "
                           f"dabs ({ends}): the path between the frames was skipped")
+        # B arms a box; C then gives the brush back (it had left the box armed), and a stroke that
+        # starts off the mesh paints once it reaches it (it had orbited the view).
+        ed.key("b")
+        ed.wait("the box armed", lambda s: s["box_armed"])
+        ed.key("c")
+        ed.wait("the brush back, the box disarmed", lambda s: not s["box_armed"] and s["tool"] == "brush")
+        ed.key("alt+a")
+        ed.wait("nothing selected", lambda s: s["selected"] == 0)
+        off = None
+        for dx in range(60, 400, 20):
+            ed.move((start[0] + dx, start[1]))
+            if ed.status()["hover_vertex"] < 0:
+                off = (start[0] + dx + 40, start[1])  # a brush radius clear of the silhouette
+                break
+        if off is None:
+            raise Failure("found no point off the cactus to the right of the probe")
+        from_off = stroke(off, start)
+        log(f"brush: B then C leaves the brush on; a stroke from off the mesh onto it selects {from_off} vertices")
+        if from_off <= 0:
+            raise Failure("a brush stroke that started off the mesh selected nothing (it orbited the view?)")
         # Left alone, the editor waits for input: the HUD's rate must say so, not keep the strokes' rate.
         ed.park_mouse()
         ed.settled()

@@ -310,9 +310,15 @@ void EditorApp::handle_shortcuts() {
       gizmo_space_ = gizmo_space_ == ui::GizmoSpace::world ? ui::GizmoSpace::local : ui::GizmoSpace::world;
     }
     if (key_pressed(GLFW_KEY_B)) box_armed_ = true;
-    if (key_pressed(GLFW_KEY_C)) tool_ = tool_ == Tool::brush ? Tool::select : Tool::brush;
-    if (key_pressed(GLFW_KEY_P)) tool_ = tool_ == Tool::paint ? Tool::select : Tool::paint;
-    if (key_pressed(GLFW_KEY_N)) tool_ = tool_ == Tool::ring ? Tool::select : Tool::ring;
+    // Another tool replaces an armed box, as the Select panel's radio buttons do (its own key
+    // over a box gives the tool back, rather than turning it off).
+    const auto toggle_tool = [&](Tool tool) {
+      tool_ = tool_ == tool && !box_armed_ ? Tool::select : tool;
+      box_armed_ = false;
+    };
+    if (key_pressed(GLFW_KEY_C)) toggle_tool(Tool::brush);
+    if (key_pressed(GLFW_KEY_P)) toggle_tool(Tool::paint);
+    if (key_pressed(GLFW_KEY_N)) toggle_tool(Tool::ring);
     if (key_pressed(GLFW_KEY_V)) color_view_ = static_cast<ColorView>((static_cast<int>(color_view_) + 1) % kColorViews);
     if (key_pressed(GLFW_KEY_ESCAPE)) {
       if (box_armed_) {
@@ -430,9 +436,11 @@ void EditorApp::handle_viewport_input() {
         drag_ = Drag::gizmo;
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;
-      } else if (painting_tool() && hover_hit_) {
+      } else if (painting_tool()) {
+        // The brushes paint from wherever the drag starts, as in Blender's paint modes (a stroke
+        // begun just off the silhouette had orbited the view); Alt+drag orbits.
         start_paint_stroke(press_);  // rigidity (P) or r (N): the session changes once, on release
-      } else if (tool_ == Tool::brush && hover_hit_) {
+      } else if (tool_ == Tool::brush) {
         stroke_start_ = doc_.selection;
         brush_op_ = io.KeyCtrl ? ui::SelectionOp::remove : ui::SelectionOp::add;
         if (!io.KeyCtrl && !io.KeyShift) doc_.selection.clear();  // a plain stroke starts anew
@@ -701,7 +709,8 @@ void EditorApp::draw_overlays() {
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_), color, 48, 1.5f);
     dl->AddCircle(iv(m), static_cast<float>(brush_radius_) + 1.0f, rgba(0, 0, 0, 0.35f), 48, 1.0f);
   }
-  if (painting_tool() && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan && !over_gizmo) {
+  if (painting_tool() && !io.WantCaptureMouse && drag_ != Drag::orbit && drag_ != Drag::pan && !box_armed_ &&
+      drag_ != Drag::box && !over_gizmo) {
     // Outer circle: the radius; inner: where the falloff starts. Blue while Shift lowers.
     const ImU32 color = io.KeyShift ? rgba(0.45f, 0.65f, 1.0f, 0.95f) : rgba(1.0f, 0.55f, 0.45f, 0.95f);
     const ui::BrushFootprint& brush = paint_footprint();
@@ -781,12 +790,14 @@ void EditorApp::draw_overlays() {
     std::snprintf(ring_mode, sizeof ring_mode,
                   "Ring radius (N): drag raises r to %d, Shift+drag lowers to 1, [ ] radius, Esc done",
                   ring_brush_.value);
-    std::string mode = tool_ == Tool::brush ? "Brush select (C): drag to paint, Shift add, Ctrl remove, [ ] radius"
+    // An armed box takes the next drag whatever the tool: it says so first.
+    std::string mode = box_armed_ ? "Box select: drag a rectangle (Shift add, Ctrl remove, Esc cancel)"
+                       : tool_ == Tool::brush
+                           ? "Brush select (C): drag to paint, Shift add, Ctrl remove, [ ] radius, Alt+drag orbit"
                        : tool_ == Tool::paint
                            ? "Paint rigidity (P): drag = stiffer, Shift+drag = softer, [ ] radius, Esc done"
                        : tool_ == Tool::ring ? ring_mode
-                       : box_armed_        ? "Box select: drag a rectangle (Shift add, Ctrl remove, Esc cancel)"
-                                           : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
+                                             : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
     if (modal_) mode = modal_text_;
     hud_line(next_y, modal_ ? rgba(1.0f, 0.85f, 0.3f) : rgba(0.92f, 0.94f, 0.97f, 0.9f), mode.c_str());
   }
