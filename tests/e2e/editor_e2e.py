@@ -1487,6 +1487,24 @@ def test_typing_after_quick_select_all(exe, out):
             ed.key("Escape")
             ed.wait("the dialog closed", lambda s: s["modal"] == "")
         log("typing: Ctrl+A and a name in one batch, then characters and Ctrl+Left in one, three times: every character kept")
+        # One click on a Transform number field types into it (a double-click had been needed,
+        # and the keys went to the viewport's shortcuts: A selected all, 3 changed the view).
+        ed.click_widget("group.1")
+        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        r = ed.wait("the Translate fields", lambda s: "transform.translate" in s["widgets"])["widgets"]["transform.translate"]
+        selected_before = ed.status()["selected"]
+        ed.click((r[0] + 0.12 * (r[2] - r[0]), (r[1] + r[3]) / 2))
+        ed.frames(3)
+        ed.key("ctrl+a")
+        type_text("0.375")
+        ed.frames(2)
+        ed.key("Return")
+        s = ed.wait("the typed translation", lambda s: any(
+            g["name"] == "right arm tip" and abs(g["translation"][0] - 0.375) < 1e-9 for g in s["groups"]))
+        if s["selected"] != selected_before:
+            raise Failure(f"typing into the Translate field also acted as shortcuts: {s['selected']} selected, "
+                          f"{selected_before} before")
+        log("typing: one click on Translate X, then 0.375 and Enter, moved the group there")
         # Capitals and underscores (Shift down and up around each) and the Enter after them in
         # one batch: the Enter lands as soon as after a name typed without Shift, not a frame or
         # two later for each Shift (117 frames for this name, against 8 without capitals).

@@ -922,6 +922,7 @@ void EditorApp::draw_transform_section() {
     g.translation = Eigen::Vector3d(t[0], t[1], t[2]);
     touch();
   }
+  note_widget("transform.translate");  // the three fields and the label, X leftmost
   if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit translation of " + g.name);
   Eigen::Vector3d e = euler_degrees(g.rotation);
   double r[3] = {shown(e.x(), 2), shown(e.y(), 2), shown(e.z(), 2)};

@@ -231,6 +231,10 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;  // the layout is fixed; nothing to remember
+    // A click on a number field (Translate, Rotate, Pivot) types into it, as in Blender; a drag
+    // still scrubs it. Without this only a double-click typed, and the keys meant for the field
+    // went to the viewport's shortcuts.
+    io.ConfigDragClickToInputText = true;
     float xscale = 1.0f, yscale = 1.0f;
     glfwGetWindowContentScale(window, &xscale, &yscale);
     const float scale = std::max(1.0f, xscale);
