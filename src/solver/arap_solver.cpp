@@ -56,7 +56,7 @@ const char* to_string(SolveStatus status) {
     case SolveStatus::converged: return "converged";
     case SolveStatus::iteration_cap: return "iteration cap reached";
     case SolveStatus::cancelled: return "cancelled";
-    case SolveStatus::no_free_vertices: return "no free vertices";
+    case SolveStatus::no_free_vertices: return "nothing to solve (every vertex constrained or held rigid)";
   }
   return "unknown";
 }

@@ -59,9 +59,9 @@ void print_precompute(const PrecomputeReport& r) {
                 count_text(r.unreferenced_vertices, "unreferenced vertex", "unreferenced vertices").c_str(),
                 count_text(r.unconstrained_components, "component", "components").c_str(), count_text(r.held_vertices, "vertex", "vertices").c_str());
   std::printf("precompute: reorder %.3f s, weights %.3f s, matrix %.3f s, analysis %.3f s (beside the weights),"
-              " factorization %.3f s (%s, %lld non-zeros, %d free vertices)\n",
+              " factorization %.3f s (%s, %lld non-zeros, %d of %d vertices free: the others constrained or held)\n",
               r.reorder_seconds, r.weights_seconds, r.matrix_seconds, r.analysis_seconds, r.factor_seconds,
-              r.factorization.c_str(), r.factor_nonzeros, r.free_vertices);
+              r.factorization.c_str(), r.factor_nonzeros, r.free_vertices, r.num_vertices);
 }
 
 // An energy's own parameter given for another energy would be ignored without a word: a
