@@ -71,6 +71,17 @@ class ValueReader {
     element_ = element;
     index_ = index;
     element_start_ = p_;
+    values_in_element_ = 0;
+  }
+
+  /// ASCII: the element read must have been its line's last value. One value too many on a
+  /// line would be read as the next element's first, shifting every value after it.
+  void end_element() {
+    if (enc_ != Encoding::ascii) return;
+    while (p_ < end_ && is_space(*p_) && *p_ != '\r' && *p_ != '\n') ++p_;
+    if (p_ < end_ && *p_ != '\n' && *p_ != '\r')
+      fail_here("more values on the line than the header's " + std::string(element_) + " properties (" +
+                std::to_string(values_in_element_) + ")");
   }
 
   [[noreturn]] void fail_here(const std::string& what) const {
@@ -114,6 +125,7 @@ class ValueReader {
     if (enc_ != Encoding::ascii) return bytes_left();
     std::size_t n = 0;
     std::string_view t;
+    values_in_element_ = 0;  // tokens past the elements may span lines
     while (next_token(t)) ++n;
     return n;
   }
@@ -124,6 +136,11 @@ class ValueReader {
       while (p_ < end_ && is_space(*p_) && *p_ != '\r') ++p_;
       if (p_ >= end_) return false;
       if (*p_ == '\n' || *p_ == '\r') {
+        // ASCII PLY has one element a line: a line that ends short is that line's error, not
+        // the next line's (its first value would be taken as this element's last).
+        if (values_in_element_ > 0)
+          fail_here("the line ends after " + std::to_string(values_in_element_) + " value(s): the header's " +
+                    std::string(element_) + " properties need more");
         if (*p_ == '\r' && p_ + 1 < end_ && p_[1] == '\n') ++p_;
         ++p_;
         ++line_;
@@ -139,6 +156,7 @@ class ValueReader {
   double read_ascii(Type t, bool finite) {
     std::string_view tok;
     if (!next_token(tok)) fail_here(std::string("truncated: the file ends inside this ") + element_);
+    ++values_in_element_;
     if (std::memchr(tok.data(), '\0', tok.size())) fail_here("NUL byte in ASCII PLY data (binary garbage?)");
     if (is_integer(t)) {
       std::int64_t x = 0;
@@ -164,6 +182,7 @@ class ValueReader {
   const char* element_ = "header";
   const char* element_start_;
   std::int64_t index_ = 0;
+  int values_in_element_ = 0;  // ASCII: read since set_context
 };
 
 // The property read for a value that goes by `names` (aliases), or -1. Two of them (a name
@@ -370,6 +389,7 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
         }
         if (indices) b.add_polygon(poly.data(), nullptr, nullptr, poly.size());
       }
+      r.end_element();
       if (is_v) {
         b.positions.insert(b.positions.end(), {scalars[static_cast<std::size_t>(ix)],
                                                scalars[static_cast<std::size_t>(iy)],

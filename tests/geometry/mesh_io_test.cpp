@@ -473,6 +473,14 @@ TEST_CASE("PLY error messages") {
       {float_head + "0 0 0\n1 0 0\n0 1 0\n3 0 -2 1\n", ":13: face 0: face index -2 out of range [0, 3)"},
       {float_head + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n", ":13: face 0: vertex index 1.500000 is not an integer"},
       {head + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ":13: face 0: face has 2 vertices"},
+      // One element a line: a short line is its own error, not the next line's (which it had
+      // been: "13: face 0: face has 0 vertices" for a vertex line of two values).
+      {head + "0 0 0\n1 0 0\n0 1\n3 0 1 2\n",
+       ":12: vertex 2: the line ends after 2 value(s): the header's vertex properties need more"},
+      {head + "0 0 0 7\n1 0 0\n0 1 0\n3 0 1 2\n",
+       ":10: vertex 0: more values on the line than the header's vertex properties (3)"},
+      {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n", ":13: face 0: the line ends after 3 value(s)"},
+      {head + "0 0 0  \r\n1 0 0\t\r\n\n0 1 0\r\n3 0 1 2 \r\n", nullptr},  // spaces, CRLF, a blank line
       {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11: vertex 1: non-numeric token 'zero'"},
       {head + "0 0 0\n1 0 0\n0 1 -inf\n3 0 1 2\n", ":12: vertex 2: value '-inf' is not finite"},
       {head + "0 0 0\n1 0 0\n", ":3: truncated: the header declares 3 'vertex' elements"},
