@@ -1023,8 +1023,17 @@ def test_iteration_cap_of_one(exe, out):
         log(f"cap one: saved {saved}, shown {s['pose']['hash']}, {s['solver']['phase']} at iteration {s['solver']['iteration']}")
         if s["solver"]["phase"] != "capped" or s["solver"]["iteration"] != 1 or s["pose"]["hash"] == saved:
             raise Failure("with an iteration cap of 1 the editor does not show the solve's iterate")
-        ed.key("ctrl+q")
-        ed.expect_exit("Ctrl+Q after opening")
+        # Capped, the solve can be run on from the pose shown: one more iteration, another pose.
+        capped = s
+        ed.click_widget("solver.solve_on")
+        s = ed.wait("the solve run on", lambda s: s["solver"]["posted_generation"] > capped["solver"]["posted_generation"]
+                    and s["solver"]["generation"] == s["solver"]["posted_generation"]
+                    and s["solver"]["phase"] == "capped" and s["pose"]["hash"] != capped["pose"]["hash"])
+        log(f"cap one: solved on to {s['pose']['hash']}, {s['solver']['phase']} at iteration {s['solver']['iteration']}; "
+            f"modified {s['modified']}")
+        if s["history_index"] != capped["history_index"]:
+            raise Failure("running the solve on made an edit of the document")
+        ed.close()
     finally:
         ed.close()
     log("iteration cap of one test passed")

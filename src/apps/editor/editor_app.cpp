@@ -1109,6 +1109,13 @@ void EditorApp::reset_pose() {
   commit("Reset pose");
 }
 
+void EditorApp::solve_on() {
+  if (!live_ || !posted_mesh_ || posted_mesh_ != doc_.rest) return;
+  // The same targets from the pose the capped solve left: the worker continues from it (and
+  // from its rotations), so this is the solve the cap had cut short, not a new start.
+  live_->post_targets(posted_targets_, ++generation_);
+}
+
 void EditorApp::apply_rest_pose() {
   try {
     // The entry left keeps the pose and its claim as they are now, before the pose becomes the

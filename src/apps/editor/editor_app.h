@@ -203,6 +203,8 @@ class EditorApp {
   void take_solver_frames();
   void reset_pose();
   void apply_rest_pose();
+  /// The solve stopped at the iteration cap: another run of up to the cap from the pose shown.
+  void solve_on();
   void show_rest_positions();
 
   // ---- colour view: distortion (worker thread), painted rigidity and r-ring radius ----

@@ -20,6 +20,7 @@
 #include "geometry/errors.h"
 #include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
+#include "geometry/number_parsing.h"
 #include "geometry/utf8_decode.h"
 #include "live/live_session.h"
 #include "session/fnv1a_hash.h"
@@ -1090,6 +1091,14 @@ void EditorApp::draw_solver_section() {
                 : stats.converged              ? "converged"
                 : stats.phase == LivePhase::capped ? "iteration cap reached"
                                                     : "not converged yet");
+    if (stats.phase == LivePhase::capped && stats.generation == generation_) {
+      const std::string label =
+          "Solve on (" + count_text(doc_.session.max_iterations, "more iteration", "more iterations") + ")";
+      if (ImGui::Button(label.c_str())) solve_on();
+      note_widget("solver.solve_on");
+      help_marker("The solve stopped at the iteration cap before the energy settled: run it on from the pose\n"
+                  "shown (the cap is the Iteration cap field above).");
+    }
   }
   if (ImGui::Button("Reset pose")) reset_pose();
   note_widget("solver.reset_pose");
