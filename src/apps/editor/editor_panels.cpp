@@ -1071,7 +1071,7 @@ void EditorApp::draw_solver_section() {
                    ImVec2(ImGui::GetContentRegionAvail().x, 80));
   note_widget("solver.energy_plot");
   ImGui::TextDisabled("energy per iteration of the current solve");
-  ImGui::Text("%s", solver_status_text(stats).c_str());
+  ImGui::TextWrapped("%s", solver_status_text(stats).c_str());  // "showing the groups as they were ..." is long
   if (!solver_input_error_.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.55f, 0.45f, 1.0f));
     ImGui::TextWrapped("%s", solver_input_error_.c_str());
