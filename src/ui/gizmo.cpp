@@ -351,8 +351,8 @@ GizmoDelta GizmoDrag::update(const Eigen::Vector2d& mouse, const SnapSettings& s
       angle_ += wrap_angle(phi - last_screen_angle_);
       last_screen_angle_ = phi;
       delta.angle = snap_to_step(angle_, angle_step);
-      delta.rotation = Eigen::Quaterniond(
-          Eigen::AngleAxisd(delta.angle, -view_.view_direction_at(pose_.origin)));
+      // About the camera's axis (out of the screen), not the ray to the pivot: see ModalTransform.
+      delta.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(delta.angle, -view_.forward()));
       break;
     }
     case GizmoPart::trackball: {

@@ -105,7 +105,9 @@ GizmoDelta ModalTransform::update(const Eigen::Vector2d& mouse, const SnapSettin
   double angle = angle_of(mouse) - angle_of(start_);
   while (angle > std::numbers::pi) angle -= 2.0 * std::numbers::pi;
   while (angle < -std::numbers::pi) angle += 2.0 * std::numbers::pi;
-  const Eigen::Vector3d toward_viewer = -view_.view_direction_at(pose_.origin);
+  // The view axis is the camera's own (out of the screen), as in Blender, not the ray to the
+  // pivot: in the front view a pivot off the screen's centre had tilted a typed 90° by 10°.
+  const Eigen::Vector3d toward_viewer = -view_.forward();
   Eigen::Vector3d axis = toward_viewer;
   if (axis_ >= 0) {
     axis = axis_direction();

@@ -116,6 +116,14 @@ TEST_CASE("gizmo: view ring, edge-on ring and trackball") {
   // Screen right (+x) turns toward screen up (+z here).
   CHECK((q.rotation * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitZ()).norm() < 1e-9);
 
+  // Off the screen's centre, the view ring still turns about the camera's axis (−y here).
+  const ui::GizmoPose off_centre = pose_at({1.2, 0, 0.8});
+  const Eigen::Vector2d oc = px(view, off_centre.origin);
+  ui::GizmoDrag off_ring(ui::GizmoPart::ring_view, off_centre, view, oc + Eigen::Vector2d(100, 0));
+  const Eigen::AngleAxisd off_turn(off_ring.update(oc + Eigen::Vector2d(0, -100)).rotation);
+  CHECK(off_turn.angle() == doctest::Approx(std::numbers::pi / 2));
+  CHECK((off_turn.axis() - Eigen::Vector3d(0, -1, 0)).norm() < 1e-12);
+
   // Looking along +y the x ring (in the yz plane) is seen edge-on: dragging along it turns.
   ui::GizmoDrag edge(ui::GizmoPart::ring_x, pose, view, c + Eigen::Vector2d(0, -90));
   const ui::GizmoDelta e = edge.update(c + Eigen::Vector2d(0, -90) + Eigen::Vector2d(0, 45));

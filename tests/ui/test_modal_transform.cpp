@@ -78,6 +78,21 @@ TEST_CASE("modal rotate: the angle the cursor sweeps around the pivot") {
   CHECK(d.angle == doctest::Approx(15.0 * std::numbers::pi / 180.0));
 }
 
+TEST_CASE("modal rotate about the view axis turns about the camera's axis, wherever the pivot is on screen") {
+  // Looking straight along +y at the origin, with the pivot well off the screen's centre: a
+  // typed 90° is a pure turn about −y (out of the screen), not about the ray to the pivot.
+  const ui::ScreenView view = test::perspective_view({0, -5, 0});
+  ui::GizmoPose pose;
+  pose.origin = {1.2, 0.0, 0.8};
+  const Eigen::Vector2d start = view.project(pose.origin).pixel;
+  ui::ModalTransform rotate(ui::ModalKind::rotate, pose, view, start + Eigen::Vector2d(30, 0));
+  for (char c : std::string("90")) rotate.type_character(c);
+  const ui::GizmoDelta d = rotate.update(start + Eigen::Vector2d(10, 20), {});
+  const Eigen::AngleAxisd turn(d.rotation);
+  CHECK(turn.angle() == doctest::Approx(std::numbers::pi / 2));
+  CHECK((turn.axis() - Eigen::Vector3d(0, -1, 0)).norm() < 1e-12);
+}
+
 TEST_CASE("modal transforms take a typed amount: a distance along the axis, an angle in degrees") {
   const ui::ScreenView view = test::perspective_view({3, -4, 2});
   ui::GizmoPose pose;
