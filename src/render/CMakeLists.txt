@@ -36,6 +36,7 @@ add_library(arapedit_render
   color_map.cpp
   gl_error.cpp
   gl_functions.cpp
+  ground_grid.cpp
   mesh_buffers.cpp
   offscreen_target.cpp
   png_io.cpp

@@ -11,6 +11,7 @@
 #include "geometry/mesh_topology.h"
 #include "geometry/vertex_normals.h"
 #include "render/gl_error.h"
+#include "render/ground_grid.h"
 
 namespace arapedit {
 
@@ -52,12 +53,6 @@ float role_radius(const HandleStyle& style, MarkerRole role) {
 }
 
 std::uint8_t to_byte(float c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); }
-
-// Two unit axes spanning the ground plane.
-void plane_axes(UpAxis up, Eigen::Vector3d& u, Eigen::Vector3d& v) {
-  u = Eigen::Vector3d::UnitX();
-  v = up == UpAxis::y ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
-}
 
 }  // namespace
 
@@ -369,12 +364,10 @@ BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matri
     return a;
   };
   Eigen::Vector3d axis_u, axis_v;
-  plane_axes(camera.up_axis, axis_u, axis_v);
-  const Eigen::Vector3d rest_extent = rest_bounds_.max - rest_bounds_.min;
+  ground_plane_axes(camera.up_axis, axis_u, axis_v);
   const double diagonal = std::max(rest_bounds_.diagonal(), 1e-9);
   // Slightly below the lowest rest vertex so a flat bottom does not z-fight with the grid.
   const double height_on_up = ground - 1e-3 * diagonal;
-  const double footprint = std::max({std::abs(rest_extent.dot(axis_u)), std::abs(rest_extent.dot(axis_v)), 1e-3 * diagonal});
   auto on_plane = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return p - (p.dot(up) - height_on_up) * up; };
   const Eigen::Vector3d extent = bounds_.max - bounds_.min;
   if (shadow) {
@@ -392,7 +385,7 @@ BackdropKey Renderer::backdrop_key(const OrbitCamera& camera, const Eigen::Matri
   g.axis_u = to3(axis_u);
   g.axis_v = to3(axis_v);
   g.height = static_cast<float>(height_on_up);
-  g.spacing = static_cast<float>(std::pow(10.0, std::round(std::log10(footprint / 10.0))));
+  g.spacing = static_cast<float>(ground_grid_spacing(rest_bounds_, camera.up_axis));
   g.center = to3(on_plane(rest_bounds_.center()));
   g.fade_radius = static_cast<float>(1.6 * diagonal);
   g.line_color = style.grid_color;

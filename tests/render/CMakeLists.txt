@@ -5,6 +5,7 @@ arapedit_add_test(arapedit_render_tests
     camera_test.cpp
     color_map_test.cpp
     gl_functions_test.cpp
+    ground_grid_test.cpp
     golden_image.cpp
     png_io_test.cpp
     render_meaning_test.cpp

@@ -19,6 +19,7 @@
 #include "geometry/mesh_normals.h"
 #include "geometry/procedural_shapes.h"
 #include "live/live_session.h"
+#include "render/ground_grid.h"
 #include "render/png_io.h"
 #include "session/session_pose.h"
 #include "ui/camera_controller.h"
@@ -417,8 +418,12 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
   // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
-  camera_ = OrbitCamera::framing(bounding_box_of_faces(doc_.rest->V, doc_.rest->F), visible_view_aspect(), camera_.up_axis,
-                                 OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
+  const BoundingBox drawn = bounding_box_of_faces(doc_.rest->V, doc_.rest->F);
+  camera_ = OrbitCamera::framing(drawn, visible_view_aspect(), camera_.up_axis, OrbitCamera::kDefaultYaw,
+                                 OrbitCamera::kDefaultPitch, 0.7);
+  // Ctrl-snapping moves by the ground grid's lines: a fixed 0.1 was half of a 0.18-wide horse
+  // and nothing on a 900-wide one.
+  snap_.translate_step = ground_grid_spacing(drawn, camera_.up_axis);
   start_pose_ = {};
   mark_changed();
   history_version_ = doc_version_;

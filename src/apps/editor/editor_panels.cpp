@@ -1591,6 +1591,7 @@ void EditorApp::write_debug_status() {
                                                               : "none";
     j["tool"] = tool_ == Tool::paint ? "paint" : tool_ == Tool::ring ? "ring" : tool_ == Tool::brush ? "brush" : "select";
     j["box_armed"] = box_armed_;
+    j["snap_translate_step"] = snap_.translate_step;
     j["z_up"] = camera_.up_axis == UpAxis::z;
     j["painted_vertices"] = painted;
     {
