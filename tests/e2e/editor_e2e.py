@@ -1550,6 +1550,20 @@ def test_typing_after_quick_select_all(exe, out):
         if shifted_frames > plain_frames + 6:
             raise Failure(f"the Enter after a typed name with capitals took {shifted_frames} frames to land, "
                           f"against {plain_frames} without them")
+        # a.json and a.session.json write the same a.pose: saving as the one asks before the
+        # other's pose is replaced, and says whose it is.
+        first = os.path.join(work, "a.session.json")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", first)
+        ed.wait("the first save", lambda s: s["saves"] == 1 and s["modal"] == "" and os.path.exists(
+            os.path.join(work, "a.pose")))
+        second = os.path.join(work, "a.json")
+        ed.enter_in_dialog("ctrl+shift+s", "Save session as", second)
+        s = ed.wait("the replace question", lambda s: s["dialog_overwrite_asked"] == second)
+        if "a.pose (the saved pose of a.session.json)" not in s["dialog_overwrite_names"]:
+            raise Failure(f"the question does not say whose pose would be replaced: {s['dialog_overwrite_names']!r}")
+        log(f"typing: save as a.json asks first: {s['dialog_overwrite_names']} already exists")
+        ed.key("Escape")
+        ed.wait("the dialog closed", lambda s: s["modal"] == "")
     finally:
         ed.close()
     log("typing test passed")

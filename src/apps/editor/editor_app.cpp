@@ -524,15 +524,40 @@ std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std
   if (shows_a_pose()) written.push_back(pose_path_for(path));
   std::vector<std::filesystem::path> replaced;
   std::error_code ec;
+  // Saved as another file, the open session's file stays on disk naming its pose: a.json and
+  // a.session.json write the same a.pose, so that pose is then another session's.
+  const bool elsewhere = document_path_ && !std::filesystem::equivalent(path, *document_path_, ec);
   for (const auto& file : written) {
     if (!std::filesystem::exists(file, ec)) continue;
     // The open session's own file counts as another's while it holds fields a save drops.
     const std::string role = own_file_role(file);
     const bool dropping = !unread_fields_.empty() && document_path_ &&
                           std::filesystem::equivalent(file, *document_path_, ec);
-    if (role.empty() || dropping) replaced.push_back(file);
+    const bool left_behind = elsewhere && doc_.session.pose && std::filesystem::equivalent(file, doc_.session.pose->path, ec);
+    if (role.empty() || dropping || left_behind) replaced.push_back(file);
   }
   return replaced;
+}
+
+std::string EditorApp::role_in_neighbour_session(const std::filesystem::path& file,
+                                                  const std::filesystem::path& saving_to) {
+  // The sessions whose pose and mesh copy take the same names as this save's.
+  const std::filesystem::path folder = std::filesystem::absolute(saving_to).parent_path();
+  const std::string stem = session_stem(saving_to);
+  std::error_code ec;
+  for (const std::string suffix : {".session.json", ".json"}) {
+    const std::filesystem::path other = folder / (stem + suffix);
+    if (std::filesystem::equivalent(other, saving_to, ec) || !std::filesystem::is_regular_file(other, ec)) continue;
+    try {
+      const Session neighbour = read_session(other);
+      if (neighbour.pose && std::filesystem::equivalent(neighbour.pose->path, file, ec))
+        return "the saved pose of " + other.filename().string();
+      if (std::filesystem::equivalent(neighbour.mesh_path, file, ec)) return "the rest mesh of " + other.filename().string();
+    } catch (const std::exception&) {
+      // Not a session we can read: nothing to say about it.
+    }
+  }
+  return {};
 }
 
 std::string EditorApp::own_file_role(const std::filesystem::path& path) const {

@@ -103,6 +103,10 @@ class EditorApp {
   [[nodiscard]] bool shows_a_pose() const;
   /// The existing files other than the open document's own that save_to(path) would replace.
   [[nodiscard]] std::vector<std::filesystem::path> files_replaced_by_saving(const std::filesystem::path& path) const;
+  /// What a file that saving to `saving_to` would replace is to another session beside it ("the
+  /// saved pose of a.session.json": a.json and a.session.json write the same a.pose), else empty.
+  [[nodiscard]] static std::string role_in_neighbour_session(const std::filesystem::path& file,
+                                                             const std::filesystem::path& saving_to);
   /// What `path` is to the open document ("the open session's rest mesh"…) when it is one of
   /// its files (session, rest mesh, pose), else empty: an export or screenshot there would
   /// break the session, so the dialog refuses it (as the command line refuses its inputs).

@@ -431,8 +431,12 @@ void EditorApp::draw_file_dialog() {
       if (!replaced.empty()) {
         overwrite_asked_ = chosen;
         overwrite_names_.clear();
-        for (const auto& file : replaced)
+        for (const auto& file : replaced) {
           overwrite_names_ += (overwrite_names_.empty() ? "" : ", ") + file.filename().string();
+          // A pose or mesh another session beside it names: that session would lose it.
+          if (const std::string role = role_in_neighbour_session(file, chosen); !role.empty())
+            overwrite_names_ += " (" + role + ")";
+        }
         accept = false;
         refocus_file_name_ = true;  // so that Enter again says yes
       }
@@ -1536,6 +1540,7 @@ void EditorApp::write_debug_status() {
     j["active_group"] = doc_.active_group;
     j["modal"] = open_modal_;
     j["dialog_overwrite_asked"] = overwrite_asked_ ? overwrite_asked_->string() : std::string();
+    j["dialog_overwrite_names"] = overwrite_asked_ ? overwrite_names_ : std::string();
     j["dialog_refusal"] = dialog_refusal_;
     j["dialog_recent_open"] = recent_list_open_;
     j["dialog_file_name"] = browser_.file_name;
