@@ -80,8 +80,8 @@ class ValueReader {
     if (enc_ != Encoding::ascii) return;
     while (p_ < end_ && is_space(*p_) && *p_ != '\r' && *p_ != '\n') ++p_;
     if (p_ < end_ && *p_ != '\n' && *p_ != '\r')
-      fail_here("more values on the line than the header's " + std::string(element_) + " properties (" +
-                std::to_string(values_in_element_) + ")");
+      fail_here("more values on the line than the header's " + std::string(element_) + " properties take (" +
+                std::to_string(values_in_element_) + " read)");
   }
 
   [[noreturn]] void fail_here(const std::string& what) const {

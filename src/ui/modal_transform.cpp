@@ -107,12 +107,12 @@ GizmoDelta ModalTransform::update(const Eigen::Vector2d& mouse, const SnapSettin
   while (angle < -std::numbers::pi) angle += 2.0 * std::numbers::pi;
   // The view axis is the camera's own (out of the screen), as in Blender, not the ray to the
   // pivot: in the front view a pivot off the screen's centre had tilted a typed 90° by 10°.
-  const Eigen::Vector3d toward_viewer = -view_.forward();
-  Eigen::Vector3d axis = toward_viewer;
+  Eigen::Vector3d axis = -view_.forward();
   if (axis_ >= 0) {
     axis = axis_direction();
-    // Keep the on-screen sense: counter-clockwise cursor motion turns the mesh counter-clockwise.
-    if (axis.dot(toward_viewer) < 0.0) angle = -angle;
+    // Keep the on-screen sense: counter-clockwise cursor motion turns the mesh counter-clockwise,
+    // judged along the ray to the pivot (where the ring the user sees is).
+    if (axis.dot(-view_.view_direction_at(pose_.origin)) < 0.0) angle = -angle;
   }
   delta.angle = snap_to_step(angle, snap.enabled ? snap.angle_step : 0.0);
   // A typed angle is about the axis by the right-hand rule (the view axis: counter-clockwise).

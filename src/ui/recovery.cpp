@@ -299,6 +299,7 @@ void Autosaver::clear(std::uint64_t change_count) noexcept {
 void Autosaver::forget(std::uint64_t change_count) noexcept {
   saved_count_ = change_count;
   seen_count_ = change_count;
+  failing_.reset();  // saved or opened afresh: the next write says whether autosaving works
   written_pose_.reset();
   holds_work_ = false;
   if (writer_.wait_idle(std::chrono::milliseconds(0))) {  // the helper's state, while it is idle

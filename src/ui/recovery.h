@@ -110,6 +110,8 @@ class Autosaver {
   /// Why the newest write taken by take_error failed, until one succeeds: the status bar must
   /// not say "autosaved" over a failing autosave (a state folder that is a file, a full disk).
   [[nodiscard]] const std::optional<std::string>& failing() const { return failing_; }
+  /// A write that failed before it was queued (the caller's own step threw): failing() says so.
+  void note_failure(std::string why) { failing_ = std::move(why); }
   /// Blocks until no write is queued or running (tests; clear and the destructor do it too).
   bool wait_written(std::chrono::milliseconds timeout);
   /// The document was saved or discarded: drops a queued write, waits for a running one, then

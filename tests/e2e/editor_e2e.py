@@ -1033,6 +1033,10 @@ def test_iteration_cap_of_one(exe, out):
             f"modified {s['modified']}")
         if s["history_index"] != capped["history_index"]:
             raise Failure("running the solve on made an edit of the document")
+        # Reopening would stop at the cap again: the pose solved on is unsaved work.
+        ed.wait("the pose solved on counted as unsaved", lambda s: s["modified"])
+        ed.key("ctrl+q")
+        ed.wait("the unsaved-changes question", lambda s: s["modal"] == "unsaved")
         ed.close()
     finally:
         ed.close()
@@ -1624,6 +1628,11 @@ def test_brush_sweep(exe, out):
         log(f"brush: B then C leaves the brush on; a stroke from off the mesh onto it selects {from_off} vertices")
         if from_off <= 0:
             raise Failure("a brush stroke that started off the mesh selected nothing (it orbited the view?)")
+        # A plain click on empty space still selects nothing and drops the active handle.
+        ed.click_widget("group.1")
+        ed.wait("the arm's group active", lambda s: s["active_group"] == 1)
+        stroke(off, off)
+        ed.wait("nothing selected, no active handle", lambda s: s["selected"] == 0 and s["active_group"] == -1)
         # Left alone, the editor waits for input: the HUD's rate must say so, not keep the strokes' rate.
         ed.park_mouse()
         ed.settled()

@@ -478,7 +478,7 @@ TEST_CASE("PLY error messages") {
       {head + "0 0 0\n1 0 0\n0 1\n3 0 1 2\n",
        ":12: vertex 2: the line ends after 2 value(s): the header's vertex properties need more"},
       {head + "0 0 0 7\n1 0 0\n0 1 0\n3 0 1 2\n",
-       ":10: vertex 0: more values on the line than the header's vertex properties (3)"},
+       ":10: vertex 0: more values on the line than the header's vertex properties take (3 read)"},
       {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n", ":13: face 0: the line ends after 3 value(s)"},
       {head + "0 0 0  \r\n1 0 0\t\r\n\n0 1 0\r\n3 0 1 2 \r\n", nullptr},  // spaces, CRLF, a blank line
       {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11: vertex 1: non-numeric token 'zero'"},

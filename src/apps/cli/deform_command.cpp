@@ -261,10 +261,13 @@ void run_deform(const DeformArguments& args) {
   print_precompute(solver.report());
   if (start_pose) std::printf("start: the session's saved pose (--from-rest: the rest pose)\n");
   const SolveResult result = solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, options);
-  std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, anderson %.3f s, rhs %.3f s, solve %.3f s\n",
-              to_string(result.status), count_text(result.iterations, "iteration", "iterations").c_str(), result.energy,
-              result.initial_energy, result.local_seconds, result.anderson_seconds, result.rhs_seconds,
-              result.solve_seconds);
+  if (result.status == SolveStatus::no_free_vertices)
+    std::printf("%s: energy %.9e\n", to_string(result.status), result.energy);
+  else
+    std::printf("%s after %s: energy %.9e (initial %.9e); local %.3f s, anderson %.3f s, rhs %.3f s, solve %.3f s\n",
+                to_string(result.status), count_text(result.iterations, "iteration", "iterations").c_str(),
+                result.energy, result.initial_energy, result.local_seconds, result.anderson_seconds,
+                result.rhs_seconds, result.solve_seconds);
 
   write_deformed(args.output, mesh, result.positions);
 }

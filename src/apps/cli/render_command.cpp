@@ -293,8 +293,11 @@ void run_render(const RenderArguments& args) {
       solver.set_constrained_vertices(constraints.indices);
       const SolveResult result =
           solver.solve(constraints.targets, start_pose ? &*start_pose : nullptr, session_solve_options(*session));
-      std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
-                  result.iterations == 1 ? "" : "s", result.energy);
+      if (result.status == SolveStatus::no_free_vertices)
+        std::printf("solve: %s, energy %.6g\n", to_string(result.status), result.energy);
+      else
+        std::printf("solve: %s after %d iteration%s, energy %.6g\n", to_string(result.status), result.iterations,
+                    result.iterations == 1 ? "" : "s", result.energy);
       shown = result.positions;
     }
   }

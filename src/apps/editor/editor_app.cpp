@@ -97,7 +97,7 @@ bool EditorApp::modified() const {
   if (content_modified() || relinked_unsaved_) return true;
   // The same groups with another pose: after an edit (a move and its exact inverse), or after a
   // save the solve went on from (reopening would solve from the pose written, elsewhere).
-  return (saved_pose_written_ || (history_ && history_->modified())) && pose_differs_from_saved();
+  return (saved_pose_written_ || solved_past_file_ || (history_ && history_->modified())) && pose_differs_from_saved();
 }
 
 void EditorApp::take_reference_pose() {
@@ -397,6 +397,7 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   saved_session_ = doc_.session;
   saved_rest_ = doc_.rest;
   answer_left_file_ = false;
+  solved_past_file_ = false;
   file_targets_.resize(0, 3);
   positions_ = doc_.rest->V;
   ++pose_version_;
@@ -421,9 +422,8 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   const BoundingBox drawn = bounding_box_of_faces(doc_.rest->V, doc_.rest->F);
   camera_ = OrbitCamera::framing(drawn, visible_view_aspect(), camera_.up_axis, OrbitCamera::kDefaultYaw,
                                  OrbitCamera::kDefaultPitch, 0.7);
-  // Ctrl-snapping moves by the ground grid's lines: a fixed 0.1 was half of a 0.18-wide horse
-  // and nothing on a 900-wide one.
-  snap_.translate_step = ground_grid_spacing(drawn, camera_.up_axis);
+  snap_step_typed_ = false;  // a new mesh: its own grid
+  follow_ground_grid();
   start_pose_ = {};
   mark_changed();
   history_version_ = doc_version_;
@@ -440,6 +440,14 @@ void EditorApp::apply_file_camera(const SessionCamera& saved) {
     candidate.frame(box, visible_view_aspect(), 0.7);
   }
   camera_ = candidate;
+  follow_ground_grid();  // the file's up axis may put the ground on another plane
+}
+
+void EditorApp::follow_ground_grid() {
+  // Ctrl-snapping moves by the ground grid's lines: a fixed 0.1 was half of a 0.18-wide horse
+  // and nothing on a 900-wide one.
+  if (snap_step_typed_ || !doc_.rest) return;
+  snap_.translate_step = ground_grid_spacing(bounding_box_of_faces(doc_.rest->V, doc_.rest->F), camera_.up_axis);
 }
 
 void EditorApp::after_open(const std::optional<std::filesystem::path>& recovery_reference) {
@@ -524,8 +532,8 @@ std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std
   if (shows_a_pose()) written.push_back(pose_path_for(path));
   std::vector<std::filesystem::path> replaced;
   std::error_code ec;
-  // Saved as another file, the open session's file stays on disk naming its pose: a.json and
-  // a.session.json write the same a.pose, so that pose is then another session's.
+  // Saved as another file, the open session's file stays on disk naming its pose and mesh: a.json
+  // and a.session.json write the same a.pose (and a.mesh.obj), which are then another session's.
   const bool elsewhere = document_path_ && !std::filesystem::equivalent(path, *document_path_, ec);
   for (const auto& file : written) {
     if (!std::filesystem::exists(file, ec)) continue;
@@ -533,7 +541,8 @@ std::vector<std::filesystem::path> EditorApp::files_replaced_by_saving(const std
     const std::string role = own_file_role(file);
     const bool dropping = !unread_fields_.empty() && document_path_ &&
                           std::filesystem::equivalent(file, *document_path_, ec);
-    const bool left_behind = elsewhere && doc_.session.pose && std::filesystem::equivalent(file, doc_.session.pose->path, ec);
+    const bool left_behind = elsewhere && ((doc_.session.pose && std::filesystem::equivalent(file, doc_.session.pose->path, ec)) ||
+                                           std::filesystem::equivalent(file, doc_.session.mesh_path, ec));
     if (role.empty() || dropping || left_behind) replaced.push_back(file);
   }
   return replaced;
@@ -1144,6 +1153,7 @@ void EditorApp::solve_on() {
   // The same targets from the pose the capped solve left: the worker continues from it (and
   // from its rotations), so this is the solve the cap had cut short, not a new start.
   live_->post_targets(posted_targets_, ++generation_);
+  solved_past_file_ = true;  // the pose it reaches is one to save (or to be asked about)
 }
 
 void EditorApp::apply_rest_pose() {
@@ -1152,6 +1162,7 @@ void EditorApp::apply_rest_pose() {
     // new rest (commit would take it afterwards, as a pose of unknown standing).
     if (doc_version_ == history_version_) keep_pose_in_history();
     ui::apply_as_rest_pose(doc_, positions_);
+    follow_ground_grid();  // the grid follows the new rest shape
     history_version_ = ~0ull;
     scene_->set_mesh(*doc_.rest);
     renderer_mesh_ = doc_.rest;
@@ -1238,6 +1249,7 @@ void EditorApp::write_autosave(std::chrono::steady_clock::time_point now) {
     // Not cleared: the last recovery written stays on disk, and the next change tries again.
     report_autosave_failure(e.what());
     autosaver_->forget(change_count_);
+    autosaver_->note_failure(e.what());
   }
 }
 

@@ -326,6 +326,8 @@ class EditorApp {
   /// 700k-vertex pose is 16 MB).
   std::shared_ptr<const Eigen::MatrixX3d> saved_pose_;
   bool saved_pose_written_ = false;
+  // Solve on ran past the iteration cap the file stops at: reopening would not show this pose.
+  bool solved_past_file_ = false;
   mutable std::uint64_t saved_pose_compared_version_ = ~0ull;
   mutable bool pose_differs_from_saved_ = false;
   /// Targets were posted away from the file's before its answer was known (a move and its exact
@@ -510,6 +512,10 @@ class EditorApp {
   ui::GizmoPart hovered_part_ = ui::GizmoPart::none;
   ui::GizmoStyle gizmo_style_;
   ui::SnapSettings snap_;
+  bool snap_step_typed_ = false;  // the Grid step field was set: it no longer follows the ground grid
+  /// Unless the user typed one: the grid step is the ground grid's spacing under the mesh (open,
+  /// a file's camera or View > Z up changing the ground plane).
+  void follow_ground_grid();
   double brush_radius_ = 24.0;
   bool visible_only_ = true;
   ui::SelectionOp brush_op_ = ui::SelectionOp::add;

@@ -154,8 +154,8 @@ constexpr EnergyVariant kEnergies[] = {EnergyVariant::spokes, EnergyVariant::spo
                                        EnergyVariant::material};
 
 constexpr const char* kControls[][2] = {
-    {"Left-drag on empty space / Alt+left-drag", "Orbit"},
-    {"Middle-drag / Shift+left-drag", "Pan"},
+    {"Left-drag on empty space / Alt+left-drag", "Orbit (with a brush, C / P / N: Alt+left-drag)"},
+    {"Middle-drag / Shift+left-drag", "Pan (with a brush: middle-drag)"},
     {"Wheel", "Zoom toward the cursor"},
     {"F / Home", "Frame selection (or active handle) / frame all"},
     {"Numpad 1 / 3 / 7, or 1 / 3 / 7 (Alt: opposite)", "Front / right / top view"},
@@ -961,7 +961,10 @@ void EditorApp::draw_transform_section() {
   ImGui::TextDisabled("Snapping (hold Ctrl while dragging)");
   float grid = static_cast<float>(snap_.translate_step);
   ImGui::SetNextItemWidth(100);
-  if (ImGui::InputFloat("Grid step", &grid, 0.0f, 0.0f, "%.3g") && grid > 0) snap_.translate_step = grid;
+  if (ImGui::InputFloat("Grid step", &grid, 0.0f, 0.0f, "%.3g") && grid > 0) {
+    snap_.translate_step = grid;
+    snap_step_typed_ = true;  // until another mesh opens
+  }
   float angle = static_cast<float>(snap_.angle_step * 180.0 / std::numbers::pi);
   ImGui::SetNextItemWidth(100);
   if (ImGui::InputFloat("Angle step °", &angle, 0.0f, 0.0f, "%.3g") && angle > 0) {
@@ -1095,7 +1098,7 @@ void EditorApp::draw_solver_section() {
                 : stats.converged              ? "converged"
                 : stats.phase == LivePhase::capped ? "iteration cap reached"
                                                     : "not converged yet");
-    if (stats.phase == LivePhase::capped && stats.generation == generation_) {
+    if (stats.phase == LivePhase::capped && stats.generation == generation_ && solver_input_error_.empty()) {
       const std::string label =
           "Solve on (" + count_text(doc_.session.max_iterations, "more iteration", "more iterations") + ")";
       if (ImGui::Button(label.c_str())) solve_on();

@@ -371,6 +371,7 @@ void EditorApp::set_up_axis(UpAxis up) {
   camera_.yaw_degrees = OrbitCamera::kDefaultYaw;
   camera_.pitch_degrees = OrbitCamera::kDefaultPitch;
   frame_view(false);
+  follow_ground_grid();
 }
 
 void EditorApp::handle_viewport_input() {
@@ -551,7 +552,13 @@ void EditorApp::handle_viewport_input() {
       finish_paint_stroke();
       break;
     case Drag::brush:
-      if (brush_changed_ || !(doc_.selection == stroke_start_)) {
+      if (!drag_moved_ && !press_shift_ && !press_ctrl_ && doc_.selection.empty()) {
+        // A plain click that painted nothing (on empty space) does what it does with the other
+        // tools: nothing selected, no active handle (its gizmo hides).
+        const bool changed = !stroke_start_.empty() || doc_.active_group >= 0;
+        doc_.active_group = -1;
+        if (changed) commit("Select none");
+      } else if (brush_changed_ || !(doc_.selection == stroke_start_)) {
         const ui::SelectionOp op = press_ctrl_ ? ui::SelectionOp::remove
                                    : press_shift_ ? ui::SelectionOp::add
                                                   : ui::SelectionOp::replace;  // a plain stroke starts anew
