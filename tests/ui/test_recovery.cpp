@@ -171,18 +171,19 @@ TEST_CASE("an autosave that fails says why, from its helper thread") {
   CHECK(*saver.failing() == *error);
   CHECK(saver.completed_writes() == 0);
   CHECK(saver.queued_writes() == 1);
-  saver.note_change(2, now);
-  saver.write(doc.session, doc.mesh, true, nullptr, 2, now);
-  REQUIRE(saver.wait_written(kWait));
-  CHECK(saver.take_error());
+  // The change's write, finished: what take_error says of it.
+  const auto write_change = [&](std::uint64_t change) {
+    saver.note_change(change, now);
+    saver.write(doc.session, doc.mesh, true, nullptr, change, now);
+    REQUIRE(saver.wait_written(kWait));
+    return saver.take_error();
+  };
+  CHECK(write_change(2));
   CHECK(saver.failing());
   CHECK(saver.completed_writes() == 0);
 
   std::filesystem::remove(dir / "not-a-folder");  // the folder can be made now
-  saver.note_change(3, now);
-  saver.write(doc.session, doc.mesh, true, nullptr, 3, now);
-  REQUIRE(saver.wait_written(kWait));
-  CHECK_FALSE(saver.take_error());
+  CHECK_FALSE(write_change(3));
   CHECK_FALSE(saver.failing());
   CHECK(saver.completed_writes() == 1);
   CHECK(std::filesystem::exists(files.session));

@@ -419,9 +419,8 @@ void EditorApp::install_document(ui::EditorDocument doc, const std::string& labe
   posted_indices_.clear();
   accept_from_generation_ = ~0ull;
   // The up axis stays as the user set it (View > Z up) unless the session's camera says otherwise.
-  const BoundingBox drawn = bounding_box_of_faces(doc_.rest->V, doc_.rest->F);
-  camera_ = OrbitCamera::framing(drawn, visible_view_aspect(), camera_.up_axis, OrbitCamera::kDefaultYaw,
-                                 OrbitCamera::kDefaultPitch, 0.7);
+  camera_ = OrbitCamera::framing(bounding_box_of_faces(doc_.rest->V, doc_.rest->F), visible_view_aspect(), camera_.up_axis,
+                                 OrbitCamera::kDefaultYaw, OrbitCamera::kDefaultPitch, 0.7);
   snap_step_typed_ = false;  // a new mesh: its own grid
   follow_ground_grid();
   start_pose_ = {};
