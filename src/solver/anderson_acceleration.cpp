@@ -4,8 +4,6 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Cholesky>
-
 #include "geometry/errors.h"
 #include "solver/parallel_for.h"
 #include "solver/simd_row.h"
@@ -22,7 +20,13 @@ AndersonAccelerator::AndersonAccelerator(int history, Eigen::Index size)
       previous_f_(size),
       dF_(size, history_),
       images_ring_(static_cast<std::size_t>(history_) + 1, Eigen::VectorXd(size)),
-      gram_(Eigen::MatrixXd::Zero(history_, history_)) {}
+      gram_(Eigen::MatrixXd::Zero(history_, history_)),
+      normal_matrix_(history_, history_),
+      normal_rhs_(history_),
+      theta_(history_),
+      normal_ldlt_(history_),
+      image_data_(static_cast<std::size_t>(history_) + 1),
+      image_weight_(static_cast<std::size_t>(history_) + 1) {}
 
 void AndersonAccelerator::reset() {
   count_ = 0;
@@ -88,7 +92,8 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
     next = newest_image();
     return false;
   }
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(count_);
+  Eigen::VectorXd& rhs = normal_rhs_;
+  rhs.setZero();
   for (int j = 0; j < count_; ++j) gram_(newest_, j) = 0.0;
   for (int c = 0; c < chunks; ++c)  // in chunk order: the same sums on every run
     for (int j = 0; j < count_; ++j) {
@@ -98,10 +103,15 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
   for (int j = 0; j < count_; ++j) gram_(j, newest_) = gram_(newest_, j);
 
   // θ = argmin ‖f − dF θ‖ through the normal equations, lightly regularised so a
-  // rank-deficient history cannot produce a wild step.
-  const Eigen::MatrixXd G = gram_.topLeftCorner(count_, count_);
-  const double ridge = 1e-10 * std::max(G.trace(), 1e-300);
-  const Eigen::VectorXd theta = (G + ridge * Eigen::MatrixXd::Identity(count_, count_)).ldlt().solve(rhs);
+  // rank-deficient history cannot produce a wild step. Rows past count_ are identity rows with
+  // a zero right-hand side (θ = 0 there), so the system keeps one size.
+  const double ridge = 1e-10 * std::max(gram_.topLeftCorner(count_, count_).trace(), 1e-300);
+  normal_matrix_.setIdentity();
+  normal_matrix_.topLeftCorner(count_, count_) = gram_.topLeftCorner(count_, count_);
+  normal_matrix_.diagonal().head(count_).array() += ridge;
+  normal_ldlt_.compute(normal_matrix_);
+  theta_ = normal_ldlt_.solve(rhs);
+  const Eigen::VectorXd& theta = theta_;
   if (!theta.allFinite()) {
     reset();
     next = newest_image();
@@ -115,12 +125,13 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
     if (age <= newest_age - count_) return 0.0;
     return theta[(newest_ - static_cast<int>(newest_age - age) + history_) % history_];
   };
-  std::vector<const double*> image(static_cast<std::size_t>(count_) + 1);
-  std::vector<double> alpha(static_cast<std::size_t>(count_) + 1);
+  const auto terms = static_cast<std::size_t>(count_) + 1;
+  const double* const* image = image_data_.data();
+  double* const alpha = image_weight_.data();
   for (int i = 0; i <= count_; ++i) {
     const std::int64_t age = newest_age - count_ + i;
-    image[static_cast<std::size_t>(i)] = images_ring_[static_cast<std::size_t>(image_column(age))].data();
-    alpha[static_cast<std::size_t>(i)] = theta_of_age(age + 1) - theta_of_age(age);
+    image_data_[static_cast<std::size_t>(i)] = images_ring_[static_cast<std::size_t>(image_column(age))].data();
+    alpha[i] = theta_of_age(age + 1) - theta_of_age(age);
   }
   next.resize(size);
   // Every image read in the same pass, four values at a time (a pass per image over blocks
@@ -130,7 +141,7 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
     Eigen::Index i = begin;
     for (; i + 4 <= end; i += 4) {
       Row4 sum{0.0, 0.0, 0.0, 0.0};
-      for (std::size_t j = 0; j < image.size(); ++j) {
+      for (std::size_t j = 0; j < terms; ++j) {
         Row4 v;
         __builtin_memcpy(&v, image[j] + i, sizeof(Row4));
         sum += alpha[j] * v;
@@ -139,7 +150,7 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
     }
     for (; i < end; ++i) {
       double sum = 0.0;
-      for (std::size_t j = 0; j < image.size(); ++j) sum += alpha[j] * image[j][i];
+      for (std::size_t j = 0; j < terms; ++j) sum += alpha[j] * image[j][i];
       out[i] = sum;
     }
   };

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace arapedit {
@@ -51,6 +52,14 @@ class AndersonAccelerator {
   std::vector<Eigen::VectorXd> images_ring_;
   Eigen::MatrixXd gram_;     // dFᵀ dF, kept up to date one column at a time
   std::vector<double> partial_sums_;  // per chunk: the new gram row, then dFᵀ f
+  // The step's small solve, sized once for the whole history so a step allocates nothing (the
+  // solver thread runs it on every drag frame): the normal equations padded with identity rows
+  // past count_, their factorization, and the combination's images and weights.
+  Eigen::MatrixXd normal_matrix_;
+  Eigen::VectorXd normal_rhs_, theta_;
+  Eigen::LDLT<Eigen::MatrixXd> normal_ldlt_;
+  std::vector<const double*> image_data_;
+  std::vector<double> image_weight_;
 };
 
 }  // namespace arapedit
