@@ -94,8 +94,10 @@ void validate_solver(const Session& s) {
       fail("solver.vertex_stiffness", "has " + std::to_string(st.vertex_stiffness.size()) +
                                           " entries but the mesh has " + std::to_string(n) + " vertices");
     for (std::size_t i = 0; i < st.vertex_stiffness.size(); ++i)
-      if (!std::isfinite(st.vertex_stiffness[i]) || st.vertex_stiffness[i] <= 0.0)
-        fail("solver.vertex_stiffness[" + std::to_string(i) + "]", "must be a finite number > 0");
+      if (!(st.vertex_stiffness[i] >= kMinVertexStiffness && st.vertex_stiffness[i] <= kMaxVertexStiffness))
+        fail("solver.vertex_stiffness[" + std::to_string(i) + "]",
+             "must be in [" + number_text(kMinVertexStiffness) + ", " + number_text(kMaxVertexStiffness) + "], got " +
+                 exact_number_text(st.vertex_stiffness[i]));
   }
   if (!st.vertex_ring_radius.empty()) {
     if (st.vertex_ring_radius.size() != static_cast<std::size_t>(n))

@@ -401,8 +401,10 @@ ArapSolver::ArapSolver(const Mesh& rest, SolverSettings settings) {
       throw InvalidInputError("vertex_stiffness has " + std::to_string(settings.vertex_stiffness.size()) +
                               " values for " + std::to_string(rest.num_vertices()) + " vertices");
     for (std::size_t i = 0; i < settings.vertex_stiffness.size(); ++i)
-      if (!(settings.vertex_stiffness[i] > 0.0) || !std::isfinite(settings.vertex_stiffness[i]))
-        throw InvalidInputError("vertex_stiffness[" + std::to_string(i) + "] must be a finite value > 0");
+      if (!(settings.vertex_stiffness[i] >= kMinVertexStiffness && settings.vertex_stiffness[i] <= kMaxVertexStiffness))
+        throw InvalidInputError("vertex_stiffness[" + std::to_string(i) + "] must be in [" +
+                                number_text(kMinVertexStiffness) + ", " + number_text(kMaxVertexStiffness) + "], got " +
+                                number_text(settings.vertex_stiffness[i]));
   }
   // The parameters of the chosen variant (the others' are ignored, so a session may carry them).
   // Per-vertex values are checked here, where the indices are still the caller's.

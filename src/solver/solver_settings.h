@@ -43,6 +43,12 @@ inline constexpr double kMaxMaterialLambda = 1e12;
 /// Largest SR-ARAP smoothness weight α: at 1e6 the rotations are already one rigid rotation to
 /// within the solve's tolerance; far larger ones overflow the coupling terms.
 inline constexpr double kMaxSrAlpha = 1e6;
+/// Painted rigidity's range: a cell's weights are scaled by its vertex's stiffness. The editor's
+/// brush paints 0.1 to 10; files may go further, but not so far that one cell's scale decides
+/// the solve's notion of zero energy (at a ratio of 1e18 a solve stopped at once, "converged",
+/// torn) or the factorization's pivots lose their precision.
+inline constexpr double kMinVertexStiffness = 1e-6;
+inline constexpr double kMaxVertexStiffness = 1e6;
 /// Largest Anderson history: each entry keeps two vectors of 3 × #free doubles, and past a
 /// few dozen the least-squares fit only adds noise.
 inline constexpr int kMaxAndersonHistory = 50;

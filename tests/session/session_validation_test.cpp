@@ -93,7 +93,12 @@ TEST_CASE("validate_session: names the field and the problem") {
   s = small_session();
   s.solver.vertex_stiffness.assign(10, 1.0);
   s.solver.vertex_stiffness[4] = nan;
-  check_refused(s, "solver.vertex_stiffness[4]: must be a finite number > 0");
+  check_refused(s, "solver.vertex_stiffness[4]: must be in [1e-06, 1e+06], got nan");
+  s.solver.vertex_stiffness[4] = 1.5e6;
+  check_refused(s, "solver.vertex_stiffness[4]: must be in [1e-06, 1e+06], got 1500000");
+  s.solver.vertex_stiffness[4] = 1e6;
+  s.solver.vertex_stiffness[5] = 1e-6;
+  CHECK_NOTHROW(validate_session(s));
 
   s = small_session();
   s.solver.vertex_ring_radius.assign(10, 0);

@@ -113,4 +113,24 @@ TEST_CASE("painted stiffness: wrong sizes and non-positive values are rejected b
   settings.vertex_stiffness.assign(static_cast<std::size_t>(bar.num_vertices()), 1.0);
   settings.vertex_stiffness[5] = 0.0;
   CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("vertex_stiffness[5]"), InvalidInputError);
+  // A cell 1e18 times stiffer than the rest had decided the solve's zero energy: it stopped at
+  // once, "converged", with the mesh torn.
+  settings.vertex_stiffness[5] = 1e18;
+  CHECK_THROWS_WITH_AS(ArapSolver(bar, settings), doctest::Contains("vertex_stiffness[5] must be in [1e-06, 1e+06]"),
+                       InvalidInputError);
+}
+
+TEST_CASE("painted stiffness: the range's ends, 1e12 apart, still solve") {
+  const Mesh bar = make_bar({});
+  const Constraints c = bend_bar(bar);
+  SolverSettings settings = settings_for(EnergyVariant::spokes);
+  settings.vertex_stiffness.assign(static_cast<std::size_t>(bar.num_vertices()), kMinVertexStiffness);
+  settings.vertex_stiffness[static_cast<std::size_t>(bar.num_vertices()) / 2] = kMaxVertexStiffness;
+  SolveOptions options;
+  options.max_iterations = 500;
+  const SolveResult r = deform(bar, c, settings, options);
+  CHECK(r.status == SolveStatus::converged);
+  CHECK(r.iterations > 5);
+  CHECK(r.energy < 0.1 * r.initial_energy);
+  CHECK(r.positions.allFinite());
 }

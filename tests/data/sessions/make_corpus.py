@@ -174,7 +174,11 @@ mutate("sr_alpha_1e308.json", energy_with("sr-arap", "sr_alpha", 1e308), "error"
        "solver.sr_alpha: must be in [0, 1e+06] for sr-arap, got 1e+308")
 mutate("stiffness_not_array.json", setv(["solver", "vertex_stiffness"], 1.0), "error", "solver.vertex_stiffness: expected an array, got the number 1.0")
 mutate("stiffness_wrong_length.json", setv(["solver", "vertex_stiffness"], [1.0, 1.0]), "error", "solver.vertex_stiffness: has 2 entries but the mesh has 4 vertices")
-mutate("stiffness_zero.json", setv(["solver", "vertex_stiffness"], [1.0, 0.0, 1.0, 1.0]), "error", "solver.vertex_stiffness[1]: must be a finite number > 0")
+mutate("stiffness_zero.json", setv(["solver", "vertex_stiffness"], [1.0, 0.0, 1.0, 1.0]), "error", "solver.vertex_stiffness[1]: must be in [1e-06, 1e+06], got 0")
+# One cell a trillion times stiffer than its neighbours had set the solve's zero energy: it
+# stopped at once, "converged", with the mesh torn.
+mutate("stiffness_1e18.json", setv(["solver", "vertex_stiffness"], [1.0, 1e18, 1.0, 1.0]), "error", "solver.vertex_stiffness[1]: must be in [1e-06, 1e+06], got 1e+18")
+mutate("stiffness_range_ends.json", setv(["solver", "vertex_stiffness"], [1e-6, 1e6, 1.0, 1.0]), "ok", "-")
 mutate("stiffness_null.json", setv(["solver", "vertex_stiffness"], [1.0, None, 1.0, 1.0]), "error", "solver.vertex_stiffness[1]: expected a number, got null")
 
 # groups.
