@@ -68,6 +68,19 @@ if(TARGET arapedit)
             --energy spokes -o ${solver_cli_out}/never.obj)
   set_tests_properties(solver_cli_ring_radius_auto_needs_r_ring PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "needs --energy r-ring")
+  # A session's own energy is not replaced by the estimate's: named, as the energies' other
+  # options are (it had solved a material session with r-ring, without a word).
+  add_test(NAME solver_cli_ring_radius_auto_of_a_session
+    COMMAND arapedit deform --session ${PROJECT_SOURCE_DIR}/assets/bar.session.json --ring-radius-auto 0.05
+            -o ${solver_cli_out}/never.obj)
+  set_tests_properties(solver_cli_ring_radius_auto_of_a_session PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "--ring-radius-auto needs --energy r-ring; .*bar.session.json's energy is spokes \\(add --energy r-ring to override it"
+    FAIL_REGULAR_EXPRESSION "converged|iteration cap")
+  add_test(NAME solver_cli_ring_radius_auto_of_a_session_named
+    COMMAND arapedit deform --session ${PROJECT_SOURCE_DIR}/assets/bar.session.json --ring-radius-auto 0.05
+            --energy r-ring --iterations 5 -o ${solver_cli_out}/bar.session_ring_auto.obj)
+  set_tests_properties(solver_cli_ring_radius_auto_of_a_session_named PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "ring radius estimate: target")
   # Option mistakes are named before any work: the option and what it takes; an output the
   # writer would refuse is refused before the solve (no "converged" line).
   function(solver_cli_refuses name expect)

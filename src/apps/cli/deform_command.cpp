@@ -126,11 +126,12 @@ void run_deform(const DeformArguments& args) {
   } catch (const InvalidInputError& e) {
     throw UsageError("deform", std::string("--energy: ") + e.what());
   }
-  // The estimate only means something to the r-ring energy: it selects it unless told otherwise.
-  if (args.given_ring_radius_auto && !args.given_energy) named_energy = EnergyVariant::r_ring;
-  if (args.given_ring_radius_auto && named_energy != EnergyVariant::r_ring)
+  // The estimate only means something to the r-ring energy: without a session it selects it
+  // unless told otherwise; a session's own energy is checked once it is read.
+  if (args.given_ring_radius_auto && !args.given_energy && args.session.empty()) named_energy = EnergyVariant::r_ring;
+  if (args.given_ring_radius_auto && energy_named && named_energy != EnergyVariant::r_ring)
     throw UsageError("deform", "deform: --ring-radius-auto needs --energy r-ring, got --energy " + args.energy);
-  if (energy_named || args.given_ring_radius_auto) refuse_options_of_other_energies(args, named_energy);
+  if (energy_named) refuse_options_of_other_energies(args, named_energy);
   const bool weights_named = args.given_weights || args.session.empty();
   WeightPolicy named_weights = WeightPolicy::clamped;
   try {
@@ -177,8 +178,13 @@ void run_deform(const DeformArguments& args) {
                  (args.session.empty() ? args.constraints : args.session).c_str(), args.output.c_str(),
                  start_pose ? "in the saved pose" : "as the rest mesh");
   }
-  if (energy_named || args.given_ring_radius_auto) settings.energy = named_energy;
-  refuse_options_of_other_energies(args, settings.energy);  // the session's energy, when not named
+  if (energy_named) settings.energy = named_energy;
+  // The session's energy, when not named: its options given for another energy are refused
+  // as above, not solved around (--ring-radius-auto had replaced a material session's energy).
+  if (args.given_ring_radius_auto && settings.energy != EnergyVariant::r_ring)
+    throw UsageError("deform", "deform: --ring-radius-auto needs --energy r-ring; " + args.session +
+                                   "'s energy is " + to_string(settings.energy) + " (add --energy r-ring to override it)");
+  refuse_options_of_other_energies(args, settings.energy);
   if (args.given_ring_radius_auto) {
     const auto t0 = std::chrono::steady_clock::now();
     const RingRadiusEstimate e = [&] {
