@@ -39,4 +39,9 @@ if(TARGET arapedit_bench AND TARGET arapedit_live)
     COMMAND arapedit bench live --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj --levels 0 --updates 20 --no-stop)
   set_tests_properties(bench_live_smoke PROPERTIES LABELS peer TIMEOUT 120
     PASS_REGULAR_EXPRESSION "latency p50 / p95.*converged after the drag.*CPU when idle")
+  # A rate whose period overflowed had printed figures of a drag that never ran.
+  add_test(NAME bench_live_refuses_tiny_rate
+    COMMAND arapedit bench live --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj --levels 0 --rate 1e-300 --no-stop)
+  set_tests_properties(bench_live_refuses_tiny_rate PROPERTIES LABELS peer
+    PASS_REGULAR_EXPRESSION "--rate: must be a finite number in \\[1, 1000\\], got '1e-300'" FAIL_REGULAR_EXPRESSION "latency")
 endif()

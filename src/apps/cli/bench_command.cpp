@@ -42,9 +42,12 @@ CLI::App* add_bench_live_command(CLI::App& bench) {
   cmd->add_option("--levels", options->subdivision_levels,
                   "also drag the mesh subdivided 1..N times (default 1: the ≈173k-vertex armadillo)")
       ->check(integer_in(0, 3));
-  cmd->add_option("--updates", options->updates, "target updates in the drag (default 300)")->check(integer_in(1));
-  cmd->add_option("--rate", options->rate_hz, "update rate in Hz (default 60)")
-      ->check(finite_number_above(0.0, true));
+  // Bounded so the replay's period and its record of updates stay within their types (a rate
+  // of 1e-300 Hz had overflowed the period and printed figures of nothing).
+  cmd->add_option("--updates", options->updates, "target updates in the drag (default 300, at most 100000)")
+      ->check(integer_in(1, 100000));
+  cmd->add_option("--rate", options->rate_hz, "update rate in Hz, 1 to 1000 (default 60)")
+      ->check(finite_number_in(1.0, false, 1000.0));
   cmd->add_option("--iterations", options->max_iterations, "iteration cap per solve (default 1000)")
       ->check(integer_in(1));
   cmd->add_option("--tolerance", options->relative_tolerance, "relative energy change to stop at (default 1e-4)")
