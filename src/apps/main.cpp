@@ -1,5 +1,6 @@
 // arapedit: with a subcommand (deform, render, session, bench) it runs headless; with no
 // arguments or a file path it opens the editor.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -107,6 +108,10 @@ int run_cli(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the atomic writers
+  // report with the file's name, removing their temporary; the signal's default had killed the
+  // process mid-write and left the temporary beside the output.
+  std::signal(SIGXFSZ, SIG_IGN);
   arapedit::reexec_with_huge_pages(argv);
   try {
     if (argc >= 2 && (is_subcommand(argv[1]) || std::string(argv[1]) == "--help" ||

@@ -68,6 +68,13 @@ if(TARGET arapedit)
             --energy spokes -o ${solver_cli_out}/never.obj)
   set_tests_properties(solver_cli_ring_radius_auto_needs_r_ring PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "needs --energy r-ring")
+  # Past a file-size limit the write fails with the file named, the old output kept and no
+  # temporary left (the default SIGXFSZ had killed the process mid-write, leaving one).
+  add_test(NAME solver_cli_file_size_limit
+    COMMAND sh -c "rm -rf \"$1/fsz\" && mkdir \"$1/fsz\" && cd \"$1/fsz\" && echo old > big.obj && (ulimit -f 20; \"$2\" deform \"$3/bar.obj\" -c \"$3/bar.constraints.txt\" -o big.obj -q 2> ../fsz.err); cat ../fsz.err; grep -q 'big.obj: write failed: File too large' ../fsz.err && [ \"$(cat big.obj)\" = old ] && [ \"$(ls -A)\" = big.obj ] && echo 'refused; old output kept; no temporary left'"
+            sh ${solver_cli_out} $<TARGET_FILE:arapedit> ${PROJECT_SOURCE_DIR}/assets)
+  set_tests_properties(solver_cli_file_size_limit PROPERTIES LABELS solver
+    PASS_REGULAR_EXPRESSION "refused; old output kept; no temporary left")
   # A session's own energy is not replaced by the estimate's: named, as the energies' other
   # options are (it had solved a material session with r-ring, without a word).
   add_test(NAME solver_cli_ring_radius_auto_of_a_session
