@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
     return 2;
 #endif
   } catch (const std::exception& e) {
+    std::fflush(stdout);  // what the command printed before failing comes first, also when piped
     std::fprintf(stderr, "arapedit: error: %s\n", e.what());
     return 1;
   }

@@ -54,6 +54,24 @@ if(TARGET arapedit)
     PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session" FAIL_REGULAR_EXPRESSION "wrote ")
 endif()
 
+# `session info` checks what the solving commands check: groups whose transform throws a vertex
+# a million mesh sizes away fail it (it had said the session matched), after what it can show.
+if(TARGET arapedit)
+  set(far_out ${CMAKE_CURRENT_BINARY_DIR}/output/session_far)
+  file(MAKE_DIRECTORY ${far_out})
+  file(COPY ${PROJECT_SOURCE_DIR}/assets/bar.obj DESTINATION ${far_out})
+  file(READ ${PROJECT_SOURCE_DIR}/assets/bar.session.json bar_session)
+  string(REPLACE "\"translation\": [-3.4267566324063443, 0.0, 6.155709777190913]" "\"translation\": [1e300, 0.0, 0.0]"
+         far_session "${bar_session}")
+  if(far_session STREQUAL bar_session)
+    message(FATAL_ERROR "assets/bar.session.json: the tip's translation changed; update tests/session/CMakeLists.txt")
+  endif()
+  file(WRITE ${far_out}/far.session.json "${far_session}")
+  add_test(NAME session_cli_info_of_far_groups COMMAND arapedit session info ${far_out}/far.session.json)
+  set_tests_properties(session_cli_info_of_far_groups PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "2 groups:.*error: .*far.session.json: groups\\[1\\] \\('tip'\\): its transform puts vertex [0-9]+ 1e\\+300 from the mesh's centre")
+endif()
+
 # The `arapedit session ...` command line on the shared cactus (skipped without ../shared).
 if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
   set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/output/session_cli)
@@ -69,6 +87,14 @@ if(TARGET arapedit AND EXISTS ${ARAPEDIT_SHARED_MESHES}/cactus.sel)
             --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel -o ${cli_out}/cactus_at_rest.session.json)
   set_tests_properties(session_cli_import_sel_names_def_beside PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "cactus.def beside the selection was not read: the handle stays at rest \\(pass --def")
+  # A .def that throws the handle a million mesh sizes away: named, and nothing written.
+  file(WRITE ${cli_out}/far.def "1 0 0 1e300\n0 1 0 0\n0 0 1 0\n0 0 0 1\n")
+  add_test(NAME session_cli_import_refuses_far_def
+    COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
+            --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel --def ${cli_out}/far.def -o ${cli_out}/far_def.session.json)
+  set_tests_properties(session_cli_import_refuses_far_def PROPERTIES LABELS session
+    PASS_REGULAR_EXPRESSION "far.def: groups\\[1\\] \\('handle'\\): its transform puts vertex [0-9]+ 1e\\+300"
+    FAIL_REGULAR_EXPRESSION "wrote")
   add_test(NAME session_cli_import_wants_json
     COMMAND arapedit session import --mesh ${ARAPEDIT_SHARED_MESHES}/cactus.off
             --sel ${ARAPEDIT_SHARED_MESHES}/cactus.sel -o ${cli_out}/cactus.session.txt)

@@ -121,6 +121,13 @@ void run_import(const SessionArguments& args) {
           : import_sel_def(mesh, args.mesh, args.sel,
                            args.def.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.def), &warnings);
   print_warnings(warnings);
+  // A session every solving command would refuse (a .def moving the handle a million mesh
+  // sizes away) is not written: the transform's file is named now, not the session's later.
+  try {
+    (void)session_constraints(session, mesh.V);
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError((args.def.empty() ? args.sel.empty() ? args.dmat : args.sel : args.def) + ": " + e.what());
+  }
   check_stdout_before_writing(args.output);
   save_session(args.output, session);
   std::printf("wrote %s: %s for %s (%s)\n", args.output.c_str(),
@@ -218,6 +225,9 @@ void run_info(const SessionArguments& args) {
   }
   std::printf("%s:\n", count_text(static_cast<long long>(s.groups.size()), "group", "groups").c_str());
   print_groups(s);
+  // Last, after all it could show: groups the editor, deform and render refuse (a transform
+  // that throws a vertex a million mesh sizes away) fail the check, as they fail those.
+  (void)session_constraints(s, loaded.mesh.V, args.session);
 }
 
 }  // namespace
