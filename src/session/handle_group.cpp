@@ -45,6 +45,22 @@ Eigen::Vector3d group_role_color(HandleRole role, int index_within_role) {
                                     : palette_entry(kMovablePalette, index_within_role);
 }
 
+Eigen::Vector3d unused_role_color(HandleRole role, const std::vector<HandleGroup>& groups, int except) {
+  const auto worn = [&](const Eigen::Vector3d& color) {
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (static_cast<int>(g) != except && groups[g].color == color) return true;
+    return false;
+  };
+  const int entries = role == HandleRole::anchor ? static_cast<int>(std::size(kAnchorPalette))
+                                                 : static_cast<int>(std::size(kMovablePalette));
+  for (int i = 0; i < entries; ++i)
+    if (const Eigen::Vector3d c = group_role_color(role, i); !worn(c)) return c;
+  int with_role = 0;
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    with_role += static_cast<int>(g) != except && groups[g].role == role ? 1 : 0;
+  return group_role_color(role, with_role);
+}
+
 bool is_role_default_color(HandleRole role, const Eigen::Vector3d& color) {
   return in_palette(kEarlierDefaults, color) ||
          (role == HandleRole::anchor ? in_palette(kAnchorPalette, color) : in_palette(kMovablePalette, color));

@@ -60,6 +60,11 @@ struct HandleGroup {
   [[nodiscard]] Eigen::Vector3d target_of(const Eigen::Vector3d& rest) const;
 };
 
+/// A default colour of `role` that no group in `groups` but `except` (an index, or -1) wears:
+/// the palette's first free one, so a new group never looks like another after one was
+/// deleted; where every one is worn, the palette's next by how many groups have the role.
+Eigen::Vector3d unused_role_color(HandleRole role, const std::vector<HandleGroup>& groups, int except = -1);
+
 /// Identifies the exact mesh a session was made for. The hash covers the vertex count, the
 /// face count, the exact bits of every rest coordinate (row by row, x y z) and every face index,
 /// so reordering, editing or re-exporting the mesh with rounding changes it.

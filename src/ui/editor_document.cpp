@@ -88,9 +88,7 @@ int add_group_from_selection(EditorDocument& doc, HandleRole role, const std::st
   group.vertices = vertices;
   group.role = role;
   group.pivot = rest_centroid(*doc.rest, vertices);
-  group.color = group_role_color(role, static_cast<int>(std::count_if(
-                                           groups.begin(), groups.end(),
-                                           [&](const HandleGroup& g) { return g.role == role; })));
+  group.color = unused_role_color(role, groups);
   if (role == HandleRole::movable) {
     Eigen::MatrixX3d from(static_cast<Eigen::Index>(vertices.size()), 3);
     Eigen::MatrixX3d to(from.rows(), 3);
@@ -149,11 +147,7 @@ void set_group_role(EditorDocument& doc, int group, HandleRole role) {
   HandleGroup& g = doc.session.groups[static_cast<std::size_t>(group)];
   if (g.role == role) return;
   // A default colour follows the role (an orange anchor reads as movable); a chosen one stays.
-  if (is_role_default_color(g.role, g.color)) {
-    int earlier = 0;
-    for (int k = 0; k < group; ++k) earlier += doc.session.groups[static_cast<std::size_t>(k)].role == role ? 1 : 0;
-    g.color = group_role_color(role, earlier);
-  }
+  if (is_role_default_color(g.role, g.color)) g.color = unused_role_color(role, doc.session.groups, group);
   g.role = role;
 }
 

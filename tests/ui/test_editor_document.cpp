@@ -146,19 +146,47 @@ TEST_CASE("a group's default colour tells its role, and follows a role switch; a
   for (int k = 0; k < 8; ++k)  // the two roles' palettes share no colour
     for (int j = 0; j < 8; ++j) CHECK(group_role_color(HandleRole::anchor, k) != group_role_color(HandleRole::movable, j));
 
-  ui::set_group_role(doc, 0, HandleRole::anchor);  // no anchor before it: the first anchor colour
-  CHECK(groups[0].color == group_role_color(HandleRole::anchor, 0));
+  ui::set_group_role(doc, 0, HandleRole::anchor);  // "root" wears the first anchor colour: the second
+  CHECK(groups[0].color == group_role_color(HandleRole::anchor, 1));
   ui::set_group_role(doc, 0, HandleRole::movable);
   CHECK(groups[0].color == group_role_color(HandleRole::movable, 0));
 
   // An anchor saved by an earlier version, red: its default too, recoloured by the switch.
   doc.session.groups[1].color = Eigen::Vector3d(0.93, 0.33, 0.29);
   ui::set_group_role(doc, 1, HandleRole::movable);
-  CHECK(groups[1].color == group_role_color(HandleRole::movable, 1));  // "tip" is the movable one before it
+  CHECK(groups[1].color == group_role_color(HandleRole::movable, 2));  // the first no other group wears
   ui::set_group_role(doc, 1, HandleRole::anchor);
 
   doc.session.groups[2].color = Eigen::Vector3d(0.1, 0.9, 0.9);  // chosen by the user
   ui::set_group_role(doc, 2, HandleRole::anchor);
   CHECK(groups[2].role == HandleRole::anchor);
   CHECK(groups[2].color == Eigen::Vector3d(0.1, 0.9, 0.9));
+}
+
+TEST_CASE("a new group takes a default colour no other group wears, also after a deletion") {
+  // The reviewer's steps: two movable groups, the first deleted, a new one made. Counting the
+  // groups of the role had given the new one the survivor's colour.
+  ui::EditorDocument doc = bar_document();
+  const Eigen::MatrixX3d& rest = doc.rest->V;
+  select(doc, {0, 1});
+  ui::add_group_from_selection(doc, HandleRole::movable, "a", rest);
+  select(doc, {2, 3});
+  ui::add_group_from_selection(doc, HandleRole::movable, "b", rest);
+  ui::delete_group(doc, 0);
+  select(doc, {4, 5});
+  ui::add_group_from_selection(doc, HandleRole::movable, "c", rest);
+  const auto& groups = doc.session.groups;
+  REQUIRE(groups.size() == 2);
+  CHECK(groups[0].color == group_role_color(HandleRole::movable, 1));  // b keeps its own
+  CHECK(groups[1].color == group_role_color(HandleRole::movable, 0));  // c: the freed colour
+  // A role switch picks the same way: the first anchor colour nobody wears.
+  select(doc, {6, 7});
+  ui::add_group_from_selection(doc, HandleRole::anchor, "d", rest);
+  ui::set_group_role(doc, 0, HandleRole::anchor);
+  CHECK(groups[0].color == group_role_color(HandleRole::anchor, 1));
+  CHECK(groups[0].color != groups[2].color);
+  // Every colour of the palette worn: the next by count, still a colour of the role.
+  std::vector<HandleGroup> many(10);
+  for (std::size_t i = 0; i < many.size(); ++i) many[i].color = group_role_color(HandleRole::movable, static_cast<int>(i));
+  CHECK(is_role_default_color(HandleRole::movable, unused_role_color(HandleRole::movable, many)));
 }
