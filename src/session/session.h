@@ -145,6 +145,10 @@ inline constexpr double kFarTargetMeshSizes = 1e6;
 /// farther than kFarTargetMeshSizes diagonals of `box` from its centre (a distance whose square
 /// overflows is still measured), else empty: one rule and one wording for targets and poses.
 std::string too_far_from_mesh(const Eigen::Vector3d& point, const BoundingBox& box);
+/// "vertex V D from the mesh's centre, …" for the first of the group's vertices whose target
+/// (or a non-finite one) session_constraints would refuse, else empty. `rest` is #V×3, `box`
+/// its bounding box; the indices must be valid.
+std::string far_target_of_group(const HandleGroup& group, const Eigen::MatrixX3d& rest, const BoundingBox& box);
 
 /// Constraints derived from the groups, in group order then vertex order. `rest` is #V×3 and
 /// must have fingerprint.vertex_count rows.

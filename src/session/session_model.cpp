@@ -150,6 +150,17 @@ std::string too_far_from_mesh(const Eigen::Vector3d& point, const BoundingBox& b
          ")";
 }
 
+std::string far_target_of_group(const HandleGroup& group, const Eigen::MatrixX3d& rest, const BoundingBox& box) {
+  if (group.role == HandleRole::anchor) return {};  // at rest
+  for (const int v : group.vertices) {
+    const Eigen::Vector3d target = group.target_of(rest.row(v).transpose());
+    if (!target.allFinite()) return "vertex " + std::to_string(v) + " at a target that is not finite";
+    if (const std::string far = too_far_from_mesh(target, box); !far.empty())
+      return "vertex " + std::to_string(v) + " " + far;
+  }
+  return {};
+}
+
 Constraints session_constraints(const Session& session, const Eigen::MatrixX3d& rest, const std::string& source) {
   if (!source.empty()) {
     try {

@@ -1518,6 +1518,24 @@ def test_typing_after_quick_select_all(exe, out):
             raise Failure(f"typing into the Translate field also acted as shortcuts: {s['selected']} selected, "
                           f"{selected_before} before")
         log("typing: one click on Translate X, then 0.375 and Enter, moved the group there")
+        # A value every solve would refuse (the arm a billion mesh sizes away) is not taken: the
+        # group stays, the status bar says why, and there is nothing to undo. It had been kept
+        # as an edit, with an input error until undone, and saved so.
+        history = s["history"]
+        ed.click((r[0] + 0.12 * (r[2] - r[0]), (r[1] + r[3]) / 2))
+        ed.frames(3)
+        ed.key("ctrl+a")
+        type_text("1e9")
+        ed.frames(2)
+        ed.key("Return")
+        s = ed.wait("the refusal", lambda s: "Translate refused: it would put vertex" in s["notice"])
+        ed.frames(3)
+        s = ed.status()
+        arm = next(g for g in s["groups"] if g["name"] == "right arm tip")
+        if abs(arm["translation"][0] - 0.375) > 1e-9 or s["history"] != history:
+            raise Failure(f"a refused Translate value changed the group ({arm['translation']}) or the history "
+                          f"({s['history']} entries, {history} before)")
+        log(f"typing: Translate X 1e9 refused, the arm kept at 0.375, no history entry: {s['notice'][:110]}")
         # Capitals and underscores (Shift down and up around each) and the Enter after them in
         # one batch: the Enter lands as soon as after a name typed without Shift, not a frame or
         # two later for each Shift (117 frames for this name, against 8 without capitals).

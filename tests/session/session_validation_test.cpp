@@ -153,8 +153,15 @@ TEST_CASE("session_constraints: anchors at rest, movable groups by their transfo
   const std::string expected = "arm.session.json: groups[1] ('" + h.name + "'): its transform puts vertex 7";
   CHECK_THROWS_WITH_AS(session_constraints(s, rest, "arm.session.json"), doctest::Contains(expected.c_str()),
                        InvalidInputError);
+  // The same rule for one group, as the editor asks before it takes a typed value.
+  CHECK(far_target_of_group(h, rest, bounding_box(rest)).starts_with("vertex 7 1e+09 from the mesh's centre"));
+  CHECK(far_target_of_group(s.groups[0], rest, bounding_box(rest)).empty());  // an anchor stays at rest
   h.translation = Eigen::Vector3d(1e6, 0.0, 0.0);  // about 5e4 mesh sizes: a pose
   CHECK_NOTHROW(session_constraints(s, rest));
+  CHECK(far_target_of_group(h, rest, bounding_box(rest)).empty());
+  h.translation = Eigen::Vector3d(std::numeric_limits<double>::infinity(), 0.0, 0.0);
+  CHECK(far_target_of_group(h, rest, bounding_box(rest)) == "vertex 7 at a target that is not finite");
+  h.translation = Eigen::Vector3d(1e6, 0.0, 0.0);
   h.translation = Eigen::Vector3d(0.0, 0.0, 3.0);
   s.groups[1].vertices.push_back(1);
   CHECK_THROWS_WITH_AS(session_constraints(s, rest), doctest::Contains("groups[1].vertices[2]: vertex 1 is in two groups"),

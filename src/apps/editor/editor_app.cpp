@@ -786,6 +786,15 @@ void EditorApp::mark_changed() {
   stiffness_dirty_ = true;  // undo, redo and open may change the painted rigidity
 }
 
+std::string EditorApp::far_target_of(const HandleGroup& group) {
+  if (!doc_.rest) return {};
+  if (far_check_rest_.lock() != doc_.rest) {
+    far_check_box_ = bounding_box(doc_.rest->V);
+    far_check_rest_ = doc_.rest;
+  }
+  return far_target_of_group(group, doc_.rest->V, far_check_box_);
+}
+
 void EditorApp::commit(const std::string& label) {
   if (doc_version_ == history_version_) keep_pose_in_history();  // an edit committed at once
   ui::EditorDocument entry = doc_;

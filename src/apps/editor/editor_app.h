@@ -506,6 +506,21 @@ class EditorApp {
   std::optional<ui::ModalTransform> modal_;
   HandleGroup modal_start_group_;
   int modal_group_ = -1;
+  /// session_constraints' refusal of `group`'s transform (a vertex a million mesh sizes away),
+  /// or empty: typed values and confirmed grabs it names are refused, not kept as an edit that
+  /// every solve then rejects. The rest's box is cached for the drags of a number field.
+  std::string far_target_of(const HandleGroup& group);
+  std::weak_ptr<const Mesh> far_check_rest_;  // weak: a closed mesh is not kept for its box
+  BoundingBox far_check_box_;
+  bool transform_field_changed_ = false;  ///< the active Transform field changed a value it kept
+  /// The group's transform when the active Transform field was activated: a refused value
+  /// goes back there, since ImGui applies a typed number at each keystroke ("1e9" passes "1").
+  struct GroupTransform {
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  };
+  GroupTransform transform_field_start_;
   std::string modal_text_;
   ui::GizmoMode gizmo_mode_ = ui::GizmoMode::translate;
   ui::GizmoSpace gizmo_space_ = ui::GizmoSpace::world;

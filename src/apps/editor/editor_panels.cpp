@@ -814,7 +814,9 @@ void EditorApp::draw_groups_section() {
         ImGui::SetTooltip("%s%sClick: make active (gizmo). Double-click: select its vertices.",
                           shown != g.name ? g.name.c_str() : "", shown != g.name ? "\n" : "");
       ImGui::TableNextColumn();
-      ImGui::TextColored(g.role == HandleRole::anchor ? ImVec4(0.95f, 0.45f, 0.4f, 1) : ImVec4(0.45f, 0.7f, 1, 1), "%s",
+      // In the hues the roles' default colours come in (anchors blue, movable groups warm):
+      // the red anchor text was left from when anchors were drawn red.
+      ImGui::TextColored(g.role == HandleRole::anchor ? ImVec4(0.45f, 0.7f, 1, 1) : ImVec4(0.98f, 0.66f, 0.3f, 1), "%s",
                          to_string(g.role));
       ImGui::TableNextColumn();
       ImGui::Text("%zu", g.vertices.size());
@@ -922,33 +924,58 @@ void EditorApp::draw_transform_section() {
   const double step = snap_.translate_step;
   ImGui::SetNextItemWidth(-80);
   const CoordinateFormat t_format = coordinate_format(t);
-  if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         t_format.format, t_format.flags)) {
-    g.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  // A value every solve would refuse (a vertex a million mesh sizes away) is not taken: the
+  // group keeps its transform, the status bar says why, and no history entry is made.
+  const GroupTransform frame_start{g.translation, g.rotation, g.pivot};
+  const auto take_unless_far = [&](const char* field, const auto& apply) {
+    if (ImGui::IsItemActivated()) transform_field_start_ = frame_start;
+    apply();
+    if (const std::string far = far_target_of(g); !far.empty()) {
+      g.translation = transform_field_start_.translation;
+      g.rotation = transform_field_start_.rotation;
+      g.pivot = transform_field_start_.pivot;
+      transform_field_changed_ = false;  // back where the edit began: nothing to commit
+      show_notice(std::string(field) + " refused: it would put " + far);
+      touch();
+      return;
+    }
+    transform_field_changed_ = true;
     touch();
-  }
+  };
+  const auto note_start = [&] {
+    if (ImGui::IsItemActivated()) transform_field_start_ = frame_start;
+  };
+  const auto commit_if_changed = [&](const std::string& label) {
+    if (transform_field_changed_) commit(label);
+    transform_field_changed_ = false;
+  };
+  if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
+                         t_format.format, t_format.flags))
+    take_unless_far("Translate", [&] { g.translation = Eigen::Vector3d(t[0], t[1], t[2]); });
+  note_start();
   note_widget("transform.translate");  // the three fields and the label, X leftmost
-  if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit translation of " + g.name);
+  if (ImGui::IsItemDeactivatedAfterEdit()) commit_if_changed("Edit translation of " + g.name);
   Eigen::Vector3d e = euler_degrees(g.rotation);
   double r[3] = {shown(e.x(), 2), shown(e.y(), 2), shown(e.z(), 2)};
   ImGui::SetNextItemWidth(-80);
-  if (ImGui::DragScalarN("Rotate XYZ°", ImGuiDataType_Double, r, 3, 0.5f, nullptr, nullptr, "%.2f")) {
-    g.rotation = from_euler_degrees(Eigen::Vector3d(r[0], r[1], r[2]));
-    touch();
-  }
-  if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit rotation of " + g.name);
+  if (ImGui::DragScalarN("Rotate XYZ°", ImGuiDataType_Double, r, 3, 0.5f, nullptr, nullptr, "%.2f"))
+    take_unless_far("Rotate", [&] { g.rotation = from_euler_degrees(Eigen::Vector3d(r[0], r[1], r[2])); });
+  note_start();
+  if (ImGui::IsItemDeactivatedAfterEdit()) commit_if_changed("Edit rotation of " + g.name);
   double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
   const CoordinateFormat p_format = coordinate_format(p);
   if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
                          p_format.format, p_format.flags)) {
-    // Moving the pivot must not move the vertices: compensate the translation.
-    const Eigen::Vector3d np(p[0], p[1], p[2]);
-    const Eigen::Matrix3d R = g.rotation.normalized().toRotationMatrix();
-    g.translation += (R - Eigen::Matrix3d::Identity()) * (np - g.pivot);
-    g.pivot = np;
-    touch();
+    take_unless_far("Pivot", [&] {
+      // Moving the pivot must not move the vertices: compensate the translation.
+      const Eigen::Vector3d np(p[0], p[1], p[2]);
+      const Eigen::Matrix3d R = g.rotation.normalized().toRotationMatrix();
+      g.translation += (R - Eigen::Matrix3d::Identity()) * (np - g.pivot);
+      g.pivot = np;
+    });
   }
+  note_start();
   note_widget("transform.pivot");
   if (ImGui::IsItemHovered()) {
     // Read as Blender's pivot (where the gizmo is) it looks stale after a move: say what it is.
@@ -957,7 +984,7 @@ void EditorApp::draw_transform_section() {
                       "The gizmo sits at pivot + translation: %.4g %.4g %.4g",
                       shown(at.x(), 4), shown(at.y(), 4), shown(at.z(), 4));
   }
-  if (ImGui::IsItemDeactivatedAfterEdit()) commit("Edit pivot of " + g.name);
+  if (ImGui::IsItemDeactivatedAfterEdit()) commit_if_changed("Edit pivot of " + g.name);
   ImGui::TextDisabled("Snapping (hold Ctrl while dragging)");
   float grid = static_cast<float>(snap_.translate_step);
   ImGui::SetNextItemWidth(100);

@@ -221,6 +221,10 @@ void EditorApp::finish_modal(bool confirm) {
   const bool grab = modal_->kind() == ui::ModalKind::grab;
   modal_.reset();
   auto& group = doc_.session.groups[static_cast<std::size_t>(modal_group_)];
+  if (const std::string far = confirm ? far_target_of(group) : std::string(); !far.empty()) {
+    show_notice(std::string(grab ? "Grab" : "Rotate") + " refused: it would put " + far);
+    confirm = false;
+  }
   if (!confirm) {
     group = modal_start_group_;
     return_to_current_entry();
