@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -50,6 +51,12 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
   const peer::PeerEnergy cgal_variant = options.run_peer ? cgal_energy_for(options.energy)
                                                          : peer::PeerEnergy::original_arap;
 
+  // A custom scenario's files are read first: a mistake in them is said at once, not after the
+  // seconds the bandwidth takes.
+  std::optional<BenchScenario> file_scenario;
+  if (!options.smoke && !options.mesh_path.empty())
+    file_scenario = make_file_scenario(options.mesh_path, options.constraints_path);
+
   const MachineFacts facts = gather_machine_facts();
   // Three arrays of 256 MiB, far beyond any cache (64 MiB ones still showed cache effects on
   // this machine); the smoke run only needs the code path exercised.
@@ -68,7 +75,7 @@ int run_bench(const BenchOptions& options, std::FILE* out) {
   bool all_ok = true;
   for (const std::string& name : names) {
     BenchScenario scenario = name == "smoke" ? make_smoke_scenario()
-                             : name == "file" ? make_file_scenario(options.mesh_path, options.constraints_path)
+                             : name == "file" ? std::move(*file_scenario)
                                               : make_standard_scenario(name, meshes);
     PeerRunOptions run_options;
     run_options.max_iterations = options.smoke ? std::min(options.max_iterations, 10) : options.max_iterations;

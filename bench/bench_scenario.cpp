@@ -64,7 +64,9 @@ BenchScenario make_file_scenario(const std::filesystem::path& mesh_path,
                                  const std::filesystem::path& constraints_path) {
   BenchScenario s;
   s.mesh = read_mesh(mesh_path);
-  const Constraints c = read_constraints_file(constraints_path, s.mesh.num_vertices());
+  std::vector<int> lines;
+  const Constraints c = read_constraints_file(constraints_path, s.mesh.num_vertices(), &lines);
+  refuse_far_targets(c, lines, s.mesh.V, constraints_path);
   std::vector<Eigen::Index> moved_rows;
   for (std::size_t k = 0; k < c.indices.size(); ++k) {
     const auto r = static_cast<Eigen::Index>(k);

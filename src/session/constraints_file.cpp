@@ -15,6 +15,7 @@
 #include "geometry/errors.h"
 #include "geometry/file_reading.h"
 #include "geometry/number_parsing.h"
+#include "session/session.h"
 
 namespace arapedit {
 namespace {
@@ -125,6 +126,17 @@ void write_constraints_file(const std::filesystem::path& path, const Constraints
         << constraints.targets(row, 1) << ' ' << constraints.targets(row, 2) << "\n";
   }
   write_file_atomically(path, out.str());
+}
+
+void refuse_far_targets(const Constraints& constraints, const std::vector<int>& lines, const Eigen::MatrixX3d& rest,
+                        const std::filesystem::path& path) {
+  const BoundingBox box = bounding_box(rest);
+  for (std::size_t k = 0; k < constraints.indices.size(); ++k)
+    if (const std::string far =
+            too_far_from_mesh(constraints.targets.row(static_cast<Eigen::Index>(k)).transpose(), box);
+        !far.empty())
+      throw InvalidInputError(path.string() + ":" + std::to_string(lines.at(k)) + ": the target of vertex " +
+                              std::to_string(constraints.indices[k]) + " is " + far);
 }
 
 }  // namespace arapedit

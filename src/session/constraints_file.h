@@ -17,6 +17,12 @@ namespace arapedit {
 Constraints read_constraints_file(const std::filesystem::path& path, int num_vertices,
                                   std::vector<int>* lines = nullptr);
 
+/// A target over a million mesh sizes from `rest`'s box (too_far_from_mesh, the rule a
+/// session's groups follow) is a mistake: \throw InvalidInputError "PATH:LINE: the target of
+/// vertex V is …", with `lines` as read_constraints_file gave them.
+void refuse_far_targets(const Constraints& constraints, const std::vector<int>& lines, const Eigen::MatrixX3d& rest,
+                        const std::filesystem::path& path);
+
 /// Writes atomically with full double precision (round-trips exactly). \throw IOError.
 void write_constraints_file(const std::filesystem::path& path, const Constraints& constraints);
 

@@ -28,6 +28,15 @@ if(TARGET arapedit_bench)
     COMMAND arapedit bench --smoke --json ${bench_cli_out}/no-such-folder/x.json)
   set_tests_properties(peer_cli_bench_json_folder_checked_first PROPERTIES LABELS peer
     PASS_REGULAR_EXPRESSION "x.json: the folder .*no-such-folder does not exist" FAIL_REGULAR_EXPRESSION "precompute")
+  # A custom scenario's target over a million mesh sizes away is named by its file and line
+  # (as deform names it), before the bandwidth is measured.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/far.constraints.txt "1\n0 0 1e200 0\n")
+  add_test(NAME peer_cli_bench_names_far_target
+    COMMAND arapedit bench --mesh ${PROJECT_SOURCE_DIR}/assets/bar.obj
+            --constraints ${CMAKE_CURRENT_BINARY_DIR}/far.constraints.txt --no-peer)
+  set_tests_properties(peer_cli_bench_names_far_target PROPERTIES LABELS peer
+    PASS_REGULAR_EXPRESSION "far.constraints.txt:2: the target of vertex 0 is 1e\\+200 from the mesh's centre"
+    FAIL_REGULAR_EXPRESSION "memory bandwidth|precompute")
   add_test(NAME peer_cli_bench_smoke_refuses_scenario COMMAND arapedit bench --smoke --scenario armadillo16)
   set_tests_properties(peer_cli_bench_smoke_refuses_scenario PROPERTIES LABELS peer
     PASS_REGULAR_EXPRESSION "--smoke runs the generated bar; it takes no --scenario" FAIL_REGULAR_EXPRESSION "precompute")

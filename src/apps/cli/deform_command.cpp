@@ -76,20 +76,6 @@ void refuse_options_of_other_energies(const DeformArguments& args, EnergyVariant
   if (args.given_lambda && energy != EnergyVariant::material) refuse("--lambda", EnergyVariant::material);
 }
 
-// A constraints file's target over a million mesh sizes away (kFarTargetMeshSizes, as a
-// session's groups): a mistake, named by its file and line, rather than a solve that fails on
-// an energy whose squared distances overflowed (or a spike).
-void refuse_far_targets(const Constraints& constraints, const std::vector<int>& lines, const Mesh& mesh,
-                        const std::string& source) {
-  const BoundingBox box = bounding_box(mesh.V);
-  for (std::size_t k = 0; k < constraints.indices.size(); ++k)
-    if (const std::string far =
-            too_far_from_mesh(constraints.targets.row(static_cast<Eigen::Index>(k)).transpose(), box);
-        !far.empty())
-      throw InvalidInputError(source + ":" + std::to_string(lines[k]) + ": the target of vertex " +
-                              std::to_string(constraints.indices[k]) + " is " + far);
-}
-
 void write_deformed(const std::string& output, const Mesh& mesh, const Eigen::MatrixX3d& positions) {
   Mesh out = mesh;
   out.V = positions;
@@ -167,7 +153,7 @@ void run_deform(const DeformArguments& args) {
     for (const auto& w : read_report.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.mesh.c_str(), w.c_str());
     std::vector<int> lines;
     constraints = read_constraints_file(args.constraints, mesh.num_vertices(), &lines);
-    refuse_far_targets(constraints, lines, mesh, args.constraints);
+    refuse_far_targets(constraints, lines, mesh.V, args.constraints);
     options.max_iterations = args.iterations;
     options.relative_tolerance = args.tolerance;
   }
