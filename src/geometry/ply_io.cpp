@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <bit>
 #include <climits>
+#include <cstdint>
 #include <cstring>
+#include <string>
+#include <utility>
 
 #include "geometry/mesh_io_common.h"
 
@@ -41,6 +44,34 @@ std::size_t type_size(Type t) {
 }
 
 bool is_integer(Type t) { return t != Type::f32 && t != Type::f64; }
+
+std::pair<std::int64_t, std::int64_t> integer_range(Type t) {
+  switch (t) {
+    case Type::i8: return {-128, 127};
+    case Type::u8: return {0, 255};
+    case Type::i16: return {-32768, 32767};
+    case Type::u16: return {0, 65535};
+    case Type::i32: return {INT32_MIN, INT32_MAX};
+    case Type::u32: return {0, UINT32_MAX};
+    case Type::f32: case Type::f64: break;
+  }
+  return {INT64_MIN, INT64_MAX};
+}
+
+/// The PLY spelling of `t` for messages (the short names: uchar, int, ...).
+std::string type_name(Type t) {
+  switch (t) {
+    case Type::i8: return "char";
+    case Type::u8: return "uchar";
+    case Type::i16: return "short";
+    case Type::u16: return "ushort";
+    case Type::i32: return "int";
+    case Type::u32: return "uint";
+    case Type::f32: return "float";
+    case Type::f64: return "double";
+  }
+  return "double";
+}
 
 struct Property {
   std::string name;
@@ -161,6 +192,11 @@ class ValueReader {
     if (is_integer(t)) {
       std::int64_t x = 0;
       if (!parse_int(tok, x)) fail_here("expected an integer, found '" + printable(tok) + "'");
+      // As binary could not hold it: a uchar of 300 is a header that does not describe the
+      // data, not a value to take (a list count of 300 had been read as one, "truncated").
+      if (const auto [low, high] = integer_range(t); x < low || x > high)
+        fail_here("value " + std::to_string(x) + " does not fit the header's " + type_name(t) + " [" +
+                  std::to_string(low) + ", " + std::to_string(high) + "]");
       return static_cast<double>(x);
     }
     double v = 0;

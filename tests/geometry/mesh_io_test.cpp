@@ -480,6 +480,15 @@ TEST_CASE("PLY error messages") {
       {head + "0 0 0 7\n1 0 0\n0 1 0\n3 0 1 2\n",
        ":10: vertex 0: more values on the line than the header's vertex properties take (3 read)"},
       {head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n", ":13: face 0: the line ends after 3 value(s)"},
+      // ASCII integers within their declared type, as binary holds them: a uchar count of 300
+      // had been read as 300 ("truncated"), and a uchar coordinate of -1 taken as -1.
+      {head + "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", ":13: face 0: value 300 does not fit the header's uchar [0, 255]"},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar x\nproperty short y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 -32769 0\n0 1 0\n3 0 1 2\n",
+       ":11: vertex 1: value -32769 does not fit the header's short [-32768, 32767]"},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar x\nproperty short y\nproperty float z\n"
+       "element face 1\nproperty list uchar uint vertex_indices\nend_header\n255 -32768 0\n1 32767 0\n0 1 0\n3 0 1 2\n",
+       nullptr},  // the ends of the ranges
       {head + "0 0 0  \r\n1 0 0\t\r\n\n0 1 0\r\n3 0 1 2 \r\n", nullptr},  // spaces, CRLF, a blank line
       {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11: vertex 1: non-numeric token 'zero'"},
       {head + "0 0 0\n1 0 0\n0 1 -inf\n3 0 1 2\n", ":12: vertex 2: value '-inf' is not finite"},
