@@ -202,6 +202,8 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
   }
 
   std::vector<int> poly;
+  std::int64_t faces_with_extra_values = 0;
+  std::size_t first_face_with_extra_values = 0;
   b.tris.reserve(3 * std::min(static_cast<std::size_t>(nf), cursor.bytes_left() / 8));
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!next_significant(cursor, line))
@@ -233,9 +235,15 @@ Mesh read_off(const std::string& file, std::string_view data, MeshReadReport* re
              "face index " + std::to_string(idx) + " out of range [0, " + std::to_string(nv) + ")");
       poly.push_back(static_cast<int>(idx));
     }
-    // Anything after the indices is a per-face colour, which we do not keep.
+    // Anything after the indices is a per-face colour (or not one: "junk"), not kept: said, as
+    // the vertex lines' extra values are.
+    if (ft.next(t) && faces_with_extra_values++ == 0) first_face_with_extra_values = cursor.line_number();
     b.add_polygon(poly.data(), nullptr, nullptr, poly.size());
   }
+  if (faces_with_extra_values > 0)
+    b.warnings.push_back("ignored what follows the vertex indices (a per-face colour is not kept) on " +
+                         std::to_string(faces_with_extra_values) + " face line(s), from line " +
+                         std::to_string(first_face_with_extra_values));
   if (h.normal) b.tri_normal = b.tris;
   if (h.st) b.tri_uv = b.tris;
 

@@ -125,6 +125,19 @@ TEST_CASE("OBJ vertex colours outside 0..1 are clamped with a warning, as OFF's 
   CHECK(warned);
 }
 
+TEST_CASE("OFF: what follows a face's indices (a per-face colour, or junk) is dropped with a warning") {
+  MeshReadReport report;
+  const Mesh m = read_mesh_from_buffer("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2 255 0 0\n3 1 3 2 junk\n",
+                                       "f.off", &report);
+  CHECK(m.num_faces() == 2);
+  REQUIRE(report.warnings.size() == 1);
+  CHECK(report.warnings[0] ==
+        "ignored what follows the vertex indices (a per-face colour is not kept) on 2 face line(s), from line 7");
+  MeshReadReport clean;
+  (void)read_mesh_from_buffer("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "c.off", &clean);
+  CHECK(clean.warnings.empty());
+}
+
 TEST_CASE("OFF round trip is bit-exact; COFF when colours are present") {
   auto dir = arapedit::test::scratch_dir("off_round_trip");
   Mesh m = random_mesh(40, 70, false, 4);
