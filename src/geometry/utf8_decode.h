@@ -4,6 +4,7 @@
 // sequence is consumed one byte at a time (as a terminal shows one replacement character per
 // bad byte). Thread-safety: pure functions.
 #include <cstddef>
+#include <string>
 #include <string_view>
 
 namespace arapedit {
@@ -35,6 +36,27 @@ constexpr char32_t next_code_point(std::string_view text, std::size_t& i) {
   }
   i += static_cast<std::size_t>(length);
   return c;
+}
+
+/// `text` with each malformed byte and each control character (below 0x20, and 0x7F) written
+/// as \xNN, valid UTF-8 kept: safe to print in a message quoting a file's bytes.
+inline std::string with_bad_bytes_escaped(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t start = i;
+    const char32_t c = next_code_point(text, i);
+    if (c == kMalformedUtf8 || c < 0x20 || c == 0x7F) {
+      const auto byte = static_cast<unsigned char>(text[start]);
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 15];
+    } else {
+      out.append(text.substr(start, i - start));
+    }
+  }
+  return out;
 }
 
 }  // namespace arapedit

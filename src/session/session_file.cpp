@@ -47,6 +47,7 @@
 #include "geometry/number_parsing.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/utf8_decode.h"
 #include "geometry/file_reading.h"
 #include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
@@ -491,6 +492,7 @@ json parse_json_text(std::string_view text, const std::string& source) {
     // nlohmann prefixes "[json.exception.parse_error.101] parse error at line L, column C: ".
     const auto colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
+    what = with_bad_bytes_escaped(what);  // its "last read: '…'" quotes the file's raw bytes
     std::string hint;
     if (text.find("NaN") != std::string_view::npos || text.find("Infinity") != std::string_view::npos)
       hint = " (NaN and Infinity are not valid JSON numbers)";

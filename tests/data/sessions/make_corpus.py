@@ -93,7 +93,9 @@ text("plain_text.json", "hello session\n", "error", "not valid JSON")
 text("truncated.json", valid[: len(valid) // 2], "error", "not valid JSON")
 text("trailing_garbage.json", valid + "}}\n", "error", "not valid JSON")
 text("binary_garbage.json", bytes(range(256)) * 4, "error", ":1: NUL byte: this is binary data, not a session (JSON text)")
-text("invalid_utf8_name.json", valid.replace('"base"', '"ba\xff\xfese"').encode("latin-1"), "error", "not valid JSON")
+# The message quotes the bad byte escaped, not raw (which garbled the terminal).
+text("invalid_utf8_name.json", valid.replace('"base"', '"ba\xff\xfese"').encode("latin-1"), "error",
+     "not valid JSON: syntax error while parsing value - invalid string: ill-formed UTF-8 byte; last read: '\"ba\\xff'")
 text("nan_literal.json", valid.replace('"translation": [\n        0,\n        0,\n        0.5', '"translation": [\n        NaN,\n        0,\n        0.5'), "error", "NaN and Infinity are not valid JSON numbers")
 text("infinity_literal.json", valid.replace('"tolerance": 1e-06', '"tolerance": Infinity'), "error", "NaN and Infinity are not valid JSON numbers")
 text("number_overflow.json", valid.replace('"tolerance": 1e-06', '"tolerance": 1e999'), "error", ":14:18: the number 1e999 is beyond double's range")
