@@ -43,6 +43,13 @@ if(TARGET arapedit)
   add_test(NAME editor_cli_echoes_refused_value COMMAND arapedit --msaa 99)
   set_tests_properties(editor_cli_echoes_refused_value PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "--msaa expects an integer in 0..16, got '99'")
+  # Without a display, a file that does not exist is named beside the display's error.
+  if(ARAPEDIT_BUILD_GUI)
+    add_test(NAME editor_cli_no_display_names_missing_file
+      COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY $<TARGET_FILE:arapedit> no-such-mesh.obj)
+    set_tests_properties(editor_cli_no_display_names_missing_file PROPERTIES LABELS session
+      PASS_REGULAR_EXPRESSION "cannot initialise GLFW .*; and no-such-mesh.obj does not exist")
+  endif()
   add_test(NAME session_cli_info_of_a_mesh COMMAND arapedit session info ${PROJECT_SOURCE_DIR}/assets/cactus.obj)
   set_tests_properties(session_cli_info_of_a_mesh PROPERTIES LABELS session
     PASS_REGULAR_EXPRESSION "cactus.obj: a mesh \\(.obj\\), not a session")

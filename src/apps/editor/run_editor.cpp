@@ -177,7 +177,15 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
   launch.editor.assets_dir = ARAPEDIT_ASSETS_DIR;
   try {
     if (!glfwInit()) {
-      std::fprintf(stderr, "arapedit: error: cannot initialise GLFW (no display? use a subcommand for headless work)\n");
+      // The file named is checked too: with a display its error would have been the first thing
+      // the editor said, and it is the likelier mistake.
+      std::error_code ec;
+      const bool file_missing = launch.editor.file && !std::filesystem::exists(*launch.editor.file, ec);
+      std::fprintf(stderr,
+                   "arapedit: error: cannot initialise GLFW (no display? use a subcommand for headless work: deform, "
+                   "render, session, bench)%s%s%s\n",
+                   file_missing ? "; and " : "", file_missing ? launch.editor.file->string().c_str() : "",
+                   file_missing ? " does not exist" : "");
       return 1;
     }
     if (!launch.window_given) {
