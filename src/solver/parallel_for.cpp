@@ -1,10 +1,14 @@
 #include "solver/parallel_for.h"
 
 #include <algorithm>
+#include <string>
+#include <system_error>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
+
+#include "geometry/errors.h"
 
 namespace arapedit {
 
@@ -33,16 +37,29 @@ bool spin_until(const Ready& ready) {
 }  // namespace
 
 ParallelFor::ParallelFor(int threads) {
-  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  try {
+    for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  } catch (const std::system_error& e) {
+    // The workers started are joined (a joinable thread's destructor would end the process),
+    // and the failure says what to change.
+    const std::size_t started = workers_.size() + 1;  // the caller's thread counts
+    stop_workers();
+    throw SolverError("cannot start solver thread " + std::to_string(started + 1) + " of " +
+                      std::to_string(threads) + " (" + e.what() +
+                      "): use fewer threads, or raise the limit on this process's threads");
+  }
 }
 
-ParallelFor::~ParallelFor() {
+ParallelFor::~ParallelFor() { stop_workers(); }
+
+void ParallelFor::stop_workers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_.store(true);
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
+  workers_.clear();
 }
 
 void ParallelFor::worker_loop(int index) {

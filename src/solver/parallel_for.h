@@ -53,6 +53,7 @@ class ParallelFor {
 
  private:
   void worker_loop(int index);
+  void stop_workers();  // joins every worker started
   void dispatch(std::size_t n, const std::function<void(std::size_t, std::size_t, int)>& body);
 
   std::vector<std::thread> workers_;

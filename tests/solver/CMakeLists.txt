@@ -75,6 +75,13 @@ if(TARGET arapedit)
             sh ${solver_cli_out} $<TARGET_FILE:arapedit> ${PROJECT_SOURCE_DIR}/assets)
   set_tests_properties(solver_cli_file_size_limit PROPERTIES LABELS solver
     PASS_REGULAR_EXPRESSION "refused; old output kept; no temporary left")
+  # Threads that cannot start (here: address space for their stacks) are an error naming what
+  # to change; a partly started pool had ended the process in a hang (joinable threads).
+  add_test(NAME solver_cli_thread_limit
+    COMMAND sh -c "ulimit -v 600000; exec \"$0\" deform \"$1/bar.obj\" -c \"$1/bar.constraints.txt\" --threads 1024 -q -o \"$2/never.obj\""
+            $<TARGET_FILE:arapedit> ${PROJECT_SOURCE_DIR}/assets ${solver_cli_out})
+  set_tests_properties(solver_cli_thread_limit PROPERTIES LABELS solver TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "cannot start solver thread [0-9]+ of 1024 \\(.*\\): use fewer threads")
   # A session's own energy is not replaced by the estimate's: named, as the energies' other
   # options are (it had solved a material session with r-ring, without a word).
   add_test(NAME solver_cli_ring_radius_auto_of_a_session
