@@ -389,6 +389,10 @@ def test_edit(exe, out):
 
         def check_mid_drag():
             mid_drag.update(ed.wait("the simplified surface while dragging", lambda s: s["drawing_simplified"]))
+            # The HUD reads out the drag so far, as Blender's header does.
+            text = ed.wait("the drag's readout", lambda s: s.get("gizmo_drag_text", "").startswith("Move X: ")
+                           and "(distance 0)" not in s["gizmo_drag_text"])["gizmo_drag_text"]
+            log(f"mid-drag HUD: {text}")
 
         before_move = ed.settled()
         before_move_pose = before_move["pose"]

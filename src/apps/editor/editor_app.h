@@ -501,6 +501,8 @@ class EditorApp {
   Eigen::Vector2d press_ = Eigen::Vector2d::Zero(), last_mouse_ = Eigen::Vector2d::Zero();
   bool press_shift_ = false, press_ctrl_ = false;
   std::optional<ui::GizmoDrag> gizmo_drag_;
+  ui::GizmoDelta gizmo_delta_;  ///< the drag's transform so far, for the HUD's readout
+  [[nodiscard]] std::string gizmo_drag_text() const;
   HandleGroup drag_start_group_;
   int drag_group_ = -1;
   std::optional<ui::ModalTransform> modal_;

@@ -1709,6 +1709,7 @@ void EditorApp::write_debug_status() {
         const auto p = view.project(positions_.row(probe_vertex_).transpose());
         j["probe"] = {{"vertex", probe_vertex_}, {"pixel", {p.pixel.x(), p.pixel.y()}}};
       }
+      if (drag_ == Drag::gizmo && gizmo_drag_) j["gizmo_drag_text"] = gizmo_drag_text();  // the HUD's readout
       if (const auto layout = gizmo_layout()) {
         nlohmann::json gizmo;
         gizmo["center"] = {layout->center().x(), layout->center().y()};

@@ -198,6 +198,31 @@ void EditorApp::frame_view(bool selection_only) {
   if (vertices.empty()) camera_.scene_radius = 0.5 * box.diagonal();
 }
 
+// What a gizmo drag has done so far, as Blender's header says it ("Rotate Z: -46.5°"): the
+// Transform panel shows the group's whole transform as Euler angles, which do not tell how
+// far one drag turned.
+std::string EditorApp::gizmo_drag_text() const {
+  using ui::GizmoPart;
+  const GizmoPart part = gizmo_drag_->part();
+  char text[160];
+  if (part >= GizmoPart::ring_x) {
+    const char* about = part == GizmoPart::ring_x   ? "Rotate X"
+                        : part == GizmoPart::ring_y ? "Rotate Y"
+                        : part == GizmoPart::ring_z ? "Rotate Z"
+                        : part == GizmoPart::ring_view ? "Rotate about the view"
+                                                       : "Rotate freely";
+    std::snprintf(text, sizeof text, "%s: %.1f°   (Ctrl snaps, Esc or right-click cancels)", about,
+                  gizmo_delta_.angle * 180.0 / std::numbers::pi);
+  } else {
+    const Eigen::Vector3d& t = gizmo_delta_.translation;
+    const char* along = part == GizmoPart::axis_x ? "Move X" : part == GizmoPart::axis_y ? "Move Y"
+                        : part == GizmoPart::axis_z ? "Move Z" : part == GizmoPart::screen ? "Move" : "Move in plane";
+    std::snprintf(text, sizeof text, "%s: %.4g %.4g %.4g (distance %.4g)   (Ctrl snaps, Esc or right-click cancels)",
+                  along, t.x(), t.y(), t.z(), t.norm());
+  }
+  return text;
+}
+
 void EditorApp::start_modal(ui::ModalKind kind) {
   const int g = gizmo_group();
   if (g < 0) {
@@ -438,6 +463,7 @@ void EditorApp::handle_viewport_input() {
         drag_start_group_ = doc_.session.groups[static_cast<std::size_t>(drag_group_)];
         gizmo_drag_.emplace(hovered_part_, ui::group_gizmo_pose(drag_start_group_, gizmo_space_), screen_view(),
                             press_, gizmo_style_.radius);
+        gizmo_delta_ = {};
         drag_ = Drag::gizmo;
       } else if (io.KeyAlt) {
         drag_ = Drag::orbit;
@@ -480,6 +506,7 @@ void EditorApp::handle_viewport_input() {
         return;
       }
       const ui::GizmoDelta d = gizmo_drag_->update(m, snap);
+      gizmo_delta_ = d;
       doc_.session.groups[static_cast<std::size_t>(drag_group_)] = ui::apply_delta(drag_start_group_, d);
       touch();
       break;
@@ -810,7 +837,9 @@ void EditorApp::draw_overlays() {
                        : tool_ == Tool::ring ? ring_mode
                                              : "Click a vertex to select  ·  B box  ·  C brush  ·  Ctrl+G make handle";
     if (modal_) mode = modal_text_;
-    hud_line(next_y, modal_ ? rgba(1.0f, 0.85f, 0.3f) : rgba(0.92f, 0.94f, 0.97f, 0.9f), mode.c_str());
+    if (drag_ == Drag::gizmo && gizmo_drag_) mode = gizmo_drag_text();
+    const bool transforming = modal_ || (drag_ == Drag::gizmo && gizmo_drag_);
+    hud_line(next_y, transforming ? rgba(1.0f, 0.85f, 0.3f) : rgba(0.92f, 0.94f, 0.97f, 0.9f), mode.c_str());
   }
 }
 
