@@ -121,6 +121,53 @@ std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc)
   return taken;
 }
 
+GroupMembershipChange add_selection_to_group(EditorDocument& doc, int group) {
+  check_group(doc, group);
+  const std::string name = doc.session.groups[static_cast<std::size_t>(group)].name;
+  std::vector<std::uint8_t> in_group(static_cast<std::size_t>(doc.rest->num_vertices()), 0);
+  for (int v : doc.session.groups[static_cast<std::size_t>(group)].vertices) in_group[static_cast<std::size_t>(v)] = 1;
+  std::vector<int> added;
+  for (int v : doc.selection.indices())
+    if (!in_group[static_cast<std::size_t>(v)]) added.push_back(v);
+  if (added.empty())
+    throw InvalidInputError(doc.selection.empty() ? "add to '" + name + "': no vertices are selected"
+                                                  : "add to '" + name + "': every selected vertex is in it already");
+  std::vector<std::uint8_t> moving(in_group.size(), 0);
+  for (int v : added) moving[static_cast<std::size_t>(v)] = 1;
+  std::vector<HandleGroup> groups;
+  int index = -1;
+  for (std::size_t g = 0; g < doc.session.groups.size(); ++g) {
+    HandleGroup kept = doc.session.groups[g];
+    if (static_cast<int>(g) == group) {
+      kept.vertices.insert(kept.vertices.end(), added.begin(), added.end());
+      std::sort(kept.vertices.begin(), kept.vertices.end());
+      index = static_cast<int>(groups.size());
+    } else {
+      std::erase_if(kept.vertices, [&](int v) { return moving[static_cast<std::size_t>(v)] != 0; });
+      if (kept.vertices.empty()) continue;
+    }
+    groups.push_back(std::move(kept));
+  }
+  doc.session.groups = std::move(groups);
+  doc.active_group = index;
+  return {index, static_cast<int>(added.size())};
+}
+
+GroupMembershipChange remove_selection_from_group(EditorDocument& doc, int group) {
+  check_group(doc, group);
+  HandleGroup& g = doc.session.groups[static_cast<std::size_t>(group)];
+  std::vector<int> kept;
+  for (int v : g.vertices)
+    if (!doc.selection.contains(v)) kept.push_back(v);
+  const int removed = static_cast<int>(g.vertices.size() - kept.size());
+  if (removed == 0) throw InvalidInputError("remove from '" + g.name + "': none of its vertices is selected");
+  if (kept.empty())
+    throw InvalidInputError("remove from '" + g.name + "': every one of its vertices is selected (delete the group instead)");
+  g.vertices = std::move(kept);
+  doc.active_group = group;
+  return {group, removed};
+}
+
 void delete_group(EditorDocument& doc, int group) {
   check_group(doc, group);
   doc.session.groups.erase(doc.session.groups.begin() + group);

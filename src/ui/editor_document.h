@@ -69,6 +69,20 @@ std::vector<GroupTakenFrom> groups_taken_by_selection(const EditorDocument& doc)
 
 /// \throw InvalidInputError for an index out of range (for all functions taking `group`).
 void delete_group(EditorDocument& doc, int group);
+/// What a change of a group's vertices did: the group's index afterwards (groups emptied by
+/// the change are removed before it) and how many vertices it gained or lost.
+struct GroupMembershipChange {
+  int group = -1;
+  int vertices = 0;
+};
+/// Adds the selected vertices that are not yet the group's (taking them from other groups, as
+/// a new group does; groups left empty are removed) and makes it active. Its transform stays,
+/// so an added vertex goes where the transform takes its rest position. \throw
+/// InvalidInputError when no selected vertex is outside the group.
+GroupMembershipChange add_selection_to_group(EditorDocument& doc, int group);
+/// Removes the selected vertices from the group and makes it active. \throw InvalidInputError
+/// when none of its vertices is selected, or all are (that is deleting it, said so).
+GroupMembershipChange remove_selection_from_group(EditorDocument& doc, int group);
 /// Blanks around `name` are dropped; a name left empty, or one another group has, is refused
 /// (messages and the history name groups by name: two alike could not be told apart).
 /// Returns the name given.

@@ -1650,6 +1650,26 @@ def test_brush_sweep(exe, out):
         log(f"brush: B then C leaves the brush on; a stroke from off the mesh onto it selects {from_off} vertices")
         if from_off <= 0:
             raise Failure("a brush stroke that started off the mesh selected nothing (it orbited the view?)")
+        # The stroke's vertices (on the arm's tip) out of the arm's group and back in (Blender's
+        # Remove / Assign): the group keeps its name and transform; Ctrl+Z takes a change back.
+        ed.click_widget("group.1")
+        s = ed.wait("the arm's group active, the stroke kept", lambda s: s["active_group"] == 1 and s["selected"] > 0)
+        arm_before, history, stroke_count = s["groups"][1], s["history"], s["selected"]
+        ed.click_widget("group.remove_selected")
+        s = ed.wait("the stroke removed from the arm", lambda s: s["history"] == history + 1)
+        removed = arm_before["vertices"] - s["groups"][s["active_group"]]["vertices"]
+        if removed <= 0:
+            raise Failure(f"Remove selected: the arm kept {s['groups'][s['active_group']]['vertices']} vertices ({s['notice']!r})")
+        ed.click_widget("group.add_selected")
+        s = ed.wait("the stroke added back", lambda s: s["history"] == history + 2)
+        arm = s["groups"][s["active_group"]]
+        if arm["name"] != arm_before["name"] or arm["translation"] != arm_before["translation"] \
+                or arm["vertices"] != arm_before["vertices"]:
+            raise Failure(f"Add selected: the group went from {arm_before} to {arm}")
+        ed.key("ctrl+z")
+        s = ed.wait("the addition undone", lambda s: s["groups"][s["active_group"]]["vertices"] == arm_before["vertices"] - removed)
+        log(f"brush: Remove selected took {removed} of the stroke's {stroke_count} vertices from the arm's group, "
+            f"Add selected gave them back ({arm['vertices']}, same name and transform), Ctrl+Z undid the addition")
         # A plain click on empty space still selects nothing and drops the active handle.
         ed.click_widget("group.1")
         ed.wait("the arm's group active", lambda s: s["active_group"] == 1)

@@ -190,3 +190,49 @@ TEST_CASE("a new group takes a default colour no other group wears, also after a
   for (std::size_t i = 0; i < many.size(); ++i) many[i].color = group_role_color(HandleRole::movable, static_cast<int>(i));
   CHECK(is_role_default_color(HandleRole::movable, unused_role_color(HandleRole::movable, many)));
 }
+
+TEST_CASE("the selection goes into or out of a group, which keeps its name, role, colour and transform") {
+  ui::EditorDocument doc = bar_document();
+  const Eigen::MatrixX3d& rest = doc.rest->V;
+  select(doc, {0, 1});
+  ui::add_group_from_selection(doc, HandleRole::anchor, "root", rest);
+  select(doc, {2, 3});
+  ui::add_group_from_selection(doc, HandleRole::movable, "tip", rest);
+  select(doc, {4});
+  ui::add_group_from_selection(doc, HandleRole::movable, "lone", rest);
+  doc.session.groups[1].translation = Eigen::Vector3d(0.5, 0.0, 0.0);
+  const HandleGroup tip_before = doc.session.groups[1];
+
+  // Into "tip": 3 is already in it, 1 comes from "root", 4 empties "lone" (removed), 5 was free.
+  select(doc, {1, 3, 4, 5});
+  const ui::GroupMembershipChange added = ui::add_selection_to_group(doc, 1);
+  const auto& groups = doc.session.groups;
+  REQUIRE(groups.size() == 2);
+  CHECK(added.group == 1);
+  CHECK(added.vertices == 3);
+  CHECK(doc.active_group == 1);
+  CHECK(groups[0].vertices == std::vector<int>{0});
+  CHECK(groups[1].vertices == std::vector<int>{1, 2, 3, 4, 5});
+  CHECK(groups[1].name == "tip");
+  CHECK(groups[1].color == tip_before.color);
+  CHECK(groups[1].translation == tip_before.translation);
+  CHECK(groups[1].pivot == tip_before.pivot);
+  select(doc, {2, 3});
+  CHECK_THROWS_WITH_AS(ui::add_selection_to_group(doc, 1), "add to 'tip': every selected vertex is in it already",
+                       InvalidInputError);
+
+  // Out of "tip": the vertices become free; all of them would be a deletion, said so.
+  select(doc, {2, 5});
+  const ui::GroupMembershipChange removed = ui::remove_selection_from_group(doc, 1);
+  CHECK(removed.vertices == 2);
+  CHECK(groups[1].vertices == std::vector<int>{1, 3, 4});
+  select(doc, {1, 3, 4});
+  CHECK_THROWS_WITH_AS(ui::remove_selection_from_group(doc, 1),
+                       "remove from 'tip': every one of its vertices is selected (delete the group instead)",
+                       InvalidInputError);
+  select(doc, {5});
+  CHECK_THROWS_WITH_AS(ui::remove_selection_from_group(doc, 1), "remove from 'tip': none of its vertices is selected",
+                       InvalidInputError);
+  CHECK(groups[1].vertices == std::vector<int>{1, 3, 4});  // a refused edit changes nothing
+  CHECK_THROWS_AS(ui::add_selection_to_group(doc, 7), InvalidInputError);
+}

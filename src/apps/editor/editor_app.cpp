@@ -938,6 +938,39 @@ void EditorApp::make_group(HandleRole role) {
   }
 }
 
+void EditorApp::add_selection_to_active_group() {
+  if (doc_.active_group < 0) return;
+  try {
+    const int target = doc_.active_group;
+    std::string taken_from;
+    for (const ui::GroupTakenFrom& t : ui::groups_taken_by_selection(doc_)) {
+      if (t.group == target) continue;
+      taken_from += (taken_from.empty() ? "" : ", ") + std::to_string(t.vertices) + " from '" +
+                    doc_.session.groups[static_cast<std::size_t>(t.group)].name + "'" +
+                    (t.emptied ? " (all: it is removed)" : "");
+    }
+    const ui::GroupMembershipChange change = ui::add_selection_to_group(doc_, target);
+    const std::string& name = doc_.session.groups[static_cast<std::size_t>(change.group)].name;
+    show_notice("Added " + std::to_string(change.vertices) + " vertices to '" + name + "'" +
+                (taken_from.empty() ? "" : ", taking " + taken_from + " (a vertex is in one group at most)"));
+    commit("Add to " + name);
+  } catch (const InvalidInputError& e) {
+    show_notice(std::string(e.what()));
+  }
+}
+
+void EditorApp::remove_selection_from_active_group() {
+  if (doc_.active_group < 0) return;
+  try {
+    const ui::GroupMembershipChange change = ui::remove_selection_from_group(doc_, doc_.active_group);
+    const std::string& name = doc_.session.groups[static_cast<std::size_t>(change.group)].name;
+    show_notice("Removed " + std::to_string(change.vertices) + " vertices from '" + name + "': they are free now");
+    commit("Remove from " + name);
+  } catch (const InvalidInputError& e) {
+    show_notice(std::string(e.what()));
+  }
+}
+
 void EditorApp::import_selection(const std::filesystem::path& path) {
   if (!doc_.rest) {
     report_error("Open a mesh before importing the selection " + path.string() + ".");

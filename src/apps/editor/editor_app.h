@@ -192,6 +192,10 @@ class EditorApp {
   void redo();
   void jump_to_history(std::size_t index);
   void make_group(HandleRole role);
+  /// The selected vertices into (or out of) the active group, as Blender's Assign / Remove of
+  /// a vertex group: its name, role, colour and transform stay.
+  void add_selection_to_active_group();
+  void remove_selection_from_active_group();
   // The world's up axis (a view setting, saved with the session's camera): the view is reframed
   // from the default angles about the new axis.
   void set_up_axis(UpAxis up);

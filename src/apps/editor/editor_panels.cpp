@@ -168,6 +168,7 @@ constexpr const char* kControls[][2] = {
           "(Ring radius panel: value, falloff, strength, Estimate r)"},
     {"A / Alt+A / Ctrl+I", "Select all / none / invert"},
     {"Ctrl+G / Ctrl+Shift+G", "Movable / anchor group from the selection"},
+    {"Add / Remove selected (groups panel)", "The selection into / out of the active group (it keeps its transform)"},
     {"Drag gizmo arrow / square / centre", "Move along an axis / in a plane / in the screen plane"},
     {"Drag gizmo ring / outer ring / inside", "Rotate about an axis / the view axis / freely"},
     {"W / E / L", "Gizmo: move / rotate / toggle world-local frame"},
@@ -545,6 +546,10 @@ void EditorApp::draw_menu_bar() {
     ImGui::Separator();
     if (ImGui::MenuItem("New movable group", "Ctrl+G", false, !doc_.selection.empty())) make_group(HandleRole::movable);
     if (ImGui::MenuItem("New anchor group", "Ctrl+Shift+G", false, !doc_.selection.empty())) make_group(HandleRole::anchor);
+    const bool can_assign = doc_.active_group >= 0 && !doc_.selection.empty();
+    if (ImGui::MenuItem("Add selection to active group", nullptr, false, can_assign)) add_selection_to_active_group();
+    if (ImGui::MenuItem("Remove selection from active group", nullptr, false, can_assign))
+      remove_selection_from_active_group();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -904,6 +909,17 @@ void EditorApp::draw_groups_section() {
     ui::reset_group_transform(doc_, a);
     commit("Reset " + g.name);
   }
+  // Blender's Assign / Remove: the group keeps its name, role, colour and transform (making a
+  // new group from the selection had been the only way, and lost them).
+  ImGui::BeginDisabled(doc_.selection.empty());
+  if (ImGui::Button("Add selected")) add_selection_to_active_group();
+  note_widget("group.add_selected");
+  ImGui::SameLine();
+  if (ImGui::Button("Remove selected")) remove_selection_from_active_group();
+  note_widget("group.remove_selected");
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("The selected vertices into or out of this group (it keeps its transform)");
 }
 
 void EditorApp::draw_transform_section() {
