@@ -158,7 +158,7 @@ constexpr const char* kControls[][2] = {
     {"Middle-drag / Shift+left-drag", "Pan (with a brush: middle-drag)"},
     {"Wheel", "Zoom toward the cursor"},
     {"F / Home", "Frame selection (or active handle) / frame all"},
-    {"Numpad 1 / 3 / 7, or 1 / 3 / 7 (Alt: opposite)", "Front / right / top view"},
+    {"Numpad 1 / 3 / 7, or 1 / 3 / 7 (Ctrl or Alt: opposite)", "Front / right / top view"},
     {"Click", "Select the vertex under the cursor (Shift add, Ctrl remove; empty space: none)"},
     {"C", "Brush tool: drag to paint, from anywhere (Shift add, Ctrl remove), [ ] radius, Alt+drag orbit"},
     {"B", "Box select: drag a rectangle (Shift add, Ctrl remove)"},

@@ -328,6 +328,10 @@ void EditorApp::handle_shortcuts() {
       doc_.selection.invert();
       commit("Invert selection");
     }
+    // Blender's Ctrl+numpad for the opposite side (Alt and Shift do it too, below).
+    if (key_pressed(GLFW_KEY_KP_1) || key_pressed(GLFW_KEY_1)) ui::set_standard_view(camera_, ui::StandardView::back);
+    if (key_pressed(GLFW_KEY_KP_3) || key_pressed(GLFW_KEY_3)) ui::set_standard_view(camera_, ui::StandardView::left);
+    if (key_pressed(GLFW_KEY_KP_7) || key_pressed(GLFW_KEY_7)) ui::set_standard_view(camera_, ui::StandardView::bottom);
   } else {
     if (drag_ == Drag::none) {
       if (key_pressed(GLFW_KEY_G)) start_modal(ui::ModalKind::grab);
