@@ -76,15 +76,28 @@ bool AndersonAccelerator::step(const Eigen::VectorXd& x, Eigen::VectorXd& g, Eig
   }
   const Eigen::Index size = x.size();
   const int chunks = pool ? pool->threads() : 1;
-  const auto stride = static_cast<std::size_t>(2 * count_);
-  partial_sums_.assign(static_cast<std::size_t>(chunks) * stride, 0.0);
-  if (pool)
-    pool->run_rows(static_cast<std::size_t>(size), [&](std::size_t begin, std::size_t end, int chunk) {
-      record_and_reduce(x, g, static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end),
-                        partial_sums_.data() + static_cast<std::size_t>(chunk) * stride);
+  // A fixed stride (the whole history's) and room for every chunk, kept across steps: resized
+  // only when the pool's thread count is new, never while the history fills.
+  const auto stride = static_cast<std::size_t>(2 * history_);
+  if (partial_sums_.size() < static_cast<std::size_t>(chunks) * stride)
+    partial_sums_.resize(static_cast<std::size_t>(chunks) * stride);
+  std::fill(partial_sums_.begin(), partial_sums_.begin() + static_cast<std::ptrdiff_t>(chunks * stride), 0.0);
+  if (pool) {
+    // One captured reference: std::function keeps a lambda of 16 bytes or less in place, where
+    // four captures (32 bytes) were a heap allocation every step.
+    struct Pass {
+      AndersonAccelerator* self;
+      const Eigen::VectorXd* x;
+      const Eigen::VectorXd* g;
+      std::size_t stride;
+    } const pass{this, &x, &g, stride};
+    pool->run_rows(static_cast<std::size_t>(size), [&pass](std::size_t begin, std::size_t end, int chunk) {
+      pass.self->record_and_reduce(*pass.x, *pass.g, static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end),
+                                   pass.self->partial_sums_.data() + static_cast<std::size_t>(chunk) * pass.stride);
     });
-  else
+  } else {
     record_and_reduce(x, g, 0, size, partial_sums_.data());
+  }
   const std::int64_t newest_age = images_++;
   newest_image_column_ = image_column(newest_age);
   images_ring_[static_cast<std::size_t>(newest_image_column_)].swap(g);

@@ -13,6 +13,11 @@ arapedit_add_test(solver_tests
   LABELS solver
   ARGS ${solver_tests_args})
 
+# Own binary: it counts malloc itself, to see that Anderson's step allocates nothing.
+arapedit_add_test(solver_anderson_allocation_test SOURCES anderson_allocation_test.cpp
+  LIBS arapedit_solver LABELS solver)
+target_include_directories(solver_anderson_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
 # The eight-cell rotation fit: the library's (AVX-512 where the building CPU has it), and the
 # same tests on the fit's sources built without the AVX-512 kernel (the fallback every other
 # CPU gets, compiled and checked here too).

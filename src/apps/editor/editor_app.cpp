@@ -16,6 +16,7 @@
 #include "geometry/errors.h"
 #include "geometry/file_names.h"
 #include "geometry/mesh_io.h"
+#include "geometry/number_parsing.h"
 #include "geometry/mesh_normals.h"
 #include "geometry/procedural_shapes.h"
 #include "live/live_session.h"
@@ -901,6 +902,7 @@ void EditorApp::select_vertices(ui::SelectionOp op, const std::vector<int>& vert
 }
 
 void EditorApp::make_group(HandleRole role) {
+  if (!groups_may_change(role == HandleRole::anchor ? "New anchor group" : "New movable group")) return;
   if (doc_.rest && doc_.selection.empty()) {
     // Nothing went wrong: the next step is to select (as G with no active group says).
     show_notice(std::string("Select vertices first (click, C brush, B box), then Ctrl+") +
@@ -938,8 +940,20 @@ void EditorApp::make_group(HandleRole role) {
   }
 }
 
+bool EditorApp::groups_may_change(const char* what) {
+  // A G/R transform rewrites its group by index from a snapshot every frame, and a drag holds
+  // one: an edit of the groups under them would be undone by the next frame, or shift the
+  // index past the end. A transform is cancelled (as a click elsewhere would); a drag refuses.
+  if (modal_) finish_modal(false);
+  if (drag_ != Drag::none) {
+    show_notice(std::string(what) + ": not while dragging");
+    return false;
+  }
+  return true;
+}
+
 void EditorApp::add_selection_to_active_group() {
-  if (doc_.active_group < 0) return;
+  if (doc_.active_group < 0 || !groups_may_change("Add selected")) return;
   try {
     const int target = doc_.active_group;
     std::string taken_from;
@@ -951,8 +965,10 @@ void EditorApp::add_selection_to_active_group() {
     }
     const ui::GroupMembershipChange change = ui::add_selection_to_group(doc_, target);
     const std::string& name = doc_.session.groups[static_cast<std::size_t>(change.group)].name;
-    show_notice("Added " + std::to_string(change.vertices) + " vertices to '" + name + "'" +
-                (taken_from.empty() ? "" : ", taking " + taken_from + " (a vertex is in one group at most)"));
+    const bool anchor = doc_.session.groups[static_cast<std::size_t>(change.group)].role == HandleRole::anchor;
+    show_notice("Added " + count_text(change.vertices, "vertex", "vertices") + " to '" + name + "'" +
+                (taken_from.empty() ? "" : ", taking " + taken_from + " (a vertex is in one group at most)") +
+                (anchor ? "; an anchor holds them at rest" : ""));
     commit("Add to " + name);
   } catch (const InvalidInputError& e) {
     show_notice(std::string(e.what()));
@@ -960,11 +976,11 @@ void EditorApp::add_selection_to_active_group() {
 }
 
 void EditorApp::remove_selection_from_active_group() {
-  if (doc_.active_group < 0) return;
+  if (doc_.active_group < 0 || !groups_may_change("Remove selected")) return;
   try {
     const ui::GroupMembershipChange change = ui::remove_selection_from_group(doc_, doc_.active_group);
     const std::string& name = doc_.session.groups[static_cast<std::size_t>(change.group)].name;
-    show_notice("Removed " + std::to_string(change.vertices) + " vertices from '" + name + "': they are free now");
+    show_notice("Removed " + count_text(change.vertices, "vertex", "vertices") + " from '" + name + "': free now");
     commit("Remove from " + name);
   } catch (const InvalidInputError& e) {
     show_notice(std::string(e.what()));

@@ -195,6 +195,9 @@ class EditorApp {
   /// The selected vertices into (or out of) the active group, as Blender's Assign / Remove of
   /// a vertex group: its name, role, colour and transform stay.
   void add_selection_to_active_group();
+  /// Whether the groups may be edited now: a G/R transform is cancelled first, a drag refuses
+  /// (said in the status bar, naming `what`).
+  bool groups_may_change(const char* what);
   void remove_selection_from_active_group();
   // The world's up axis (a view setting, saved with the session's camera): the view is reframed
   // from the default angles about the new axis.

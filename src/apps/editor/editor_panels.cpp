@@ -840,7 +840,7 @@ void EditorApp::draw_groups_section() {
     }
     ImGui::EndTable();
   }
-  if (remove) {
+  if (remove && groups_may_change("Delete")) {
     const std::string name = doc_.session.groups[static_cast<std::size_t>(*remove)].name;
     ui::delete_group(doc_, *remove);
     commit("Delete " + name);
@@ -911,15 +911,20 @@ void EditorApp::draw_groups_section() {
   }
   // Blender's Assign / Remove: the group keeps its name, role, colour and transform (making a
   // new group from the selection had been the only way, and lost them).
-  ImGui::BeginDisabled(doc_.selection.empty());
+  const bool nothing_selected = doc_.selection.empty();
+  const auto membership_tooltip = [&](const char* what) {
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("%s", nothing_selected ? "Select vertices first" : what);
+  };
+  ImGui::BeginDisabled(nothing_selected);
   if (ImGui::Button("Add selected")) add_selection_to_active_group();
   note_widget("group.add_selected");
+  membership_tooltip("The selected vertices into this group (taken from others); it keeps its transform");
   ImGui::SameLine();
   if (ImGui::Button("Remove selected")) remove_selection_from_active_group();
   note_widget("group.remove_selected");
+  membership_tooltip("The selected vertices out of this group: they are free again");
   ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("The selected vertices into or out of this group (it keeps its transform)");
 }
 
 void EditorApp::draw_transform_section() {
