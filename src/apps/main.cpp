@@ -98,6 +98,7 @@ int run_cli(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return report_usage_error(app, e);
   } catch (const arapedit::cli::UsageError& e) {
+    std::fflush(stdout);  // as for other errors: what was printed first comes first
     std::fprintf(stderr, "arapedit: error: %s\nRun 'arapedit %s --help' for the options.\n", e.what(),
                  e.command().c_str());
     return 2;

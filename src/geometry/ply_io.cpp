@@ -121,9 +121,10 @@ class ValueReader {
     fail(file_, 0, where + " (byte offset " + std::to_string(element_start_ - start_) + "): " + what);
   }
 
-  /// Reads one value. `finite` rejects NaN/Inf (coordinates); integer types must be integral.
-  double read(Type t, bool finite) {
-    if (enc_ == Encoding::ascii) return read_ascii(t, finite);
+  /// Reads one value. `finite` rejects NaN/Inf (coordinates); integer types must be integral,
+  /// and with `in_range` (list counts, indices, kept values) within their declared type.
+  double read(Type t, bool finite, bool in_range = true) {
+    if (enc_ == Encoding::ascii) return read_ascii(t, finite, in_range);
     const std::size_t n = type_size(t);
     if (static_cast<std::size_t>(end_ - p_) < n)
       fail_here("truncated: the binary data ends inside this " + std::string(element_));
@@ -184,7 +185,7 @@ class ValueReader {
     }
   }
 
-  double read_ascii(Type t, bool finite) {
+  double read_ascii(Type t, bool finite, bool in_range) {
     std::string_view tok;
     if (!next_token(tok)) fail_here(std::string("truncated: the file ends inside this ") + element_);
     ++values_in_element_;
@@ -194,7 +195,7 @@ class ValueReader {
       if (!parse_int(tok, x)) fail_here("expected an integer, found '" + printable(tok) + "'");
       // As binary could not hold it: a uchar of 300 is a header that does not describe the
       // data, not a value to take (a list count of 300 had been read as one, "truncated").
-      if (const auto [low, high] = integer_range(t); x < low || x > high)
+      if (const auto [low, high] = integer_range(t); in_range && (x < low || x > high))
         fail_here("value " + std::to_string(x) + " does not fit the header's " + type_name(t) + " [" +
                   std::to_string(low) + ", " + std::to_string(high) + "]");
       return static_cast<double>(x);
@@ -381,7 +382,8 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
       if (colors) b.colors.reserve(3 * nv);
     }
     scalars.assign(e.props.size(), 0.0);
-    // Vertex properties we keep must be finite; others are skipped whatever they hold.
+    // Vertex properties we keep must be finite (and, in ASCII, within their type); others are
+    // skipped whatever they hold.
     std::vector<char> used(e.props.size(), 0);
     if (is_v) {
       for (int c : {ix, iy, iz}) used[static_cast<std::size_t>(c)] = 1;
@@ -394,7 +396,7 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         const Property& p = e.props[k];
         if (!p.is_list) {
-          scalars[k] = r.read(p.type, is_v && used[k]);
+          scalars[k] = r.read(p.type, is_v && used[k], is_v && used[k]);
           continue;
         }
         const double cd = r.read(p.count_type, false);
@@ -411,7 +413,7 @@ Mesh read_ply(const std::string& file, std::string_view data, MeshReadReport* re
           poly.clear();
         }
         for (std::uint64_t j = 0; j < count; ++j) {
-          const double x = r.read(p.type, indices);
+          const double x = r.read(p.type, indices, indices);
           if (!indices) continue;
           // Checked as a double: casting 1e30 (or NaN) to an integer would be undefined.
           if (x != std::floor(x)) r.fail_here("vertex index " + std::to_string(x) + " is not an integer");

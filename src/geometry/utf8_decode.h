@@ -38,8 +38,9 @@ constexpr char32_t next_code_point(std::string_view text, std::size_t& i) {
   return c;
 }
 
-/// `text` with each malformed byte and each control character (below 0x20, and 0x7F) written
-/// as \xNN, valid UTF-8 kept: safe to print in a message quoting a file's bytes.
+/// `text` with each malformed byte and each control character (C0 below 0x20, 0x7F, and C1
+/// U+0080–U+009F, which terminals act on) written as \xNN per byte, other UTF-8 kept: safe to
+/// print in a message quoting a file's bytes.
 inline std::string with_bad_bytes_escaped(std::string_view text) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
@@ -47,11 +48,13 @@ inline std::string with_bad_bytes_escaped(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t start = i;
     const char32_t c = next_code_point(text, i);
-    if (c == kMalformedUtf8 || c < 0x20 || c == 0x7F) {
-      const auto byte = static_cast<unsigned char>(text[start]);
-      out += "\\x";
-      out += kHex[byte >> 4];
-      out += kHex[byte & 15];
+    if (c == kMalformedUtf8 || c < 0x20 || (c >= 0x7F && c <= 0x9F)) {
+      for (std::size_t b = start; b < i; ++b) {
+        const auto byte = static_cast<unsigned char>(text[b]);
+        out += "\\x";
+        out += kHex[byte >> 4];
+        out += kHex[byte & 15];
+      }
     } else {
       out.append(text.substr(start, i - start));
     }

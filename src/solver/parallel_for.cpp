@@ -37,16 +37,21 @@ bool spin_until(const Ready& ready) {
 }  // namespace
 
 ParallelFor::ParallelFor(int threads) {
+  // The workers started are joined on any failure (a joinable thread's destructor would end
+  // the process), and a thread that cannot start says what to change.
   try {
+    workers_.reserve(static_cast<std::size_t>(std::max(1, threads) - 1));
     for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this, i] { worker_loop(i); });
   } catch (const std::system_error& e) {
-    // The workers started are joined (a joinable thread's destructor would end the process),
-    // and the failure says what to change.
     const std::size_t started = workers_.size() + 1;  // the caller's thread counts
     stop_workers();
     throw SolverError("cannot start solver thread " + std::to_string(started + 1) + " of " +
                       std::to_string(threads) + " (" + e.what() +
-                      "): use fewer threads, or raise the limit on this process's threads");
+                      "): use fewer threads, or raise this process's limits (ulimit -u for threads, -v for "
+                      "their stacks' address space)");
+  } catch (...) {
+    stop_workers();
+    throw;
   }
 }
 

@@ -79,7 +79,7 @@ int gizmo_part_axis(GizmoPart part) {
 }
 
 double snap_to_step(double value, double step) {
-  if (!(step > 0.0)) return value;
+  if (!(step > 0.0) || !std::isfinite(step)) return value;  // round(v / inf) * inf would be NaN
   return std::round(value / step) * step;
 }
 

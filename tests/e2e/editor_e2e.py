@@ -842,6 +842,20 @@ def test_recovery(exe, out):
         ed.key("ctrl+z")
         s = ed.wait("the import undone", lambda s: [g["name"] for g in s["groups"]] == groups_before)
         log(f"imported ends.sel (fixed 50, handle 30), undone back to {groups_before}")
+        # A .def beside it that throws the handle a million mesh sizes away is refused, naming
+        # the .def, and the groups stay (every solve would have refused it, and a save kept it).
+        far = os.path.join(work, "far.sel")
+        with open(far, "w") as f:
+            f.write("".join("0\n" if v < 50 else "2\n" if v >= n - 30 else "1\n" for v in range(n)))
+        with open(os.path.join(work, "far.def"), "w") as f:
+            f.write("1 0 0 1e300\n0 1 0 0\n0 0 1 0\n0 0 0 1\n")
+        ed.open_file(far)
+        s = ed.wait("the far .def refused", lambda s: s["modal"] != "" and any("far.def" in e for e in s["errors"]))
+        if [g["name"] for g in s["groups"]] != groups_before:
+            raise Failure(f"a refused import changed the groups: {[g['name'] for g in s['groups']]}")
+        log(f"far.def refused: {[e for e in s['errors'] if 'far.def' in e][0][:140]}")
+        ed.key("Return")
+        ed.wait("the error dismissed", lambda s: s["modal"] == "" and not s["errors"])
 
         ed.key("ctrl+q")
         ed.wait("the unsaved-changes prompt", lambda s: s["modal"] == "unsaved")

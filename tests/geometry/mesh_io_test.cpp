@@ -502,6 +502,10 @@ TEST_CASE("PLY error messages") {
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar x\nproperty short y\nproperty float z\n"
        "element face 1\nproperty list uchar uint vertex_indices\nend_header\n255 -32768 0\n1 32767 0\n0 1 0\n3 0 1 2\n",
        nullptr},  // the ends of the ranges
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "property char flag\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+       "0 0 0 200\n1 0 0 1\n0 1 0 1\n3 0 1 2\n",
+       nullptr},  // a property not read is skipped whatever it holds, as in binary
       {head + "0 0 0  \r\n1 0 0\t\r\n\n0 1 0\r\n3 0 1 2 \r\n", nullptr},  // spaces, CRLF, a blank line
       {head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", ":11: vertex 1: non-numeric token 'zero'"},
       {head + "0 0 0\n1 0 0\n0 1 -inf\n3 0 1 2\n", ":12: vertex 2: value '-inf' is not finite"},

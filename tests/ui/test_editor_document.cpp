@@ -235,4 +235,13 @@ TEST_CASE("the selection goes into or out of a group, which keeps its name, role
                        InvalidInputError);
   CHECK(groups[1].vertices == std::vector<int>{1, 3, 4});  // a refused edit changes nothing
   CHECK_THROWS_AS(ui::add_selection_to_group(doc, 7), InvalidInputError);
+
+  // A group emptied before the target moves its index down: the change says where it is now.
+  select(doc, {0, 6});
+  const ui::GroupMembershipChange shifted = ui::add_selection_to_group(doc, 1);  // empties "root" (index 0)
+  REQUIRE(groups.size() == 1);
+  CHECK(shifted.group == 0);
+  CHECK(doc.active_group == 0);
+  CHECK(groups[0].name == "tip");
+  CHECK(groups[0].vertices == std::vector<int>{0, 1, 3, 4, 6});
 }

@@ -3,6 +3,8 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
+
 #include "geometry/errors.h"
 #include "ui/gizmo.h"
 #include "ui_test_views.h"
@@ -167,4 +169,8 @@ TEST_CASE("gizmo layout: constant screen size and hover parts") {
   CHECK_THROWS_AS(ui::GizmoDrag(ui::GizmoPart::none, pose, near_view, {0, 0}), InvalidInputError);
   CHECK(ui::gizmo_part_axis(ui::GizmoPart::plane_zx) == 1);
   CHECK(ui::snap_to_step(0.37, 0.25) == doctest::Approx(0.25));
+  // A step the user typed as 1e39 (infinite in the panel's float) leaves the value as it is:
+  // round(v / inf) * inf had made every snapped drag NaN.
+  CHECK(ui::snap_to_step(0.37, std::numeric_limits<double>::infinity()) == 0.37);
+  CHECK(ui::snap_to_step(0.37, std::numeric_limits<double>::quiet_NaN()) == 0.37);
 }

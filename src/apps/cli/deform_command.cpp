@@ -290,7 +290,8 @@ void add_deform_command(CLI::App& app) {
       ->check(integer_in(1, kMaxRingRadius));
   cmd->add_option("--ring-radius-auto", args->ring_radius_auto,
                   "Estimate a per-vertex r-ring radius whose rings reach FRACTION (0..1] of the triangles' "
-                  "bounding-box diagonal (selects --energy r-ring)")
+                  "bounding-box diagonal (selects --energy r-ring unless another is named; a session's "
+                  "energy must be r-ring)")
       ->check(fraction_in_unit_interval());
   cmd->add_option("--ring-radius-max", args->ring_radius_max, "Largest r --ring-radius-auto gives (default 8)")
       ->check(integer_in(1, kMaxEstimatedRingRadius));

@@ -1007,6 +1007,14 @@ void EditorApp::import_selection(const std::filesystem::path& path) {
       report_error("Could not import " + path.string() + ": it selects no vertices" + why);
       return;
     }
+    // A transform every solve would refuse (a .def throwing the handle a million mesh sizes
+    // away) is refused here, naming its file, as `session import` refuses it.
+    for (const HandleGroup& g : imported.groups)
+      if (const std::string far = far_target_of(g); !far.empty()) {
+        report_error("Could not import " + (imported.def_file ? *imported.def_file : path).string() + ": group '" +
+                     g.name + "' would put " + far);
+        return;
+      }
     const std::size_t replaced = doc_.session.groups.size(), count = imported.groups.size();
     ui::replace_groups(doc_, std::move(imported.groups));
     commit("Import " + path.filename().string());

@@ -1009,13 +1009,15 @@ void EditorApp::draw_transform_section() {
   ImGui::TextDisabled("Snapping (hold Ctrl while dragging)");
   float grid = static_cast<float>(snap_.translate_step);
   ImGui::SetNextItemWidth(100);
-  if (ImGui::InputFloat("Grid step", &grid, 0.0f, 0.0f, "%.3g") && grid > 0) {
+  // Finite and positive only: an infinite step (1e39 in a float) made every snapped drag NaN.
+  if (ImGui::InputFloat("Grid step", &grid, 0.0f, 0.0f, "%.3g") && std::isfinite(grid) && grid > 0) {
     snap_.translate_step = grid;
     snap_step_typed_ = true;  // until another mesh opens
   }
   float angle = static_cast<float>(snap_.angle_step * 180.0 / std::numbers::pi);
   ImGui::SetNextItemWidth(100);
-  if (ImGui::InputFloat("Angle step °", &angle, 0.0f, 0.0f, "%.3g") && angle > 0) {
+  if (ImGui::InputFloat("Angle step °", &angle, 0.0f, 0.0f, "%.3g") && std::isfinite(angle) && angle > 0 &&
+      angle <= 360.0f) {
     snap_.angle_step = angle * std::numbers::pi / 180.0;
   }
 }

@@ -211,14 +211,18 @@ std::string EditorApp::gizmo_drag_text() const {
                         : part == GizmoPart::ring_z ? "Rotate Z"
                         : part == GizmoPart::ring_view ? "Rotate about the view"
                                                        : "Rotate freely";
-    std::snprintf(text, sizeof text, "%s: %.1f°   (Ctrl snaps, Esc or right-click cancels)", about,
-                  gizmo_delta_.angle * 180.0 / std::numbers::pi);
+    const bool local = gizmo_space_ == ui::GizmoSpace::local && part >= GizmoPart::ring_x && part <= GizmoPart::ring_z;
+    std::snprintf(text, sizeof text, "%s%s: %.1f°   (Ctrl snaps, Esc or right-click cancels)", about,
+                  local ? " (local)" : "", gizmo_delta_.angle * 180.0 / std::numbers::pi);
   } else {
     const Eigen::Vector3d& t = gizmo_delta_.translation;
     const char* along = part == GizmoPart::axis_x ? "Move X" : part == GizmoPart::axis_y ? "Move Y"
                         : part == GizmoPart::axis_z ? "Move Z" : part == GizmoPart::screen ? "Move" : "Move in plane";
-    std::snprintf(text, sizeof text, "%s: %.4g %.4g %.4g (distance %.4g)   (Ctrl snaps, Esc or right-click cancels)",
-                  along, t.x(), t.y(), t.z(), t.norm());
+    // The components are the world's; an axis of the local frame is named so.
+    const bool local = gizmo_space_ == ui::GizmoSpace::local && part >= GizmoPart::axis_x && part <= GizmoPart::plane_xy;
+    std::snprintf(text, sizeof text,
+                  "%s%s: %.4g %.4g %.4g in world (distance %.4g)   (Ctrl snaps, Esc or right-click cancels)", along,
+                  local ? " (local)" : "", t.x(), t.y(), t.z(), t.norm());
   }
   return text;
 }
@@ -557,7 +561,13 @@ void EditorApp::handle_viewport_input() {
       }
       break;
     case Drag::gizmo: {
-      const auto& g = doc_.session.groups[static_cast<std::size_t>(drag_group_)];
+      auto& g = doc_.session.groups[static_cast<std::size_t>(drag_group_)];
+      // As for typed values: a drag that throws a vertex a million mesh sizes away (an axis
+      // seen end-on, a pivot typed far off) goes back to where it began, said why.
+      if (const std::string far = far_target_of(g); !far.empty()) {
+        g = drag_start_group_;
+        show_notice("Drag refused: it would put " + far);
+      }
       if (g.translation != drag_start_group_.translation ||
           g.rotation.coeffs() != drag_start_group_.rotation.coeffs()) {
         const bool rotate = gizmo_drag_->part() >= ui::GizmoPart::ring_x;  // rings and trackball

@@ -180,7 +180,7 @@ int run_editor(const std::optional<std::filesystem::path>& file, int argc, char*
       // The file named is checked too: with a display its error would have been the first thing
       // the editor said, and it is the likelier mistake.
       std::error_code ec;
-      const bool file_missing = launch.editor.file && !std::filesystem::exists(*launch.editor.file, ec);
+      const bool file_missing = launch.editor.file && !std::filesystem::exists(*launch.editor.file, ec) && !ec;
       std::fprintf(stderr,
                    "arapedit: error: cannot initialise GLFW (no display? use a subcommand for headless work: deform, "
                    "render, session, bench)%s%s%s\n",
