@@ -955,9 +955,11 @@ void EditorApp::draw_transform_section() {
       g.translation = transform_field_start_.translation;
       g.rotation = transform_field_start_.rotation;
       g.pivot = transform_field_start_.pivot;
-      transform_field_changed_ = false;  // back where the edit began: nothing to commit
       show_notice(std::string(field) + " refused: it would put " + far);
-      touch();
+      // Back where the edit began: nothing to commit, and the solver told only if a value of
+      // this edit had been taken (a refusal repeated frame after frame posts nothing).
+      if (transform_field_changed_) touch();
+      transform_field_changed_ = false;
       return;
     }
     transform_field_changed_ = true;
