@@ -29,7 +29,7 @@ echo "== ASan+UBSan build and tests"
 # -O1 -g1 (ASan's own advice: readable reports, and the sanitized build takes far less time
 # than at -O2 -g). Only what the selected tests run: the command-line tests (and the CLI with
 # the renderer they need) run in the Release stage, and the fuzzers cover its parsers under
-# ASan+UBSan.
+# ASan+UBSan. The malloc-counting test is left out: a sanitizer replaces malloc itself.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARAPEDIT_SANITIZE=address,undefined "${unity[@]}" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DARAPEDIT_BUILD_BENCH=OFF -DARAPEDIT_BUILD_GUI=OFF
@@ -40,7 +40,7 @@ took "ASan+UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "geometry|solver|session|live" -LE "stress|peer" \
-  -E "_cli_"
+  -E "_cli_|solver_anderson_allocation_test"
 took "ASan+UBSan tests"
 
 echo "== TSan build and threaded tests"
