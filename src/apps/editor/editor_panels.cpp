@@ -948,8 +948,11 @@ void EditorApp::draw_transform_section() {
   // A value every solve would refuse (a vertex a million mesh sizes away) is not taken: the
   // group keeps its transform, the status bar says why, and no history entry is made.
   const GroupTransform frame_start{g.translation, g.rotation, g.pivot};
-  const auto take_unless_far = [&](const char* field, const auto& apply) {
+  // Called right after its field, before take_unless_far: where a refused edit goes back to.
+  const auto note_start = [&] {
     if (ImGui::IsItemActivated()) transform_field_start_ = frame_start;
+  };
+  const auto take_unless_far = [&](const char* field, const auto& apply) {
     apply();
     if (const std::string far = far_target_of(g); !far.empty()) {
       g.translation = transform_field_start_.translation;
@@ -965,31 +968,30 @@ void EditorApp::draw_transform_section() {
     transform_field_changed_ = true;
     touch();
   };
-  const auto note_start = [&] {
-    if (ImGui::IsItemActivated()) transform_field_start_ = frame_start;
-  };
   const auto commit_if_changed = [&](const std::string& label) {
     if (transform_field_changed_) commit(label);
     transform_field_changed_ = false;
   };
-  if (ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         t_format.format, t_format.flags))
-    take_unless_far("Translate", [&] { g.translation = Eigen::Vector3d(t[0], t[1], t[2]); });
+  const bool translated = ImGui::DragScalarN("Translate", ImGuiDataType_Double, t, 3, static_cast<float>(step * 0.05),
+                                             nullptr, nullptr, t_format.format, t_format.flags);
   note_start();
+  if (translated) take_unless_far("Translate", [&] { g.translation = Eigen::Vector3d(t[0], t[1], t[2]); });
   note_widget("transform.translate");  // the three fields and the label, X leftmost
   if (ImGui::IsItemDeactivatedAfterEdit()) commit_if_changed("Edit translation of " + g.name);
   Eigen::Vector3d e = euler_degrees(g.rotation);
   double r[3] = {shown(e.x(), 2), shown(e.y(), 2), shown(e.z(), 2)};
   ImGui::SetNextItemWidth(-80);
-  if (ImGui::DragScalarN("Rotate XYZ°", ImGuiDataType_Double, r, 3, 0.5f, nullptr, nullptr, "%.2f"))
-    take_unless_far("Rotate", [&] { g.rotation = from_euler_degrees(Eigen::Vector3d(r[0], r[1], r[2])); });
+  const bool rotated = ImGui::DragScalarN("Rotate XYZ°", ImGuiDataType_Double, r, 3, 0.5f, nullptr, nullptr, "%.2f");
   note_start();
+  if (rotated) take_unless_far("Rotate", [&] { g.rotation = from_euler_degrees(Eigen::Vector3d(r[0], r[1], r[2])); });
   if (ImGui::IsItemDeactivatedAfterEdit()) commit_if_changed("Edit rotation of " + g.name);
   double p[3] = {shown(g.pivot.x(), 4), shown(g.pivot.y(), 4), shown(g.pivot.z(), 4)};
   ImGui::SetNextItemWidth(-80);
   const CoordinateFormat p_format = coordinate_format(p);
-  if (ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr, nullptr,
-                         p_format.format, p_format.flags)) {
+  const bool pivoted = ImGui::DragScalarN("Pivot", ImGuiDataType_Double, p, 3, static_cast<float>(step * 0.05), nullptr,
+                                          nullptr, p_format.format, p_format.flags);
+  note_start();
+  if (pivoted) {
     take_unless_far("Pivot", [&] {
       // Moving the pivot must not move the vertices: compensate the translation.
       const Eigen::Vector3d np(p[0], p[1], p[2]);
@@ -998,7 +1000,6 @@ void EditorApp::draw_transform_section() {
       g.pivot = np;
     });
   }
-  note_start();
   note_widget("transform.pivot");
   if (ImGui::IsItemHovered()) {
     // Read as Blender's pivot (where the gizmo is) it looks stale after a move: say what it is.
